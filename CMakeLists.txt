@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(humanpt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# The detector's hot loops rely on SSE2 (baseline x86-64); nothing newer is assumed.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(HUMANPT_BUILD_TESTS "Build the GTest suites" ON)
+option(HUMANPT_BUILD_BENCH "Build benchmarks" ON)
+
+# Layout of the build tree: executables in bin/, plugin modules in plugins/, libraries in lib/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(HUMANPT_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(yaml-cpp REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+include(cmake/HumanptPlugin.cmake)
+
+if(HUMANPT_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+endif()
+
+add_subdirectory(core)
+add_subdirectory(plugins/psvs_camera)
+add_subdirectory(plugins/tob_detector)
+add_subdirectory(plugins/tob_pose)
+add_subdirectory(apps)
+if(HUMANPT_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(HUMANPT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# humanpt: the thin host. It links only the core; every role comes from a plugin named in the config.
+add_executable(humanpt humanpt/main.cpp humanpt/detect_command.cpp)
+target_link_libraries(humanpt PRIVATE humanpt_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(humanpt PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
+# The host finds plugins in <bin>/../plugins; make sure they are built with it.
+add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose)
+install(TARGETS humanpt RUNTIME DESTINATION bin)
+
+# psvs_render: writes rendered complex images and their ground truth (for samples, tests, benchmarks).
+add_executable(psvs_render psvs_render/main.cpp)
+target_link_libraries(psvs_render PRIVATE humanpt_scenes CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgcodecs)
+install(TARGETS psvs_render RUNTIME DESTINATION bin)

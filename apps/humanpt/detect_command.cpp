@@ -1,0 +1,129 @@
+// humanpt detect: complex image files -> blobs, pairs, 3D points and ^C T_G, one line per image.
+#include "commands.hpp"
+
+#include <humanpt/config.hpp>
+#include <humanpt/pipeline.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace humanpt::cli {
+namespace {
+
+struct DetectOptions {
+  std::string config;
+  bool json = false;
+  bool track = false;
+  std::vector<std::string> images;
+};
+
+nlohmann::json vec(const Vec2& v) { return {v.x(), v.y()}; }
+nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The same config, with the image source reading exactly the files given on the command line.
+Config files_config(const Config& base, const std::vector<std::string>& images) {
+  YAML::Node root = YAML::Clone(base.root().yaml());
+  YAML::Node section(YAML::NodeType::Map);
+  const YAML::Node old = root["image_source"];
+  if (old && old.IsMap() && old["bit_shift"]) section["bit_shift"] = old["bit_shift"];
+  for (const auto& i : images) section["files"].push_back(i);
+  root["image_source"] = section;
+  YAML::Emitter out;
+  out << root;
+  // Keep the file name so that errors and relative paths refer to the user's config.
+  return Config::from_string(out.c_str(), base.file());
+}
+
+nlohmann::json result_json(const std::string& image, const Detection* det, const PoseResult* pose,
+                           const std::string& error) {
+  nlohmann::json j;
+  j["image"] = image;
+  j["ok"] = pose && pose->ok;
+  j["n_sources"] = det ? det->pairs.size() : 0;
+  j["blobs"] = nlohmann::json::array();
+  j["pairs"] = nlohmann::json::array();
+  j["points_mm"] = nlohmann::json::object();
+  j["G_mm"] = nullptr;
+  j["cTg"] = nullptr;
+  if (det) {
+    for (const auto& b : det->blobs) j["blobs"].push_back(vec(b.centre_px));
+    const auto& pairs = pose ? pose->pairs : det->pairs;
+    int unknown = 0;
+    for (const auto& p : pairs) {
+      j["pairs"].push_back({{"label", to_string(p.label)}, {"right", vec(p.right_px)}, {"left", vec(p.left_px)}});
+      const std::string key = p.label == SourceLabel::Unknown ? "?" + std::to_string(unknown++) : to_string(p.label);
+      j["points_mm"][key] = vec(p.point_mm);
+    }
+  }
+  if (pose && pose->ok) {
+    j["G_mm"] = vec(Vec3(pose->cTg.translation()));
+    nlohmann::json m = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int c = 0; c < 4; ++c) row.push_back(pose->cTg.matrix()(r, c));
+      m.push_back(row);
+    }
+    j["cTg"] = m;
+  }
+  j["error"] = error;
+  return j;
+}
+
+void print_row(const nlohmann::json& j) {
+  const bool ok = j["ok"].get<bool>();
+  std::printf("%-40s %-3s %d", j["image"].get<std::string>().c_str(), ok ? "ok" : "-",
+              j["n_sources"].get<int>());
+  if (ok) {
+    const auto& g = j["G_mm"];
+    std::printf("  G = (%9.3f %9.3f %9.3f) mm", g[0].get<double>(), g[1].get<double>(), g[2].get<double>());
+  }
+  if (!j["error"].get<std::string>().empty()) std::printf("  %s", j["error"].get<std::string>().c_str());
+  std::printf("\n");
+}
+
+int run_detect(const DetectOptions& o) {
+  const Config config = Config::load(o.config);
+  const PluginSet plugins(config);
+  auto detector = plugins.feature_detector();
+  auto estimator = plugins.pose_estimator();
+  auto source = plugins.image_source(files_config(config, o.images));
+  if (!o.json) std::printf("%-40s %-3s %s\n", "image", "ok", "sources");
+  int failed_inputs = 0;
+  for (std::size_t i = 0; i < o.images.size(); ++i) {
+    Frame frame;
+    nlohmann::json j;
+    const GrabStatus st = source->grab(frame);
+    if (st != GrabStatus::Ok) {
+      ++failed_inputs;
+      const std::string why = st == GrabStatus::Error ? source->last_error() : "image source ended early";
+      j = result_json(o.images[i], nullptr, nullptr, why);
+      std::cerr << "humanpt detect: " << why << "\n";
+    } else {
+      if (!o.track) detector->reset_tracking();
+      const Detection det = detector->detect(frame.image);
+      const PoseResult pose = estimator->estimate(det);
+      const std::string err = pose.ok ? "" : (det.error.empty() ? pose.error : det.error);
+      j = result_json(o.images[i], &det, &pose, err);
+    }
+    if (o.json) std::cout << j.dump() << "\n" << std::flush;
+    else print_row(j);
+  }
+  return failed_inputs ? 1 : 0;
+}
+
+}  // namespace
+
+void add_detect_command(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<DetectOptions>();
+  CLI::App* cmd = app.add_subcommand("detect", "Find the TOB in complex images: blobs, pairs, points, ^C T_G");
+  cmd->add_option("--config", opts->config, "YAML config (psvs, tob, detector, pose, plugins)")->required();
+  cmd->add_flag("--json", opts->json, "one JSON object per line instead of a table");
+  cmd->add_flag("--track", opts->track, "treat the images as a sequence (tracking mode between frames)");
+  cmd->add_option("images", opts->images, "complex image files (8-bit grey; colour is converted)")->required();
+  cmd->callback([opts, &exit_code] { exit_code = run_detect(*opts); });
+}
+
+}  // namespace humanpt::cli

@@ -1,0 +1,165 @@
+// Speed of the detector against what a user could assemble from OpenCV and ViSP, on the same rendered
+// complex images, in one process (machines here are shared: compare within a run).
+#include <humanpt/detector/tob_detector.hpp>
+#include <humanpt/pose/tob_pose.hpp>
+#include <humanpt/psvs/scenes.hpp>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+#include <visp3/blob/vpDot2.h>
+#include <visp3/core/vpImageConvert.h>
+
+#include <cstring>
+#include <map>
+
+using namespace humanpt;
+
+namespace {
+
+struct Setup {
+  PsvsModel model;
+  TobLayout layout;
+  cv::Mat image;
+  Detection truth_detection;
+};
+
+PsvsParams params_for(int width) {
+  PsvsParams p;
+  if (width == 640) {  // the same optics on a half-resolution sensor
+    p.image_width = 640, p.image_height = 480;
+    p.au = p.av = 700;
+    p.u0R = 318.1, p.v0R = 254.5, p.u0L = 322.9, p.v0L = 255.7;
+  }
+  return p;
+}
+
+DetectorParams detector_params(bool tracking) {
+  DetectorParams d;
+  d.threshold = 60;
+  d.tracking = tracking;
+  return d;
+}
+
+const Setup& setup(int width) {
+  static std::map<int, Setup> cache;
+  auto it = cache.find(width);
+  if (it != cache.end()) return it->second;
+  Setup s{PsvsModel(params_for(width)), TobLayout{}, cv::Mat(), Detection{}};
+  const Scene scene = make_scene(SceneCondition::Nominal, s.model, s.layout, RenderOptions{}, 99, 0);
+  PsvsRenderer(s.model, scene.render).render(scene.discs, s.image, 0);
+  TobDetector det(s.model, s.layout, detector_params(false));
+  s.truth_detection = det.detect(s.image);
+  if (!s.truth_detection.complete()) std::fprintf(stderr, "warning: %dpx scene not detected\n", width);
+  return cache.emplace(width, std::move(s)).first->second;
+}
+
+void BM_Memcpy(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  cv::Mat dst(s.image.size(), CV_8UC1);
+  for (auto _ : st) {
+    std::memcpy(dst.data, s.image.data, s.image.total());
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_CvThresholdConnectedComponents(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  cv::Mat bin, labels, stats, centroids;
+  for (auto _ : st) {
+    cv::threshold(s.image, bin, 60, 255, cv::THRESH_BINARY);
+    const int n = cv::connectedComponentsWithStats(bin, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
+    benchmark::DoNotOptimize(n);
+  }
+}
+
+void BM_CvThresholdFindContoursMoments(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  cv::Mat bin;
+  std::vector<std::vector<cv::Point>> contours;
+  for (auto _ : st) {
+    cv::threshold(s.image, bin, 60, 255, cv::THRESH_BINARY);
+    cv::findContours(bin, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    double sx = 0;
+    for (const auto& c : contours) {
+      const cv::Moments m = cv::moments(c);
+      if (m.m00 > 0) sx += m.m10 / m.m00;
+    }
+    benchmark::DoNotOptimize(sx);
+  }
+}
+
+void BM_OursFullFrame(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  Segmenter seg(detector_params(false), automatic_cross_px(s.model.params().au, 3.5, 1500, 100, 60));
+  std::vector<Blob> blobs;
+  for (auto _ : st) {
+    seg.segment(s.image, blobs);
+    benchmark::DoNotOptimize(blobs.data());
+  }
+  st.counters["blobs"] = static_cast<double>(blobs.size());
+}
+
+void BM_OursTracking(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  TobDetector det(s.model, s.layout, detector_params(true));
+  det.detect(s.image);
+  int tracked = 0, n = 0;
+  for (auto _ : st) {
+    const Detection d = det.detect(s.image);
+    tracked += d.used_tracking, ++n;
+    benchmark::DoNotOptimize(d.pairs.data());
+  }
+  st.counters["tracked_fraction"] = n ? double(tracked) / n : 0;
+}
+
+void BM_VispDot2TrackSixDots(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  vpImage<unsigned char> I;
+  vpImageConvert::convert(s.image, I);
+  std::vector<vpDot2> dots(6);
+  const auto& d = s.truth_detection;
+  for (std::size_t i = 0; i < 6 && i < d.blobs.size(); ++i) {
+    dots[i].setGraphics(false);
+    dots[i].setComputeMoments(false);
+    dots[i].initTracking(I, vpImagePoint(d.blobs[i].centre_px.y(), d.blobs[i].centre_px.x()));
+  }
+  for (auto _ : st) {
+    for (auto& dot : dots) dot.track(I);
+    benchmark::DoNotOptimize(dots.data());
+  }
+}
+
+void BM_OursChainDetectPairTriangulatePose(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  TobDetector det(s.model, s.layout, detector_params(false));
+  RigidFitEstimator pose(s.model, s.layout, PoseParams{});
+  for (auto _ : st) {
+    const Detection d = det.detect(s.image);
+    const PoseResult p = pose.estimate(d);
+    benchmark::DoNotOptimize(p.cTg);
+  }
+}
+
+void BM_OursChainTrackingPose(benchmark::State& st) {
+  const auto& s = setup(static_cast<int>(st.range(0)));
+  TobDetector det(s.model, s.layout, detector_params(true));
+  RigidFitEstimator pose(s.model, s.layout, PoseParams{});
+  for (auto _ : st) {
+    const Detection d = det.detect(s.image);
+    const PoseResult p = pose.estimate(d);
+    benchmark::DoNotOptimize(p.cTg);
+  }
+}
+
+}  // namespace
+
+#define SIZES ->Arg(1280)->Arg(640)->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_Memcpy) SIZES;
+BENCHMARK(BM_CvThresholdConnectedComponents) SIZES;
+BENCHMARK(BM_CvThresholdFindContoursMoments) SIZES;
+BENCHMARK(BM_OursFullFrame) SIZES;
+BENCHMARK(BM_OursTracking) SIZES;
+BENCHMARK(BM_VispDot2TrackSixDots) SIZES;
+BENCHMARK(BM_OursChainDetectPairTriangulatePose) SIZES;
+BENCHMARK(BM_OursChainTrackingPose) SIZES;
+BENCHMARK_MAIN();

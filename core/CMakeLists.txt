@@ -1,0 +1,14 @@
+add_library(humanpt_core SHARED
+  src/config.cpp
+  src/geometry.cpp
+  src/names.cpp
+  src/plugin_loader.cpp
+  src/pipeline.cpp
+  src/tob_layout.cpp)
+target_include_directories(humanpt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(humanpt_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core PRIVATE ${CMAKE_DL_LIBS})
+install(TARGETS humanpt_core LIBRARY DESTINATION lib)
+
+if(HUMANPT_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

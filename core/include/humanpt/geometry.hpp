@@ -1,0 +1,37 @@
+#pragma once
+// Value types for poses and points. Frames follow ../shared PSVS_MODEL.md: ^A T_B maps B coordinates to A.
+#include <Eigen/Geometry>
+#include <array>
+
+namespace humanpt {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Pose = Eigen::Isometry3d;  ///< rigid transform, translation in mm
+
+/// State vector of a frame: position in mm, R = Rz(yaw) * Ry(pitch) * Rx(roll), angles in degrees.
+struct StateVector {
+  double x_mm = 0, y_mm = 0, z_mm = 0;
+  double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;
+  std::array<double, 6> as_array() const { return {x_mm, y_mm, z_mm, yaw_deg, pitch_deg, roll_deg}; }
+};
+
+/// Yaw-pitch-roll state of a pose (pitch in [-90, 90] deg).
+StateVector to_state(const Pose& pose);
+/// Pose from a yaw-pitch-roll state.
+Pose from_state(const StateVector& state);
+
+/// Rotation about one axis, angle in radians.
+Mat3 rot_x(double rad);
+Mat3 rot_y(double rad);
+Mat3 rot_z(double rad);
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double deg2rad(double deg) { return deg * kPi / 180.0; }
+constexpr double rad2deg(double rad) { return rad * 180.0 / kPi; }
+
+/// Angle of the rotation between two orientations, degrees.
+double rotation_angle_deg(const Mat3& a, const Mat3& b);
+
+}  // namespace humanpt

@@ -1,0 +1,172 @@
+#include <humanpt/config.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace humanpt {
+namespace {
+
+std::string join_path(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsScalar()) return "\"" + n.Scalar() + "\"";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  return "a map";
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+void ConfigNode::fail(const std::string& what) const {
+  std::ostringstream os;
+  os << file_;
+  if (node_.IsDefined() && node_.Mark().line >= 0) os << ":" << node_.Mark().line + 1;
+  os << ": " << (path_.empty() ? "(top level)" : path_) << ": " << what;
+  throw ConfigError(os.str());
+}
+
+bool ConfigNode::has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined();
+}
+
+ConfigNode ConfigNode::child(const std::string& key) const {
+  if (!defined()) return ConfigNode(YAML::Node(YAML::NodeType::Undefined), file_, join_path(path_, key));
+  if (!node_.IsMap()) fail("expected a map of keys, got " + describe(node_));
+  const YAML::Node c = node_[key];
+  return ConfigNode(c ? c : YAML::Node(YAML::NodeType::Undefined), file_, join_path(path_, key));
+}
+
+ConfigNode ConfigNode::require_child(const std::string& key, std::string_view expected) const {
+  ConfigNode c = child(key);
+  if (!c.defined()) {
+    ConfigNode located = *this;
+    located.path_ = join_path(path_, key);
+    located.fail("missing required key (expected " + std::string(expected) + ")");
+  }
+  return c;
+}
+
+void ConfigNode::check_keys(const std::vector<std::string>& allowed) const {
+  if (!defined()) return;
+  if (!node_.IsMap()) fail("expected a map of keys, got " + describe(node_));
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      ConfigNode at(kv.first, file_, join_path(path_, key));
+      at.fail("unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+void ConfigNode::check_keys(std::initializer_list<std::string_view> allowed) const {
+  check_keys(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+template <>
+bool ConfigNode::as<bool>() const {
+  bool v{};
+  if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, v))
+    fail("expected true or false, got " + describe(node_));
+  return v;
+}
+
+template <>
+int ConfigNode::as<int>() const {
+  int v{};
+  if (!node_.IsScalar() || !YAML::convert<int>::decode(node_, v))
+    fail("expected an integer, got " + describe(node_));
+  return v;
+}
+
+template <>
+double ConfigNode::as<double>() const {
+  double v{};
+  if (!node_.IsScalar() || !YAML::convert<double>::decode(node_, v) || !std::isfinite(v))
+    fail("expected a number, got " + describe(node_));
+  return v;
+}
+
+template <>
+std::string ConfigNode::as<std::string>() const {
+  if (!node_.IsScalar()) fail("expected a string, got " + describe(node_));
+  return node_.Scalar();
+}
+
+template <>
+std::vector<double> ConfigNode::as<std::vector<double>>() const {
+  if (!node_.IsSequence()) fail("expected a list of numbers, got " + describe(node_));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node_.size(); ++i)
+    out.push_back(ConfigNode(node_[i], file_, path_ + "[" + std::to_string(i) + "]").as<double>());
+  return out;
+}
+
+template <>
+std::vector<std::string> ConfigNode::as<std::vector<std::string>>() const {
+  if (node_.IsScalar()) return {node_.Scalar()};
+  if (!node_.IsSequence()) fail("expected a list of strings, got " + describe(node_));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < node_.size(); ++i)
+    out.push_back(ConfigNode(node_[i], file_, path_ + "[" + std::to_string(i) + "]").as<std::string>());
+  return out;
+}
+
+template <>
+Vec2 ConfigNode::as<Vec2>() const {
+  if (!node_.IsSequence() || node_.size() != 2) fail("expected [x, y], got " + describe(node_));
+  const auto v = as<std::vector<double>>();
+  return Vec2(v[0], v[1]);
+}
+
+template <>
+Vec3 ConfigNode::as<Vec3>() const {
+  if (!node_.IsSequence() || node_.size() != 3) fail("expected [x, y, z], got " + describe(node_));
+  const auto v = as<std::vector<double>>();
+  return Vec3(v[0], v[1], v[2]);
+}
+
+Config Config::load(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file + ": cannot open config file (" + std::strerror(errno) + ")");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_string(ss.str(), file);
+}
+
+Config Config::from_string(const std::string& text, const std::string& name) {
+  Config c;
+  c.file_ = name;
+  try {
+    c.root_ = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  if (c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
+  if (!c.root_.IsMap()) throw ConfigError(name + ": expected a map of sections at the top level");
+  return c;
+}
+
+std::string Config::directory() const {
+  if (file_.empty() || file_.front() == '<') return "";
+  return std::filesystem::path(file_).parent_path().string();
+}
+
+std::string Config::resolve_path(const std::string& path) const {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || directory().empty()) return path;
+  return (std::filesystem::path(directory()) / p).lexically_normal().string();
+}
+
+}  // namespace humanpt

@@ -1,0 +1,25 @@
+#include <humanpt/features.hpp>
+#include <humanpt/plugin_api.hpp>
+
+namespace humanpt {
+
+const char* to_string(SourceLabel label) {
+  switch (label) {
+    case SourceLabel::A: return "A";
+    case SourceLabel::B: return "B";
+    case SourceLabel::C: return "C";
+    default: return "?";
+  }
+}
+
+const char* to_string(Role role) {
+  switch (role) {
+    case Role::ImageSource: return "image_source";
+    case Role::FeatureDetector: return "feature_detector";
+    case Role::PoseEstimator: return "pose_estimator";
+    case Role::Robot: return "robot";
+  }
+  return "unknown role";
+}
+
+}  // namespace humanpt

@@ -1,0 +1,151 @@
+#include <humanpt/plugin_loader.hpp>
+
+#include <humanpt/errors.hpp>
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace humanpt {
+namespace {
+
+std::string executable_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+std::vector<std::string> split_colon(const char* s) {
+  std::vector<std::string> out;
+  if (!s) return out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ':'))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+[[noreturn]] void refuse(const std::string& path, const std::string& why) {
+  throw PluginError("plugin " + path + ": " + why);
+}
+
+}  // namespace
+
+std::string PluginLoader::file_name(const std::string& name) { return "humanpt_" + name + ".so"; }
+
+PluginLoader::PluginLoader(std::vector<std::string> dirs) : dirs_(std::move(dirs)) {
+  for (auto& d : split_colon(std::getenv("HUMANPT_PLUGIN_PATH"))) dirs_.push_back(d);
+  const std::string exe = executable_dir();
+  if (!exe.empty()) {
+    dirs_.push_back((fs::path(exe) / ".." / "plugins").lexically_normal().string());
+    dirs_.push_back((fs::path(exe) / ".." / "lib" / "humanpt" / "plugins").lexically_normal().string());
+  }
+}
+
+std::shared_ptr<const LoadedPlugin> PluginLoader::load(const std::string& name) const {
+  std::string path;
+  const bool is_path = name.find('/') != std::string::npos || fs::path(name).extension() == ".so";
+  if (is_path) {
+    path = name;
+    if (!fs::exists(path)) refuse(path, "file not found");
+  } else {
+    for (const auto& d : dirs_) {
+      const fs::path candidate = fs::path(d) / file_name(name);
+      if (fs::exists(candidate)) {
+        path = candidate.string();
+        break;
+      }
+    }
+    if (path.empty()) {
+      std::string searched;
+      for (const auto& d : dirs_) searched += "\n  " + d;
+      throw PluginError("plugin \"" + name + "\": no file " + file_name(name) + " in the search path:" +
+                        (searched.empty() ? std::string(" (empty)") : searched) +
+                        "\n(add folders with plugins.search_path in the config or HUMANPT_PLUGIN_PATH)");
+    }
+  }
+
+  dlerror();
+  void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!raw) {
+    const char* err = dlerror();
+    refuse(path, std::string("not a loadable shared library: ") + (err ? err : "unknown dlopen error"));
+  }
+  std::shared_ptr<void> handle(raw, [](void* h) { dlclose(h); });
+
+  dlerror();
+  void* sym = dlsym(raw, HUMANPT_PLUGIN_ENTRY_NAME);
+  if (!sym) refuse(path, "no entry point " HUMANPT_PLUGIN_ENTRY_NAME " (not a HumanPT plugin)");
+  using Entry = const PluginDescriptor* (*)();
+  const PluginDescriptor* d = reinterpret_cast<Entry>(sym)();
+  if (!d) refuse(path, "entry point returned no descriptor");
+  if (d->api_version != kPluginApiVersion)
+    refuse(path, "built for plugin API version " + std::to_string(d->api_version) + ", this host needs " +
+                     std::to_string(kPluginApiVersion) + " (rebuild the plugin)");
+  if (d->descriptor_size != sizeof(PluginDescriptor))
+    refuse(path, "descriptor size " + std::to_string(d->descriptor_size) + " bytes, expected " +
+                     std::to_string(sizeof(PluginDescriptor)) + " (built against other headers)");
+  if (d->component_size != sizeof(ComponentDescriptor))
+    refuse(path, "component descriptor size " + std::to_string(d->component_size) + " bytes, expected " +
+                     std::to_string(sizeof(ComponentDescriptor)));
+  if (!d->name || !*d->name) refuse(path, "descriptor has no plugin name");
+  if (d->component_count == 0 || !d->components) refuse(path, "descriptor lists no components");
+
+  auto plugin = std::make_shared<LoadedPlugin>();
+  plugin->handle_ = handle;
+  plugin->descriptor_ = d;
+  plugin->path_ = path;
+  plugin->name_ = d->name;
+  for (std::uint32_t i = 0; i < d->component_count; ++i) {
+    const ComponentDescriptor& c = d->components[i];
+    if (!c.name || !c.create) refuse(path, "component " + std::to_string(i) + " has no name or factory");
+    const auto r = static_cast<std::uint32_t>(c.role);
+    if (r < 1 || r > 4) refuse(path, std::string("component ") + c.name + " has unknown role " + std::to_string(r));
+    plugin->components_.push_back({c.name, c.role});
+  }
+  return plugin;
+}
+
+void* LoadedPlugin::create(const std::string& component, Role role, const ComponentContext& ctx) const {
+  std::string available;
+  for (std::uint32_t i = 0; i < descriptor_->component_count; ++i) {
+    const ComponentDescriptor& c = descriptor_->components[i];
+    if (c.role == role && component == c.name) {
+      void* obj = c.create(ctx);
+      if (!obj) throw PluginError("plugin " + path_ + ": component " + component + " returned nothing");
+      return obj;
+    }
+    if (c.role == role) available += std::string(available.empty() ? "" : ", ") + c.name;
+  }
+  throw PluginError("plugin " + path_ + " (" + name_ + ") has no " + to_string(role) + " component \"" +
+                    component + "\"" + (available.empty() ? " (it has none of that role)" : "; it has: " + available));
+}
+
+namespace {
+template <class T>
+Owned<T> own(void* obj, std::shared_ptr<void> handle) {
+  // The deleter holds the library handle so that the code of T's destructor stays mapped.
+  return Owned<T>(static_cast<T*>(obj), [handle](T* p) { delete p; });
+}
+}  // namespace
+
+Owned<ImageSource> LoadedPlugin::create_image_source(const std::string& c, const ComponentContext& ctx) const {
+  return own<ImageSource>(create(c, Role::ImageSource, ctx), handle_);
+}
+Owned<FeatureDetector> LoadedPlugin::create_detector(const std::string& c, const ComponentContext& ctx) const {
+  return own<FeatureDetector>(create(c, Role::FeatureDetector, ctx), handle_);
+}
+Owned<PoseEstimator> LoadedPlugin::create_pose_estimator(const std::string& c, const ComponentContext& ctx) const {
+  return own<PoseEstimator>(create(c, Role::PoseEstimator, ctx), handle_);
+}
+Owned<RobotInterface> LoadedPlugin::create_robot(const std::string& c, const ComponentContext& ctx) const {
+  return own<RobotInterface>(create(c, Role::Robot, ctx), handle_);
+}
+
+}  // namespace humanpt

@@ -1,0 +1,116 @@
+// Strict config reading: types, unknown keys, missing keys, and the location in every message.
+#include <humanpt/config.hpp>
+#include <humanpt/pipeline.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace humanpt;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(Config, ReadsTypedValuesWithDefaults) {
+  const Config c = Config::from_string("a:\n  n: 3\n  x: 2.5\n  s: hi\n  v: [1, 2, 3]\n  f: true\n", "t.yaml");
+  const ConfigNode a = c.section("a");
+  EXPECT_EQ(a.get<int>("n", 0), 3);
+  EXPECT_DOUBLE_EQ(a.get<double>("x", 0), 2.5);
+  EXPECT_EQ(a.get<std::string>("s", ""), "hi");
+  EXPECT_EQ(a.get<Vec3>("v", Vec3::Zero()), Vec3(1, 2, 3));
+  EXPECT_TRUE(a.get<bool>("f", false));
+  EXPECT_EQ(a.get<int>("absent", 7), 7);
+}
+
+TEST(Config, WrongTypeNamesFileLineKeyAndExpectation) {
+  const Config c = Config::from_string("psvs:\n  au: abc\n", "cam.yaml");
+  const std::string e = error_of([&] { c.section("psvs").require<double>("au"); });
+  EXPECT_TRUE(contains(e, "cam.yaml:2")) << e;
+  EXPECT_TRUE(contains(e, "psvs.au")) << e;
+  EXPECT_TRUE(contains(e, "expected a number")) << e;
+  EXPECT_TRUE(contains(e, "\"abc\"")) << e;
+}
+
+TEST(Config, IntegerKeyRefusesAFraction) {
+  const Config c = Config::from_string("d:\n  threshold: 60.5\n", "x.yaml");
+  EXPECT_TRUE(contains(error_of([&] { c.section("d").require<int>("threshold"); }), "expected an integer"));
+}
+
+TEST(Config, UnknownKeyIsAnErrorListingTheValidOnes) {
+  const Config c = Config::from_string("detector:\n  treshold: 60\n", "x.yaml");
+  const std::string e = error_of([&] { c.section("detector").check_keys({"threshold", "invert"}); });
+  EXPECT_TRUE(contains(e, "detector.treshold")) << e;
+  EXPECT_TRUE(contains(e, "unknown key")) << e;
+  EXPECT_TRUE(contains(e, "threshold, invert")) << e;
+}
+
+TEST(Config, MissingRequiredKeyIsNamed) {
+  const Config c = Config::from_string("psvs:\n  av: 1.0\n", "x.yaml");
+  const std::string e = error_of([&] { c.section("psvs").require<double>("au"); });
+  EXPECT_TRUE(contains(e, "psvs.au")) << e;
+  EXPECT_TRUE(contains(e, "missing required key")) << e;
+}
+
+TEST(Config, VectorOfWrongLength) {
+  const Config c = Config::from_string("tob:\n  p: [1, 2]\n", "x.yaml");
+  EXPECT_TRUE(contains(error_of([&] { c.section("tob").require<Vec3>("p"); }), "expected [x, y, z]"));
+}
+
+TEST(Config, InvalidYamlGivesTheLine) {
+  const std::string e = error_of([] { Config::from_string("a: [1, 2\nb: 3\n", "bad.yaml"); });
+  EXPECT_TRUE(contains(e, "bad.yaml:")) << e;
+  EXPECT_TRUE(contains(e, "not valid YAML")) << e;
+}
+
+TEST(Config, MissingFileIsNamed) {
+  const std::string e = error_of([] { Config::load("no/such/config.yaml"); });
+  EXPECT_TRUE(contains(e, "no/such/config.yaml")) << e;
+}
+
+TEST(Config, RelativePathsResolveAgainstTheConfigFolder) {
+  const auto dir = std::filesystem::temp_directory_path() / "humanpt_cfg_test";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "c.yaml";
+  std::ofstream(file) << "a: 1\n";
+  const Config c = Config::load(file.string());
+  EXPECT_EQ(c.resolve_path("masks/m.png"), (dir / "masks/m.png").string());
+  EXPECT_EQ(c.resolve_path("/abs/m.png"), "/abs/m.png");
+}
+
+TEST(PluginsConfig, ParsesChoicesAndRefusesABadOne) {
+  const Config ok = Config::from_string("plugins:\n  feature_detector: tob_detector:seed_cross\n", "x.yaml");
+  const auto p = PluginsConfig::from_config(ok);
+  ASSERT_TRUE(p.feature_detector);
+  EXPECT_EQ(p.feature_detector->plugin, "tob_detector");
+  EXPECT_EQ(p.feature_detector->component, "seed_cross");
+  const Config bad = Config::from_string("plugins:\n  feature_detector: tob_detector\n", "x.yaml");
+  const std::string e = error_of([&] { PluginsConfig::from_config(bad); });
+  EXPECT_TRUE(contains(e, "plugins.feature_detector")) << e;
+  EXPECT_TRUE(contains(e, "plugin:component")) << e;
+}
+
+TEST(PluginSet, UnknownTopLevelSectionIsAnError) {
+  const Config c = Config::from_string("detectr:\n  threshold: 60\n", "x.yaml");
+  const std::string e = error_of([&] { PluginSet s(c); });
+  EXPECT_TRUE(contains(e, "detectr")) << e;
+}
+
+TEST(PluginSet, RoleWithoutAChoiceNamesTheKey) {
+  const Config c = Config::from_string("plugins:\n  search_path: []\n", "x.yaml");
+  const PluginSet s(c);
+  const std::string e = error_of([&] { s.feature_detector(); });
+  EXPECT_TRUE(contains(e, "plugins.feature_detector")) << e;
+}

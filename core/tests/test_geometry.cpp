@@ -1,0 +1,28 @@
+#include <humanpt/geometry.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace humanpt;
+
+TEST(StateVector, RoundTripThroughAPose) {
+  const StateVector s{236.132, 1248.772, 85.284, -2.598, -0.883, -4.535};  // the paper's static TOB
+  const StateVector r = to_state(from_state(s));
+  EXPECT_NEAR(r.x_mm, s.x_mm, 1e-9);
+  EXPECT_NEAR(r.yaw_deg, s.yaw_deg, 1e-9);
+  EXPECT_NEAR(r.pitch_deg, s.pitch_deg, 1e-9);
+  EXPECT_NEAR(r.roll_deg, s.roll_deg, 1e-9);
+}
+
+TEST(StateVector, ConventionIsRzRyRx) {
+  const Pose p = from_state({0, 0, 0, 90, 0, 0});
+  // yaw 90 deg about z maps x onto y
+  EXPECT_NEAR((p.linear() * Vec3::UnitX() - Vec3::UnitY()).norm(), 0, 1e-12);
+  const Pose q = from_state({0, 0, 0, 30, 20, 10});
+  const Mat3 expected = rot_z(deg2rad(30)) * rot_y(deg2rad(20)) * rot_x(deg2rad(10));
+  EXPECT_NEAR((q.linear() - expected).norm(), 0, 1e-12);
+}
+
+TEST(StateVector, GimbalLockStillRoundTripsTheRotation) {
+  const Pose p = from_state({0, 0, 0, 10, 90, 25});
+  EXPECT_NEAR(rotation_angle_deg(from_state(to_state(p)).linear(), p.linear()), 0, 1e-6);
+}

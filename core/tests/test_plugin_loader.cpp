@@ -1,0 +1,117 @@
+// The plugin loader against real shared libraries: a valid mock and deliberately broken ones.
+#include <humanpt/errors.hpp>
+#include <humanpt/plugin_loader.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+using namespace humanpt;
+
+namespace {
+
+const std::string kDir = TEST_PLUGIN_DIR;
+
+std::string load_error(const std::string& name) {
+  try {
+    PluginLoader({kDir}).load(name);
+  } catch (const PluginError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(PluginLoader, LoadsAValidPluginAndCreatesItsComponent) {
+  const auto plugin = PluginLoader({kDir}).load("mock");
+  EXPECT_EQ(plugin->name(), "mock");
+  ASSERT_EQ(plugin->components().size(), 1u);
+  EXPECT_EQ(plugin->components()[0].role, Role::ImageSource);
+  auto source = plugin->create_image_source("blank", ComponentContext{});
+  Frame f;
+  ASSERT_EQ(source->grab(f), GrabStatus::Ok);
+  EXPECT_EQ(f.image.rows, 4);
+  ASSERT_EQ(source->grab(f), GrabStatus::Ok);
+  EXPECT_EQ(source->grab(f), GrabStatus::EndOfStream);
+}
+
+TEST(PluginLoader, ComponentOutlivesTheLoaderAndThePluginHandle) {
+  Owned<ImageSource> source;
+  {
+    const auto plugin = PluginLoader({kDir}).load("mock");
+    source = plugin->create_image_source("blank", ComponentContext{});
+  }
+  Frame f;
+  EXPECT_EQ(source->grab(f), GrabStatus::Ok);  // the library is still mapped
+}
+
+TEST(PluginLoader, MissingPluginListsTheSearchPath) {
+  const std::string e = load_error("does_not_exist");
+  EXPECT_TRUE(contains(e, "humanpt_does_not_exist.so")) << e;
+  EXPECT_TRUE(contains(e, kDir)) << e;
+}
+
+TEST(PluginLoader, MissingFileByPath) {
+  const std::string e = load_error(kDir + "/nope.so");
+  EXPECT_TRUE(contains(e, kDir + "/nope.so")) << e;
+  EXPECT_TRUE(contains(e, "file not found")) << e;
+}
+
+TEST(PluginLoader, RefusesAFileThatIsNotALibrary) {
+  const std::string e = load_error("not_a_library");
+  EXPECT_TRUE(contains(e, "humanpt_not_a_library.so")) << e;
+  EXPECT_TRUE(contains(e, "not a loadable shared library")) << e;
+}
+
+TEST(PluginLoader, RefusesALibraryWithoutTheEntryPoint) {
+  const std::string e = load_error("no_entry");
+  EXPECT_TRUE(contains(e, "humanpt_no_entry.so")) << e;
+  EXPECT_TRUE(contains(e, "no entry point humanpt_plugin_descriptor")) << e;
+}
+
+TEST(PluginLoader, RefusesAnotherApiVersion) {
+  const std::string e = load_error("bad_version");
+  EXPECT_TRUE(contains(e, "humanpt_bad_version.so")) << e;
+  EXPECT_TRUE(contains(e, "API version " + std::to_string(kPluginApiVersion + 7))) << e;
+}
+
+TEST(PluginLoader, RefusesADescriptorSizeMismatch) {
+  const std::string e = load_error("bad_size");
+  EXPECT_TRUE(contains(e, "descriptor size " + std::to_string(sizeof(PluginDescriptor) + 8))) << e;
+}
+
+TEST(PluginLoader, RefusesAPluginWithoutComponents) {
+  EXPECT_TRUE(contains(load_error("no_components"), "lists no components"));
+}
+
+TEST(PluginLoader, FactoryReturningNothingIsAnError) {
+  const auto plugin = PluginLoader({kDir}).load("null_factory");
+  try {
+    plugin->create_image_source("nothing", ComponentContext{});
+    FAIL() << "expected PluginError";
+  } catch (const PluginError& e) {
+    EXPECT_TRUE(contains(e.what(), "returned nothing")) << e.what();
+  }
+}
+
+TEST(PluginLoader, UnknownComponentListsTheAvailableOnes) {
+  const auto plugin = PluginLoader({kDir}).load("mock");
+  try {
+    plugin->create_image_source("colour", ComponentContext{});
+    FAIL() << "expected PluginError";
+  } catch (const PluginError& e) {
+    EXPECT_TRUE(contains(e.what(), "\"colour\"")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "it has: blank")) << e.what();
+  }
+  EXPECT_THROW(plugin->create_detector("blank", ComponentContext{}), PluginError);  // wrong role
+}
+
+TEST(PluginLoader, EnvironmentVariableExtendsTheSearchPath) {
+  setenv("HUMANPT_PLUGIN_PATH", ("/nonexistent:" + kDir).c_str(), 1);
+  const PluginLoader loader;
+  unsetenv("HUMANPT_PLUGIN_PATH");
+  EXPECT_EQ(loader.load("mock")->name(), "mock");
+}

@@ -1,0 +1,78 @@
+#pragma once
+// Synthetic PSVS complex images: the exact perspective image of each light-source disc in both
+// virtual views, superimposed as the 50% beam splitter does, plus the nuisances a real cell has.
+#include <humanpt/geometry.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
+#include <humanpt/tob_layout.hpp>
+
+#include <opencv2/core/mat.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace humanpt {
+
+class ConfigNode;
+
+/// A planar, uniformly bright circular light source, in the camera frame C.
+struct Disc {
+  Vec3 centre_mm{0, 0, 600};
+  Vec3 normal{0, 0, -1};     ///< direction the light face looks along (towards the camera when visible)
+  double diameter_mm = 3.5;
+  double brightness = 1.0;   ///< multiplies RenderOptions::source_grey
+};
+
+struct Streak {
+  Vec2 from_px{0, 0}, to_px{0, 0};
+  double width_px = 1.5;
+  double grey = 200;
+};
+
+/// The `render` config section (all keys optional).
+struct RenderOptions {
+  double background_grey = 20;       ///< flat background level
+  Vec2 background_gradient{0, 0};    ///< grey per px along u and v, zero at the image centre (uneven light)
+  double source_grey = 200;          ///< grey of a fully covered pixel of one view (after the splitter)
+  double vignetting = 0;             ///< relative loss at the image corner: factor 1 - k (r / r_corner)^2
+  double blur_sigma_px = 0;          ///< Gaussian point spread (defocus)
+  double noise_sigma = 0;            ///< additive Gaussian grey noise
+  bool noise_everywhere = true;      ///< false: noise only around the discs (fast, for the simulator)
+  int speck_count = 0;               ///< random small bright specks (radius 0.5-1.5 px)
+  double speck_grey = 150;
+  int hot_pixel_count = 0;           ///< single saturated pixels
+  std::vector<Streak> streaks;
+  int supersampling = 8;             ///< samples per pixel edge on the disc boundary
+  std::uint64_t seed = 1;
+
+  static RenderOptions from_config(const ConfigNode& section);
+};
+
+/// Where a disc's centre projects, and whether its face is visible, in each view.
+struct DiscTruth {
+  StereoPoint centre_px;        ///< projection of the disc centre (undistorted)
+  bool visible_right = false;   ///< face seen from O1 and inside the image
+  bool visible_left = false;
+};
+
+class PsvsRenderer {
+ public:
+  PsvsRenderer(const PsvsModel& model, const RenderOptions& options);
+
+  /// Renders the complex image (CV_8UC1, the model's image size) into `image`. Deterministic for a
+  /// given (options.seed, frame_seed). Returns the truth for each disc, in order.
+  std::vector<DiscTruth> render(const std::vector<Disc>& discs, cv::Mat& image,
+                                std::uint64_t frame_seed = 0) const;
+
+  const PsvsModel& model() const { return model_; }
+  const RenderOptions& options() const { return opt_; }
+
+ private:
+  PsvsModel model_;
+  RenderOptions opt_;
+  cv::Mat background_;  // CV_32F background with gradient and vignetting, computed once
+};
+
+/// The three discs of a TOB at pose ^C T_G (light face along -w). Order A, B, C.
+std::vector<Disc> tob_discs(const TobLayout& layout, const Pose& cTg);
+
+}  // namespace humanpt

@@ -1,0 +1,542 @@
+#include <humanpt/psvs/renderer.hpp>
+
+#include "config_items.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
+
+namespace humanpt {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Counter-based randomness: every random value is a pure function of (seed, purpose, index), so an
+// image does not depend on the order or the region in which it is rendered.
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Separate streams, so that e.g. adding specks does not change the noise.
+enum class Stream : std::uint64_t { Noise = 1, Specks = 2, HotPixels = 3 };
+
+std::uint64_t stream_key(std::uint64_t seed, Stream stream, std::uint64_t frame_seed) {
+  return splitmix64(splitmix64(splitmix64(seed) + static_cast<std::uint64_t>(stream)) + frame_seed);
+}
+
+double uniform01(std::uint64_t key, std::uint64_t counter) {
+  return static_cast<double>(splitmix64(key + counter) >> 11) * 0x1.0p-53;
+}
+
+// Standard normal quantiles at the midpoints of 2^16 equal-probability bins, rescaled to unit variance:
+// 16 random bits give one Gaussian sample by a table look-up (tails reach 4.3 sigma), so a 64-bit hash
+// gives four samples. This is what makes full-frame noise cost about a millisecond.
+const std::vector<float>& gaussian_table() {
+  static const std::vector<float> table = [] {
+    constexpr int n = 1 << 16;
+    std::vector<double> q(n);
+    double x = 0;
+    for (int i = n / 2; i < n; ++i) {
+      // Newton on the upper tail probability (no cancellation near 1), from the previous quantile.
+      const double tail = (n - i - 0.5) / n;
+      for (int it = 0; it < 50; ++it) {
+        const double pdf = std::exp(-0.5 * x * x) / std::sqrt(2 * kPi);
+        const double step = (0.5 * std::erfc(x / std::sqrt(2.0)) - tail) / pdf;
+        x += step;
+        if (std::abs(step) < 1e-13) break;
+      }
+      q[i] = x;
+      q[n - 1 - i] = -x;
+    }
+    double var = 0;
+    for (double v : q) var += v * v;
+    const double scale = 1.0 / std::sqrt(var / n);
+    std::vector<float> t(n);
+    for (int i = 0; i < n; ++i) t[i] = static_cast<float>(q[i] * scale);
+    return t;
+  }();
+  return table;
+}
+
+// Adds sigma * N(0, 1) to the pixels [x0, x1) of row y. Pixel k = y * width + x takes lane k % 4 of
+// hash(k / 4), a function of the pixel alone.
+void add_noise_span(float* row, int y, int x0, int x1, int width, std::uint64_t key, float sigma,
+                    const float* table) {
+  auto sample = [&](std::uint64_t k) {
+    return table[(splitmix64(key + (k >> 2)) >> (16 * (k & 3))) & 0xFFFF];
+  };
+  std::uint64_t k = static_cast<std::uint64_t>(y) * width + x0;
+  const std::uint64_t end = static_cast<std::uint64_t>(y) * width + x1;
+  float* p = row + x0;
+  for (; k < end && (k & 3) != 0; ++k) *p++ += sigma * sample(k);
+  for (; k + 4 <= end; k += 4, p += 4) {
+    const std::uint64_t h = splitmix64(key + (k >> 2));
+    p[0] += sigma * table[h & 0xFFFF];
+    p[1] += sigma * table[(h >> 16) & 0xFFFF];
+    p[2] += sigma * table[(h >> 32) & 0xFFFF];
+    p[3] += sigma * table[h >> 48];
+  }
+  for (; k < end; ++k) *p++ += sigma * sample(k);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geometry of one view.
+
+struct ViewCamera {
+  Vec3 centre_mm;
+  double au, av, u0, v0;
+};
+
+std::array<ViewCamera, 2> views_of(const PsvsModel& model) {
+  const PsvsParams& p = model.params();
+  return {ViewCamera{model.right_centre(), p.au, p.av, p.u0R, p.v0R},
+          ViewCamera{model.left_centre(), model.au_left(), model.av_left(), p.u0L, p.v0L}};
+}
+
+bool face_visible(const Disc& d, const Vec3& optical_centre_mm) {
+  return d.normal.dot(optical_centre_mm - d.centre_mm) > 0;
+}
+
+/// Inclusive pixel rectangle.
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  bool empty() const { return x1 < x0 || y1 < y0; }
+  int width() const { return x1 - x0 + 1; }
+  int height() const { return y1 - y0 + 1; }
+  PixelBox grown(int m) const { return {x0 - m, y0 - m, x1 + m, y1 + m}; }
+  PixelBox clipped(int w, int h) const {
+    return {std::max(x0, 0), std::max(y0, 0), std::min(x1, w - 1), std::min(y1, h - 1)};
+  }
+};
+
+/// Pixels whose square [i-0.5, i+0.5] x [j-0.5, j+0.5] meets the real interval box, plus one for safety.
+PixelBox pixels_touching(double u_min, double u_max, double v_min, double v_max) {
+  return PixelBox{static_cast<int>(std::ceil(u_min - 0.5)), static_cast<int>(std::ceil(v_min - 0.5)),
+                  static_cast<int>(std::floor(u_max + 0.5)), static_cast<int>(std::floor(v_max + 0.5))}
+      .grown(1);
+}
+
+/// A disc in one view. Unit-disc coordinates (s, t): p = centre + R (s e1 + t e2). H maps (s, t, 1) to
+/// homogeneous image coordinates; Hinv maps (u, v, 1) back to (s, t, 1) / depth, so its third
+/// coordinate is positive exactly when the pixel's ray meets the disc plane in front of the camera.
+struct DiscView {
+  Mat3 H, Hinv;
+  double u_min, u_max, v_min, v_max;  // bounding box of the ellipse, from its tangent lines
+};
+
+std::optional<DiscView> disc_view(const Disc& d, const ViewCamera& cam) {
+  if (!face_visible(d, cam.centre_mm)) return std::nullopt;
+  const double radius_mm = 0.5 * d.diameter_mm;
+  const Vec3 n = d.normal.normalized();
+  const Vec3 e1 = n.unitOrthogonal();
+  const Vec3 e2 = n.cross(e1);
+  const Vec3 rel = d.centre_mm - cam.centre_mm;
+  // The whole disc must be in front of the optical centre, or its image is not a bounded ellipse.
+  const double nearest_depth_mm = rel.z() - radius_mm * std::hypot(e1.z(), e2.z());
+  if (nearest_depth_mm <= 1e-3) return std::nullopt;
+
+  Mat3 K;
+  K << cam.au, 0, cam.u0, 0, cam.av, cam.v0, 0, 0, 1;
+  Mat3 M;
+  M.col(0) = radius_mm * e1;
+  M.col(1) = radius_mm * e2;
+  M.col(2) = rel;
+  DiscView v;
+  v.H = K * M;
+  v.Hinv = v.H.inverse();
+  // Dual conic of the ellipse; a vertical tangent u = c is the line (1, 0, -c) with l' C* l = 0.
+  const Mat3 dual = v.H * Eigen::Vector3d(1, 1, -1).asDiagonal() * v.H.transpose();
+  auto tangents = [&](int axis, double& lo, double& hi) {
+    const double a = dual(2, 2), b = dual(axis, 2), c = dual(axis, axis);
+    const double root = std::sqrt(std::max(0.0, b * b - a * c));
+    lo = (b + root) / a;  // a < 0 for a disc in front of the camera
+    hi = (b - root) / a;
+    if (lo > hi) std::swap(lo, hi);
+  };
+  tangents(0, v.u_min, v.u_max);
+  tangents(1, v.v_min, v.v_max);
+  return v;
+}
+
+/// Squared distance from the origin to a convex quadrilateral (0 when the origin is inside).
+double distance_sq_to_quad(const std::array<Vec2, 4>& p) {
+  int positive = 0, negative = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    const Vec2& a = p[k];
+    const Vec2& b = p[(k + 1) % 4];
+    const Vec2 ab = b - a;
+    const double cross = ab.x() * (-a.y()) - ab.y() * (-a.x());
+    (cross >= 0 ? positive : negative)++;
+    const double len_sq = ab.squaredNorm();
+    const double t = len_sq > 0 ? std::clamp(-a.dot(ab) / len_sq, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab).squaredNorm());
+  }
+  return (positive == 4 || negative == 4) ? 0.0 : best;
+}
+
+/// Adds grey * (covered fraction) of each pixel of `box` into `patch` (whose pixel (0, 0) is `origin`).
+/// A homography maps a pixel square that does not cross the horizon onto the convex quadrilateral of its
+/// mapped corners: all corners inside the unit disc => fully covered, quadrilateral farther than 1 from
+/// the disc centre => empty, anything else (including corners behind the camera) => supersampled.
+void rasterise_disc(const DiscView& dv, const PixelBox& box, const cv::Point& origin, int samples,
+                    float grey, cv::Mat& patch) {
+  const int cols = box.width() + 1;
+  std::vector<Vec3> corner(static_cast<std::size_t>(cols) * (box.height() + 1));
+  const Vec3 du = dv.Hinv.col(0), dvv = dv.Hinv.col(1), d0 = dv.Hinv.col(2);
+  for (int r = 0; r <= box.height(); ++r)
+    for (int c = 0; c < cols; ++c)
+      corner[r * cols + c] = d0 + (box.x0 + c - 0.5) * du + (box.y0 + r - 0.5) * dvv;
+
+  const double step = 1.0 / samples;
+  const float per_sample = grey / static_cast<float>(samples * samples);
+  for (int r = 0; r < box.height(); ++r) {
+    float* out = patch.ptr<float>(box.y0 + r - origin.y);
+    for (int c = 0; c < box.width(); ++c) {
+      const std::array<const Vec3*, 4> q{&corner[r * cols + c], &corner[r * cols + c + 1],
+                                         &corner[(r + 1) * cols + c + 1], &corner[(r + 1) * cols + c]};
+      bool behind = false, all_inside = true;
+      std::array<Vec2, 4> p;
+      for (int k = 0; k < 4; ++k) {
+        if (q[k]->z() <= 0) {
+          behind = true;
+          break;
+        }
+        p[k] = q[k]->head<2>() / q[k]->z();
+        all_inside = all_inside && p[k].squaredNorm() <= 1.0;
+      }
+      float value;
+      if (!behind && all_inside) {
+        value = grey;
+      } else if (!behind && distance_sq_to_quad(p) > 1.0) {
+        continue;
+      } else {
+        int hits = 0;
+        for (int a = 0; a < samples; ++a) {
+          const Vec3 row_start = *q[0] + ((a + 0.5) * step) * dvv + (0.5 * step) * du;
+          for (int b = 0; b < samples; ++b) {
+            const Vec3 h = row_start + (b * step) * du;
+            hits += (h.z() > 0 && h.x() * h.x() + h.y() * h.y() <= h.z() * h.z()) ? 1 : 0;
+          }
+        }
+        if (hits == 0) continue;
+        value = per_sample * static_cast<float>(hits);
+      }
+      out[box.x0 + c - origin.x] += value;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Nuisances drawn on top: shapes given by a signed distance in px (negative inside, 1-Lipschitz),
+// so that a pixel whose centre is farther than half its diagonal from the edge is not supersampled.
+
+template <class SignedDistance>
+void paint_shape(cv::Mat& work, const PixelBox& bounds, const SignedDistance& sdf, float grey, int samples) {
+  constexpr double kHalfDiagonal = 0.7072;
+  const PixelBox box = bounds.clipped(work.cols, work.rows);
+  const double step = 1.0 / samples;
+  for (int j = box.y0; j <= box.y1; ++j) {
+    float* row = work.ptr<float>(j);
+    for (int i = box.x0; i <= box.x1; ++i) {
+      const double d = sdf(i, j);
+      if (d >= kHalfDiagonal) continue;
+      double cover = 1.0;
+      if (d > -kHalfDiagonal) {
+        int hits = 0;
+        for (int a = 0; a < samples; ++a)
+          for (int b = 0; b < samples; ++b)
+            hits += sdf(i - 0.5 + (b + 0.5) * step, j - 0.5 + (a + 0.5) * step) <= 0 ? 1 : 0;
+        cover = static_cast<double>(hits) / (samples * samples);
+      }
+      // A bright nuisance never darkens what is below it.
+      row[i] += static_cast<float>(cover * std::max(0.0, grey - row[i]));
+    }
+  }
+}
+
+struct Speck {
+  Vec2 centre_px;
+  double radius_px;
+};
+
+// Specks (dust) and hot pixels are defects of the optics and the sensor: their positions depend on the
+// seed only, not on the frame, and they are kept apart so that each one stays countable.
+std::vector<Speck> speck_positions(const RenderOptions& o, int width, int height) {
+  std::vector<Speck> specks;
+  const std::uint64_t key = stream_key(o.seed, Stream::Specks, 0);
+  std::uint64_t counter = 0;
+  for (int attempt = 0; attempt < 50 * o.speck_count && static_cast<int>(specks.size()) < o.speck_count;
+       ++attempt) {
+    const double r = 0.5 + uniform01(key, counter++);
+    const Vec2 c(2 + uniform01(key, counter++) * (width - 5), 2 + uniform01(key, counter++) * (height - 5));
+    const bool apart = std::none_of(specks.begin(), specks.end(), [&](const Speck& s) {
+      return (s.centre_px - c).norm() < s.radius_px + r + 3;
+    });
+    if (apart) specks.push_back({c, r});
+  }
+  return specks;
+}
+
+std::vector<int> hot_pixel_indices(const RenderOptions& o, int width, int height) {
+  std::vector<int> pixels;
+  std::unordered_set<int> used;
+  const std::uint64_t key = stream_key(o.seed, Stream::HotPixels, 0);
+  const double total = static_cast<double>(width) * height;
+  const int count = std::min(o.hot_pixel_count, width * height);
+  for (std::uint64_t counter = 0; static_cast<int>(pixels.size()) < count; ++counter) {
+    const int k = std::min(static_cast<int>(uniform01(key, counter) * total), width * height - 1);
+    if (used.insert(k).second) pixels.push_back(k);
+  }
+  return pixels;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len_sq = ab.squaredNorm();
+  const double t = len_sq > 0 ? std::clamp((p - a).dot(ab) / len_sq, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options: one place for the valid ranges, used by from_config (error at the key) and the constructor.
+
+struct OptionProblem {
+  std::string key;
+  int streak = -1;  // index into streaks when the key belongs to one
+  std::string what;
+};
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::optional<OptionProblem> find_problem(const RenderOptions& o) {
+  auto range = [](const char* key, double v, double lo, double hi, bool hi_open, int streak = -1)
+      -> std::optional<OptionProblem> {
+    if (v >= lo && (hi_open ? v < hi : v <= hi)) return std::nullopt;
+    return OptionProblem{key, streak,
+                         "expected a value in [" + number_text(lo) + ", " + number_text(hi) +
+                             (hi_open ? ")" : "]") + ", got " + number_text(v)};
+  };
+  std::optional<OptionProblem> p;
+  if ((p = range("background_grey", o.background_grey, 0, 255, false))) return p;
+  if ((p = range("source_grey", o.source_grey, 0, 1000, false))) return p;
+  if ((p = range("vignetting", o.vignetting, 0, 1, true))) return p;
+  if ((p = range("blur_sigma_px", o.blur_sigma_px, 0, 20, false))) return p;
+  if ((p = range("noise_sigma", o.noise_sigma, 0, 100, false))) return p;
+  if ((p = range("speck_count", o.speck_count, 0, 1000, false))) return p;
+  if ((p = range("speck_grey", o.speck_grey, 0, 255, false))) return p;
+  if ((p = range("hot_pixel_count", o.hot_pixel_count, 0, 100000, false))) return p;
+  if ((p = range("supersampling", o.supersampling, 1, 64, false))) return p;
+  for (int i = 0; i < static_cast<int>(o.streaks.size()); ++i) {
+    const Streak& s = o.streaks[i];
+    if (!(s.width_px > 0 && s.width_px <= 100))
+      return OptionProblem{"width_px", i, "expected a value in (0, 100], got " + number_text(s.width_px)};
+    if ((p = range("grey", s.grey, 0, 255, false, i))) return p;
+  }
+  return std::nullopt;
+}
+
+std::uint64_t read_seed(const ConfigNode& section, std::uint64_t fallback) {
+  const ConfigNode n = section.child("seed");
+  if (!n.defined()) return fallback;
+  std::uint64_t v = 0;
+  const std::string text = n.yaml().IsScalar() ? n.yaml().Scalar() : std::string();
+  if (text.empty() || text[0] == '-' || !YAML::convert<std::uint64_t>::decode(n.yaml(), v))
+    n.fail("expected a non-negative integer, got " + (text.empty() ? std::string("a list or map") : text));
+  return v;
+}
+
+}  // namespace
+
+RenderOptions RenderOptions::from_config(const ConfigNode& s) {
+  RenderOptions o;
+  if (!s.defined()) return o;
+  s.check_keys({"background_grey", "background_gradient", "source_grey", "vignetting", "blur_sigma_px",
+                "noise_sigma", "noise_everywhere", "speck_count", "speck_grey", "hot_pixel_count", "streaks",
+                "supersampling", "seed"});
+  o.background_grey = s.get<double>("background_grey", o.background_grey);
+  o.background_gradient = s.get<Vec2>("background_gradient", o.background_gradient);
+  o.source_grey = s.get<double>("source_grey", o.source_grey);
+  o.vignetting = s.get<double>("vignetting", o.vignetting);
+  o.blur_sigma_px = s.get<double>("blur_sigma_px", o.blur_sigma_px);
+  o.noise_sigma = s.get<double>("noise_sigma", o.noise_sigma);
+  o.noise_everywhere = s.get<bool>("noise_everywhere", o.noise_everywhere);
+  o.speck_count = s.get<int>("speck_count", o.speck_count);
+  o.speck_grey = s.get<double>("speck_grey", o.speck_grey);
+  o.hot_pixel_count = s.get<int>("hot_pixel_count", o.hot_pixel_count);
+  o.supersampling = s.get<int>("supersampling", o.supersampling);
+  o.seed = read_seed(s, o.seed);
+
+  const ConfigNode list = s.child("streaks");
+  if (list.defined()) {
+    if (!list.yaml().IsSequence()) list.fail("expected a list of {from: [u, v], to: [u, v], width_px, grey}");
+    for (int i = 0; i < static_cast<int>(list.yaml().size()); ++i) {
+      const ConfigNode e = detail::list_item(list, i);
+      e.check_keys({"from", "to", "width_px", "grey"});
+      Streak st;
+      st.from_px = e.require<Vec2>("from");
+      st.to_px = e.require<Vec2>("to");
+      st.width_px = e.get<double>("width_px", st.width_px);
+      st.grey = e.get<double>("grey", st.grey);
+      o.streaks.push_back(st);
+    }
+  }
+
+  if (const auto p = find_problem(o)) {
+    const ConfigNode owner = p->streak >= 0 ? detail::list_item(list, p->streak) : s;
+    owner.child(p->key).fail(p->what);
+  }
+  return o;
+}
+
+PsvsRenderer::PsvsRenderer(const PsvsModel& model, const RenderOptions& options)
+    : model_(model), opt_(options) {
+  if (const auto p = find_problem(opt_)) {
+    const std::string where = p->streak >= 0 ? "streaks[" + std::to_string(p->streak) + "]." : "";
+    throw std::invalid_argument("RenderOptions::" + where + p->key + ": " + p->what);
+  }
+  // Background and vignetting are the same for every frame: computed once.
+  const int w = model_.params().image_width, h = model_.params().image_height;
+  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
+  const double corner_sq = cx * cx + cy * cy;
+  background_.create(h, w, CV_32F);
+  for (int j = 0; j < h; ++j) {
+    float* row = background_.ptr<float>(j);
+    for (int i = 0; i < w; ++i) {
+      const double level = opt_.background_grey + opt_.background_gradient.x() * (i - cx) +
+                           opt_.background_gradient.y() * (j - cy);
+      const double r_sq = (i - cx) * (i - cx) + (j - cy) * (j - cy);
+      row[i] = static_cast<float>(level * (1.0 - opt_.vignetting * r_sq / corner_sq));
+    }
+  }
+  gaussian_table();  // build the table now, not inside the first frame
+}
+
+std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::Mat& image,
+                                            std::uint64_t frame_seed) const {
+  const int w = model_.params().image_width, h = model_.params().image_height;
+  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
+  const double corner_sq = cx * cx + cy * cy;
+  cv::Mat work = background_.clone();
+  const auto views = views_of(model_);
+  const int blur_radius_px = opt_.blur_sigma_px > 0 ? static_cast<int>(std::ceil(3.5 * opt_.blur_sigma_px)) : 0;
+
+  std::vector<DiscTruth> truths;
+  std::vector<PixelBox> render_boxes;
+  for (const Disc& disc : discs) {
+    DiscTruth truth;
+    const auto projected = model_.project(disc.centre_mm);
+    if (projected) truth.centre_px = *projected;
+    auto in_image = [&](const Vec2& p) { return p.x() >= -0.5 && p.x() <= w - 0.5 && p.y() >= -0.5 && p.y() <= h - 0.5; };
+    truth.visible_right = projected && face_visible(disc, views[0].centre_mm) && in_image(projected->right);
+    truth.visible_left = projected && face_visible(disc, views[1].centre_mm) && in_image(projected->left);
+    truths.push_back(truth);
+
+    for (const ViewCamera& cam : views) {
+      const auto dv = disc_view(disc, cam);
+      if (!dv) continue;
+      const PixelBox ellipse = pixels_touching(dv->u_min, dv->u_max, dv->v_min, dv->v_max);
+      const PixelBox box = ellipse.grown(blur_radius_px).clipped(w, h);
+      const PixelBox raster = ellipse.clipped(w, h);
+      if (box.empty() || raster.empty()) continue;
+      render_boxes.push_back(box);
+
+      cv::Mat patch = cv::Mat::zeros(box.height(), box.width(), CV_32F);
+      rasterise_disc(*dv, raster, {box.x0, box.y0}, opt_.supersampling,
+                     static_cast<float>(opt_.source_grey * disc.brightness), patch);
+      if (blur_radius_px > 0) {
+        // Zero outside the patch: the margin holds the whole kernel, so the blur keeps the mass.
+        const int k = 2 * blur_radius_px + 1;
+        cv::GaussianBlur(patch, patch, cv::Size(k, k), opt_.blur_sigma_px, opt_.blur_sigma_px,
+                         cv::BORDER_CONSTANT);
+      }
+      for (int r = 0; r < box.height(); ++r) {
+        const int j = box.y0 + r;
+        const float* in = patch.ptr<float>(r);
+        float* out = work.ptr<float>(j);
+        for (int c = 0; c < box.width(); ++c) {
+          const int i = box.x0 + c;
+          const double r_sq = (i - cx) * (i - cx) + (j - cy) * (j - cy);
+          out[i] += in[c] * static_cast<float>(1.0 - opt_.vignetting * r_sq / corner_sq);
+        }
+      }
+    }
+  }
+
+  if (opt_.noise_sigma > 0) {
+    const std::uint64_t key = stream_key(opt_.seed, Stream::Noise, frame_seed);
+    const float sigma = static_cast<float>(opt_.noise_sigma);
+    const float* table = gaussian_table().data();
+    if (opt_.noise_everywhere) {
+      for (int j = 0; j < h; ++j) add_noise_span(work.ptr<float>(j), j, 0, w, w, key, sigma, table);
+    } else {
+      // Only inside the render boxes; overlapping boxes are merged row by row so no pixel gets noise twice.
+      std::vector<std::pair<int, int>> spans;
+      for (int j = 0; j < h; ++j) {
+        spans.clear();
+        for (const PixelBox& b : render_boxes)
+          if (j >= b.y0 && j <= b.y1) spans.emplace_back(b.x0, b.x1 + 1);
+        std::sort(spans.begin(), spans.end());
+        int covered_to = 0;
+        for (const auto& [from, to] : spans) {
+          const int start = std::max(from, covered_to);
+          if (start < to) add_noise_span(work.ptr<float>(j), j, start, to, w, key, sigma, table);
+          covered_to = std::max(covered_to, to);
+        }
+      }
+    }
+  }
+
+  const int samples = std::max(4, std::min(opt_.supersampling, 16));
+  for (const Speck& s : speck_positions(opt_, w, h)) {
+    const double r = s.radius_px;
+    const PixelBox bounds = pixels_touching(s.centre_px.x() - r, s.centre_px.x() + r, s.centre_px.y() - r,
+                                            s.centre_px.y() + r);
+    paint_shape(work, bounds, [&](double u, double v) { return (Vec2(u, v) - s.centre_px).norm() - r; },
+                static_cast<float>(opt_.speck_grey), samples);
+  }
+  for (int k : hot_pixel_indices(opt_, w, h)) work.at<float>(k / w, k % w) = 255.0f;
+  for (const Streak& s : opt_.streaks) {
+    const double half = 0.5 * s.width_px;
+    const PixelBox bounds =
+        pixels_touching(std::min(s.from_px.x(), s.to_px.x()) - half, std::max(s.from_px.x(), s.to_px.x()) + half,
+                        std::min(s.from_px.y(), s.to_px.y()) - half, std::max(s.from_px.y(), s.to_px.y()) + half);
+    paint_shape(work, bounds,
+                [&](double u, double v) { return distance_to_segment(Vec2(u, v), s.from_px, s.to_px) - half; },
+                static_cast<float>(s.grey), samples);
+  }
+
+  work.convertTo(image, CV_8U);  // rounds to nearest and saturates to [0, 255]
+  return truths;
+}
+
+std::vector<Disc> tob_discs(const TobLayout& layout, const Pose& cTg) {
+  const auto sources_g = layout.sources_in_g();
+  const Vec3 normal = -cTg.linear().col(2);  // the light face looks along -w
+  std::vector<Disc> discs;
+  for (const Vec3& s : sources_g) {
+    Disc d;
+    d.centre_mm = cTg * s;
+    d.normal = normal;
+    d.diameter_mm = layout.source_diameter_mm;
+    discs.push_back(d);
+  }
+  return discs;
+}
+
+}  // namespace humanpt

@@ -1,0 +1,120 @@
+// PSVS model: eq. 5-6 values, projection/triangulation round trips, the ML triangulation's optimality.
+#include <humanpt/psvs/psvs_model.hpp>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace humanpt;
+
+namespace {
+PsvsParams example() { return PsvsParams{}; }  // the defaults are the example values
+}  // namespace
+
+TEST(RefractionShift, PaperValuesForOneMillimetreGlass) {
+  // Paper, section 2: d = 1 mm, n = 1.5, omega1 = 45 deg gives m = 0.329 mm, l = 0.378 mm.
+  const RefractionShift s = refraction_shift(1.0, 1.5, 45.0);
+  EXPECT_NEAR(s.m_mm, 0.329, 5e-4);
+  EXPECT_NEAR(s.l_mm, 0.378, 5e-4);
+}
+
+TEST(RefractionShift, NoGlassNoShift) {
+  const RefractionShift s = refraction_shift(0.0, 1.5, 45.0);
+  EXPECT_DOUBLE_EQ(s.m_mm, 0.0);
+  EXPECT_DOUBLE_EQ(s.l_mm, 0.0);
+  // n = 1 (no refraction): the ray is not displaced, m = d cos(90 deg) / cos(45 deg) = 0.
+  EXPECT_NEAR(refraction_shift(1.0, 1.0, 45.0).m_mm, 0.0, 1e-12);
+}
+
+TEST(PsvsModel, OpticalCentresFollowTheModel) {
+  const PsvsModel m(example());
+  EXPECT_NEAR(m.right_centre().x(), 50.0, 1e-12);
+  EXPECT_NEAR(m.right_centre().z(), -50.0, 1e-12);
+  EXPECT_NEAR(m.left_centre().x(), -50.0 - 0.329, 5e-4);
+  EXPECT_NEAR(m.left_centre().z(), -50.0 + 0.378, 5e-4);
+}
+
+TEST(PsvsModel, ProjectionOfAPointOnTheAxis) {
+  const PsvsModel m(example());
+  const auto s = m.project(Vec3(0, 0, 600));
+  ASSERT_TRUE(s);
+  // uR = u0R + au (0 - 50) / (600 + 50)
+  EXPECT_NEAR(s->right.x(), 636.2 - 1400.0 * 50 / 650, 1e-9);
+  EXPECT_NEAR(s->right.y(), 509.1, 1e-9);
+  EXPECT_GT(s->left.x() - 645.8, s->right.x() - 636.2);  // positive disparity
+}
+
+TEST(PsvsModel, Eq4InvertsTheProjectionExactly) {
+  const PsvsModel m(example());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> xy(-150, 150), z(300, 1500);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 p(xy(rng), xy(rng), z(rng));
+    const auto s = m.project(p);
+    ASSERT_TRUE(s);
+    const auto q = m.triangulate_eq4(*s);
+    ASSERT_TRUE(q);
+    EXPECT_NEAR((*q - p).norm(), 0.0, 1e-8) << "at " << p.transpose();
+  }
+}
+
+TEST(PsvsModel, GeneralFormWithUnequalIntrinsicsRoundTrips) {
+  PsvsParams p = example();
+  p.au_left = 1390.0;
+  p.av_left = 1412.0;
+  const PsvsModel m(p);
+  const Vec3 pt(40, -25, 720);
+  const auto s = m.project(pt);
+  ASSERT_TRUE(s);
+  EXPECT_NEAR((*m.triangulate_eq4(*s) - pt).norm(), 0.0, 1e-8);
+  EXPECT_NEAR((*m.triangulate_ml(*s) - pt).norm(), 0.0, 1e-8);
+}
+
+TEST(PsvsModel, NegativeDisparityIsRefused) {
+  const PsvsModel m(example());
+  const auto s = *m.project(Vec3(0, 0, 600));
+  EXPECT_FALSE(m.triangulate_eq4({s.left, s.right}));  // views swapped
+  EXPECT_FALSE(m.triangulate_ml({s.left, s.right}));
+}
+
+TEST(PsvsModel, MaximumLikelihoodBeatsEq4UnderNoise) {
+  // eq. 4 takes y from the right view only; ML uses all four coordinates. Over many noisy samples its
+  // error must be smaller, and its reprojection error never larger (it minimises exactly that).
+  const PsvsModel m(example());
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0, 0.1);
+  std::uniform_real_distribution<double> xy(-100, 100), z(550, 750);
+  double se4 = 0, seml = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(xy(rng), xy(rng), z(rng));
+    StereoPoint s = *m.project(p);
+    s.right += Vec2(noise(rng), noise(rng));
+    s.left += Vec2(noise(rng), noise(rng));
+    const Vec3 a = *m.triangulate_eq4(s), b = *m.triangulate_ml(s);
+    se4 += (a - p).squaredNorm();
+    seml += (b - p).squaredNorm();
+    EXPECT_LE(m.reprojection_error_px(b, s), m.reprojection_error_px(a, s) + 1e-9);
+  }
+  EXPECT_LT(seml, se4);
+}
+
+TEST(PsvsModel, DistortionRoundTrip) {
+  PsvsParams p = example();
+  p.distortion = {-0.12, 0.05, 0.0008, -0.0005, 0.0};
+  const PsvsModel m(p);
+  for (const Vec2 q : {Vec2(100, 80), Vec2(640, 512), Vec2(1200, 990)}) {
+    EXPECT_NEAR((m.undistort(m.distort(q)) - q).norm(), 0.0, 1e-6) << q.transpose();
+  }
+  EXPECT_GT((m.distort(Vec2(100, 80)) - Vec2(100, 80)).norm(), 1.0);  // it really distorts
+}
+
+TEST(PsvsParams, ValidationNamesTheParameter) {
+  PsvsParams p = example();
+  p.b_mm = -1;
+  try {
+    p.validate();
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("baseline"), std::string::npos) << e.what();
+  }
+}

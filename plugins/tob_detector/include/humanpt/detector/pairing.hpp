@@ -1,0 +1,50 @@
+#pragma once
+// Pairing the blobs of the complex image into the two views of each source, triangulating them and
+// labelling them A, B, C (paper section 4, step 5). Two blobs of one source lie on (nearly) one scan
+// line with the left view at the larger u - u0; when several blobs share a row (two sources at the same
+// height) the row alone is ambiguous, so every consistent assignment is triangulated and the one whose
+// side lengths match the configured TOB layout wins.
+#include <humanpt/detector/detector_params.hpp>
+#include <humanpt/features.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
+#include <humanpt/tob_layout.hpp>
+
+#include <string>
+#include <vector>
+
+namespace humanpt {
+
+struct PairingResult {
+  std::vector<SourcePair> pairs;  ///< complete: A, B, C in order; partial: what was found
+  std::string error;              ///< why not complete
+};
+
+class Pairer {
+ public:
+  Pairer(const PsvsModel& model, const TobLayout& layout, const DetectorParams& params);
+
+  /// `previous` (may be empty): last frame's labelled pairs, used to label partial views and to break
+  /// ties of symmetric layouts.
+  PairingResult pair(const std::vector<Blob>& blobs, const std::vector<SourcePair>& previous) const;
+
+  const PsvsModel& model() const { return model_; }
+
+ private:
+  struct Candidate {
+    int right, left;
+    Vec2 r_px, l_px;
+    Vec3 p_mm;
+    double residual_px;
+  };
+  std::vector<Candidate> candidates(const std::vector<Blob>& blobs) const;
+  bool side_ok(double measured, double expected) const;
+  void label_partial(std::vector<SourcePair>& pairs, const std::vector<SourcePair>& previous) const;
+
+  PsvsModel model_;
+  TobLayout layout_;
+  DetectorParams p_;
+  std::array<double, 3> sides_;  // |BC|, |CA|, |AB|
+  double min_disp_px_, max_disp_px_;
+};
+
+}  // namespace humanpt

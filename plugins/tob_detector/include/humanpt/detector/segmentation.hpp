@@ -1,0 +1,67 @@
+#pragma once
+// Blob segmentation of a complex image: threshold, mask, inversion, 9x9-cross seeds, propagation in a
+// window, sub-pixel centres (paper section 4, steps 2-4). The hot loop reads only every k-th row, where k
+// is the cross size: any blob that holds a cross seed has a vertical run of k foreground pixels, so
+// a row stride of k cannot miss it. That is what makes a full frame cheaper than a memcpy.
+#include <humanpt/detector/detector_params.hpp>
+#include <humanpt/features.hpp>
+
+#include <opencv2/core/mat.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace humanpt {
+
+/// Why a candidate blob was rejected (for diagnostics and tests).
+struct SegmentationStats {
+  int candidates = 0;
+  int rejected_small = 0;      ///< below min_area_px (specks, hot pixels)
+  int rejected_no_seed = 0;    ///< no cross seed fits (thin streaks, noise)
+  int rejected_large = 0;      ///< reaches the window border (glare, reflections)
+  int rejected_shape = 0;      ///< elongated or sparse (streaks)
+  int rejected_border = 0;     ///< cut by the image border (its centre would be biased)
+};
+
+class Segmenter {
+ public:
+  /// `cross_px` is the resolved cross size (odd, >= 3).
+  Segmenter(const DetectorParams& params, int cross_px, cv::Mat mask = cv::Mat());
+
+  /// Full-frame search. `image` must be CV_8UC1 and continuous rows are not required.
+  void segment(const cv::Mat& image, std::vector<Blob>& blobs, SegmentationStats* stats = nullptr);
+  /// Search inside the given rectangles only (tracking mode). Blobs are not duplicated across windows.
+  void segment_windows(const cv::Mat& image, const std::vector<cv::Rect>& windows, std::vector<Blob>& blobs,
+                       SegmentationStats* stats = nullptr);
+
+  int cross_px() const { return cross_; }
+  /// Threshold used in the last call (for the fixed and Otsu modes; the adaptive mode's block mean).
+  int last_threshold() const { return last_threshold_; }
+
+ private:
+  void prepare_thresholds(const cv::Mat& image);
+  void scan_rect(const cv::Mat& image, const cv::Rect& r, std::vector<Blob>& blobs, SegmentationStats* st);
+  bool grow(const cv::Mat& image, int x0, int y0, Blob& blob, SegmentationStats* st);
+  void measure(const cv::Mat& image, Blob& blob) const;
+  inline int thr_at(int x, int y) const;
+  inline bool fg(const cv::Mat& image, int x, int y) const;
+
+  DetectorParams p_;
+  int cross_;
+  cv::Mat mask_;
+  int last_threshold_ = 0;
+  // Per-block thresholds (one block for the fixed and Otsu modes).
+  int block_ = 1 << 20, blocks_x_ = 1;
+  std::vector<std::uint8_t> block_thr_;
+  // Scratch buffers of the window propagation, reused across calls (no allocation per frame).
+  std::vector<std::uint8_t> visited_;
+  std::vector<int> stack_;
+  std::vector<int> pixels_;
+  std::vector<cv::Rect> taken_;
+};
+
+/// Cross size that fits the smallest blob expected from the geometry (odd, 3..9).
+int automatic_cross_px(double au_px, double source_diameter_mm, double max_range_mm, double b_mm,
+                       double max_tilt_deg);
+
+}  // namespace humanpt

@@ -1,0 +1,292 @@
+#include <humanpt/detector/segmentation.hpp>
+
+#include <emmintrin.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace humanpt {
+
+int automatic_cross_px(double au_px, double source_diameter_mm, double max_range_mm, double b_mm,
+                       double max_tilt_deg) {
+  // Smallest expected blob: the far end of the range, foreshortened by the largest tilt.
+  const double d_px = au_px * source_diameter_mm * std::cos(deg2rad(max_tilt_deg)) / (max_range_mm + b_mm / 2);
+  int cross = static_cast<int>(std::floor(d_px));
+  if (cross % 2 == 0) --cross;
+  return std::clamp(cross, 3, 9);
+}
+
+Segmenter::Segmenter(const DetectorParams& params, int cross_px, cv::Mat mask)
+    : p_(params), cross_(cross_px), mask_(std::move(mask)) {
+  const int w = 2 * p_.max_blob_px + 1;
+  visited_.assign(static_cast<std::size_t>(w) * w, 0);
+  stack_.reserve(static_cast<std::size_t>(w) * w);
+  pixels_.reserve(static_cast<std::size_t>(w) * w);
+}
+
+inline int Segmenter::thr_at(int x, int y) const {
+  return block_thr_[static_cast<std::size_t>((y / block_) * blocks_x_ + x / block_)];
+}
+
+inline bool Segmenter::fg(const cv::Mat& im, int x, int y) const {
+  int v = im.ptr<std::uint8_t>(y)[x];
+  if (p_.invert) v = 255 - v;
+  if (v <= thr_at(x, y)) return false;
+  return mask_.empty() || mask_.ptr<std::uint8_t>(y)[x] != 0;
+}
+
+void Segmenter::prepare_thresholds(const cv::Mat& im) {
+  const int flip = p_.invert ? 255 : 0;
+  if (p_.threshold_mode == ThresholdMode::Fixed) {
+    block_ = 1 << 20;
+    blocks_x_ = 1;
+    block_thr_.assign(1, static_cast<std::uint8_t>(std::clamp(p_.threshold, 0, 254)));
+  } else if (p_.threshold_mode == ThresholdMode::Otsu) {
+    // Otsu on a sparse sample (every 4th pixel of every 4th row): the histogram shape is what matters.
+    double hist[256] = {0};
+    double n = 0;
+    for (int y = 0; y < im.rows; y += 4) {
+      const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+      for (int x = 0; x < im.cols; x += 4) hist[row[x] ^ flip] += 1, n += 1;
+    }
+    double sum = 0;
+    for (int i = 0; i < 256; ++i) sum += i * hist[i];
+    double w0 = 0, sum0 = 0, best = -1;
+    int t = 128;
+    for (int i = 0; i < 255; ++i) {
+      w0 += hist[i];
+      sum0 += i * hist[i];
+      if (w0 == 0 || w0 == n) continue;
+      const double m0 = sum0 / w0, m1 = (sum - sum0) / (n - w0);
+      const double between = w0 * (n - w0) * (m0 - m1) * (m0 - m1);
+      if (between > best) best = between, t = i;
+    }
+    block_ = 1 << 20;
+    blocks_x_ = 1;
+    block_thr_.assign(1, static_cast<std::uint8_t>(std::clamp(t, 0, 254)));
+  } else {
+    // Local background per block: median of a sparse sample; the blobs cover a small part of a block.
+    block_ = std::max(8, p_.adaptive_block_px);
+    blocks_x_ = (im.cols + block_ - 1) / block_;
+    const int blocks_y = (im.rows + block_ - 1) / block_;
+    std::vector<int> med(static_cast<std::size_t>(blocks_x_) * blocks_y);
+    std::vector<int> mads;
+    std::vector<std::uint8_t> sample;
+    for (int by = 0; by < blocks_y; ++by)
+      for (int bx = 0; bx < blocks_x_; ++bx) {
+        sample.clear();
+        const int y1 = std::min(im.rows, (by + 1) * block_), x1 = std::min(im.cols, (bx + 1) * block_);
+        for (int y = by * block_ + 1; y < y1; y += 4) {
+          const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+          for (int x = bx * block_ + 1; x < x1; x += 4) sample.push_back(row[x] ^ flip);
+        }
+        if (sample.empty()) sample.push_back(im.ptr<std::uint8_t>(by * block_)[bx * block_] ^ flip);
+        auto mid = sample.begin() + sample.size() / 2;
+        std::nth_element(sample.begin(), mid, sample.end());
+        const int m = *mid;
+        med[static_cast<std::size_t>(by) * blocks_x_ + bx] = m;
+        for (auto& s : sample) s = static_cast<std::uint8_t>(std::abs(int(s) - m));
+        std::nth_element(sample.begin(), mid, sample.end());
+        mads.push_back(*mid);
+      }
+    int offset = p_.adaptive_offset;
+    if (offset <= 0) {
+      // Typical noise from the median absolute deviation of all blocks; 1.4826 * MAD = sigma.
+      auto mid = mads.begin() + mads.size() / 2;
+      std::nth_element(mads.begin(), mid, mads.end());
+      offset = std::max(10, static_cast<int>(std::lround(6 * 1.4826 * std::max(1, *mid))));
+    }
+    block_thr_.resize(med.size());
+    for (std::size_t i = 0; i < med.size(); ++i)
+      block_thr_[i] = static_cast<std::uint8_t>(std::clamp(med[i] + offset, 0, 254));
+  }
+  last_threshold_ = block_thr_[block_thr_.size() / 2];
+}
+
+void Segmenter::segment(const cv::Mat& image, std::vector<Blob>& blobs, SegmentationStats* st) {
+  segment_windows(image, {cv::Rect(0, 0, image.cols, image.rows)}, blobs, st);
+}
+
+void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect>& windows,
+                                std::vector<Blob>& blobs, SegmentationStats* st) {
+  blobs.clear();
+  taken_.clear();
+  if (st) *st = SegmentationStats{};
+  if (image.empty() || image.type() != CV_8UC1) return;
+  prepare_thresholds(image);
+  const cv::Rect frame(0, 0, image.cols, image.rows);
+  for (const cv::Rect& w : windows) scan_rect(image, w & frame, blobs, st);
+}
+
+void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob>& blobs, SegmentationStats* st) {
+  if (r.empty()) return;
+  const __m128i flip = _mm_set1_epi8(p_.invert ? static_cast<char>(0xFF) : 0);
+  const int x_end = r.x + r.width;
+  for (int y = r.y + cross_ / 2; y < r.y + r.height; y += cross_) {
+    const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+    const std::uint8_t* mrow = mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y);
+    int x = r.x;
+    while (x < x_end) {
+      // One threshold per block segment, so the inner loop is a branch-free 16-byte compare.
+      const int seg_end = std::min(x_end, (x / block_ + 1) * block_);
+      const __m128i t1 = _mm_set1_epi8(static_cast<char>(thr_at(x, y) + 1));
+      for (; x < seg_end; x += 16) {
+        unsigned bits;
+        if (x + 16 <= seg_end) {
+          __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x)), flip);
+          bits = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, t1), v)));
+          if (!bits) continue;
+        } else {
+          bits = 0;
+          for (int i = 0; x + i < seg_end; ++i) bits |= static_cast<unsigned>(((row[x + i] ^ (p_.invert ? 255 : 0)) > thr_at(x + i, y))) << i;
+          if (!bits) continue;
+        }
+        while (bits) {
+          const int px = x + __builtin_ctz(bits);
+          bits &= bits - 1;
+          if (px >= seg_end) break;
+          if (mrow && !mrow[px]) continue;
+          bool seen = false;
+          for (const cv::Rect& t : taken_)
+            if (t.contains(cv::Point(px, y))) { seen = true; break; }
+          if (seen) continue;
+          Blob b;
+          if (grow(im, px, y, b, st)) {
+            measure(im, b);
+            blobs.push_back(b);
+          }
+        }
+      }
+      x = seg_end;
+    }
+  }
+}
+
+bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, SegmentationStats* st) {
+  if (st) ++st->candidates;
+  const int M = p_.max_blob_px, W = 2 * M + 1;
+  const int wx = x0 - M, wy = y0 - M;  // window origin (may lie outside the image)
+  auto idx = [&](int x, int y) { return (y - wy) * W + (x - wx); };
+  pixels_.clear();
+  stack_.clear();
+  stack_.push_back(idx(x0, y0));
+  visited_[static_cast<std::size_t>(idx(x0, y0))] = 1;
+  bool hits_window = false, hits_image = false;
+  int minx = x0, maxx = x0, miny = y0, maxy = y0;
+  while (!stack_.empty()) {
+    const int i = stack_.back();
+    stack_.pop_back();
+    pixels_.push_back(i);
+    const int x = wx + i % W, y = wy + i / W;
+    minx = std::min(minx, x), maxx = std::max(maxx, x), miny = std::min(miny, y), maxy = std::max(maxy, y);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= im.cols || ny >= im.rows) { hits_image = true; continue; }
+        if (nx <= wx || ny <= wy || nx >= wx + W - 1 || ny >= wy + W - 1) { hits_window = true; continue; }
+        const int j = idx(nx, ny);
+        if (visited_[static_cast<std::size_t>(j)] || !fg(im, nx, ny)) continue;
+        visited_[static_cast<std::size_t>(j)] = 1;
+        stack_.push_back(j);
+      }
+  }
+  blob.bbox_x = minx, blob.bbox_y = miny, blob.bbox_w = maxx - minx + 1, blob.bbox_h = maxy - miny + 1;
+  blob.area_px = static_cast<double>(pixels_.size());
+  taken_.emplace_back(minx, miny, blob.bbox_w, blob.bbox_h);
+
+  // Cross seed: the centre pixel and both arms, all foreground of this blob.
+  const int h = cross_ / 2;
+  auto in_blob = [&](int x, int y) {
+    return x > wx && y > wy && x < wx + W - 1 && y < wy + W - 1 && visited_[static_cast<std::size_t>(idx(x, y))];
+  };
+  bool seed = false;
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (int i : pixels_) {
+    const int x = wx + i % W, y = wy + i / W;
+    sx += x, sy += y, sxx += double(x) * x, syy += double(y) * y, sxy += double(x) * y;
+    if (seed) continue;
+    bool ok = true;
+    for (int k = 1; k <= h && ok; ++k)
+      ok = in_blob(x - k, y) && in_blob(x + k, y) && in_blob(x, y - k) && in_blob(x, y + k);
+    seed = ok;
+  }
+  for (int i : pixels_) visited_[static_cast<std::size_t>(i)] = 0;
+
+  auto reject = [&](int SegmentationStats::*counter) {
+    if (st) ++(st->*counter);
+    return false;
+  };
+  if (hits_window) return reject(&SegmentationStats::rejected_large);
+  if (blob.area_px < p_.min_area_px) return reject(&SegmentationStats::rejected_small);
+  if (!seed) return reject(&SegmentationStats::rejected_no_seed);
+  // A blob cut by the image border has a biased centre: better no measurement than a wrong one.
+  if (hits_image) return reject(&SegmentationStats::rejected_border);
+  const double n = blob.area_px;
+  const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
+  const double cxy = sxy / n - (sx / n) * (sy / n);
+  const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
+  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double l1 = tr / 2 + disc, l2 = std::max(tr / 2 - disc, 1e-6);
+  const double fill = n / (double(blob.bbox_w) * blob.bbox_h);
+  if (std::sqrt(l1 / l2) > p_.max_elongation || fill < p_.min_fill)
+    return reject(&SegmentationStats::rejected_shape);
+  blob.centre_px = Vec2(sx / n, sy / n);
+  return true;
+}
+
+void Segmenter::measure(const cv::Mat& im, Blob& b) const {
+  // Background: a plane fitted to a ring just outside the blob, so that uneven light and vignetting
+  // do not pull the centre. Centre: grey-weighted mean of (grey - plane) over a disc around the blob,
+  // re-centred twice so that the window is symmetric about the answer.
+  const int flip = p_.invert ? 255 : 0;
+  const double rho = 0.5 * std::max(b.bbox_w, b.bbox_h) + p_.centroid_margin_px;
+  const Vec2 c0 = b.centre_px;
+  const int R = static_cast<int>(std::ceil(rho + 3.5));
+  const int x0 = std::max(0, int(c0.x()) - R), x1 = std::min(im.cols - 1, int(c0.x()) + R + 1);
+  const int y0 = std::max(0, int(c0.y()) - R), y1 = std::min(im.rows - 1, int(c0.y()) + R + 1);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  const double r_in2 = (rho + 0.5) * (rho + 0.5), r_out2 = (rho + 3) * (rho + 3);
+  for (int y = y0; y <= y1; ++y) {
+    const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      const double dx = x - c0.x(), dy = y - c0.y(), d2 = dx * dx + dy * dy;
+      if (d2 <= r_in2 || d2 > r_out2) continue;
+      const int v = row[x] ^ flip;
+      if (v > thr_at(x, y)) continue;  // another blob's pixel
+      const Eigen::Vector3d q(1, dx, dy);
+      A += q * q.transpose();
+      rhs += q * v;
+    }
+  }
+  Eigen::Vector3d plane(0, 0, 0);
+  if (A(0, 0) >= 8) plane = A.ldlt().solve(rhs);
+  else plane(0) = thr_at(int(c0.x()), int(c0.y())) / 2.0;
+
+  Vec2 c = c0;
+  double mass = 0;
+  for (int it = 0; it < 3; ++it) {
+    double sw = 0, swx = 0, swy = 0;
+    const int cx0 = std::max(0, int(std::floor(c.x() - rho))), cx1 = std::min(im.cols - 1, int(std::ceil(c.x() + rho)));
+    const int cy0 = std::max(0, int(std::floor(c.y() - rho))), cy1 = std::min(im.rows - 1, int(std::ceil(c.y() + rho)));
+    for (int y = cy0; y <= cy1; ++y) {
+      const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+      const double dy = y - c.y(), py = plane(0) + plane(2) * (y - c0.y());
+      for (int x = cx0; x <= cx1; ++x) {
+        const double dx = x - c.x();
+        if (dx * dx + dy * dy > rho * rho) continue;
+        const double w = (row[x] ^ flip) - (py + plane(1) * (x - c0.x()));
+        sw += w, swx += w * x, swy += w * y;
+      }
+    }
+    if (sw <= 0) break;
+    const Vec2 next(swx / sw, swy / sw);
+    mass = sw;
+    if ((next - c).norm() > rho) break;  // should not happen; keep the binary centre
+    c = next;
+  }
+  b.centre_px = c;
+  b.mass = mass;
+}
+
+}  // namespace humanpt

@@ -1,0 +1,116 @@
+#include <humanpt/detector/tob_detector.hpp>
+
+#include <humanpt/config.hpp>
+#include <humanpt/errors.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <stdexcept>
+
+namespace humanpt {
+namespace {
+
+int resolve_cross(const DetectorParams& p, const PsvsModel& m, const TobLayout& t) {
+  return p.seed_cross_px ? p.seed_cross_px
+                         : automatic_cross_px(m.params().au, t.source_diameter_mm, p.max_range_mm,
+                                              m.params().b_mm, p.max_tilt_deg);
+}
+
+cv::Mat load_mask(const DetectorParams& p, const PsvsParams& psvs) {
+  if (p.mask_file.empty()) return {};
+  cv::Mat m = cv::imread(p.mask_file, cv::IMREAD_GRAYSCALE);
+  if (m.empty()) throw InputError(p.mask_file + ": cannot read the detector mask (detector.mask)");
+  if (m.cols != psvs.image_width || m.rows != psvs.image_height)
+    throw InputError(p.mask_file + ": mask is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                     ", expected the image size " + std::to_string(psvs.image_width) + "x" +
+                     std::to_string(psvs.image_height));
+  return m;
+}
+
+}  // namespace
+
+TobDetector::TobDetector(const PsvsModel& model, const TobLayout& layout, const DetectorParams& params,
+                         cv::Mat mask)
+    : p_(params),
+      model_(model),
+      seg_(params, resolve_cross(params, model, layout), mask),
+      pairer_(model, layout, params) {
+  if (!mask.empty() && (mask.cols != model.params().image_width || mask.rows != model.params().image_height))
+    throw std::invalid_argument("detector mask size differs from the image size");
+}
+
+TobDetector::TobDetector(const Config& config)
+    : TobDetector(PsvsModel(PsvsParams::from_config(config.section("psvs"))),
+                  TobLayout::from_config(config.section("tob")), DetectorParams::from_config(config),
+                  load_mask(DetectorParams::from_config(config), PsvsParams::from_config(config.section("psvs")))) {}
+
+void TobDetector::reset_tracking() {
+  have_track_ = false;
+  previous_.clear();
+}
+
+bool TobDetector::try_tracking(const cv::Mat& image, Detection& out) {
+  std::vector<cv::Rect> windows;
+  windows.reserve(6);
+  for (int i = 0; i < 6; ++i) {
+    const Blob& b = last_[static_cast<std::size_t>(i)];
+    const Vec2& mv = motion_px_[static_cast<std::size_t>(i)];
+    const int m = p_.track_margin_px;
+    windows.emplace_back(static_cast<int>(b.bbox_x + mv.x()) - m, static_cast<int>(b.bbox_y + mv.y()) - m,
+                         b.bbox_w + 2 * m, b.bbox_h + 2 * m);
+  }
+  seg_.segment_windows(image, windows, scratch_, &stats_);
+  PairingResult pr = pairer_.pair(scratch_, previous_);
+  if (pr.pairs.size() != 3) return false;
+  out.blobs = scratch_;
+  out.pairs = std::move(pr.pairs);
+  out.used_tracking = true;
+  return true;
+}
+
+void TobDetector::remember(const Detection& d) {
+  if (!d.complete()) {
+    have_track_ = false;
+    if (d.pairs.empty()) previous_.clear();
+    return;
+  }
+  for (int s = 0; s < 3; ++s) {
+    const SourcePair& sp = d.pairs[static_cast<std::size_t>(s)];
+    for (int view = 0; view < 2; ++view) {
+      const std::size_t k = static_cast<std::size_t>(view * 3 + s);
+      const Blob& now = d.blobs[static_cast<std::size_t>(view == 0 ? sp.right_blob : sp.left_blob)];
+      motion_px_[k] = have_track_ ? Vec2(now.centre_px - last_[k].centre_px) : Vec2(0, 0);
+      last_[k] = now;
+    }
+  }
+  have_track_ = p_.tracking;
+  previous_ = d.pairs;
+}
+
+Detection TobDetector::detect(const cv::Mat& image) {
+  Detection out;
+  const auto& mp = model_.params();
+  if (image.empty() || image.type() != CV_8UC1) {
+    out.error = "expected an 8-bit grey image";
+    reset_tracking();
+    return out;
+  }
+  if (image.cols != mp.image_width || image.rows != mp.image_height) {
+    out.error = "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", expected " +
+                std::to_string(mp.image_width) + "x" + std::to_string(mp.image_height);
+    reset_tracking();
+    return out;
+  }
+  if (have_track_ && try_tracking(image, out)) {
+    remember(out);
+    return out;
+  }
+  seg_.segment(image, out.blobs, &stats_);
+  PairingResult pr = pairer_.pair(out.blobs, previous_);
+  out.pairs = std::move(pr.pairs);
+  out.error = std::move(pr.error);
+  remember(out);
+  return out;
+}
+
+}  // namespace humanpt

@@ -1,0 +1,3 @@
+add_executable(test_detector test_detector.cpp)
+target_link_libraries(test_detector PRIVATE humanpt_detector humanpt_scenes GTest::gtest_main opencv_imgproc)
+gtest_discover_tests(test_detector)

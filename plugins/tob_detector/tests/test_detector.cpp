@@ -1,0 +1,219 @@
+// The detector on rendered complex images: every condition, labels against ground truth, partial views,
+// inversion, mask, thresholds, tracking. Scenes come from seeds that the benchmark does not use.
+#include <humanpt/detector/tob_detector.hpp>
+#include <humanpt/psvs/scenes.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace humanpt;
+
+namespace {
+
+constexpr std::uint64_t kTestSeed = 7;
+
+struct Rig {
+  PsvsModel model{PsvsParams{}};
+  TobLayout layout{};
+  DetectorParams params{};
+  TobDetector detector() const { return TobDetector(model, layout, params); }
+  cv::Mat render(const Scene& s) const {
+    cv::Mat img;
+    PsvsRenderer(model, s.render).render(s.discs, img, 0);
+    return img;
+  }
+};
+
+double point_error(const SourcePair& p, const Scene& s) {
+  return (p.point_mm - s.discs[static_cast<std::size_t>(p.label)].centre_mm).norm();
+}
+
+class EveryCondition : public ::testing::TestWithParam<SceneCondition> {};
+
+}  // namespace
+
+TEST_P(EveryCondition, FindsAllThreeSourcesWithTheRightLabels) {
+  Rig rig;
+  if (GetParam() == SceneCondition::LowContrast) rig.params.threshold_mode = ThresholdMode::Adaptive;
+  auto det = rig.detector();
+  for (int i = 0; i < 12; ++i) {
+    const Scene s = make_scene(GetParam(), rig.model, rig.layout, RenderOptions{}, kTestSeed, i);
+    const Detection d = det.detect(rig.render(s));
+    det.reset_tracking();
+    ASSERT_TRUE(d.complete()) << to_string(GetParam()) << " scene " << i << ": " << d.error;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(static_cast<int>(d.pairs[static_cast<std::size_t>(k)].label), k);
+      // 0.5 mm is the bound for the worst point; typical errors are ~20x smaller.
+      EXPECT_LT(point_error(d.pairs[static_cast<std::size_t>(k)], s), 0.5) << to_string(GetParam()) << " scene " << i;
+    }
+    EXPECT_EQ(d.blobs.size(), 6u) << "specks, hot pixels or streaks accepted as blobs in scene " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Detector, EveryCondition,
+                         ::testing::Values(SceneCondition::Nominal, SceneCondition::Tilt45, SceneCondition::SameRow,
+                                           SceneCondition::Border, SceneCondition::LowContrast,
+                                           SceneCondition::Clutter, SceneCondition::Defocus),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+TEST(Detector, PartialViewNeverInventsASource) {
+  Rig rig;
+  auto det = rig.detector();
+  for (int i = 0; i < 16; ++i) {
+    const Scene s = make_scene(SceneCondition::Partial, rig.model, rig.layout, RenderOptions{}, kTestSeed, i);
+    const int lit = int(s.lit[0]) + int(s.lit[1]) + int(s.lit[2]);
+    const Detection d = det.detect(rig.render(s));
+    det.reset_tracking();
+    EXPECT_FALSE(d.complete()) << "scene " << i;
+    EXPECT_EQ(static_cast<int>(d.pairs.size()), lit) << "scene " << i << ": " << d.error;
+    for (const auto& p : d.pairs) {
+      // Unlabelled (no history), but each reported point is one of the lit sources.
+      double best = 1e9;
+      for (int k = 0; k < 3; ++k)
+        if (s.lit[static_cast<std::size_t>(k)]) best = std::min(best, (p.point_mm - s.discs[static_cast<std::size_t>(k)].centre_mm).norm());
+      EXPECT_LT(best, 0.5) << "scene " << i;
+    }
+  }
+}
+
+TEST(Detector, PartialViewKeepsLabelsFromThePreviousFrame) {
+  Rig rig;
+  auto det = rig.detector();
+  Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 3);
+  ASSERT_TRUE(det.detect(rig.render(s)).complete());
+  s.discs[0].brightness = 0;  // A disappears
+  const Detection d = det.detect(rig.render(s));
+  ASSERT_EQ(d.pairs.size(), 2u);
+  for (const auto& p : d.pairs) {
+    ASSERT_NE(p.label, SourceLabel::Unknown);
+    EXPECT_NE(p.label, SourceLabel::A);
+    EXPECT_LT(point_error(p, s), 0.5);
+  }
+}
+
+TEST(Detector, InvertedImageGivesTheSameAnswer) {
+  Rig rig;
+  const Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 5);
+  const cv::Mat img = rig.render(s);
+  const Detection a = rig.detector().detect(img);
+  rig.params.invert = true;
+  const cv::Mat inv = 255 - img;
+  const Detection b = rig.detector().detect(inv);
+  ASSERT_TRUE(a.complete());
+  ASSERT_TRUE(b.complete()) << b.error;
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR((a.pairs[k].point_mm - b.pairs[k].point_mm).norm(), 0, 1e-9);
+}
+
+TEST(Detector, NoSourcesWithoutInversionOnAnInvertedImage) {
+  Rig rig;
+  const Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 5);
+  const cv::Mat inv = 255 - rig.render(s);
+  const Detection d = rig.detector().detect(inv);  // everything is "bright": one huge region, rejected
+  EXPECT_TRUE(d.pairs.empty());
+}
+
+TEST(Detector, MaskHidesOneView) {
+  Rig rig;
+  const Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 2);
+  // Mask out the left half of the image around the right view's blobs of source A.
+  cv::Mat mask(rig.model.params().image_height, rig.model.params().image_width, CV_8UC1, cv::Scalar(255));
+  const auto a = *rig.model.project(s.discs[0].centre_mm);
+  cv::circle(mask, cv::Point(int(a.right.x()), int(a.right.y())), 8, cv::Scalar(0), -1);
+  const Detection d = TobDetector(rig.model, rig.layout, rig.params, mask).detect(rig.render(s));
+  EXPECT_EQ(d.pairs.size(), 2u) << d.error;
+}
+
+TEST(Detector, ThresholdModesAgreeOnANominalScene) {
+  for (auto mode : {ThresholdMode::Fixed, ThresholdMode::Otsu, ThresholdMode::Adaptive}) {
+    Rig rig;
+    rig.params.threshold_mode = mode;
+    const Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 9);
+    const Detection d = rig.detector().detect(rig.render(s));
+    ASSERT_TRUE(d.complete()) << static_cast<int>(mode) << ": " << d.error;
+    for (const auto& p : d.pairs) EXPECT_LT(point_error(p, s), 0.5);
+  }
+}
+
+TEST(Detector, FixedThresholdLosesDimSourcesThatAdaptiveFinds) {
+  Rig rig;
+  rig.params.threshold = 120;
+  const Scene s = make_scene(SceneCondition::LowContrast, rig.model, rig.layout, RenderOptions{}, kTestSeed, 1);
+  const cv::Mat img = rig.render(s);
+  EXPECT_FALSE(rig.detector().detect(img).complete());
+  rig.params.threshold_mode = ThresholdMode::Adaptive;
+  EXPECT_TRUE(rig.detector().detect(img).complete());
+}
+
+TEST(Detector, TrackingFollowsAMovingTobAndMatchesTheFullFrame) {
+  Rig rig;
+  auto tracked = rig.detector();
+  Rig full_rig;
+  full_rig.params.tracking = false;
+  auto full = full_rig.detector();
+  Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 4);
+  int tracked_frames = 0;
+  for (int f = 0; f < 20; ++f) {
+    Pose cTg = s.cTg;
+    cTg.translation() += Vec3(1.5 * f, -1.0 * f, 2.0 * f);  // a few px per frame
+    s.discs = tob_discs(rig.layout, cTg);
+    const cv::Mat img = rig.render(s);
+    const Detection a = tracked.detect(img), b = full.detect(img);
+    ASSERT_TRUE(a.complete()) << "frame " << f << ": " << a.error;
+    ASSERT_TRUE(b.complete());
+    tracked_frames += a.used_tracking;
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR((a.pairs[k].point_mm - b.pairs[k].point_mm).norm(), 0, 1e-9);
+  }
+  EXPECT_EQ(tracked_frames, 19);  // all but the first frame
+}
+
+TEST(Detector, TrackingFallsBackToTheFullFrameAfterAJump) {
+  Rig rig;
+  auto det = rig.detector();
+  const Scene a = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 10);
+  const Scene b = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 11);
+  ASSERT_TRUE(det.detect(rig.render(a)).complete());
+  const Detection d = det.detect(rig.render(b));
+  ASSERT_TRUE(d.complete());
+  EXPECT_FALSE(d.used_tracking);
+  for (const auto& p : d.pairs) EXPECT_LT(point_error(p, b), 0.5);
+}
+
+TEST(Detector, WrongImageSizeIsReported) {
+  Rig rig;
+  const Detection d = rig.detector().detect(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)));
+  EXPECT_FALSE(d.complete());
+  EXPECT_NE(d.error.find("640x480"), std::string::npos) << d.error;
+}
+
+TEST(Detector, EmptyImageFindsNothing) {
+  Rig rig;
+  const cv::Mat img(1024, 1280, CV_8UC1, cv::Scalar(20));
+  const Detection d = rig.detector().detect(img);
+  EXPECT_TRUE(d.blobs.empty());
+  EXPECT_EQ(d.error, "no light blobs found");
+}
+
+TEST(Segmenter, AutomaticCrossFitsTheSmallestBlob) {
+  // 3.5 mm at 1500 mm, tilted 60 deg: 1400 * 3.5 * 0.5 / 1550 = 1.6 px -> the smallest cross, 3.
+  EXPECT_EQ(automatic_cross_px(1400, 3.5, 1500, 100, 60), 3);
+  // 3.5 mm at 600 mm, frontal: 7.5 px -> 7.
+  EXPECT_EQ(automatic_cross_px(1400, 3.5, 600, 100, 0), 7);
+  // Large discs close by: capped at the paper's 9x9.
+  EXPECT_EQ(automatic_cross_px(1400, 10, 300, 100, 0), 9);
+}
+
+TEST(Segmenter, RejectsHotPixelsSpecksAndStreaks) {
+  Rig rig;
+  RenderOptions ro;
+  ro.noise_sigma = 2;
+  ro.hot_pixel_count = 200;
+  ro.speck_count = 50;
+  ro.streaks = {Streak{Vec2(100, 100), Vec2(900, 700), 2.0, 200}, Streak{Vec2(50, 900), Vec2(1200, 905), 1.5, 220}};
+  cv::Mat img;
+  PsvsRenderer(rig.model, ro).render({}, img, 0);
+  Segmenter seg(rig.params, 5);
+  std::vector<Blob> blobs;
+  SegmentationStats st;
+  seg.segment(img, blobs, &st);
+  EXPECT_TRUE(blobs.empty()) << blobs.size() << " false blobs";
+  EXPECT_GT(st.candidates, 0);
+}

@@ -1,0 +1,46 @@
+#pragma once
+// TOB pose estimators: the paper's frame from three triangulated points (eq. 7-8), and a rigid-model fit
+// of the known source layout to the six blob centres (minimum reprojection error, Ceres).
+#include <humanpt/interfaces.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
+#include <humanpt/tob_layout.hpp>
+
+namespace humanpt {
+
+class Config;
+
+/// The `pose` config section.
+struct PoseParams {
+  double max_rms_px = 1.5;  ///< a fit worse than this is refused (a mislabelled or merged blob)
+  int max_iterations = 25;
+  static PoseParams from_config(const Config& config);
+};
+
+/// ^C T_G by eq. 7-8 from the detection's triangulated points.
+class Eq78Estimator final : public PoseEstimator {
+ public:
+  Eq78Estimator(const PsvsModel& model, const PoseParams& params);
+  explicit Eq78Estimator(const Config& config);
+  PoseResult estimate(const Detection& detection) override;
+
+ private:
+  PsvsModel model_;
+  PoseParams p_;
+};
+
+/// ^C T_G minimising the reprojection error of the layout's three sources in both views (12 residuals,
+/// 6 unknowns), started from eq. 7-8. The points it reports are the fitted model's sources.
+class RigidFitEstimator final : public PoseEstimator {
+ public:
+  RigidFitEstimator(const PsvsModel& model, const TobLayout& layout, const PoseParams& params);
+  explicit RigidFitEstimator(const Config& config);
+  PoseResult estimate(const Detection& detection) override;
+
+ private:
+  PsvsModel model_;
+  TobLayout layout_;
+  std::array<Vec3, 3> model_g_;  // sources in G
+  PoseParams p_;
+};
+
+}  // namespace humanpt

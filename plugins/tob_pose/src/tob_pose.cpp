@@ -1,0 +1,151 @@
+#include <humanpt/pose/tob_pose.hpp>
+
+#include <humanpt/config.hpp>
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <cmath>
+
+namespace humanpt {
+
+PoseParams PoseParams::from_config(const Config& config) {
+  PoseParams p;
+  const ConfigNode s = config.section("pose");
+  if (!s.defined()) return p;
+  s.check_keys({"max_rms_px", "max_iterations"});
+  p.max_rms_px = s.get<double>("max_rms_px", p.max_rms_px);
+  if (!(p.max_rms_px > 0)) s.child("max_rms_px").fail("expected > 0 px");
+  p.max_iterations = s.get<int>("max_iterations", p.max_iterations);
+  if (p.max_iterations < 1 || p.max_iterations > 1000) s.child("max_iterations").fail("expected [1, 1000]");
+  return p;
+}
+
+namespace {
+
+PoseResult not_complete(const Detection& d) {
+  PoseResult r;
+  r.pairs = d.pairs;
+  r.error = d.error.empty() ? "fewer than three sources" : d.error;
+  return r;
+}
+
+double rms_px(const PsvsModel& m, const std::vector<SourcePair>& measured, const std::array<Vec3, 3>& pts) {
+  double s = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double e = m.reprojection_error_px(pts[i], {measured[i].right_px, measured[i].left_px});
+    s += e * e;
+  }
+  return std::sqrt(s / 12.0);  // per image coordinate
+}
+
+}  // namespace
+
+Eq78Estimator::Eq78Estimator(const PsvsModel& model, const PoseParams& params) : model_(model), p_(params) {}
+Eq78Estimator::Eq78Estimator(const Config& c)
+    : Eq78Estimator(PsvsModel(PsvsParams::from_config(c.section("psvs"))), PoseParams::from_config(c)) {}
+
+PoseResult Eq78Estimator::estimate(const Detection& d) {
+  if (!d.complete()) return not_complete(d);
+  PoseResult r;
+  r.pairs = d.pairs;
+  const auto frame = tob_frame_from_points(d.pairs[0].point_mm, d.pairs[1].point_mm, d.pairs[2].point_mm);
+  if (!frame) {
+    r.error = "sources are collinear";
+    return r;
+  }
+  r.cTg = *frame;
+  r.rms_reprojection_px = rms_px(model_, d.pairs, {d.pairs[0].point_mm, d.pairs[1].point_mm, d.pairs[2].point_mm});
+  r.ok = r.rms_reprojection_px <= p_.max_rms_px;
+  if (!r.ok) r.error = "reprojection error " + std::to_string(r.rms_reprojection_px) + " px above pose.max_rms_px";
+  return r;
+}
+
+namespace {
+
+// One source seen in one view: residual of the projection of the model point under the pose.
+struct ViewResidual {
+  ViewResidual(const Vec3& model_g, const Vec3& centre, double au, double av, double u0, double v0,
+               const Vec2& measured)
+      : g(model_g), o(centre), au(au), av(av), u0(u0), v0(v0), uv(measured) {}
+  template <class T>
+  bool operator()(const T* aa, const T* t, T* res) const {
+    const T pg[3] = {T(g.x()), T(g.y()), T(g.z())};
+    T pc[3];
+    ceres::AngleAxisRotatePoint(aa, pg, pc);
+    const T x = pc[0] + t[0] - T(o.x()), y = pc[1] + t[1] - T(o.y()), z = pc[2] + t[2] - T(o.z());
+    res[0] = T(u0) + T(au) * x / z - T(uv.x());
+    res[1] = T(v0) + T(av) * y / z - T(uv.y());
+    return true;
+  }
+  Vec3 g, o;
+  double au, av, u0, v0;
+  Vec2 uv;
+};
+
+}  // namespace
+
+RigidFitEstimator::RigidFitEstimator(const PsvsModel& model, const TobLayout& layout, const PoseParams& params)
+    : model_(model), layout_(layout), model_g_(layout.sources_in_g()), p_(params) {}
+RigidFitEstimator::RigidFitEstimator(const Config& c)
+    : RigidFitEstimator(PsvsModel(PsvsParams::from_config(c.section("psvs"))),
+                        TobLayout::from_config(c.section("tob")), PoseParams::from_config(c)) {}
+
+PoseResult RigidFitEstimator::estimate(const Detection& d) {
+  if (!d.complete()) return not_complete(d);
+  PoseResult r;
+  r.pairs = d.pairs;
+  // Start: eq. 7-8 on the triangulated points; the layout frame then differs only by the noise.
+  const auto start = tob_frame_from_points(d.pairs[0].point_mm, d.pairs[1].point_mm, d.pairs[2].point_mm);
+  if (!start) {
+    r.error = "sources are collinear";
+    return r;
+  }
+  const Eigen::AngleAxisd aa0(start->linear());
+  double aa[3] = {aa0.angle() * aa0.axis().x(), aa0.angle() * aa0.axis().y(), aa0.angle() * aa0.axis().z()};
+  double t[3] = {start->translation().x(), start->translation().y(), start->translation().z()};
+
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  const auto& mp = model_.params();
+  for (std::size_t i = 0; i < 3; ++i) {
+    using Cost = ceres::AutoDiffCostFunction<ViewResidual, 2, 3, 3>;
+    problem.AddResidualBlock(new Cost(new ViewResidual(model_g_[i], model_.right_centre(), mp.au, mp.av, mp.u0R,
+                                                       mp.v0R, d.pairs[i].right_px)),
+                             nullptr, aa, t);
+    problem.AddResidualBlock(new Cost(new ViewResidual(model_g_[i], model_.left_centre(), model_.au_left(),
+                                                       model_.av_left(), mp.u0L, mp.v0L, d.pairs[i].left_px)),
+                             nullptr, aa, t);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = p_.max_iterations;
+  so.function_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    r.error = "rigid fit failed: " + summary.message;
+    return r;
+  }
+  const Vec3 axis(aa[0], aa[1], aa[2]);
+  r.cTg = Pose::Identity();
+  r.cTg.linear() = axis.norm() > 0 ? Eigen::AngleAxisd(axis.norm(), axis.normalized()).toRotationMatrix()
+                                   : Mat3::Identity();
+  r.cTg.translation() = Vec3(t[0], t[1], t[2]);
+  std::array<Vec3, 3> fitted;
+  for (std::size_t i = 0; i < 3; ++i) {
+    fitted[i] = r.cTg * model_g_[i];
+    r.pairs[i].point_mm = fitted[i];
+  }
+  r.rms_reprojection_px = rms_px(model_, d.pairs, fitted);
+  r.ok = r.rms_reprojection_px <= p_.max_rms_px;
+  if (!r.ok) r.error = "reprojection error " + std::to_string(r.rms_reprojection_px) + " px above pose.max_rms_px";
+  return r;
+}
+
+}  // namespace humanpt

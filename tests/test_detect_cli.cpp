@@ -1,0 +1,138 @@
+// `humanpt detect` as a user runs it: on images rendered by psvs_render (seeds not used elsewhere), the
+// JSON shape, the accuracy against the renderer's ground truth, and the exit codes.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = HUMANPT_BIN_DIR;
+const std::string kConfig = std::string(HUMANPT_SOURCE_DIR) + "/configs/psvs_example.yaml";
+
+struct Run {
+  int exit_code;
+  std::string out;
+};
+
+Run run(const std::string& cmd) {
+  Run r{-1, ""};
+  FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int st = pclose(p);
+  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::vector<nlohmann::json> lines(const std::string& text) {
+  std::vector<nlohmann::json> out;
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line))
+    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+class DetectCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("humanpt_detect_cli_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+    const Run r = run(kBin + "/psvs_render --config " + kConfig + " --out " + dir_.string() +
+                      " --count 3 --seed 4242 --conditions nominal,same_row,partial,clutter");
+    ASSERT_EQ(r.exit_code, 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path dir_;
+};
+fs::path DetectCli::dir_;
+
+}  // namespace
+
+TEST_F(DetectCli, JsonLinesHaveTheDocumentedShapeAndMatchTheTruth) {
+  std::map<std::string, nlohmann::json> truth;
+  std::ifstream in(dir_ / "truth.jsonl");
+  std::string line, images;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    images += " " + j["image"].get<std::string>();
+    truth[j["image"].get<std::string>()] = j;
+  }
+  ASSERT_EQ(truth.size(), 12u);
+  const Run r = run(kBin + "/humanpt detect --config " + kConfig + " --json" + images);
+  ASSERT_EQ(r.exit_code, 0);
+  const auto out = lines(r.out);
+  ASSERT_EQ(out.size(), 12u);
+  for (const auto& j : out) {
+    for (const char* key : {"image", "ok", "n_sources", "blobs", "pairs", "points_mm", "G_mm", "cTg", "error"})
+      ASSERT_TRUE(j.contains(key)) << key << " missing in " << j.dump();
+    const auto& t = truth.at(j["image"].get<std::string>());
+    const std::size_t lit = t["points_mm"].size();
+    EXPECT_EQ(j["n_sources"].get<std::size_t>(), lit) << j.dump();
+    EXPECT_EQ(j["ok"].get<bool>(), lit == 3) << j.dump();  // never ok with a source missing
+    if (lit != 3) {
+      EXPECT_TRUE(j["cTg"].is_null());
+      EXPECT_FALSE(j["error"].get<std::string>().empty());
+      continue;
+    }
+    ASSERT_EQ(j["cTg"].size(), 4u);
+    EXPECT_EQ(j["cTg"][3], nlohmann::json({0.0, 0.0, 0.0, 1.0}));
+    EXPECT_EQ(j["pairs"].size(), 3u);
+    EXPECT_GE(j["blobs"].size(), 6u);
+    for (const char* label : {"A", "B", "C"}) {
+      const auto& p = j["points_mm"][label];
+      const auto& q = t["points_mm"][label];
+      const double dx = p[0].get<double>() - q[0].get<double>(), dy = p[1].get<double>() - q[1].get<double>(),
+                   dz = p[2].get<double>() - q[2].get<double>();
+      EXPECT_LT(std::sqrt(dx * dx + dy * dy + dz * dz), 0.5) << j["image"] << " " << label;
+    }
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(j["G_mm"][k].get<double>(), t["cTg"][k][3].get<double>(), 0.3) << j["image"];
+  }
+}
+
+TEST_F(DetectCli, TableModePrintsOneRowPerImage) {
+  const std::string img = (dir_ / "nominal_000.png").string();
+  const Run r = run(kBin + "/humanpt detect --config " + kConfig + " " + img + " " + img);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + 2
+  EXPECT_NE(r.out.find("G = ("), std::string::npos) << r.out;
+}
+
+TEST_F(DetectCli, UnreadableImageIsReportedAndTheOthersStillRun) {
+  const std::string img = (dir_ / "nominal_000.png").string();
+  const Run r = run(kBin + "/humanpt detect --config " + kConfig + " --json /no/such.png " + img);
+  EXPECT_NE(r.exit_code, 0);
+  const auto out = lines(r.out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_FALSE(out[0]["ok"].get<bool>());
+  EXPECT_NE(out[0]["error"].get<std::string>().find("/no/such.png"), std::string::npos);
+  EXPECT_TRUE(out[1]["ok"].get<bool>());
+}
+
+TEST_F(DetectCli, BadConfigFailsWithTheKeyInTheMessage) {
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ifstream src(kConfig);
+  std::stringstream ss;
+  ss << src.rdbuf();
+  std::string text = ss.str();
+  text.replace(text.find("threshold: 60"), 13, "treshold: 60");
+  std::ofstream(bad) << text;
+  const std::string img = (dir_ / "nominal_000.png").string();
+  FILE* p = popen((kBin + "/humanpt detect --config " + bad.string() + " " + img + " 2>&1").c_str(), "r");
+  std::string all;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) all += buf;
+  const int st = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(st), 2);
+  EXPECT_NE(all.find("detector.treshold"), std::string::npos) << all;
+  EXPECT_NE(all.find("bad.yaml"), std::string::npos) << all;
+}
