@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
+#include <unistd.h>
 #include <sys/wait.h>
 
 namespace fs = std::filesystem;
@@ -16,13 +18,13 @@ namespace {
 const std::string kBin = HUMANPT_BIN_DIR;
 const std::string kConfig = std::string(HUMANPT_SOURCE_DIR) + "/configs/psvs_example.yaml";
 
-struct Run {
+struct CmdResult {
   int exit_code;
   std::string out;
 };
 
-Run run(const std::string& cmd) {
-  Run r{-1, ""};
+CmdResult run(const std::string& cmd) {
+  CmdResult r{-1, ""};
   FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -46,7 +48,7 @@ class DetectCli : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fs::temp_directory_path() / ("humanpt_detect_cli_" + std::to_string(getpid()));
     fs::create_directories(dir_);
-    const Run r = run(kBin + "/psvs_render --config " + kConfig + " --out " + dir_.string() +
+    const CmdResult r = run(kBin + "/psvs_render --config " + kConfig + " --out " + dir_.string() +
                       " --count 3 --seed 4242 --conditions nominal,same_row,partial,clutter");
     ASSERT_EQ(r.exit_code, 0);
   }
@@ -67,7 +69,7 @@ TEST_F(DetectCli, JsonLinesHaveTheDocumentedShapeAndMatchTheTruth) {
     truth[j["image"].get<std::string>()] = j;
   }
   ASSERT_EQ(truth.size(), 12u);
-  const Run r = run(kBin + "/humanpt detect --config " + kConfig + " --json" + images);
+  const CmdResult r = run(kBin + "/humanpt detect --config " + kConfig + " --json" + images);
   ASSERT_EQ(r.exit_code, 0);
   const auto out = lines(r.out);
   ASSERT_EQ(out.size(), 12u);
@@ -101,7 +103,7 @@ TEST_F(DetectCli, JsonLinesHaveTheDocumentedShapeAndMatchTheTruth) {
 
 TEST_F(DetectCli, TableModePrintsOneRowPerImage) {
   const std::string img = (dir_ / "nominal_000.png").string();
-  const Run r = run(kBin + "/humanpt detect --config " + kConfig + " " + img + " " + img);
+  const CmdResult r = run(kBin + "/humanpt detect --config " + kConfig + " " + img + " " + img);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + 2
   EXPECT_NE(r.out.find("G = ("), std::string::npos) << r.out;
@@ -109,7 +111,7 @@ TEST_F(DetectCli, TableModePrintsOneRowPerImage) {
 
 TEST_F(DetectCli, UnreadableImageIsReportedAndTheOthersStillRun) {
   const std::string img = (dir_ / "nominal_000.png").string();
-  const Run r = run(kBin + "/humanpt detect --config " + kConfig + " --json /no/such.png " + img);
+  const CmdResult r = run(kBin + "/humanpt detect --config " + kConfig + " --json /no/such.png " + img);
   EXPECT_NE(r.exit_code, 0);
   const auto out = lines(r.out);
   ASSERT_EQ(out.size(), 2u);

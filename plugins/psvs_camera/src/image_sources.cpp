@@ -31,20 +31,23 @@ std::string size_text(int width, int height) { return std::to_string(width) + "x
 int read_bit_shift(const ConfigNode& section) {
   const int shift = section.get<int>("bit_shift", 0);
   if (shift < 0 || shift > 15)
-    section.child("bit_shift").fail("expected an integer in [0, 15] (8 for 16-bit data, 4 for 12-bit), got " +
-                                    std::to_string(shift));
+    section.child("bit_shift")
+        .fail("expected an integer in [0, 15] (8 for 16-bit data, 4 for 12-bit), got " +
+              std::to_string(shift));
   return shift;
 }
 
 /// The image size every source must deliver (the psvs section is required).
 PsvsParams image_params(const Config& config) { return PsvsParams::from_config(config.section("psvs")); }
 
-const char* const kImageExtensions[] = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm", ".pnm"};
+const char* const kImageExtensions[] = {".png",  ".jpg", ".jpeg", ".bmp", ".tif",
+                                        ".tiff", ".pgm", ".ppm",  ".pnm"};
 
 bool is_image_file(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return std::find(std::begin(kImageExtensions), std::end(kImageExtensions), ext) != std::end(kImageExtensions);
+  return std::find(std::begin(kImageExtensions), std::end(kImageExtensions), ext) !=
+         std::end(kImageExtensions);
 }
 
 bool is_pattern(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
@@ -74,8 +77,8 @@ std::string to_complex_image(const cv::Mat& in, cv::Mat& out, int width, int hei
   if (channels != 1 && channels != 3 && channels != 4)
     return "unsupported channel count " + std::to_string(channels) + " (expected 1 grey, 3 BGR or 4 BGRA)";
   if (in.cols != width || in.rows != height)
-    return "image is " + size_text(in.cols, in.rows) + " px, expected psvs.image_width x image_height = " +
-           size_text(width, height) + " px";
+    return "image is " + size_text(in.cols, in.rows) +
+           " px, expected psvs.image_width x image_height = " + size_text(width, height) + " px";
 
   cv::Mat grey;
   if (channels == 1)
@@ -111,7 +114,8 @@ FileImageSource::FileImageSource(const Config& config) {
 
   const ConfigNode list = s.require_child("files", "a list of image files, folders or glob patterns");
   const std::string dir = config.directory();
-  for (const ConfigNode& item : detail::list_items(list, "a file, folder or glob pattern, or a list of them")) {
+  for (const ConfigNode& item :
+       detail::list_items(list, "a file, folder or glob pattern, or a list of them")) {
     const std::string given = item.as<std::string>();
     const std::string resolved = config.resolve_path(given);
     if (is_pattern(given)) {
@@ -127,7 +131,8 @@ FileImageSource::FileImageSource(const Config& config) {
       if (names.empty())
         item.fail("folder \"" + given + "\" contains no image files (png jpg jpeg bmp tif tiff pgm ppm pnm)");
       std::sort(names.begin(), names.end());
-      for (const auto& n : names) files_.push_back({(fs::path(resolved) / n).string(), (fs::path(given) / n).string()});
+      for (const auto& n : names)
+        files_.push_back({(fs::path(resolved) / n).string(), (fs::path(given) / n).string()});
     } else {
       files_.push_back({resolved, given});  // checked when read, so one bad file does not stop a run
     }
@@ -143,7 +148,8 @@ GrabStatus FileImageSource::grab(Frame& frame) {
   }
   const Entry& e = files_[next_++];
   const std::uint64_t index = index_++;
-  const cv::Mat raw = cv::imread(e.path, cv::IMREAD_UNCHANGED);
+  // Checked first: imread would also print a warning on stderr for a missing file.
+  const cv::Mat raw = fs::is_regular_file(e.path) ? cv::imread(e.path, cv::IMREAD_UNCHANGED) : cv::Mat();
   if (raw.empty()) {
     error_ = e.name + ": cannot read image (missing or not an image)";
     return GrabStatus::Error;
@@ -210,7 +216,8 @@ CameraImageSource::CameraImageSource(const Config& config) {
   height_px_ = psvs.image_height;
   const ConfigNode s = config.section("image_source");
   s.check_keys({"device", "fps", "bit_shift"});
-  const ConfigNode device = s.require_child("device", "a camera index such as 0, or a device path such as /dev/video0");
+  const ConfigNode device =
+      s.require_child("device", "a camera index such as 0, or a device path such as /dev/video0");
   bit_shift_ = read_bit_shift(s);
   int index = -1;
   if (!device.yaml().IsScalar()) device.fail("expected a camera index or a device path");
@@ -219,7 +226,8 @@ CameraImageSource::CameraImageSource(const Config& config) {
   if (by_index && index < 0) device.fail("expected a camera index >= 0, got " + device_);
 
   const double fps = s.get<double>("fps", 0.0);
-  if (s.has("fps") && !(fps > 0)) s.child("fps").fail("expected a frame rate > 0, got " + std::to_string(fps));
+  if (s.has("fps") && !(fps > 0))
+    s.child("fps").fail("expected a frame rate > 0, got " + std::to_string(fps));
 
   const bool opened = by_index ? capture_.open(index, cv::CAP_V4L2) : capture_.open(device_, cv::CAP_V4L2);
   if (!opened || !capture_.isOpened())
@@ -252,21 +260,24 @@ GrabStatus CameraImageSource::grab(Frame& frame) {
 
 // ---------------------------------------------------------------------------------------------
 
-SyntheticImageSource::SyntheticImageSource(const ComponentContext& ctx) : SyntheticImageSource(config_of(ctx)) {}
+SyntheticImageSource::SyntheticImageSource(const ComponentContext& ctx)
+    : SyntheticImageSource(config_of(ctx)) {}
 
 SyntheticImageSource::SyntheticImageSource(const Config& config)
     : renderer_(PsvsModel(image_params(config)), RenderOptions::from_config(config.section("render"))),
       layout_(TobLayout::from_config(config.section("tob"))) {
   const ConfigNode s = config.section("image_source");
   s.check_keys({"poses", "frames", "loop"});
-  const ConfigNode list = s.require_child("poses", "a list of ^C T_G states [x, y, z, yaw, pitch, roll] (mm, deg)");
+  const ConfigNode list =
+      s.require_child("poses", "a list of ^C T_G states [x, y, z, yaw, pitch, roll] (mm, deg)");
   if (!list.yaml().IsSequence() || list.yaml().size() == 0)
     list.fail("expected a non-empty list of [x, y, z, yaw, pitch, roll] (mm, deg)");
   for (std::size_t i = 0; i < list.yaml().size(); ++i) {
     const ConfigNode item = detail::list_item(list, i);
     const auto v = item.as<std::vector<double>>();
     if (v.size() != 6)
-      item.fail("expected [x, y, z, yaw, pitch, roll] (mm, deg), got " + std::to_string(v.size()) + " numbers");
+      item.fail("expected [x, y, z, yaw, pitch, roll] (mm, deg), got " + std::to_string(v.size()) +
+                " numbers");
     poses_.push_back(from_state(StateVector{v[0], v[1], v[2], v[3], v[4], v[5]}));
   }
   const int frames = s.get<int>("frames", static_cast<int>(poses_.size()));

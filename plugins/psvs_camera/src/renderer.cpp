@@ -91,6 +91,23 @@ void add_noise_span(float* row, int y, int x0, int x1, int width, std::uint64_t 
 }
 
 // ---------------------------------------------------------------------------------------------
+// Image-plane helpers.
+
+/// Vignetting factor 1 - k (r / r_corner)^2, r from the image centre ((w-1)/2, (h-1)/2).
+struct Vignetting {
+  double cx, cy, k_over_corner_sq;
+  Vignetting(int width, int height, double k)
+      : cx(0.5 * (width - 1)), cy(0.5 * (height - 1)), k_over_corner_sq(k / (cx * cx + cy * cy)) {}
+  double factor(int i, int j) const {
+    return 1.0 - k_over_corner_sq * ((i - cx) * (i - cx) + (j - cy) * (j - cy));
+  }
+};
+
+bool inside_image(const Vec2& p, int width, int height) {
+  return p.x() >= -0.5 && p.x() <= width - 0.5 && p.y() >= -0.5 && p.y() <= height - 0.5;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Geometry of one view.
 
 struct ViewCamera {
@@ -121,10 +138,11 @@ struct PixelBox {
 };
 
 /// Pixels whose square [i-0.5, i+0.5] x [j-0.5, j+0.5] meets the real interval box, plus one for safety.
+/// Bounds are clamped first: a disc almost in the camera plane has an ellipse far larger than any image.
 PixelBox pixels_touching(double u_min, double u_max, double v_min, double v_max) {
-  return PixelBox{static_cast<int>(std::ceil(u_min - 0.5)), static_cast<int>(std::ceil(v_min - 0.5)),
-                  static_cast<int>(std::floor(u_max + 0.5)), static_cast<int>(std::floor(v_max + 0.5))}
-      .grown(1);
+  auto low = [](double x) { return static_cast<int>(std::ceil(std::clamp(x, -1e7, 1e7) - 0.5)); };
+  auto high = [](double x) { return static_cast<int>(std::floor(std::clamp(x, -1e7, 1e7) + 0.5)); };
+  return PixelBox{low(u_min), low(v_min), high(u_max), high(v_max)}.grown(1);
 }
 
 /// A disc in one view. Unit-disc coordinates (s, t): p = centre + R (s e1 + t e2). H maps (s, t, 1) to
@@ -190,8 +208,8 @@ double distance_sq_to_quad(const std::array<Vec2, 4>& p) {
 /// A homography maps a pixel square that does not cross the horizon onto the convex quadrilateral of its
 /// mapped corners: all corners inside the unit disc => fully covered, quadrilateral farther than 1 from
 /// the disc centre => empty, anything else (including corners behind the camera) => supersampled.
-void rasterise_disc(const DiscView& dv, const PixelBox& box, const cv::Point& origin, int samples,
-                    float grey, cv::Mat& patch) {
+void rasterise_disc(const DiscView& dv, const PixelBox& box, const cv::Point& origin, int samples, float grey,
+                    cv::Mat& patch) {
   const int cols = box.width() + 1;
   std::vector<Vec3> corner(static_cast<std::size_t>(cols) * (box.height() + 1));
   const Vec3 du = dv.Hinv.col(0), dvv = dv.Hinv.col(1), d0 = dv.Hinv.col(2);
@@ -239,8 +257,8 @@ void rasterise_disc(const DiscView& dv, const PixelBox& box, const cv::Point& or
 }
 
 // ---------------------------------------------------------------------------------------------
-// Nuisances drawn on top: shapes given by a signed distance in px (negative inside, 1-Lipschitz),
-// so that a pixel whose centre is farther than half its diagonal from the edge is not supersampled.
+// Nuisances drawn on top: shapes given by a signed distance in px (negative inside, 1-Lipschitz), so
+// that only pixels within half a diagonal of the edge are supersampled and empty runs are skipped.
 
 template <class SignedDistance>
 void paint_shape(cv::Mat& work, const PixelBox& bounds, const SignedDistance& sdf, float grey, int samples) {
@@ -251,7 +269,11 @@ void paint_shape(cv::Mat& work, const PixelBox& bounds, const SignedDistance& sd
     float* row = work.ptr<float>(j);
     for (int i = box.x0; i <= box.x1; ++i) {
       const double d = sdf(i, j);
-      if (d >= kHalfDiagonal) continue;
+      if (d >= kHalfDiagonal) {
+        // 1-Lipschitz: the next floor(d - half diagonal) pixels of the row are outside too.
+        i += static_cast<int>(d - kHalfDiagonal);
+        continue;
+      }
       double cover = 1.0;
       if (d > -kHalfDiagonal) {
         int hits = 0;
@@ -261,7 +283,7 @@ void paint_shape(cv::Mat& work, const PixelBox& bounds, const SignedDistance& sd
         cover = static_cast<double>(hits) / (samples * samples);
       }
       // A bright nuisance never darkens what is below it.
-      row[i] += static_cast<float>(cover * std::max(0.0, grey - row[i]));
+      row[i] += static_cast<float>(cover * std::max(0.0, static_cast<double>(grey - row[i])));
     }
   }
 }
@@ -276,11 +298,11 @@ struct Speck {
 std::vector<Speck> speck_positions(const RenderOptions& o, int width, int height) {
   std::vector<Speck> specks;
   const std::uint64_t key = stream_key(o.seed, Stream::Specks, 0);
-  std::uint64_t counter = 0;
-  for (int attempt = 0; attempt < 50 * o.speck_count && static_cast<int>(specks.size()) < o.speck_count;
-       ++attempt) {
-    const double r = 0.5 + uniform01(key, counter++);
-    const Vec2 c(2 + uniform01(key, counter++) * (width - 5), 2 + uniform01(key, counter++) * (height - 5));
+  for (std::uint64_t attempt = 0;
+       attempt < 50u * o.speck_count && static_cast<int>(specks.size()) < o.speck_count; ++attempt) {
+    const double r = 0.5 + uniform01(key, 3 * attempt);
+    const Vec2 c(2 + uniform01(key, 3 * attempt + 1) * (width - 5),
+                 2 + uniform01(key, 3 * attempt + 2) * (height - 5));
     const bool apart = std::none_of(specks.begin(), specks.end(), [&](const Speck& s) {
       return (s.centre_px - c).norm() < s.radius_px + r + 3;
     });
@@ -310,6 +332,92 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The steps of one frame.
+
+/// Adds the image of one disc in one view (coverage, blur, vignetting) into `work`. Returns the box it
+/// touched, or nullopt when the view does not see the disc's face or the disc is outside the image.
+std::optional<PixelBox> add_disc(const Disc& disc, const ViewCamera& cam, const RenderOptions& opt,
+                                 const Vignetting& vignetting, cv::Mat& work) {
+  const auto dv = disc_view(disc, cam);
+  if (!dv) return std::nullopt;
+  const int blur_radius_px = opt.blur_sigma_px > 0 ? static_cast<int>(std::ceil(3.5 * opt.blur_sigma_px)) : 0;
+  const PixelBox ellipse = pixels_touching(dv->u_min, dv->u_max, dv->v_min, dv->v_max);
+  const PixelBox box = ellipse.grown(blur_radius_px).clipped(work.cols, work.rows);
+  const PixelBox raster = ellipse.clipped(work.cols, work.rows);
+  if (box.empty() || raster.empty()) return std::nullopt;
+
+  cv::Mat patch = cv::Mat::zeros(box.height(), box.width(), CV_32F);
+  rasterise_disc(*dv, raster, {box.x0, box.y0}, opt.supersampling,
+                 static_cast<float>(opt.source_grey * disc.brightness), patch);
+  if (blur_radius_px > 0) {
+    // Zero outside the patch: the margin holds the whole kernel, so the blur keeps the mass.
+    const int k = 2 * blur_radius_px + 1;
+    cv::GaussianBlur(patch, patch, cv::Size(k, k), opt.blur_sigma_px, opt.blur_sigma_px, cv::BORDER_CONSTANT);
+  }
+  for (int r = 0; r < box.height(); ++r) {
+    const int j = box.y0 + r;
+    const float* in = patch.ptr<float>(r);
+    float* out = work.ptr<float>(j);
+    for (int c = 0; c < box.width(); ++c)
+      out[box.x0 + c] += in[c] * static_cast<float>(vignetting.factor(box.x0 + c, j));
+  }
+  return box;
+}
+
+/// Gaussian noise over the whole image, or only inside `boxes` (merged row by row, so that no pixel
+/// gets noise twice where boxes overlap).
+void add_noise(cv::Mat& work, const RenderOptions& opt, std::uint64_t frame_seed,
+               const std::vector<PixelBox>& boxes) {
+  if (!(opt.noise_sigma > 0)) return;
+  const std::uint64_t key = stream_key(opt.seed, Stream::Noise, frame_seed);
+  const float sigma = static_cast<float>(opt.noise_sigma);
+  const float* table = gaussian_table().data();
+  const int w = work.cols;
+  if (opt.noise_everywhere) {
+    for (int j = 0; j < work.rows; ++j) add_noise_span(work.ptr<float>(j), j, 0, w, w, key, sigma, table);
+    return;
+  }
+  std::vector<std::pair<int, int>> spans;
+  for (int j = 0; j < work.rows; ++j) {
+    spans.clear();
+    for (const PixelBox& b : boxes)
+      if (j >= b.y0 && j <= b.y1) spans.emplace_back(b.x0, b.x1 + 1);
+    std::sort(spans.begin(), spans.end());
+    int covered_to = 0;
+    for (const auto& [from, to] : spans) {
+      const int start = std::max(from, covered_to);
+      if (start < to) add_noise_span(work.ptr<float>(j), j, start, to, w, key, sigma, table);
+      covered_to = std::max(covered_to, to);
+    }
+  }
+}
+
+/// Specks, hot pixels and streaks, drawn over everything else.
+void paint_defects(cv::Mat& work, const RenderOptions& opt) {
+  const int w = work.cols, h = work.rows;
+  const int samples = std::clamp(opt.supersampling, 4, 16);
+  for (const Speck& s : speck_positions(opt, w, h)) {
+    const double r = s.radius_px;
+    const PixelBox bounds =
+        pixels_touching(s.centre_px.x() - r, s.centre_px.x() + r, s.centre_px.y() - r, s.centre_px.y() + r);
+    paint_shape(
+        work, bounds, [&](double u, double v) { return (Vec2(u, v) - s.centre_px).norm() - r; },
+        static_cast<float>(opt.speck_grey), samples);
+  }
+  for (int k : hot_pixel_indices(opt, w, h)) work.at<float>(k / w, k % w) = 255.0f;
+  for (const Streak& s : opt.streaks) {
+    const double half = 0.5 * s.width_px;
+    const PixelBox bounds = pixels_touching(
+        std::min(s.from_px.x(), s.to_px.x()) - half, std::max(s.from_px.x(), s.to_px.x()) + half,
+        std::min(s.from_px.y(), s.to_px.y()) - half, std::max(s.from_px.y(), s.to_px.y()) + half);
+    paint_shape(
+        work, bounds,
+        [&](double u, double v) { return distance_to_segment(Vec2(u, v), s.from_px, s.to_px) - half; },
+        static_cast<float>(s.grey), samples);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Options: one place for the valid ranges, used by from_config (error at the key) and the constructor.
 
 struct OptionProblem {
@@ -325,8 +433,8 @@ std::string number_text(double v) {
 }
 
 std::optional<OptionProblem> find_problem(const RenderOptions& o) {
-  auto range = [](const char* key, double v, double lo, double hi, bool hi_open, int streak = -1)
-      -> std::optional<OptionProblem> {
+  auto range = [](const char* key, double v, double lo, double hi, bool hi_open,
+                  int streak = -1) -> std::optional<OptionProblem> {
     if (v >= lo && (hi_open ? v < hi : v <= hi)) return std::nullopt;
     return OptionProblem{key, streak,
                          "expected a value in [" + number_text(lo) + ", " + number_text(hi) +
@@ -412,16 +520,14 @@ PsvsRenderer::PsvsRenderer(const PsvsModel& model, const RenderOptions& options)
   }
   // Background and vignetting are the same for every frame: computed once.
   const int w = model_.params().image_width, h = model_.params().image_height;
-  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
-  const double corner_sq = cx * cx + cy * cy;
+  const Vignetting vignetting(w, h, opt_.vignetting);
   background_.create(h, w, CV_32F);
   for (int j = 0; j < h; ++j) {
     float* row = background_.ptr<float>(j);
     for (int i = 0; i < w; ++i) {
-      const double level = opt_.background_grey + opt_.background_gradient.x() * (i - cx) +
-                           opt_.background_gradient.y() * (j - cy);
-      const double r_sq = (i - cx) * (i - cx) + (j - cy) * (j - cy);
-      row[i] = static_cast<float>(level * (1.0 - opt_.vignetting * r_sq / corner_sq));
+      const double level = opt_.background_grey + opt_.background_gradient.x() * (i - vignetting.cx) +
+                           opt_.background_gradient.y() * (j - vignetting.cy);
+      row[i] = static_cast<float>(level * vignetting.factor(i, j));
     }
   }
   gaussian_table();  // build the table now, not inside the first frame
@@ -430,11 +536,9 @@ PsvsRenderer::PsvsRenderer(const PsvsModel& model, const RenderOptions& options)
 std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::Mat& image,
                                             std::uint64_t frame_seed) const {
   const int w = model_.params().image_width, h = model_.params().image_height;
-  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
-  const double corner_sq = cx * cx + cy * cy;
-  cv::Mat work = background_.clone();
+  const Vignetting vignetting(w, h, opt_.vignetting);
   const auto views = views_of(model_);
-  const int blur_radius_px = opt_.blur_sigma_px > 0 ? static_cast<int>(std::ceil(3.5 * opt_.blur_sigma_px)) : 0;
+  cv::Mat work = background_.clone();
 
   std::vector<DiscTruth> truths;
   std::vector<PixelBox> render_boxes;
@@ -442,85 +546,16 @@ std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::
     DiscTruth truth;
     const auto projected = model_.project(disc.centre_mm);
     if (projected) truth.centre_px = *projected;
-    auto in_image = [&](const Vec2& p) { return p.x() >= -0.5 && p.x() <= w - 0.5 && p.y() >= -0.5 && p.y() <= h - 0.5; };
-    truth.visible_right = projected && face_visible(disc, views[0].centre_mm) && in_image(projected->right);
-    truth.visible_left = projected && face_visible(disc, views[1].centre_mm) && in_image(projected->left);
+    truth.visible_right =
+        projected && face_visible(disc, views[0].centre_mm) && inside_image(projected->right, w, h);
+    truth.visible_left =
+        projected && face_visible(disc, views[1].centre_mm) && inside_image(projected->left, w, h);
     truths.push_back(truth);
-
-    for (const ViewCamera& cam : views) {
-      const auto dv = disc_view(disc, cam);
-      if (!dv) continue;
-      const PixelBox ellipse = pixels_touching(dv->u_min, dv->u_max, dv->v_min, dv->v_max);
-      const PixelBox box = ellipse.grown(blur_radius_px).clipped(w, h);
-      const PixelBox raster = ellipse.clipped(w, h);
-      if (box.empty() || raster.empty()) continue;
-      render_boxes.push_back(box);
-
-      cv::Mat patch = cv::Mat::zeros(box.height(), box.width(), CV_32F);
-      rasterise_disc(*dv, raster, {box.x0, box.y0}, opt_.supersampling,
-                     static_cast<float>(opt_.source_grey * disc.brightness), patch);
-      if (blur_radius_px > 0) {
-        // Zero outside the patch: the margin holds the whole kernel, so the blur keeps the mass.
-        const int k = 2 * blur_radius_px + 1;
-        cv::GaussianBlur(patch, patch, cv::Size(k, k), opt_.blur_sigma_px, opt_.blur_sigma_px,
-                         cv::BORDER_CONSTANT);
-      }
-      for (int r = 0; r < box.height(); ++r) {
-        const int j = box.y0 + r;
-        const float* in = patch.ptr<float>(r);
-        float* out = work.ptr<float>(j);
-        for (int c = 0; c < box.width(); ++c) {
-          const int i = box.x0 + c;
-          const double r_sq = (i - cx) * (i - cx) + (j - cy) * (j - cy);
-          out[i] += in[c] * static_cast<float>(1.0 - opt_.vignetting * r_sq / corner_sq);
-        }
-      }
-    }
+    for (const ViewCamera& cam : views)
+      if (const auto box = add_disc(disc, cam, opt_, vignetting, work)) render_boxes.push_back(*box);
   }
-
-  if (opt_.noise_sigma > 0) {
-    const std::uint64_t key = stream_key(opt_.seed, Stream::Noise, frame_seed);
-    const float sigma = static_cast<float>(opt_.noise_sigma);
-    const float* table = gaussian_table().data();
-    if (opt_.noise_everywhere) {
-      for (int j = 0; j < h; ++j) add_noise_span(work.ptr<float>(j), j, 0, w, w, key, sigma, table);
-    } else {
-      // Only inside the render boxes; overlapping boxes are merged row by row so no pixel gets noise twice.
-      std::vector<std::pair<int, int>> spans;
-      for (int j = 0; j < h; ++j) {
-        spans.clear();
-        for (const PixelBox& b : render_boxes)
-          if (j >= b.y0 && j <= b.y1) spans.emplace_back(b.x0, b.x1 + 1);
-        std::sort(spans.begin(), spans.end());
-        int covered_to = 0;
-        for (const auto& [from, to] : spans) {
-          const int start = std::max(from, covered_to);
-          if (start < to) add_noise_span(work.ptr<float>(j), j, start, to, w, key, sigma, table);
-          covered_to = std::max(covered_to, to);
-        }
-      }
-    }
-  }
-
-  const int samples = std::max(4, std::min(opt_.supersampling, 16));
-  for (const Speck& s : speck_positions(opt_, w, h)) {
-    const double r = s.radius_px;
-    const PixelBox bounds = pixels_touching(s.centre_px.x() - r, s.centre_px.x() + r, s.centre_px.y() - r,
-                                            s.centre_px.y() + r);
-    paint_shape(work, bounds, [&](double u, double v) { return (Vec2(u, v) - s.centre_px).norm() - r; },
-                static_cast<float>(opt_.speck_grey), samples);
-  }
-  for (int k : hot_pixel_indices(opt_, w, h)) work.at<float>(k / w, k % w) = 255.0f;
-  for (const Streak& s : opt_.streaks) {
-    const double half = 0.5 * s.width_px;
-    const PixelBox bounds =
-        pixels_touching(std::min(s.from_px.x(), s.to_px.x()) - half, std::max(s.from_px.x(), s.to_px.x()) + half,
-                        std::min(s.from_px.y(), s.to_px.y()) - half, std::max(s.from_px.y(), s.to_px.y()) + half);
-    paint_shape(work, bounds,
-                [&](double u, double v) { return distance_to_segment(Vec2(u, v), s.from_px, s.to_px) - half; },
-                static_cast<float>(s.grey), samples);
-  }
-
+  add_noise(work, opt_, frame_seed, render_boxes);
+  paint_defects(work, opt_);
   work.convertTo(image, CV_8U);  // rounds to nearest and saturates to [0, 255]
   return truths;
 }

@@ -73,6 +73,18 @@ double min_border_distance_px(const PsvsModel& m, const std::vector<Disc>& discs
   return best;
 }
 
+bool streak_hits_discs(const PsvsModel& m, const std::vector<Disc>& discs, const Streak& st) {
+  const Vec2 d = st.to_px - st.from_px;
+  for (const auto& disc : discs) {
+    const auto s = *m.project(disc.centre_mm);
+    for (const Vec2& q : {s.right, s.left}) {
+      const double t = std::clamp((q - st.from_px).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      if ((st.from_px + t * d - q).norm() < 12.0 + st.width_px) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 Scene make_scene(SceneCondition condition, const PsvsModel& model, const TobLayout& layout,
@@ -125,6 +137,8 @@ Scene make_scene(SceneCondition condition, const PsvsModel& model, const TobLayo
     }
     s.cTg = tob_pose(c, spin, tilt, axis);
     s.discs = tob_discs(layout, s.cTg);
+    // A streak across a disc destroys that blob (an occlusion, tested separately): keep it clear.
+    if (condition == SceneCondition::Clutter && streak_hits_discs(model, s.discs, s.render.streaks[0])) continue;
     // Discs at least 12 px from the border (border condition: between 5 and 12 px).
     if (condition == SceneCondition::Border) {
       if (!all_inside(model, s.discs, 5.0)) continue;

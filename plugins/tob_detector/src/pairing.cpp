@@ -39,6 +39,13 @@ std::vector<Pairer::Candidate> Pairer::candidates(const std::vector<Blob>& blobs
       const double res = model_.reprojection_error_px(*ml, s);
       if (res > p_.row_tolerance_px) continue;
       if (ml->z() < p_.min_range_mm || ml->z() > p_.max_range_mm) continue;
+      // Both views of one source have about the same size, and not much less than a disc of the
+      // layout's diameter at that depth: this keeps small specks out of the pairs.
+      const double ar = blobs[r].area_px, al = blobs[l].area_px;
+      if (std::max(ar, al) > 3.0 * std::min(ar, al)) continue;
+      const double d_px = mp.au * layout_.source_diameter_mm / (ml->z() + mp.b_mm / 2);
+      const double min_area = 0.2 * 0.785 * d_px * d_px * std::cos(deg2rad(p_.max_tilt_deg));
+      if (std::min(ar, al) < min_area) continue;
       Vec3 p = *ml;
       if (p_.triangulation == Triangulation::Eq4) p = *model_.triangulate_eq4(s);
       out.push_back({int(r), int(l), und[r], und[l], p, res});

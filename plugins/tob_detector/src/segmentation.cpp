@@ -231,6 +231,17 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   if (std::sqrt(l1 / l2) > p_.max_elongation || fill < p_.min_fill)
     return reject(&SegmentationStats::rejected_shape);
   blob.centre_px = Vec2(sx / n, sy / n);
+  // Support of the grey-weighted centre: the blob dilated by the margin. Bright pixels beyond it (a hot
+  // pixel, a speck next to the disc) must not pull the centre.
+  const int m = p_.centroid_margin_px;
+  sup_x_ = minx - m, sup_y_ = miny - m, sup_w_ = blob.bbox_w + 2 * m;
+  const int sup_h = blob.bbox_h + 2 * m;
+  support_.assign(static_cast<std::size_t>(sup_w_) * sup_h, 0);
+  for (int i : pixels_) {
+    const int x = wx + i % W - sup_x_, y = wy + i / W - sup_y_;
+    for (int dy = -m; dy <= m; ++dy)
+      std::fill_n(support_.begin() + (y + dy) * sup_w_ + (x - m), 2 * m + 1, std::uint8_t{1});
+  }
   return true;
 }
 
@@ -263,6 +274,11 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   if (A(0, 0) >= 8) plane = A.ldlt().solve(rhs);
   else plane(0) = thr_at(int(c0.x()), int(c0.y())) / 2.0;
 
+  const int sup_h = static_cast<int>(support_.size()) / std::max(1, sup_w_);
+  auto in_support = [&](int x, int y) {
+    const int sx = x - sup_x_, sy = y - sup_y_;
+    return sx >= 0 && sy >= 0 && sx < sup_w_ && sy < sup_h && support_[static_cast<std::size_t>(sy * sup_w_ + sx)];
+  };
   Vec2 c = c0;
   double mass = 0;
   for (int it = 0; it < 3; ++it) {
@@ -274,7 +290,7 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
       const double dy = y - c.y(), py = plane(0) + plane(2) * (y - c0.y());
       for (int x = cx0; x <= cx1; ++x) {
         const double dx = x - c.x();
-        if (dx * dx + dy * dy > rho * rho) continue;
+        if (dx * dx + dy * dy > rho * rho || !in_support(x, y)) continue;
         const double w = (row[x] ^ flip) - (py + plane(1) * (x - c0.x()));
         sw += w, swx += w * x, swy += w * y;
       }

@@ -58,6 +58,9 @@ class Segmenter {
   std::vector<int> stack_;
   std::vector<int> pixels_;
   std::vector<cv::Rect> taken_;
+  // Support mask of the last grown blob (blob dilated by the centroid margin), origin (sup_x_, sup_y_).
+  std::vector<std::uint8_t> support_;
+  int sup_x_ = 0, sup_y_ = 0, sup_w_ = 0;
 };
 
 /// Cross size that fits the smallest blob expected from the geometry (odd, 3..9).
