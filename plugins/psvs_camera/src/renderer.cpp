@@ -204,6 +204,18 @@ double distance_sq_to_quad(const std::array<Vec2, 4>& p) {
   return (positive == 4 || negative == 4) ? 0.0 : best;
 }
 
+/// Covered fraction of one sample cell (1/samples px wide) whose centre maps to q = Hinv (u, v, 1): a
+/// linear ramp across the rim over the first-order distance to the ellipse, f / |grad f| px. Plain point
+/// sampling quantises the coverage to 1/samples^2, which at 8 x 8 samples moves a centroid by ~0.01 px;
+/// the ramp makes that error second order for the same number of samples.
+double cell_coverage(const Vec3& q, const Eigen::Matrix<double, 2, 3>& gradient, int samples) {
+  if (q.z() <= 0) return 0.0;  // the ray meets the disc plane behind the camera
+  const double f = q.x() * q.x() + q.y() * q.y() - q.z() * q.z();
+  const double g = (gradient * q).norm();
+  if (!(g > 0)) return f <= 0 ? 1.0 : 0.0;
+  return std::clamp(0.5 - samples * f / g, 0.0, 1.0);
+}
+
 /// Adds grey * (covered fraction) of each pixel of `box` into `patch` (whose pixel (0, 0) is `origin`).
 /// A homography maps a pixel square that does not cross the horizon onto the convex quadrilateral of its
 /// mapped corners: all corners inside the unit disc => fully covered, quadrilateral farther than 1 from
@@ -219,6 +231,9 @@ void rasterise_disc(const DiscView& dv, const PixelBox& box, const cv::Point& or
 
   const double step = 1.0 / samples;
   const float per_sample = grey / static_cast<float>(samples * samples);
+  // Image conic C = Hinv' Q Hinv with Q = diag(1, 1, -1): its gradient at x = (u, v, 1) is 2 Hinv' Q q.
+  const Eigen::Matrix<double, 2, 3> gradient =
+      2.0 * (dv.Hinv.transpose() * Eigen::Vector3d(1, 1, -1).asDiagonal()).topRows<2>();
   for (int r = 0; r < box.height(); ++r) {
     float* out = patch.ptr<float>(box.y0 + r - origin.y);
     for (int c = 0; c < box.width(); ++c) {
@@ -240,16 +255,14 @@ void rasterise_disc(const DiscView& dv, const PixelBox& box, const cv::Point& or
       } else if (!behind && distance_sq_to_quad(p) > 1.0) {
         continue;
       } else {
-        int hits = 0;
+        double covered = 0;
         for (int a = 0; a < samples; ++a) {
           const Vec3 row_start = *q[0] + ((a + 0.5) * step) * dvv + (0.5 * step) * du;
-          for (int b = 0; b < samples; ++b) {
-            const Vec3 h = row_start + (b * step) * du;
-            hits += (h.z() > 0 && h.x() * h.x() + h.y() * h.y() <= h.z() * h.z()) ? 1 : 0;
-          }
+          for (int b = 0; b < samples; ++b)
+            covered += cell_coverage(row_start + (b * step) * du, gradient, samples);
         }
-        if (hits == 0) continue;
-        value = per_sample * static_cast<float>(hits);
+        if (covered == 0) continue;
+        value = per_sample * static_cast<float>(covered);
       }
       out[box.x0 + c - origin.x] += value;
     }
@@ -276,11 +289,13 @@ void paint_shape(cv::Mat& work, const PixelBox& bounds, const SignedDistance& sd
       }
       double cover = 1.0;
       if (d > -kHalfDiagonal) {
-        int hits = 0;
+        // Same linear ramp per sample cell as for the discs, here with the exact distance.
+        double covered = 0;
         for (int a = 0; a < samples; ++a)
           for (int b = 0; b < samples; ++b)
-            hits += sdf(i - 0.5 + (b + 0.5) * step, j - 0.5 + (a + 0.5) * step) <= 0 ? 1 : 0;
-        cover = static_cast<double>(hits) / (samples * samples);
+            covered += std::clamp(0.5 - samples * sdf(i - 0.5 + (b + 0.5) * step, j - 0.5 + (a + 0.5) * step),
+                                  0.0, 1.0);
+        cover = covered / (samples * samples);
       }
       // A bright nuisance never darkens what is below it.
       row[i] += static_cast<float>(cover * std::max(0.0, static_cast<double>(grey - row[i])));

@@ -105,6 +105,9 @@ Disc disc_at(const Vec3& centre_mm, double tilt_x_deg = 0, double tilt_y_deg = 0
 }
 
 // Centroid within 0.02 px of the projected centre and mass within 1% of the conic area, both views.
+// Error budget of the centroid: perspective bias <= 0.0065 px (next test), the grey-weighted centroid of
+// a pixelated hard-edged disc <= 0.005 px (even with exact pixel coverage), 8-bit rounding and the
+// renderer's sampling ~0.001 px. The worst case seen over these poses is 0.010 px.
 void expect_exact_blobs(const Disc& d, const std::string& what) {
   const PsvsModel model = default_model();
   const PsvsRenderer renderer(model, clean_options());
@@ -151,6 +154,37 @@ TEST(Renderer, PerspectiveBiasOfSmallDiscIsNegligible) {
         worst = std::max(worst, (e.centre_px - project(model, view, d.centre_mm)).norm());
       }
   EXPECT_LT(worst, 0.0065) << "worst bias " << worst << " px";
+}
+
+// Pixel by pixel against an independent brute force: 128 x 128 rays per pixel intersected with the
+// disc plane. Each pixel within 1 grey of background + source * coverage (0.5 for rounding, the rest
+// for the two samplings).
+TEST(Renderer, PixelsMatchBruteForceCoverage) {
+  const PsvsModel model = default_model();
+  const PsvsRenderer renderer(model, clean_options());
+  const Disc d = disc_at(Vec3(-40, 25, 560), 45, -20);
+  cv::Mat img;
+  renderer.render({d}, img);
+  const PsvsParams& p = model.params();
+  const Vec3 o = model.right_centre();
+  const Vec3 n = d.normal.normalized();
+  const Vec2 c = model.project_right(d.centre_mm);
+  constexpr int kRays = 400;
+  double worst = 0;
+  for (int j = int(c.y()) - 6; j <= int(c.y()) + 6; ++j)
+    for (int i = int(c.x()) - 6; i <= int(c.x()) + 6; ++i) {
+      int hits = 0;
+      for (int a = 0; a < kRays; ++a)
+        for (int b = 0; b < kRays; ++b) {
+          const Vec3 ray((i - 0.5 + (b + 0.5) / kRays - p.u0R) / p.au,
+                         (j - 0.5 + (a + 0.5) / kRays - p.v0R) / p.av, 1);
+          const Vec3 x = o + ray * (n.dot(d.centre_mm - o) / n.dot(ray));
+          hits += (x - d.centre_mm).norm() <= 0.5 * d.diameter_mm ? 1 : 0;
+        }
+      const double expected = kBackground + kSource * hits / double(kRays * kRays);
+      worst = std::max(worst, std::abs(img.at<std::uint8_t>(j, i) - expected));
+    }
+  EXPECT_LT(worst, 1.0) << "worst pixel difference " << worst << " grey";
 }
 
 TEST(Renderer, DiscSeenFromBehindRendersNothing) {

@@ -25,7 +25,7 @@ Segmenter::Segmenter(const DetectorParams& params, int cross_px, cv::Mat mask)
 }
 
 inline int Segmenter::thr_at(int x, int y) const {
-  return block_thr_[static_cast<std::size_t>((y / block_) * blocks_x_ + x / block_)];
+  return block_thr_[static_cast<std::size_t>((y >> block_shift_) * blocks_x_ + (x >> block_shift_))];
 }
 
 inline bool Segmenter::fg(const cv::Mat& im, int x, int y) const {
@@ -38,7 +38,7 @@ inline bool Segmenter::fg(const cv::Mat& im, int x, int y) const {
 void Segmenter::prepare_thresholds(const cv::Mat& im) {
   const int flip = p_.invert ? 255 : 0;
   if (p_.threshold_mode == ThresholdMode::Fixed) {
-    block_ = 1 << 20;
+    block_shift_ = 20, block_ = 1 << block_shift_;
     blocks_x_ = 1;
     block_thr_.assign(1, static_cast<std::uint8_t>(std::clamp(p_.threshold, 0, 254)));
   } else if (p_.threshold_mode == ThresholdMode::Otsu) {
@@ -61,12 +61,15 @@ void Segmenter::prepare_thresholds(const cv::Mat& im) {
       const double between = w0 * (n - w0) * (m0 - m1) * (m0 - m1);
       if (between > best) best = between, t = i;
     }
-    block_ = 1 << 20;
+    block_shift_ = 20, block_ = 1 << block_shift_;
     blocks_x_ = 1;
     block_thr_.assign(1, static_cast<std::uint8_t>(std::clamp(t, 0, 254)));
   } else {
     // Local background per block: median of a sparse sample; the blobs cover a small part of a block.
-    block_ = std::max(8, p_.adaptive_block_px);
+    // Power-of-two blocks: the per-pixel lookup is then two shifts (a division costs ~25 cycles).
+    block_shift_ = 3;
+    while ((2 << block_shift_) <= p_.adaptive_block_px) ++block_shift_;
+    block_ = 1 << block_shift_;
     blocks_x_ = (im.cols + block_ - 1) / block_;
     const int blocks_y = (im.rows + block_ - 1) / block_;
     std::vector<int> med(static_cast<std::size_t>(blocks_x_) * blocks_y);
@@ -128,7 +131,7 @@ void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob
     int x = r.x;
     while (x < x_end) {
       // One threshold per block segment, so the inner loop is a branch-free 16-byte compare.
-      const int seg_end = std::min(x_end, (x / block_ + 1) * block_);
+      const int seg_end = std::min(x_end, ((x >> block_shift_) + 1) << block_shift_);
       const __m128i t1 = _mm_set1_epi8(static_cast<char>(thr_at(x, y) + 1));
       for (; x < seg_end; x += 16) {
         unsigned bits;
@@ -252,24 +255,27 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   const int flip = p_.invert ? 255 : 0;
   const double rho = 0.5 * std::max(b.bbox_w, b.bbox_h) + p_.centroid_margin_px;
   const Vec2 c0 = b.centre_px;
-  const int R = static_cast<int>(std::ceil(rho + 3.5));
+  const int R = static_cast<int>(std::ceil(rho + 3));
   const int x0 = std::max(0, int(c0.x()) - R), x1 = std::min(im.cols - 1, int(c0.x()) + R + 1);
   const int y0 = std::max(0, int(c0.y()) - R), y1 = std::min(im.rows - 1, int(c0.y()) + R + 1);
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  // Least-squares plane v = a + b dx + c dy over the ring, from scalar sums (no per-pixel matrices).
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sv = 0, svx = 0, svy = 0;
   const double r_in2 = (rho + 0.5) * (rho + 0.5), r_out2 = (rho + 3) * (rho + 3);
   for (int y = y0; y <= y1; ++y) {
     const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+    const double dy = y - c0.y();
     for (int x = x0; x <= x1; ++x) {
-      const double dx = x - c0.x(), dy = y - c0.y(), d2 = dx * dx + dy * dy;
+      const double dx = x - c0.x(), d2 = dx * dx + dy * dy;
       if (d2 <= r_in2 || d2 > r_out2) continue;
       const int v = row[x] ^ flip;
       if (v > thr_at(x, y)) continue;  // another blob's pixel
-      const Eigen::Vector3d q(1, dx, dy);
-      A += q * q.transpose();
-      rhs += q * v;
+      n += 1, sx += dx, sy += dy, sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
+      sv += v, svx += v * dx, svy += v * dy;
     }
   }
+  Eigen::Matrix3d A;
+  A << n, sx, sy, sx, sxx, sxy, sy, sxy, syy;
+  const Eigen::Vector3d rhs(sv, svx, svy);
   Eigen::Vector3d plane(0, 0, 0);
   if (A(0, 0) >= 8) plane = A.ldlt().solve(rhs);
   else plane(0) = thr_at(int(c0.x()), int(c0.y())) / 2.0;

@@ -17,7 +17,7 @@ struct DetectorParams {
   int threshold = 60;                  ///< grey level T of the fixed mode
   ThresholdMode threshold_mode = ThresholdMode::Fixed;
   int adaptive_offset = 0;             ///< adaptive mode: T = local background + offset (0: from noise)
-  int adaptive_block_px = 32;          ///< adaptive mode: size of the background blocks
+  int adaptive_block_px = 32;          ///< adaptive mode: size of the background blocks (rounded down to 2^k)
   bool invert = false;                 ///< dark blobs on a bright background
   std::string mask_file;               ///< optional: pixels where the mask is 0 are ignored
   int seed_cross_px = 0;               ///< cross template size (odd, 3..9; paper: 9); 0 = from the geometry

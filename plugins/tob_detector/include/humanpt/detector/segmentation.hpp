@@ -51,7 +51,7 @@ class Segmenter {
   cv::Mat mask_;
   int last_threshold_ = 0;
   // Per-block thresholds (one block for the fixed and Otsu modes).
-  int block_ = 1 << 20, blocks_x_ = 1;
+  int block_shift_ = 20, block_ = 1 << 20, blocks_x_ = 1;
   std::vector<std::uint8_t> block_thr_;
   // Scratch buffers of the window propagation, reused across calls (no allocation per frame).
   std::vector<std::uint8_t> visited_;
