@@ -156,20 +156,21 @@ TEST(Renderer, PerspectiveBiasOfSmallDiscIsNegligible) {
   EXPECT_LT(worst, 0.0065) << "worst bias " << worst << " px";
 }
 
-// Pixel by pixel against an independent brute force: 128 x 128 rays per pixel intersected with the
-// disc plane. Each pixel within 1 grey of background + source * coverage (0.5 for rounding, the rest
-// for the two samplings).
-TEST(Renderer, PixelsMatchBruteForceCoverage) {
+// Pixel by pixel against an independent brute force: 128 x 128 rays per pixel intersected with the disc
+// plane. Tolerance: 0.5 grey for the rounding, plus the renderer's sampling error, which shrinks as
+// 1 / supersampling (1 grey = 0.5% of a pixel at supersampling 8, 0.25 grey at 32).
+double worst_pixel_error(int supersampling) {
   const PsvsModel model = default_model();
-  const PsvsRenderer renderer(model, clean_options());
+  RenderOptions o = clean_options();
+  o.supersampling = supersampling;
   const Disc d = disc_at(Vec3(-40, 25, 560), 45, -20);
   cv::Mat img;
-  renderer.render({d}, img);
+  PsvsRenderer(model, o).render({d}, img);
   const PsvsParams& p = model.params();
-  const Vec3 o = model.right_centre();
+  const Vec3 centre = model.right_centre();
   const Vec3 n = d.normal.normalized();
   const Vec2 c = model.project_right(d.centre_mm);
-  constexpr int kRays = 400;
+  constexpr int kRays = 128;
   double worst = 0;
   for (int j = int(c.y()) - 6; j <= int(c.y()) + 6; ++j)
     for (int i = int(c.x()) - 6; i <= int(c.x()) + 6; ++i) {
@@ -178,13 +179,18 @@ TEST(Renderer, PixelsMatchBruteForceCoverage) {
         for (int b = 0; b < kRays; ++b) {
           const Vec3 ray((i - 0.5 + (b + 0.5) / kRays - p.u0R) / p.au,
                          (j - 0.5 + (a + 0.5) / kRays - p.v0R) / p.av, 1);
-          const Vec3 x = o + ray * (n.dot(d.centre_mm - o) / n.dot(ray));
+          const Vec3 x = centre + ray * (n.dot(d.centre_mm - centre) / n.dot(ray));
           hits += (x - d.centre_mm).norm() <= 0.5 * d.diameter_mm ? 1 : 0;
         }
       const double expected = kBackground + kSource * hits / double(kRays * kRays);
       worst = std::max(worst, std::abs(img.at<std::uint8_t>(j, i) - expected));
     }
-  EXPECT_LT(worst, 1.0) << "worst pixel difference " << worst << " grey";
+  return worst;
+}
+
+TEST(Renderer, PixelsMatchBruteForceCoverage) {
+  EXPECT_LT(worst_pixel_error(8), 1.5);
+  EXPECT_LT(worst_pixel_error(32), 0.75);
 }
 
 TEST(Renderer, DiscSeenFromBehindRendersNothing) {
