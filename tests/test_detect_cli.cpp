@@ -109,6 +109,17 @@ TEST_F(DetectCli, TableModePrintsOneRowPerImage) {
   EXPECT_NE(r.out.find("G = ("), std::string::npos) << r.out;
 }
 
+TEST_F(DetectCli, RelativeImagePathsAreRelativeToTheWorkingDirectory) {
+  // The README runs `humanpt detect --config configs/... results/samples/*.png` from the checkout.
+  const CmdResult r = run("cd " + dir_.string() + " && " + kBin + "/humanpt detect --config " + kConfig +
+                          " --json nominal_000.png");
+  EXPECT_EQ(r.exit_code, 0);
+  const auto out = lines(r.out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0]["image"], "nominal_000.png");  // as given
+  EXPECT_TRUE(out[0]["ok"].get<bool>()) << out[0].dump();
+}
+
 TEST_F(DetectCli, UnreadableImageIsReportedAndTheOthersStillRun) {
   const std::string img = (dir_ / "nominal_000.png").string();
   const CmdResult r = run(kBin + "/humanpt detect --config " + kConfig + " --json /no/such.png " + img);

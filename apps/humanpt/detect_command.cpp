@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -29,7 +30,8 @@ Config files_config(const Config& base, const std::vector<std::string>& images) 
   YAML::Node section(YAML::NodeType::Map);
   const YAML::Node old = root["image_source"];
   if (old && old.IsMap() && old["bit_shift"]) section["bit_shift"] = old["bit_shift"];
-  for (const auto& i : images) section["files"].push_back(i);
+  // Command-line paths are relative to the working directory, not to the config file.
+  for (const auto& i : images) section["files"].push_back(std::filesystem::absolute(i).lexically_normal().string());
   root["image_source"] = section;
   YAML::Emitter out;
   out << root;

@@ -287,7 +287,7 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   };
   Vec2 c = c0;
   double mass = 0;
-  for (int it = 0; it < 3; ++it) {
+  for (int it = 0; it < 2; ++it) {
     double sw = 0, swx = 0, swy = 0;
     const int cx0 = std::max(0, int(std::floor(c.x() - rho))), cx1 = std::min(im.cols - 1, int(std::ceil(c.x() + rho)));
     const int cy0 = std::max(0, int(std::floor(c.y() - rho))), cy1 = std::min(im.rows - 1, int(std::ceil(c.y() + rho)));
