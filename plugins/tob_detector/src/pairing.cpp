@@ -144,6 +144,31 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
   return res;
 }
 
+std::vector<SourcePair> Pairer::check_labelled(const std::vector<Blob>& blobs, const std::array<int, 6>& idx) const {
+  std::vector<SourcePair> out;
+  for (int k = 0; k < 3; ++k) {
+    SourcePair sp;
+    sp.label = static_cast<SourceLabel>(k);
+    sp.right_blob = idx[static_cast<std::size_t>(k)], sp.left_blob = idx[static_cast<std::size_t>(k + 3)];
+    sp.right_px = model_.undistort(blobs[static_cast<std::size_t>(sp.right_blob)].centre_px);
+    sp.left_px = model_.undistort(blobs[static_cast<std::size_t>(sp.left_blob)].centre_px);
+    const StereoPoint s{sp.right_px, sp.left_px};
+    const auto ml = model_.triangulate_ml(s);
+    if (!ml || model_.reprojection_error_px(*ml, s) > p_.row_tolerance_px) return {};
+    if (ml->z() < p_.min_range_mm || ml->z() > p_.max_range_mm) return {};
+    sp.point_mm = p_.triangulation == Triangulation::Eq4 ? *model_.triangulate_eq4(s) : *ml;
+    out.push_back(sp);
+  }
+  for (int s = 0; s < 3; ++s) {
+    const double d = (out[static_cast<std::size_t>(kSideEnds[s][0])].point_mm -
+                      out[static_cast<std::size_t>(kSideEnds[s][1])].point_mm).norm();
+    if (!side_ok(d, sides_[static_cast<std::size_t>(s)])) return {};
+  }
+  const Vec3 G = (out[0].point_mm + out[1].point_mm + out[2].point_mm) / 3;
+  if ((out[1].point_mm - G).cross(out[0].point_mm - G).dot(G) <= 0) return {};
+  return out;
+}
+
 void Pairer::label_partial(std::vector<SourcePair>& pairs, const std::vector<SourcePair>& previous) const {
   // A partial view has no geometry to tell the labels apart; the previous frame does, when it is close.
   if (previous.empty()) return;

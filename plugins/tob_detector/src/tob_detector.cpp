@@ -60,10 +60,25 @@ bool TobDetector::try_tracking(const cv::Mat& image, Detection& out) {
                          b.bbox_w + 2 * m, b.bbox_h + 2 * m);
   }
   seg_.segment_windows(image, windows, scratch_, &stats_);
-  PairingResult pr = pairer_.pair(scratch_, previous_);
-  if (pr.pairs.size() != 3) return false;
+  // Each predicted blob takes the nearest blob found; with six distinct matches the labels are known
+  // and only three pairs need checking. Anything else goes through the general pairing.
+  std::array<int, 6> idx{};
+  bool distinct = scratch_.size() == 6;
+  for (std::size_t k = 0; k < 6 && distinct; ++k) {
+    const Vec2 predicted = last_[k].centre_px + motion_px_[k];
+    double best = 1e18;
+    for (std::size_t b = 0; b < scratch_.size(); ++b) {
+      const double d = (scratch_[b].centre_px - predicted).squaredNorm();
+      if (d < best) best = d, idx[k] = static_cast<int>(b);
+    }
+    for (std::size_t j = 0; j < k; ++j) distinct = distinct && idx[j] != idx[k];
+  }
+  std::vector<SourcePair> pairs;
+  if (distinct) pairs = pairer_.check_labelled(scratch_, idx);
+  if (pairs.size() != 3) pairs = pairer_.pair(scratch_, previous_).pairs;
+  if (pairs.size() != 3) return false;
   out.blobs = scratch_;
-  out.pairs = std::move(pr.pairs);
+  out.pairs = std::move(pairs);
   out.used_tracking = true;
   return true;
 }

@@ -27,6 +27,10 @@ class Pairer {
   /// ties of symmetric layouts.
   PairingResult pair(const std::vector<Blob>& blobs, const std::vector<SourcePair>& previous) const;
 
+  /// Tracking shortcut: blob indices already labelled (right A, B, C, left A, B, C) by the prediction.
+  /// Checks them as pair() would (scan line, range, sides, chirality); empty when they do not hold.
+  std::vector<SourcePair> check_labelled(const std::vector<Blob>& blobs, const std::array<int, 6>& idx) const;
+
   const PsvsModel& model() const { return model_; }
 
  private:
