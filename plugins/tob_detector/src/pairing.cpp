@@ -22,48 +22,65 @@ bool Pairer::side_ok(double measured, double expected) const {
   return std::abs(measured - expected) <= p_.side_tolerance_mm + p_.side_tolerance_rel * expected;
 }
 
+std::optional<Pairer::Candidate> Pairer::test_pair(const std::vector<Blob>& blobs, int r, int l, const Vec2& ur,
+                                                  const Vec2& ul) const {
+  const auto& mp = model_.params();
+  const double disp = (ul.x() - mp.u0L) - (ur.x() - mp.u0R);
+  if (disp < min_disp_px_ || disp > max_disp_px_) return std::nullopt;
+  if (std::abs((ul.y() - mp.v0L) - (ur.y() - mp.v0R)) > 4 * p_.row_tolerance_px + 2) return std::nullopt;
+  const StereoPoint s{ur, ul};
+  const auto ml = model_.triangulate_ml(s);
+  if (!ml) return std::nullopt;
+  const double res = model_.reprojection_error_px(*ml, s);
+  if (res > p_.row_tolerance_px) return std::nullopt;
+  if (ml->z() < p_.min_range_mm || ml->z() > p_.max_range_mm) return std::nullopt;
+  // Both views of one source have about the same size, and not much less than a disc of the
+  // layout's diameter at that depth: this keeps small specks out of the pairs.
+  const double ar = blobs[static_cast<std::size_t>(r)].area_px, al = blobs[static_cast<std::size_t>(l)].area_px;
+  if (std::max(ar, al) > 3.0 * std::min(ar, al)) return std::nullopt;
+  const double d_px = mp.au * layout_.source_diameter_mm / (ml->z() + mp.b_mm / 2);
+  const double min_area = 0.2 * 0.785 * d_px * d_px * std::cos(deg2rad(p_.max_tilt_deg));
+  if (std::min(ar, al) < min_area) return std::nullopt;
+  const Vec3 p = p_.triangulation == Triangulation::Eq4 ? *model_.triangulate_eq4(s) : *ml;
+  return Candidate{r, l, ur, ul, p, res};
+}
+
+std::optional<double> Pairer::layout_cost(const Vec3 (&P)[3]) const {
+  double cost = 0;
+  for (int s = 0; s < 3; ++s) {
+    const double d = (P[kSideEnds[s][0]] - P[kSideEnds[s][1]]).norm();
+    if (!side_ok(d, sides_[static_cast<std::size_t>(s)])) return std::nullopt;
+    cost += (d - sides_[static_cast<std::size_t>(s)]) * (d - sides_[static_cast<std::size_t>(s)]);
+  }
+  // Chirality (PSVS_MODEL.md): w = Rb x Ra points away from the camera.
+  const Vec3 G = (P[0] + P[1] + P[2]) / 3;
+  if ((P[1] - G).cross(P[0] - G).dot(G) <= 0) return std::nullopt;
+  return cost;
+}
+
 std::vector<Pairer::Candidate> Pairer::candidates(const std::vector<Blob>& blobs) const {
   std::vector<Candidate> out;
-  const auto& mp = model_.params();
   std::vector<Vec2> und(blobs.size());
   for (std::size_t i = 0; i < blobs.size(); ++i) und[i] = model_.undistort(blobs[i].centre_px);
   for (std::size_t r = 0; r < blobs.size(); ++r)
-    for (std::size_t l = 0; l < blobs.size(); ++l) {
-      if (r == l) continue;
-      const double disp = (und[l].x() - mp.u0L) - (und[r].x() - mp.u0R);
-      if (disp < min_disp_px_ || disp > max_disp_px_) continue;
-      if (std::abs((und[l].y() - mp.v0L) - (und[r].y() - mp.v0R)) > 4 * p_.row_tolerance_px + 2) continue;
-      const StereoPoint s{und[r], und[l]};
-      const auto ml = model_.triangulate_ml(s);
-      if (!ml) continue;
-      const double res = model_.reprojection_error_px(*ml, s);
-      if (res > p_.row_tolerance_px) continue;
-      if (ml->z() < p_.min_range_mm || ml->z() > p_.max_range_mm) continue;
-      // Both views of one source have about the same size, and not much less than a disc of the
-      // layout's diameter at that depth: this keeps small specks out of the pairs.
-      const double ar = blobs[r].area_px, al = blobs[l].area_px;
-      if (std::max(ar, al) > 3.0 * std::min(ar, al)) continue;
-      const double d_px = mp.au * layout_.source_diameter_mm / (ml->z() + mp.b_mm / 2);
-      const double min_area = 0.2 * 0.785 * d_px * d_px * std::cos(deg2rad(p_.max_tilt_deg));
-      if (std::min(ar, al) < min_area) continue;
-      Vec3 p = *ml;
-      if (p_.triangulation == Triangulation::Eq4) p = *model_.triangulate_eq4(s);
-      out.push_back({int(r), int(l), und[r], und[l], p, res});
-    }
+    for (std::size_t l = 0; l < blobs.size(); ++l)
+      if (r != l)
+        if (auto c = test_pair(blobs, int(r), int(l), und[r], und[l])) out.push_back(*c);
   return out;
+}
+
+SourcePair Pairer::to_pair(const Candidate& c, SourceLabel label) {
+  SourcePair sp;
+  sp.label = label;
+  sp.right_blob = c.right, sp.left_blob = c.left;
+  sp.right_px = c.r_px, sp.left_px = c.l_px;
+  sp.point_mm = c.p_mm;
+  return sp;
 }
 
 PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<SourcePair>& previous) const {
   PairingResult res;
   const auto cand = candidates(blobs);
-  auto make_pair = [&](const Candidate& c, SourceLabel label) {
-    SourcePair sp;
-    sp.label = label;
-    sp.right_blob = c.right, sp.left_blob = c.left;
-    sp.right_px = c.r_px, sp.left_px = c.l_px;
-    sp.point_mm = c.p_mm;
-    return sp;
-  };
   auto disjoint = [](const Candidate& a, const Candidate& b) {
     return a.right != b.right && a.right != b.left && a.left != b.right && a.left != b.left;
   };
@@ -71,7 +88,6 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
   // Three sources: every triple of disjoint candidates, every labelling; keep the best consistent one.
   double best = std::numeric_limits<double>::infinity();
   std::array<int, 3> best_idx{-1, -1, -1};  // candidate index for label A, B, C
-  int consistent = 0;
   const std::size_t n = cand.size();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
@@ -82,19 +98,9 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
         std::sort(perm.begin(), perm.end());
         do {
           const Vec3 P[3] = {cand[perm[0]].p_mm, cand[perm[1]].p_mm, cand[perm[2]].p_mm};
-          bool ok = true;
-          double cost = 0;
-          for (int s = 0; s < 3; ++s) {
-            const double d = (P[kSideEnds[s][0]] - P[kSideEnds[s][1]]).norm();
-            ok = ok && side_ok(d, sides_[s]);
-            cost += (d - sides_[s]) * (d - sides_[s]);
-          }
-          if (!ok) continue;
-          // Chirality (PSVS_MODEL.md): w = Rb x Ra points away from the camera.
-          const Vec3 G = (P[0] + P[1] + P[2]) / 3;
-          if ((P[1] - G).cross(P[0] - G).dot(G) <= 0) continue;
-          ++consistent;
-          double score = cost;
+          const auto cost = layout_cost(P);
+          if (!cost) continue;
+          double score = *cost;
           for (int s = 0; s < 3; ++s) score += 0.01 * cand[perm[s]].residual_px;
           // Symmetric layouts: prefer the labelling that moved least since the last frame.
           if (previous.size() == 3)
@@ -104,7 +110,7 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
       }
     }
   if (best_idx[0] >= 0) {
-    for (int s = 0; s < 3; ++s) res.pairs.push_back(make_pair(cand[best_idx[s]], static_cast<SourceLabel>(s)));
+    for (int s = 0; s < 3; ++s) res.pairs.push_back(to_pair(cand[best_idx[s]], static_cast<SourceLabel>(s)));
     return res;
   }
 
@@ -122,8 +128,8 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
         }
     }
   if (b0 >= 0) {
-    res.pairs.push_back(make_pair(cand[b0], SourceLabel::Unknown));
-    res.pairs.push_back(make_pair(cand[b1], SourceLabel::Unknown));
+    res.pairs.push_back(to_pair(cand[b0], SourceLabel::Unknown));
+    res.pairs.push_back(to_pair(cand[b1], SourceLabel::Unknown));
     label_partial(res.pairs, previous);
     res.error = "only two sources found";
     return res;
@@ -131,7 +137,7 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
   // One source: only when it is the only pair there is; among several inconsistent pairs any choice
   // would be a guess.
   if (n == 1) {
-    res.pairs.push_back(make_pair(cand[0], SourceLabel::Unknown));
+    res.pairs.push_back(to_pair(cand[0], SourceLabel::Unknown));
     label_partial(res.pairs, previous);
     res.error = "only one source found";
     return res;
@@ -146,26 +152,16 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
 
 std::vector<SourcePair> Pairer::check_labelled(const std::vector<Blob>& blobs, const std::array<int, 6>& idx) const {
   std::vector<SourcePair> out;
+  Vec3 P[3];
   for (int k = 0; k < 3; ++k) {
-    SourcePair sp;
-    sp.label = static_cast<SourceLabel>(k);
-    sp.right_blob = idx[static_cast<std::size_t>(k)], sp.left_blob = idx[static_cast<std::size_t>(k + 3)];
-    sp.right_px = model_.undistort(blobs[static_cast<std::size_t>(sp.right_blob)].centre_px);
-    sp.left_px = model_.undistort(blobs[static_cast<std::size_t>(sp.left_blob)].centre_px);
-    const StereoPoint s{sp.right_px, sp.left_px};
-    const auto ml = model_.triangulate_ml(s);
-    if (!ml || model_.reprojection_error_px(*ml, s) > p_.row_tolerance_px) return {};
-    if (ml->z() < p_.min_range_mm || ml->z() > p_.max_range_mm) return {};
-    sp.point_mm = p_.triangulation == Triangulation::Eq4 ? *model_.triangulate_eq4(s) : *ml;
-    out.push_back(sp);
+    const int r = idx[static_cast<std::size_t>(k)], l = idx[static_cast<std::size_t>(k + 3)];
+    const auto c = test_pair(blobs, r, l, model_.undistort(blobs[static_cast<std::size_t>(r)].centre_px),
+                             model_.undistort(blobs[static_cast<std::size_t>(l)].centre_px));
+    if (!c) return {};
+    out.push_back(to_pair(*c, static_cast<SourceLabel>(k)));
+    P[k] = c->p_mm;
   }
-  for (int s = 0; s < 3; ++s) {
-    const double d = (out[static_cast<std::size_t>(kSideEnds[s][0])].point_mm -
-                      out[static_cast<std::size_t>(kSideEnds[s][1])].point_mm).norm();
-    if (!side_ok(d, sides_[static_cast<std::size_t>(s)])) return {};
-  }
-  const Vec3 G = (out[0].point_mm + out[1].point_mm + out[2].point_mm) / 3;
-  if ((out[1].point_mm - G).cross(out[0].point_mm - G).dot(G) <= 0) return {};
+  if (!layout_cost(P)) return {};
   return out;
 }
 

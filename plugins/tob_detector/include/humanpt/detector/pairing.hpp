@@ -9,6 +9,7 @@
 #include <humanpt/psvs/psvs_model.hpp>
 #include <humanpt/tob_layout.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,12 @@ class Pairer {
     double residual_px;
   };
   std::vector<Candidate> candidates(const std::vector<Blob>& blobs) const;
+  /// One right/left assignment: scan line, disparity and depth range, blob sizes. nullopt when it fails.
+  std::optional<Candidate> test_pair(const std::vector<Blob>& blobs, int r, int l, const Vec2& ur, const Vec2& ul) const;
+  /// Squared side-length error of points labelled A, B, C, or nullopt when a side is out of tolerance
+  /// or the chirality is wrong.
+  std::optional<double> layout_cost(const Vec3 (&P)[3]) const;
+  static SourcePair to_pair(const Candidate& c, SourceLabel label);
   bool side_ok(double measured, double expected) const;
   void label_partial(std::vector<SourcePair>& pairs, const std::vector<SourcePair>& previous) const;
 
