@@ -20,8 +20,7 @@ Segmenter::Segmenter(const DetectorParams& params, int cross_px, cv::Mat mask)
     : p_(params), cross_(cross_px), mask_(std::move(mask)) {
   const int w = 2 * p_.max_blob_px + 1;
   visited_.assign(static_cast<std::size_t>(w) * w, 0);
-  stack_.reserve(static_cast<std::size_t>(w) * w);
-  pixels_.reserve(static_cast<std::size_t>(w) * w);
+  runs_.reserve(static_cast<std::size_t>(w) * 4);
 }
 
 inline int Segmenter::thr_at(int x, int y) const {
@@ -167,53 +166,61 @@ void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob
 
 bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, SegmentationStats* st) {
   if (st) ++st->candidates;
+  // Row-run flood fill (8-connected) inside a window of 2M+1 px around the hit: each pixel is tested
+  // about once, and no per-pixel division is needed to walk the window.
   const int M = p_.max_blob_px, W = 2 * M + 1;
   const int wx = x0 - M, wy = y0 - M;  // window origin (may lie outside the image)
-  auto idx = [&](int x, int y) { return (y - wy) * W + (x - wx); };
-  pixels_.clear();
-  stack_.clear();
-  stack_.push_back(idx(x0, y0));
-  visited_[static_cast<std::size_t>(idx(x0, y0))] = 1;
-  bool hits_window = false, hits_image = false;
-  int minx = x0, maxx = x0, miny = y0, maxy = y0;
-  while (!stack_.empty()) {
-    const int i = stack_.back();
-    stack_.pop_back();
-    pixels_.push_back(i);
-    const int x = wx + i % W, y = wy + i / W;
-    minx = std::min(minx, x), maxx = std::max(maxx, x), miny = std::min(miny, y), maxy = std::max(maxy, y);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = x + dx, ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= im.cols || ny >= im.rows) { hits_image = true; continue; }
-        if (nx <= wx || ny <= wy || nx >= wx + W - 1 || ny >= wy + W - 1) { hits_window = true; continue; }
-        const int j = idx(nx, ny);
-        if (visited_[static_cast<std::size_t>(j)] || !fg(im, nx, ny)) continue;
-        visited_[static_cast<std::size_t>(j)] = 1;
-        stack_.push_back(j);
-      }
+  const int xlo = std::max(wx + 1, 0), xhi = std::min(wx + W - 2, im.cols - 1);
+  const int ylo = std::max(wy + 1, 0), yhi = std::min(wy + W - 2, im.rows - 1);
+  auto vis = [&](int x, int y) -> std::uint8_t& { return visited_[static_cast<std::size_t>((y - wy) * W + (x - wx))]; };
+  runs_.clear();
+  // Extends a run from a foreground pixel, marks it, and records it.
+  auto add_run = [&](int x, int y) {
+    int a = x, b = x;
+    vis(x, y) = 1;
+    while (a - 1 >= xlo && !vis(a - 1, y) && fg(im, a - 1, y)) vis(--a, y) = 1;
+    while (b + 1 <= xhi && !vis(b + 1, y) && fg(im, b + 1, y)) vis(++b, y) = 1;
+    runs_.push_back({y, a, b});
+    return b;
+  };
+  add_run(x0, y0);
+  for (std::size_t r = 0; r < runs_.size(); ++r) {
+    const Run run = runs_[r];
+    for (int ny = run.y - 1; ny <= run.y + 1; ny += 2) {
+      if (ny < ylo || ny > yhi) continue;
+      for (int x = std::max(run.a - 1, xlo); x <= std::min(run.b + 1, xhi); ++x)
+        if (!vis(x, ny) && fg(im, x, ny)) x = add_run(x, ny);
+    }
   }
+  int minx = x0, maxx = x0, miny = y0, maxy = y0;
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (const Run& r : runs_) {
+    minx = std::min(minx, r.a), maxx = std::max(maxx, r.b), miny = std::min(miny, r.y), maxy = std::max(maxy, r.y);
+    const double len = r.b - r.a + 1, sum_x = 0.5 * (r.a + r.b) * len;
+    const double sum_xx = (double(r.b) * (r.b + 1) * (2 * r.b + 1) - double(r.a - 1) * r.a * (2 * r.a - 1)) / 6;
+    n += len, sx += sum_x, sy += r.y * len, sxx += sum_xx, syy += double(r.y) * r.y * len, sxy += r.y * sum_x;
+  }
+  // A blob pixel next to the window's edge may continue beyond it; one on the image border is cut.
+  const bool hits_window = minx <= wx + 1 || maxx >= wx + W - 2 || miny <= wy + 1 || maxy >= wy + W - 2;
+  const bool hits_image = minx == 0 || miny == 0 || maxx == im.cols - 1 || maxy == im.rows - 1;
   blob.bbox_x = minx, blob.bbox_y = miny, blob.bbox_w = maxx - minx + 1, blob.bbox_h = maxy - miny + 1;
-  blob.area_px = static_cast<double>(pixels_.size());
+  blob.area_px = n;
   taken_.emplace_back(minx, miny, blob.bbox_w, blob.bbox_h);
 
   // Cross seed: the centre pixel and both arms, all foreground of this blob.
   const int h = cross_ / 2;
-  auto in_blob = [&](int x, int y) {
-    return x > wx && y > wy && x < wx + W - 1 && y < wy + W - 1 && visited_[static_cast<std::size_t>(idx(x, y))];
-  };
+  auto in_blob = [&](int x, int y) { return x >= xlo && y >= ylo && x <= xhi && y <= yhi && vis(x, y); };
   bool seed = false;
-  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-  for (int i : pixels_) {
-    const int x = wx + i % W, y = wy + i / W;
-    sx += x, sy += y, sxx += double(x) * x, syy += double(y) * y, sxy += double(x) * y;
-    if (seed) continue;
-    bool ok = true;
-    for (int k = 1; k <= h && ok; ++k)
-      ok = in_blob(x - k, y) && in_blob(x + k, y) && in_blob(x, y - k) && in_blob(x, y + k);
-    seed = ok;
+  for (std::size_t r = 0; r < runs_.size() && !seed; ++r) {
+    const Run& run = runs_[r];
+    if (run.b - run.a + 1 < cross_) continue;  // the horizontal arm must fit in the run
+    for (int x = run.a + h; x <= run.b - h && !seed; ++x) {
+      bool ok = true;
+      for (int k = 1; k <= h && ok; ++k) ok = in_blob(x, run.y - k) && in_blob(x, run.y + k);
+      seed = ok;
+    }
   }
-  for (int i : pixels_) visited_[static_cast<std::size_t>(i)] = 0;
+  for (const Run& r : runs_) std::fill(&vis(r.a, r.y), &vis(r.a, r.y) + (r.b - r.a + 1), std::uint8_t{0});
 
   auto reject = [&](int SegmentationStats::*counter) {
     if (st) ++(st->*counter);
@@ -224,7 +231,6 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   if (!seed) return reject(&SegmentationStats::rejected_no_seed);
   // A blob cut by the image border has a biased centre: better no measurement than a wrong one.
   if (hits_image) return reject(&SegmentationStats::rejected_border);
-  const double n = blob.area_px;
   const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
   const double cxy = sxy / n - (sx / n) * (sy / n);
   const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
@@ -240,11 +246,10 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   sup_x_ = minx - m, sup_y_ = miny - m, sup_w_ = blob.bbox_w + 2 * m;
   const int sup_h = blob.bbox_h + 2 * m;
   support_.assign(static_cast<std::size_t>(sup_w_) * sup_h, 0);
-  for (int i : pixels_) {
-    const int x = wx + i % W - sup_x_, y = wy + i / W - sup_y_;
+  for (const Run& r : runs_)
     for (int dy = -m; dy <= m; ++dy)
-      std::fill_n(support_.begin() + (y + dy) * sup_w_ + (x - m), 2 * m + 1, std::uint8_t{1});
-  }
+      std::fill_n(support_.begin() + (r.y + dy - sup_y_) * sup_w_ + (r.a - m - sup_x_), r.b - r.a + 1 + 2 * m,
+                  std::uint8_t{1});
   return true;
 }
 

@@ -55,8 +55,8 @@ class Segmenter {
   std::vector<std::uint8_t> block_thr_;
   // Scratch buffers of the window propagation, reused across calls (no allocation per frame).
   std::vector<std::uint8_t> visited_;
-  std::vector<int> stack_;
-  std::vector<int> pixels_;
+  struct Run { int y, a, b; };  // foreground pixels a..b of row y
+  std::vector<Run> runs_;
   std::vector<cv::Rect> taken_;
   // Support mask of the last grown blob (blob dilated by the centroid margin), origin (sup_x_, sup_y_).
   std::vector<std::uint8_t> support_;
