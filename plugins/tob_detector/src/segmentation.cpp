@@ -268,9 +268,15 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   const double r_in2 = (rho + 0.5) * (rho + 0.5), r_out2 = (rho + 3) * (rho + 3);
   for (int y = y0; y <= y1; ++y) {
     const std::uint8_t* row = im.ptr<std::uint8_t>(y);
-    const double dy = y - c0.y();
-    for (int x = x0; x <= x1; ++x) {
-      const double dx = x - c0.x(), d2 = dx * dx + dy * dy;
+    const double dy = y - c0.y(), dy2 = dy * dy;
+    if (dy2 > r_out2) continue;
+    // Visit only the ring's span of this row (bounds widened by a pixel; the exact test stays below).
+    const double wo = std::sqrt(r_out2 - dy2), wi = dy2 < r_in2 ? std::sqrt(r_in2 - dy2) : -1.0;
+    const int xa = std::max(x0, int(std::floor(c0.x() - wo)) - 1), xb = std::min(x1, int(std::ceil(c0.x() + wo)) + 1);
+    const int skip_a = int(std::ceil(c0.x() - wi)) + 1, skip_b = int(std::floor(c0.x() + wi)) - 1;
+    for (int x = xa; x <= xb; ++x) {
+      if (x == skip_a && skip_a <= skip_b) x = skip_b + 1;
+      const double dx = x - c0.x(), d2 = dx * dx + dy2;
       if (d2 <= r_in2 || d2 > r_out2) continue;
       const int v = row[x] ^ flip;
       if (v > thr_at(x, y)) continue;  // another blob's pixel
@@ -286,22 +292,22 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   else plane(0) = thr_at(int(c0.x()), int(c0.y())) / 2.0;
 
   const int sup_h = static_cast<int>(support_.size()) / std::max(1, sup_w_);
-  auto in_support = [&](int x, int y) {
-    const int sx = x - sup_x_, sy = y - sup_y_;
-    return sx >= 0 && sy >= 0 && sx < sup_w_ && sy < sup_h && support_[static_cast<std::size_t>(sy * sup_w_ + sx)];
-  };
   Vec2 c = c0;
   double mass = 0;
   for (int it = 0; it < 2; ++it) {
     double sw = 0, swx = 0, swy = 0;
-    const int cx0 = std::max(0, int(std::floor(c.x() - rho))), cx1 = std::min(im.cols - 1, int(std::ceil(c.x() + rho)));
-    const int cy0 = std::max(0, int(std::floor(c.y() - rho))), cy1 = std::min(im.rows - 1, int(std::ceil(c.y() + rho)));
+    // The disc around the current centre, intersected with the support's box (inside the image).
+    const int cx0 = std::max({0, sup_x_, int(std::floor(c.x() - rho))});
+    const int cx1 = std::min({im.cols - 1, sup_x_ + sup_w_ - 1, int(std::ceil(c.x() + rho))});
+    const int cy0 = std::max({0, sup_y_, int(std::floor(c.y() - rho))});
+    const int cy1 = std::min({im.rows - 1, sup_y_ + sup_h - 1, int(std::ceil(c.y() + rho))});
     for (int y = cy0; y <= cy1; ++y) {
       const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+      const std::uint8_t* sup = support_.data() + static_cast<std::size_t>(y - sup_y_) * sup_w_ - sup_x_;
       const double dy = y - c.y(), py = plane(0) + plane(2) * (y - c0.y());
       for (int x = cx0; x <= cx1; ++x) {
         const double dx = x - c.x();
-        if (dx * dx + dy * dy > rho * rho || !in_support(x, y)) continue;
+        if (dx * dx + dy * dy > rho * rho || !sup[x]) continue;
         const double w = (row[x] ^ flip) - (py + plane(1) * (x - c0.x()));
         sw += w, swx += w * x, swy += w * y;
       }
