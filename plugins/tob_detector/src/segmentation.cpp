@@ -134,9 +134,10 @@ void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob
       const __m128i t1 = _mm_set1_epi8(static_cast<char>(thr_at(x, y) + 1));
       for (; x < seg_end; x += 16) {
         unsigned bits;
-        if (x + 16 <= seg_end) {
+        if (x + 16 <= im.cols) {  // the bytes exist; bits past seg_end are masked off
           __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x)), flip);
           bits = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, t1), v)));
+          if (seg_end - x < 16) bits &= (1u << (seg_end - x)) - 1;
           if (!bits) continue;
         } else {
           bits = 0;
@@ -173,23 +174,37 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   const int xlo = std::max(wx + 1, 0), xhi = std::min(wx + W - 2, im.cols - 1);
   const int ylo = std::max(wy + 1, 0), yhi = std::min(wy + W - 2, im.rows - 1);
   auto vis = [&](int x, int y) -> std::uint8_t& { return visited_[static_cast<std::size_t>((y - wy) * W + (x - wx))]; };
+  const int flip = p_.invert ? 255 : 0;
   runs_.clear();
-  // Extends a run from a foreground pixel, marks it, and records it.
-  auto add_run = [&](int x, int y) {
+  // Row pointers once per row; the per-pixel test is then a xor, a compare and a table lookup.
+  struct RowView {
+    const std::uint8_t* grey;
+    const std::uint8_t* mask;
+    std::uint8_t* seen;
+  };
+  auto row_view = [&](int y) {
+    return RowView{im.ptr<std::uint8_t>(y), mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y), &vis(wx, y) - wx};
+  };
+  auto is_fg = [&](const RowView& r, int x, int y) {
+    return (r.grey[x] ^ flip) > thr_at(x, y) && (!r.mask || r.mask[x]);
+  };
+  // Extends a run from a foreground pixel, marks it, and records it; returns its last pixel.
+  auto add_run = [&](const RowView& r, int x, int y) {
     int a = x, b = x;
-    vis(x, y) = 1;
-    while (a - 1 >= xlo && !vis(a - 1, y) && fg(im, a - 1, y)) vis(--a, y) = 1;
-    while (b + 1 <= xhi && !vis(b + 1, y) && fg(im, b + 1, y)) vis(++b, y) = 1;
+    r.seen[x] = 1;
+    while (a - 1 >= xlo && !r.seen[a - 1] && is_fg(r, a - 1, y)) r.seen[--a] = 1;
+    while (b + 1 <= xhi && !r.seen[b + 1] && is_fg(r, b + 1, y)) r.seen[++b] = 1;
     runs_.push_back({y, a, b});
     return b;
   };
-  add_run(x0, y0);
-  for (std::size_t r = 0; r < runs_.size(); ++r) {
-    const Run run = runs_[r];
+  add_run(row_view(y0), x0, y0);
+  for (std::size_t k = 0; k < runs_.size(); ++k) {
+    const Run run = runs_[k];
     for (int ny = run.y - 1; ny <= run.y + 1; ny += 2) {
       if (ny < ylo || ny > yhi) continue;
+      const RowView r = row_view(ny);
       for (int x = std::max(run.a - 1, xlo); x <= std::min(run.b + 1, xhi); ++x)
-        if (!vis(x, ny) && fg(im, x, ny)) x = add_run(x, ny);
+        if (!r.seen[x] && is_fg(r, x, ny)) x = add_run(r, x, ny);
     }
   }
   int minx = x0, maxx = x0, miny = y0, maxy = y0;
@@ -263,33 +278,46 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   const int R = static_cast<int>(std::ceil(rho + 3));
   const int x0 = std::max(0, int(c0.x()) - R), x1 = std::min(im.cols - 1, int(c0.x()) + R + 1);
   const int y0 = std::max(0, int(c0.y()) - R), y1 = std::min(im.rows - 1, int(c0.y()) + R + 1);
-  // Least-squares plane v = a + b dx + c dy over the ring, from scalar sums (no per-pixel matrices).
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sv = 0, svx = 0, svy = 0;
+  // Least-squares plane over the ring, from integer sums in coordinates about the nearest pixel (ix, iy):
+  // each row's ring spans come from one square root, and the per-pixel work is integer adds.
+  const int ix = static_cast<int>(std::lround(c0.x())), iy = static_cast<int>(std::lround(c0.y()));
+  long n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sv = 0, svx = 0, svy = 0;
   const double r_in2 = (rho + 0.5) * (rho + 0.5), r_out2 = (rho + 3) * (rho + 3);
   for (int y = y0; y <= y1; ++y) {
-    const std::uint8_t* row = im.ptr<std::uint8_t>(y);
     const double dy = y - c0.y(), dy2 = dy * dy;
     if (dy2 > r_out2) continue;
-    // Visit only the ring's span of this row (bounds widened by a pixel; the exact test stays below).
-    const double wo = std::sqrt(r_out2 - dy2), wi = dy2 < r_in2 ? std::sqrt(r_in2 - dy2) : -1.0;
-    const int xa = std::max(x0, int(std::floor(c0.x() - wo)) - 1), xb = std::min(x1, int(std::ceil(c0.x() + wo)) + 1);
-    const int skip_a = int(std::ceil(c0.x() - wi)) + 1, skip_b = int(std::floor(c0.x() + wi)) - 1;
+    // Ring pixels of this row: r_in2 < (x - cx)^2 + dy^2 <= r_out2.
+    const double wo = std::sqrt(r_out2 - dy2);
+    const int xa = std::max(x0, int(std::ceil(c0.x() - wo))), xb = std::min(x1, int(std::floor(c0.x() + wo)));
+    int ia = xb + 1, ib = xb;  // excluded inner span (empty when the row misses the inner disc)
+    if (dy2 < r_in2) {
+      const double wi = std::sqrt(r_in2 - dy2);
+      ia = int(std::ceil(c0.x() - wi)), ib = int(std::floor(c0.x() + wi));
+    }
+    const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+    long rn = 0, rx = 0, rxx = 0, rv = 0, rvx = 0;
     for (int x = xa; x <= xb; ++x) {
-      if (x == skip_a && skip_a <= skip_b) x = skip_b + 1;
-      const double dx = x - c0.x(), d2 = dx * dx + dy2;
-      if (d2 <= r_in2 || d2 > r_out2) continue;
+      if (x == ia) x = ib + 1;
+      if (x > xb) break;
       const int v = row[x] ^ flip;
       if (v > thr_at(x, y)) continue;  // another blob's pixel
-      n += 1, sx += dx, sy += dy, sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
-      sv += v, svx += v * dx, svy += v * dy;
+      const long xi = x - ix;
+      rn += 1, rx += xi, rxx += xi * xi, rv += v, rvx += v * xi;
     }
+    const long yi = y - iy;
+    n += rn, sx += rx, sxx += rxx, sv += rv, svx += rvx;
+    sy += yi * rn, syy += yi * yi * rn, sxy += yi * rx, svy += yi * rv;
   }
   Eigen::Matrix3d A;
-  A << n, sx, sy, sx, sxx, sxy, sy, sxy, syy;
-  const Eigen::Vector3d rhs(sv, svx, svy);
-  Eigen::Vector3d plane(0, 0, 0);
-  if (A(0, 0) >= 8) plane = A.ldlt().solve(rhs);
-  else plane(0) = thr_at(int(c0.x()), int(c0.y())) / 2.0;
+  A << double(n), double(sx), double(sy), double(sx), double(sxx), double(sxy), double(sy), double(sxy), double(syy);
+  const Eigen::Vector3d rhs{static_cast<double>(sv), static_cast<double>(svx), static_cast<double>(svy)};
+  Eigen::Vector3d plane(0, 0, 0);  // value at c0, slope along x, slope along y
+  if (n >= 8) {
+    const Eigen::Vector3d q = A.ldlt().solve(rhs);  // about (ix, iy)
+    plane << q(0) + q(1) * (c0.x() - ix) + q(2) * (c0.y() - iy), q(1), q(2);
+  } else {
+    plane(0) = thr_at(int(c0.x()), int(c0.y())) / 2.0;
+  }
 
   const int sup_h = static_cast<int>(support_.size()) / std::max(1, sup_w_);
   Vec2 c = c0;
@@ -302,21 +330,33 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
     const int cy0 = std::max({0, sup_y_, int(std::floor(c.y() - rho))});
     const int cy1 = std::min({im.rows - 1, sup_y_ + sup_h - 1, int(std::ceil(c.y() + rho))});
     for (int y = cy0; y <= cy1; ++y) {
+      const double dy = y - c.y(), half2 = rho * rho - dy * dy;
+      if (half2 < 0) continue;
+      // This row's span of the disc; integer sums inside it, the plane added analytically per row.
+      const double half = std::sqrt(half2);
+      const int xa = std::max(cx0, int(std::ceil(c.x() - half))), xb = std::min(cx1, int(std::floor(c.x() + half)));
       const std::uint8_t* row = im.ptr<std::uint8_t>(y);
       const std::uint8_t* sup = support_.data() + static_cast<std::size_t>(y - sup_y_) * sup_w_ - sup_x_;
-      const double dy = y - c.y(), py = plane(0) + plane(2) * (y - c0.y());
-      for (int x = cx0; x <= cx1; ++x) {
-        const double dx = x - c.x();
-        if (dx * dx + dy * dy > rho * rho || !sup[x]) continue;
-        const double w = (row[x] ^ flip) - (py + plane(1) * (x - c0.x()));
-        sw += w, swx += w * x, swy += w * y;
+      long cnt = 0, sx = 0, sxx = 0, sv = 0, svx = 0;
+      for (int x = xa; x <= xb; ++x) {
+        if (!sup[x]) continue;
+        const int v = row[x] ^ flip;
+        cnt += 1, sx += x, sxx += long(x) * x, sv += v, svx += long(v) * x;
       }
+      if (!cnt) continue;
+      const double py = plane(0) + plane(2) * (y - c0.y()) - plane(1) * c0.x();  // plane = py + b x
+      const double w_sum = sv - (py * cnt + plane(1) * sx);
+      sw += w_sum;
+      swx += svx - (py * sx + plane(1) * sxx);
+      swy += w_sum * y;
     }
     if (sw <= 0) break;
     const Vec2 next(swx / sw, swy / sw);
     mass = sw;
     if ((next - c).norm() > rho) break;  // should not happen; keep the binary centre
+    const bool settled = (next - c).norm() < 0.05;  // a window this close to symmetric changes nothing
     c = next;
+    if (settled) break;
   }
   b.centre_px = c;
   b.mass = mass;
