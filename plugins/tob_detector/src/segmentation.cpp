@@ -6,6 +6,17 @@
 #include <cmath>
 
 namespace humanpt {
+namespace {
+// floor/ceil to int without a libm call (baseline x86-64 has no SSE4.1 rounding instruction).
+inline int ifloor(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i);
+}
+inline int iceil(double v) {
+  const int i = static_cast<int>(v);
+  return i + (v > i);
+}
+}  // namespace
 
 int automatic_cross_px(double au_px, double source_diameter_mm, double max_range_mm, double b_mm,
                        double max_tilt_deg) {
@@ -132,11 +143,21 @@ void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob
       // One threshold per block segment, so the inner loop is a branch-free 16-byte compare.
       const int seg_end = std::min(x_end, ((x >> block_shift_) + 1) << block_shift_);
       const __m128i t1 = _mm_set1_epi8(static_cast<char>(thr_at(x, y) + 1));
+      auto any_fg = [&](int at) {  // 16 pixels from `at`: foreground bits
+        const __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + at)), flip);
+        return _mm_cmpeq_epi8(_mm_max_epu8(v, t1), v);
+      };
       for (; x < seg_end; x += 16) {
+        // Most of a frame is background: test 64 pixels with one branch and skip them together.
+        while (x + 64 <= seg_end) {
+          const __m128i m = _mm_or_si128(_mm_or_si128(any_fg(x), any_fg(x + 16)), _mm_or_si128(any_fg(x + 32), any_fg(x + 48)));
+          if (_mm_movemask_epi8(m)) break;
+          x += 64;
+        }
+        if (x >= seg_end) break;
         unsigned bits;
         if (x + 16 <= im.cols) {  // the bytes exist; bits past seg_end are masked off
-          __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x)), flip);
-          bits = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, t1), v)));
+          bits = static_cast<unsigned>(_mm_movemask_epi8(any_fg(x)));
           if (seg_end - x < 16) bits &= (1u << (seg_end - x)) - 1;
           if (!bits) continue;
         } else {
@@ -288,11 +309,11 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
     if (dy2 > r_out2) continue;
     // Ring pixels of this row: r_in2 < (x - cx)^2 + dy^2 <= r_out2.
     const double wo = std::sqrt(r_out2 - dy2);
-    const int xa = std::max(x0, int(std::ceil(c0.x() - wo))), xb = std::min(x1, int(std::floor(c0.x() + wo)));
+    const int xa = std::max(x0, iceil(c0.x() - wo)), xb = std::min(x1, ifloor(c0.x() + wo));
     int ia = xb + 1, ib = xb;  // excluded inner span (empty when the row misses the inner disc)
     if (dy2 < r_in2) {
       const double wi = std::sqrt(r_in2 - dy2);
-      ia = int(std::ceil(c0.x() - wi)), ib = int(std::floor(c0.x() + wi));
+      ia = iceil(c0.x() - wi), ib = ifloor(c0.x() + wi);
     }
     const std::uint8_t* row = im.ptr<std::uint8_t>(y);
     long rn = 0, rx = 0, rxx = 0, rv = 0, rvx = 0;
@@ -334,7 +355,7 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
       if (half2 < 0) continue;
       // This row's span of the disc; integer sums inside it, the plane added analytically per row.
       const double half = std::sqrt(half2);
-      const int xa = std::max(cx0, int(std::ceil(c.x() - half))), xb = std::min(cx1, int(std::floor(c.x() + half)));
+      const int xa = std::max(cx0, iceil(c.x() - half)), xb = std::min(cx1, ifloor(c.x() + half));
       const std::uint8_t* row = im.ptr<std::uint8_t>(y);
       const std::uint8_t* sup = support_.data() + static_cast<std::size_t>(y - sup_y_) * sup_w_ - sup_x_;
       long cnt = 0, sx = 0, sxx = 0, sv = 0, svx = 0;
