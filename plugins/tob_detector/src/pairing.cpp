@@ -152,6 +152,7 @@ PairingResult Pairer::pair(const std::vector<Blob>& blobs, const std::vector<Sou
 
 std::vector<SourcePair> Pairer::check_labelled(const std::vector<Blob>& blobs, const std::array<int, 6>& idx) const {
   std::vector<SourcePair> out;
+  out.reserve(3);
   Vec3 P[3];
   for (int k = 0; k < 3; ++k) {
     const int r = idx[static_cast<std::size_t>(k)], l = idx[static_cast<std::size_t>(k + 3)];

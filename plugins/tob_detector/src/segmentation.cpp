@@ -202,19 +202,21 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
     const std::uint8_t* grey;
     const std::uint8_t* mask;
     std::uint8_t* seen;
+    const std::uint8_t* thr;
   };
   auto row_view = [&](int y) {
-    return RowView{im.ptr<std::uint8_t>(y), mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y), &vis(wx, y) - wx};
+    return RowView{im.ptr<std::uint8_t>(y), mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y), &vis(wx, y) - wx,
+                   block_thr_.data() + static_cast<std::size_t>((y >> block_shift_) * blocks_x_)};
   };
-  auto is_fg = [&](const RowView& r, int x, int y) {
-    return (r.grey[x] ^ flip) > thr_at(x, y) && (!r.mask || r.mask[x]);
+  auto is_fg = [&](const RowView& r, int x) {
+    return (r.grey[x] ^ flip) > r.thr[x >> block_shift_] && (!r.mask || r.mask[x]);
   };
   // Extends a run from a foreground pixel, marks it, and records it; returns its last pixel.
   auto add_run = [&](const RowView& r, int x, int y) {
     int a = x, b = x;
     r.seen[x] = 1;
-    while (a - 1 >= xlo && !r.seen[a - 1] && is_fg(r, a - 1, y)) r.seen[--a] = 1;
-    while (b + 1 <= xhi && !r.seen[b + 1] && is_fg(r, b + 1, y)) r.seen[++b] = 1;
+    while (a - 1 >= xlo && !r.seen[a - 1] && is_fg(r, a - 1)) r.seen[--a] = 1;
+    while (b + 1 <= xhi && !r.seen[b + 1] && is_fg(r, b + 1)) r.seen[++b] = 1;
     runs_.push_back({y, a, b});
     return b;
   };
@@ -225,7 +227,7 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
       if (ny < ylo || ny > yhi) continue;
       const RowView r = row_view(ny);
       for (int x = std::max(run.a - 1, xlo); x <= std::min(run.b + 1, xhi); ++x)
-        if (!r.seen[x] && is_fg(r, x, ny)) x = add_run(r, x, ny);
+        if (!r.seen[x] && is_fg(r, x)) x = add_run(r, x, ny);
     }
   }
   int minx = x0, maxx = x0, miny = y0, maxy = y0;
@@ -316,12 +318,13 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
       ia = iceil(c0.x() - wi), ib = ifloor(c0.x() + wi);
     }
     const std::uint8_t* row = im.ptr<std::uint8_t>(y);
+    const std::uint8_t* trow = block_thr_.data() + static_cast<std::size_t>((y >> block_shift_) * blocks_x_);
     long rn = 0, rx = 0, rxx = 0, rv = 0, rvx = 0;
     for (int x = xa; x <= xb; ++x) {
       if (x == ia) x = ib + 1;
       if (x > xb) break;
       const int v = row[x] ^ flip;
-      if (v > thr_at(x, y)) continue;  // another blob's pixel
+      if (v > trow[x >> block_shift_]) continue;  // another blob's pixel
       const long xi = x - ix;
       rn += 1, rx += xi, rxx += xi * xi, rv += v, rvx += v * xi;
     }

@@ -50,8 +50,8 @@ void TobDetector::reset_tracking() {
 }
 
 bool TobDetector::try_tracking(const cv::Mat& image, Detection& out) {
-  std::vector<cv::Rect> windows;
-  windows.reserve(6);
+  std::vector<cv::Rect>& windows = windows_;
+  windows.clear();
   for (int i = 0; i < 6; ++i) {
     const Blob& b = last_[static_cast<std::size_t>(i)];
     const Vec2& mv = motion_px_[static_cast<std::size_t>(i)];

@@ -31,6 +31,7 @@ class TobDetector final : public FeatureDetector {
   Pairer pairer_;
   SegmentationStats stats_;
   std::vector<Blob> scratch_;
+  std::vector<cv::Rect> windows_;  // tracking windows, reused
   // Tracking state: last complete detection's blobs (right A,B,C then left A,B,C) and their motion.
   bool have_track_ = false;
   std::array<Blob, 6> last_{};
