@@ -6,8 +6,10 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace humanpt {
 
@@ -18,6 +20,8 @@ class NonCopyable {
   NonCopyable& operator=(const NonCopyable&) = delete;
   virtual ~NonCopyable() = default;
 };
+
+class SimulatedScene;
 
 /// One complex image: 8-bit grey, CV_8UC1, of the configured size.
 struct Frame {
@@ -35,6 +39,8 @@ class ImageSource : public NonCopyable {
   /// Next frame. On Error, last_error() says why (file, reason); the frame is left untouched.
   virtual GrabStatus grab(Frame& frame) = 0;
   virtual std::string last_error() const = 0;
+  /// Non-null for simulated sources (their capability interface); real cameras return nullptr.
+  virtual SimulatedScene* simulated_scene() { return nullptr; }
 };
 
 /// Role 2: finds the six blobs, pairs them and triangulates the three sources (camera frame).
@@ -51,29 +57,64 @@ class PoseEstimator : public NonCopyable {
   virtual PoseResult estimate(const Detection& detection) = 0;
 };
 
-/// Flange velocity screw, in the flange frame F: mm/s and rad/s.
+/// Flange velocity screw, expressed in the flange frame F: mm/s and rad/s.
 struct FlangeTwist {
   Vec3 v_mm_s{0, 0, 0};
   Vec3 w_rad_s{0, 0, 0};
 };
 
+/// What the robot reports once per control period.
 struct RobotState {
-  Pose wTf = Pose::Identity();  ///< ^W T_F
-  double stamp_s = 0;
+  Pose wTf = Pose::Identity();  ///< ^W T_F, mm
+  double stamp_s = 0;           ///< robot time of this state
+  std::vector<double> q_rad;    ///< joint angles, when the robot reports them
+  std::uint32_t flags = 0;      ///< RobotFlag bits
+};
+
+enum RobotFlag : std::uint32_t {
+  kNearJointLimit = 1u << 0,   ///< a joint is within its warning margin of a limit
+  kNearSingularity = 1u << 1,  ///< the damped least squares is damping (small manipulability)
+  kSpeedClamped = 1u << 2,     ///< the last command exceeded a limit and was scaled down
 };
 
 enum class RobotStatus { Ok, Warning, Fault };
 
-/// Role 4 (first draft; the simulator step completes it): a robot that takes flange velocity commands.
+/// Role 4: a robot that takes one flange velocity command per control period (the ALTER cycle).
+/// Lifecycle: start() -> { read(); command(); } per period -> stop(). Inside the loop nothing throws.
 class RobotInterface : public NonCopyable {
  public:
   virtual RobotStatus start() = 0;
+  /// The state at the start of the current period.
   virtual RobotStatus read(RobotState& state) = 0;
-  /// Applies one control period of the twist; the implementation clamps it to its own limits.
+  /// Holds the twist for one control period, then returns (a simulator advances its time by one
+  /// period). The implementation clamps to its own speed limits, whatever it is given.
   virtual RobotStatus command(const FlangeTwist& fV) = 0;
+  /// Brings the robot to rest. Safe to call more than once.
   virtual void stop() = 0;
   virtual double period_s() const = 0;
   virtual std::string last_error() const = 0;
+};
+
+/// Ground truth a simulated image source knows about the frame it just produced.
+struct SceneTruth {
+  bool valid = false;
+  double t_s = 0;
+  Pose wTg = Pose::Identity();      ///< the TOB
+  Pose wTp = Pose::Identity();      ///< the driver tip frame (= wTg when no tip is configured)
+  std::array<bool, 3> visible{};    ///< source A, B, C lit and in view of both virtual cameras
+};
+
+/// Capability of a simulated image source (probed with ImageSource::simulated_scene()): the host tells
+/// it where the camera is before each grab and reads back the truth after it.
+class SimulatedScene {
+ public:
+  virtual void set_camera(const Pose& wTc, double t_s) = 0;
+  virtual SceneTruth truth() const = 0;
+  /// The simulated operator has finished the path.
+  virtual bool finished() const = 0;
+
+ protected:
+  ~SimulatedScene() = default;
 };
 
 }  // namespace humanpt
