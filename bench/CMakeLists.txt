@@ -3,7 +3,7 @@ add_executable(bench_accuracy accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE humanpt_detector humanpt_pose humanpt_scenes CLI11::CLI11)
 
 find_package(benchmark REQUIRED)
-find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_blob)
+
 add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE humanpt_detector humanpt_pose humanpt_scenes benchmark::benchmark
   opencv_imgproc ${VISP_LIBRARIES})

@@ -9,6 +9,12 @@ target_include_directories(humanpt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(humanpt_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core PRIVATE ${CMAKE_DL_LIBS})
 install(TARGETS humanpt_core LIBRARY DESTINATION lib)
 
+# The servo law (ViSP vpServo), kept out of humanpt_core so that plugins do not pull ViSP in.
+add_library(humanpt_servo SHARED src/servo.cpp)
+target_link_libraries(humanpt_servo PUBLIC humanpt_core PRIVATE ${VISP_LIBRARIES})
+target_include_directories(humanpt_servo SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+install(TARGETS humanpt_servo LIBRARY DESTINATION lib)
+
 if(HUMANPT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -9,7 +9,7 @@ namespace humanpt {
 TobLayout TobLayout::from_config(const ConfigNode& section) {
   TobLayout t;
   if (!section.defined()) return t;
-  section.check_keys({"sources", "source_diameter"});
+  section.check_keys({"sources", "source_diameter", "tip"});
   const ConfigNode sources = section.child("sources");
   if (sources.defined()) {
     sources.check_keys({"A", "B", "C"});
@@ -18,6 +18,7 @@ TobLayout TobLayout::from_config(const ConfigNode& section) {
     t.sources_mm[2] = sources.require<Vec3>("C");
   }
   t.source_diameter_mm = section.get<double>("source_diameter", t.source_diameter_mm);
+  if (section.has("tip")) t.tip_mm = section.require<Vec3>("tip");
   try {
     t.validate();
   } catch (const std::invalid_argument& e) {

@@ -22,6 +22,7 @@ class NonCopyable {
 };
 
 class SimulatedScene;
+class SimulatedRobot;
 
 /// One complex image: 8-bit grey, CV_8UC1, of the configured size.
 struct Frame {
@@ -93,6 +94,19 @@ class RobotInterface : public NonCopyable {
   virtual void stop() = 0;
   virtual double period_s() const = 0;
   virtual std::string last_error() const = 0;
+  /// Non-null for simulated robots (their capability interface); real robots return nullptr.
+  virtual SimulatedRobot* simulated_robot() { return nullptr; }
+};
+
+/// Capability of a simulated robot: it can be put in a given flange pose at rest (inverse kinematics),
+/// as the operator would bring the real arm there before starting.
+class SimulatedRobot {
+ public:
+  /// @return false when the pose is not reachable within the joint limits.
+  virtual bool place_flange(const Pose& wTf) = 0;
+
+ protected:
+  ~SimulatedRobot() = default;
 };
 
 /// Ground truth a simulated image source knows about the frame it just produced.
@@ -112,6 +126,10 @@ class SimulatedScene {
   virtual SceneTruth truth() const = 0;
   /// The simulated operator has finished the path.
   virtual bool finished() const = 0;
+  /// The ideal path of the recorded point (tip, or G without a tip), for the path-deviation score.
+  virtual std::vector<Vec3> ideal_path() const = 0;
+  /// ^W T_G at the start, so that a simulated robot can be placed looking at it.
+  virtual Pose initial_tob() const = 0;
 
  protected:
   ~SimulatedScene() = default;

@@ -13,6 +13,7 @@ class ConfigNode;
 struct TobLayout {
   std::array<Vec3, 3> sources_mm{Vec3(10, 0, 0), Vec3(0, 30, 0), Vec3(20, 30, 0)};  ///< A, B, C
   double source_diameter_mm = 3.5;
+  std::optional<Vec3> tip_mm;  ///< ^G t_P of the driver tip (key `tip`), when one is configured
 
   /// Reads and validates the `tob` section. @throws ConfigError on a bad key or a degenerate triangle.
   static TobLayout from_config(const ConfigNode& section);

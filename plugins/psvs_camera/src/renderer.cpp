@@ -379,6 +379,8 @@ std::optional<PixelBox> add_disc(const Disc& disc, const ViewCamera& cam, const 
   return box;
 }
 
+constexpr int kNoiseMarginPx = 24;
+
 /// Gaussian noise over the whole image, or only inside `boxes` (merged row by row, so that no pixel
 /// gets noise twice where boxes overlap).
 void add_noise(cv::Mat& work, const RenderOptions& opt, std::uint64_t frame_seed,
@@ -567,7 +569,10 @@ std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::
         projected && face_visible(disc, views[1].centre_mm) && inside_image(projected->left, w, h);
     truths.push_back(truth);
     for (const ViewCamera& cam : views)
-      if (const auto box = add_disc(disc, cam, opt_, vignetting, work)) render_boxes.push_back(*box);
+      // The fast mode's noise must cover everything a detector reads around a blob (its tracking
+      // window, background ring and centre), not just the disc's own pixels.
+      if (const auto box = add_disc(disc, cam, opt_, vignetting, work))
+        render_boxes.push_back(box->grown(kNoiseMarginPx).clipped(work.cols, work.rows));
   }
   add_noise(work, opt_, frame_seed, render_boxes);
   paint_defects(work, opt_);

@@ -36,7 +36,7 @@ struct RenderOptions {
   double vignetting = 0;             ///< relative loss at the image corner: factor 1 - k (r / r_corner)^2
   double blur_sigma_px = 0;          ///< Gaussian point spread (defocus)
   double noise_sigma = 0;            ///< additive Gaussian grey noise
-  bool noise_everywhere = true;      ///< false: noise only around the discs (fast, for the simulator)
+  bool noise_everywhere = true;      ///< false: noise only within 24 px of the discs (fast, for the simulator)
   int speck_count = 0;               ///< random small bright specks (radius 0.5-1.5 px)
   double speck_grey = 150;
   int hot_pixel_count = 0;           ///< single saturated pixels

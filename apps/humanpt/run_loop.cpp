@@ -1,0 +1,303 @@
+#include "run_loop.hpp"
+
+#include <humanpt/config.hpp>
+#include <humanpt/errors.hpp>
+#include <humanpt/pipeline.hpp>
+#include <humanpt/report/plot.hpp>
+#include <humanpt/report/recorder.hpp>
+#include <humanpt/report/report.hpp>
+#include <humanpt/servo.hpp>
+#include <humanpt/tob_layout.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+namespace humanpt::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted = true; }
+
+/// The `run` section.
+struct RunParams {
+  std::string experiment = "none";  ///< static | circle | trapezium | none (which paper table to compare)
+  int record_every = 10;            ///< the paper's recording delay, cycles per state vector
+  int samples = 0;                  ///< stop after this many state vectors (0: when the path ends)
+  double max_duration_s = 600;      ///< safety stop
+  double settle_s = 1.0;            ///< keep running this long after the operator stops
+  StateVector initial_offset{};     ///< initial camera pose relative to the desired one (simulator)
+  std::string out_dir;
+  static RunParams from_config(const Config& c) {
+    RunParams p;
+    const ConfigNode s = c.section("run");
+    if (!s.defined()) return p;
+    s.check_keys({"experiment", "record_every", "samples", "max_duration_s", "settle_s", "initial_offset", "out"});
+    p.experiment = s.get<std::string>("experiment", p.experiment);
+    if (p.experiment != "static" && p.experiment != "circle" && p.experiment != "trapezium" && p.experiment != "none")
+      s.child("experiment").fail("expected static, circle, trapezium or none, got \"" + p.experiment + "\"");
+    p.record_every = s.get<int>("record_every", p.record_every);
+    if (p.record_every < 1) s.child("record_every").fail("expected >= 1 cycle");
+    p.samples = s.get<int>("samples", p.samples);
+    if (p.samples < 0) s.child("samples").fail("expected >= 0");
+    p.max_duration_s = s.get<double>("max_duration_s", p.max_duration_s);
+    if (!(p.max_duration_s > 0)) s.child("max_duration_s").fail("expected > 0 s");
+    p.settle_s = s.get<double>("settle_s", p.settle_s);
+    if (s.has("initial_offset")) {
+      const auto v = s.require<std::vector<double>>("initial_offset");
+      if (v.size() != 6) s.child("initial_offset").fail("expected [x, y, z, yaw, pitch, roll] (mm, deg)");
+      p.initial_offset = {v[0], v[1], v[2], v[3], v[4], v[5]};
+    }
+    if (s.has("out")) p.out_dir = c.resolve_path(s.require<std::string>("out"));
+    return p;
+  }
+};
+
+/// The `cell` section: how the camera sits on the flange.
+struct CellParams {
+  Pose fTc = Pose::Identity();
+  static CellParams from_config(const Config& c) {
+    CellParams p;
+    const ConfigNode s = c.section("cell");
+    if (!s.defined()) return p;
+    s.check_keys({"fTc"});
+    if (s.has("fTc")) {
+      const auto v = s.require<std::vector<double>>("fTc");
+      if (v.size() != 6) s.child("fTc").fail("expected [x, y, z, yaw, pitch, roll] of ^F T_C (mm, deg)");
+      p.fTc = from_state({v[0], v[1], v[2], v[3], v[4], v[5]});
+    }
+    return p;
+  }
+};
+
+// G from the visible sources of a partial view, using the last full pose's orientation and the labels;
+// without labels, the mean of what is visible.
+Vec3 partial_target(const Detection& d, const std::array<Vec3, 3>& model_g, const Pose* last_cTg) {
+  Vec3 sum = Vec3::Zero();
+  int labelled = 0;
+  for (const auto& p : d.pairs)
+    if (last_cTg && p.label != SourceLabel::Unknown) {
+      sum += p.point_mm - last_cTg->linear() * model_g[static_cast<std::size_t>(p.label)];
+      ++labelled;
+    }
+  if (labelled) return sum / labelled;
+  sum.setZero();
+  for (const auto& p : d.pairs) sum += p.point_mm;
+  return sum / static_cast<double>(d.pairs.size());
+}
+
+}  // namespace
+
+RunSummary run_loop(const RunOptions& o) {
+  const Config config = Config::load(o.config);
+  const PluginSet plugins(config);
+  const RunParams run = RunParams::from_config(config);
+  const CellParams cell = CellParams::from_config(config);
+  const ServoParams servo_params = ServoParams::from_config(config);
+  const TobLayout layout = TobLayout::from_config(config.section("tob"));
+  const auto model_g = layout.sources_in_g();
+
+  auto robot = plugins.robot();
+  auto source = plugins.image_source();
+  auto detector = plugins.feature_detector();
+  auto estimator = plugins.pose_estimator();
+  PoseServo servo(servo_params, cell.fTc);
+  SimulatedScene* scene = source->simulated_scene();
+
+  RunSummary sum;
+  sum.experiment = run.experiment;
+  const std::string out_dir = !o.out_dir.empty() ? o.out_dir : !run.out_dir.empty() ? run.out_dir : "results/" + run.experiment;
+  std::filesystem::create_directories(out_dir);
+  const bool with_tip = layout.tip_mm.has_value();
+  Pose gTp = Pose::Identity();
+  if (with_tip) gTp.translation() = *layout.tip_mm;
+
+  if (robot->start() == RobotStatus::Fault) throw InputError("robot: cannot start: " + robot->last_error());
+  RobotState state;
+  robot->read(state);
+  // Simulator: put the arm where an operator would, looking at the TOB, off by the configured offset.
+  if (scene && robot->simulated_robot()) {
+    const Pose wTc_goal = scene->initial_tob() * servo.cTd().inverse();
+    const Pose wTf0 = wTc_goal * from_state(run.initial_offset) * cell.fTc.inverse();
+    if (!robot->simulated_robot()->place_flange(wTf0))
+      throw InputError("robot: the initial pose (TOB at dz with run.initial_offset) is out of reach of the arm");
+    robot->read(state);
+  }
+  const Pose wTf_initial = state.wTf;
+  sum.csv_path = out_dir + "/states.csv";
+  report::StateRecorder recorder(sum.csv_path, with_tip, report::recording_metadata(run.experiment, o.config));
+
+  g_interrupted = false;
+  auto old_handler = std::signal(SIGINT, on_sigint);
+  const double period = robot->period_s();
+  const double max_rad_s = deg2rad(servo_params.max_angular_deg_s);
+  const auto wall0 = std::chrono::steady_clock::now();
+  bool was_lost = false;
+  std::optional<Pose> last_cTg;
+  double t = 0, end_t = -1;
+  Pose prev_wTf = state.wTf;
+  Frame frame;
+  std::vector<report::RecordRow> rows;
+  for (std::uint64_t cycle = 0;; ++cycle) {
+    if (g_interrupted) { sum.interrupted = true; break; }
+    if (t > run.max_duration_s) break;
+    if (run.samples > 0 && sum.samples >= static_cast<std::uint64_t>(run.samples)) break;
+    if (scene && scene->finished() && end_t < 0) end_t = t + run.settle_s;
+    if (end_t >= 0 && t >= end_t) break;
+
+    if (robot->read(state) == RobotStatus::Fault) throw InputError("robot: " + robot->last_error());
+    if (cycle > 0) {  // measured flange speed over the last period
+      const Pose d = prev_wTf.inverse() * state.wTf;
+      const double v = d.translation().norm() / period, w = rad2deg(Eigen::AngleAxisd(d.linear()).angle()) / period;
+      sum.max_flange_linear_mm_s = std::max(sum.max_flange_linear_mm_s, v);
+      sum.max_flange_angular_deg_s = std::max(sum.max_flange_angular_deg_s, w);
+    }
+    prev_wTf = state.wTf;
+    const Pose wTc = state.wTf * cell.fTc;
+    if (scene) scene->set_camera(wTc, t);
+    const GrabStatus gs = source->grab(frame);
+    if (gs == GrabStatus::EndOfStream) break;
+    Detection det;
+    PoseResult pose;
+    if (gs == GrabStatus::Ok) {
+      det = detector->detect(frame.image);
+      pose = estimator->estimate(det);
+    }
+    FlangeTwist cmd;
+    std::string flags;
+    if (pose.ok) {
+      cmd = servo.track(pose.cTg);
+      last_cTg = pose.cTg;
+      was_lost = false;
+      flags = "ok";
+    } else if (!det.pairs.empty()) {
+      cmd = servo.track_position(partial_target(det, model_g, last_cTg ? &*last_cTg : nullptr));
+      ++sum.partial_cycles;
+      flags = "partial";
+    } else {
+      if (!was_lost) ++sum.lost_events;
+      was_lost = true;
+      ++sum.lost_cycles;
+      flags = "lost";
+      if (servo_params.on_loss == LossBehaviour::ReturnToInitialLocation) {
+        cmd = servo.move_to(state.wTf, wTf_initial);
+        ++sum.returning_cycles;
+        flags += "|returning";
+      }
+    }
+    sum.error_mm_per_cycle.push_back(pose.ok ? servo.last_error_mm() : NAN);
+    const double v = cmd.v_mm_s.norm(), w = rad2deg(cmd.w_rad_s.norm());
+    sum.max_cmd_linear_mm_s = std::max(sum.max_cmd_linear_mm_s, v);
+    sum.max_cmd_angular_deg_s = std::max(sum.max_cmd_angular_deg_s, w);
+    if (v > servo_params.max_linear_mm_s * (1 + 1e-9) || cmd.w_rad_s.norm() > max_rad_s * (1 + 1e-9))
+      ++sum.limit_violations;
+    if (state.flags & kNearJointLimit) flags += "|joint_limit";
+    if (state.flags & kNearSingularity) flags += "|singular";
+
+    if (cycle % static_cast<std::uint64_t>(run.record_every) == 0) {
+      report::RecordRow row;
+      row.t_s = t;
+      row.cycle = cycle;
+      row.n_sources = static_cast<int>(det.pairs.size());
+      row.flags = flags;
+      if (pose.ok) {
+        const Pose wTg = wTc * pose.cTg;
+        row.X_WG = to_state(wTg);
+        if (with_tip) row.X_WP = to_state(wTg * gTp);
+      }
+      if (scene && scene->truth().valid) {
+        row.true_X_WG = to_state(scene->truth().wTg);
+        if (with_tip) row.true_X_WP = to_state(scene->truth().wTp);
+      }
+      recorder.append(row);
+      rows.push_back(row);
+      ++sum.samples;
+    }
+    robot->command(cmd);
+    t += period;
+    sum.cycles = cycle + 1;
+    if (!o.quiet && cycle % 100 == 0) {
+      std::fprintf(stderr, "\r  t = %6.1f s  cycle %6llu  samples %5llu  servo error %7.3f mm %6.3f deg  lost %llu   ",
+                   t, static_cast<unsigned long long>(cycle), static_cast<unsigned long long>(sum.samples),
+                   servo.last_error_mm(), servo.last_error_deg(), static_cast<unsigned long long>(sum.lost_cycles));
+      std::fflush(stderr);
+    }
+  }
+  robot->stop();
+  std::signal(SIGINT, old_handler);
+  recorder.close();
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  sum.simulated_s = t;
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  sum.final_error_mm = servo.last_error_mm();
+  sum.final_error_deg = servo.last_error_deg();
+
+  // Score the recorded vectors against the truth at the same instants (tip when there is one).
+  std::vector<report::RecordRow> scored;
+  for (const auto& r : rows)
+    if ((with_tip ? r.X_WP && r.true_X_WP : r.X_WG && r.true_X_WG)) scored.push_back(r);
+  std::optional<report::DistanceSummary> deviation;
+  if (!scored.empty()) {
+    sum.table = report::compute_errors(scored, with_tip);
+    sum.has_table = true;
+    if (scene && run.experiment != "static" && scene->ideal_path().size() > 1) {
+      std::vector<double> d;
+      const auto ideal = scene->ideal_path();
+      const bool closed = (ideal.front() - ideal.back()).norm() < 1e-6;
+      for (const auto& r : scored) {
+        const StateVector& x = with_tip ? *r.X_WP : *r.X_WG;
+        d.push_back(report::distance_to_polyline(Vec3(x.x_mm, x.y_mm, x.z_mm), ideal, closed));
+      }
+      deviation = report::summarize_distances(d);
+    }
+  }
+  sum.metrics_path = out_dir + "/metrics.json";
+  report::MetricsExtra extra{{"cycles", double(sum.cycles)},
+                             {"samples", double(sum.samples)},
+                             {"lost_cycles", double(sum.lost_cycles)},
+                             {"lost_events", double(sum.lost_events)},
+                             {"partial_cycles", double(sum.partial_cycles)},
+                             {"max_cmd_linear_mm_s", sum.max_cmd_linear_mm_s},
+                             {"max_cmd_angular_deg_s", sum.max_cmd_angular_deg_s},
+                             {"max_flange_linear_mm_s", sum.max_flange_linear_mm_s},
+                             {"max_flange_angular_deg_s", sum.max_flange_angular_deg_s},
+                             {"limit_violations", double(sum.limit_violations)},
+                             {"simulated_s", sum.simulated_s},
+                             {"wall_s", sum.wall_s}};
+  if (sum.has_table)
+    report::write_metrics_json(sum.metrics_path, run.experiment, sum.table, deviation, extra);
+  if (!rows.empty()) sum.plots = report::write_paper_figures(rows, out_dir, run.experiment);
+  sum.path_deviation = deviation;
+  return sum;
+}
+
+}  // namespace humanpt::cli
+
+namespace humanpt::cli {
+
+int run_experiment(const RunOptions& o) {
+  const RunSummary s = run_loop(o);
+  std::printf("%s: %llu cycles (%.1f s simulated in %.1f s wall, %.0fx real time), %llu state vectors%s\n",
+              s.experiment.c_str(), static_cast<unsigned long long>(s.cycles), s.simulated_s, s.wall_s,
+              s.wall_s > 0 ? s.simulated_s / s.wall_s : 0.0, static_cast<unsigned long long>(s.samples),
+              s.interrupted ? " (interrupted)" : "");
+  std::printf("TOB lost %llu cycles (%llu times), position-only %llu cycles; max commanded %.1f mm/s %.1f deg/s, "
+              "max flange %.1f mm/s %.1f deg/s, limit violations %llu\n",
+              static_cast<unsigned long long>(s.lost_cycles), static_cast<unsigned long long>(s.lost_events),
+              static_cast<unsigned long long>(s.partial_cycles), s.max_cmd_linear_mm_s, s.max_cmd_angular_deg_s,
+              s.max_flange_linear_mm_s, s.max_flange_angular_deg_s, static_cast<unsigned long long>(s.limit_violations));
+  if (s.has_table) {
+    const std::string name = s.experiment == "none" ? "" : s.experiment;
+    std::printf("%s", report::format_error_table(name, s.table, s.path_deviation).c_str());
+  } else {
+    std::printf("no state vector with both a measurement and a ground truth: no error table\n");
+  }
+  std::printf("files: %s  %s\n", s.csv_path.c_str(), s.has_table ? s.metrics_path.c_str() : "");
+  for (const auto& p : s.plots) std::printf("       %s\n", p.c_str());
+  return 0;
+}
+
+}  // namespace humanpt::cli

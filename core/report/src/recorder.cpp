@@ -1,0 +1,244 @@
+#include <humanpt/report/recorder.hpp>
+
+#include <array>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace humanpt::report {
+namespace {
+
+// Column name stems of one state vector; the measured tip adds "p" to the stem ("xp_mm").
+constexpr std::array<const char*, 6> kStems = {"x", "y", "z", "yaw", "pitch", "roll"};
+constexpr std::array<const char*, 6> kUnits = {"mm", "mm", "mm", "deg", "deg", "deg"};
+
+std::array<std::string, 6> group_columns(const std::string& prefix, const std::string& suffix) {
+  std::array<std::string, 6> names;
+  for (std::size_t i = 0; i < 6; ++i) names[i] = prefix + kStems[i] + suffix + "_" + kUnits[i];
+  return names;
+}
+
+void append_state(std::string& line, const std::optional<StateVector>& s) {
+  char buf[64];
+  const auto a = s ? s->as_array() : std::array<double, 6>{};
+  for (double v : a) {
+    line += ',';
+    if (!s) continue;
+    std::snprintf(buf, sizeof buf, "%.6f", v);
+    line += buf;
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> record_columns(bool with_tip) {
+  std::vector<std::string> cols = {"t_s", "cycle", "n_sources", "flags"};
+  auto add = [&](const std::string& prefix, const std::string& suffix) {
+    for (const auto& c : group_columns(prefix, suffix)) cols.push_back(c);
+  };
+  add("", "");
+  if (with_tip) add("", "p");
+  add("true_", "");
+  if (with_tip) add("true_", "p");
+  return cols;
+}
+
+std::string recording_metadata(const std::string& experiment, const std::string& config_file) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return "experiment: " + experiment + "; config: " + config_file + "; date: " + date;
+}
+
+StateRecorder::StateRecorder(const std::string& path, bool with_tip, const std::string& metadata)
+    : path_(path), with_tip_(with_tip) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw InputError(path + ": cannot open for writing: " + std::strerror(errno));
+  std::string head =
+      "# units: t_s in s; positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frames in W\n";
+  std::istringstream meta(metadata);
+  for (std::string l; std::getline(meta, l);) head += "# " + l + "\n";
+  if (metadata.empty()) head += "# \n";
+  const auto cols = record_columns(with_tip);
+  for (std::size_t i = 0; i < cols.size(); ++i) head += (i ? "," : "") + cols[i];
+  head += '\n';
+  if (std::fputs(head.c_str(), file_) < 0 || std::fflush(file_) != 0) {
+    std::fclose(file_);
+    file_ = nullptr;
+    throw InputError(path + ": cannot write: " + std::strerror(errno));
+  }
+}
+
+StateRecorder::~StateRecorder() {
+  if (file_) std::fclose(file_);  // errors cannot be reported here; call close() to see them
+}
+
+void StateRecorder::append(const RecordRow& row) {
+  if (!file_) throw std::logic_error(path_ + ": append() after close()");
+  if (row.flags.find_first_of(",\"\r\n") != std::string::npos)
+    throw std::invalid_argument("StateRecorder: flags must not contain ',', '\"' or newlines: " + row.flags);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.6f,%llu,%d,", row.t_s, static_cast<unsigned long long>(row.cycle),
+                row.n_sources);
+  std::string line = buf + row.flags;
+  append_state(line, row.X_WG);
+  if (with_tip_) append_state(line, row.X_WP);
+  append_state(line, row.true_X_WG);
+  if (with_tip_) append_state(line, row.true_X_WP);
+  line += '\n';
+  // One fwrite of the whole line, then flush: a kill can only cut the line being written.
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
+    throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  ++rows_written_;
+}
+
+void StateRecorder::close() {
+  if (!file_) return;
+  const int rc = std::fclose(file_);
+  file_ = nullptr;
+  if (rc != 0) throw InputError(path_ + ": close failed: " + std::strerror(errno));
+}
+
+// ---- reading ----
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    std::string f = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto b = f.find_first_not_of(" \t");
+    const auto e = f.find_last_not_of(" \t\r");
+    fields.push_back(b == std::string::npos ? "" : f.substr(b, e - b + 1));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+class RowParser {
+ public:
+  RowParser(const std::string& path, std::size_t line_no, const std::vector<std::string>& header,
+            const std::vector<std::string>& fields)
+      : path_(path), line_no_(line_no), header_(header), fields_(fields) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(path_ + ":" + std::to_string(line_no_) + ": " + what);
+  }
+  const std::string& text(int col) const { return fields_[static_cast<std::size_t>(col)]; }
+
+  double number(int col) const {
+    const std::string& s = text(col);
+    if (s.empty()) fail("column '" + header_[col] + "': empty value");
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end != s.c_str() + s.size()) fail("column '" + header_[col] + "': not a number: '" + s + "'");
+    return v;
+  }
+  long long integer(int col) const {
+    const std::string& s = text(col);
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
+      fail("column '" + header_[col] + "': not an integer: '" + s + "'");
+    return v;
+  }
+  /// A group of six columns: all empty -> absent, all numbers -> value, otherwise an error.
+  std::optional<StateVector> state(const std::array<int, 6>& cols) const {
+    int empty = 0;
+    for (int c : cols) empty += text(c).empty() ? 1 : 0;
+    if (empty == 6) return std::nullopt;
+    if (empty != 0)
+      for (int c : cols)
+        if (text(c).empty()) fail("column '" + header_[c] + "': empty while other values of the state are set");
+    std::array<double, 6> v{};
+    for (std::size_t i = 0; i < 6; ++i) v[i] = number(cols[i]);
+    return StateVector{v[0], v[1], v[2], v[3], v[4], v[5]};
+  }
+
+ private:
+  const std::string& path_;
+  std::size_t line_no_;
+  const std::vector<std::string>& header_;
+  const std::vector<std::string>& fields_;
+};
+
+}  // namespace
+
+std::vector<RecordRow> read_records(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open for reading: " + std::strerror(errno));
+  std::vector<std::string> header;
+  std::map<std::string, int> index;
+  std::size_t header_line = 0;
+  auto column = [&](const std::string& name) {
+    const auto it = index.find(name);
+    return it == index.end() ? -1 : it->second;
+  };
+  // Column indices of a state group; -1 entries mean absent. Partly present groups are an error.
+  auto group = [&](const std::string& prefix, const std::string& suffix, bool required) {
+    std::array<int, 6> cols{};
+    const auto names = group_columns(prefix, suffix);
+    int found = 0;
+    for (std::size_t i = 0; i < 6; ++i) found += (cols[i] = column(names[i])) >= 0 ? 1 : 0;
+    if (found == 0 && !required) return std::optional<std::array<int, 6>>{};
+    for (std::size_t i = 0; i < 6; ++i)
+      if (cols[i] < 0)
+        throw InputError(path + ":" + std::to_string(header_line) + ": missing required column '" + names[i] + "'");
+    return std::optional<std::array<int, 6>>{cols};
+  };
+
+  std::vector<RecordRow> rows;
+  std::optional<std::array<int, 6>> g_meas, p_meas, g_true, p_true;
+  int c_t = -1, c_cycle = -1, c_n = -1, c_flags = -1;
+  std::string line;
+  for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const auto fields = split_csv(line);
+    if (header.empty()) {
+      header = fields;
+      header_line = line_no;
+      for (std::size_t i = 0; i < header.size(); ++i) index.emplace(header[i], static_cast<int>(i));
+      if ((c_t = column("t_s")) < 0)
+        throw InputError(path + ":" + std::to_string(line_no) + ": missing required column 't_s'");
+      c_cycle = column("cycle");
+      c_n = column("n_sources");
+      c_flags = column("flags");
+      g_meas = group("", "", true);
+      p_meas = group("", "p", false);
+      g_true = group("true_", "", false);
+      p_true = group("true_", "p", false);
+      continue;
+    }
+    const RowParser p(path, line_no, header, fields);
+    if (fields.size() != header.size())
+      p.fail("expected " + std::to_string(header.size()) + " fields, found " + std::to_string(fields.size()));
+    RecordRow r;
+    r.t_s = p.number(c_t);
+    r.cycle = rows.size();
+    if (c_cycle >= 0) {
+      const long long c = p.integer(c_cycle);
+      if (c < 0) p.fail("column 'cycle': negative value '" + p.text(c_cycle) + "'");
+      r.cycle = static_cast<std::uint64_t>(c);
+    }
+    r.n_sources = c_n >= 0 ? static_cast<int>(p.integer(c_n)) : -1;
+    if (c_flags >= 0) r.flags = p.text(c_flags);
+    r.X_WG = p.state(*g_meas);
+    if (p_meas) r.X_WP = p.state(*p_meas);
+    if (g_true) r.true_X_WG = p.state(*g_true);
+    if (p_true) r.true_X_WP = p.state(*p_true);
+    rows.push_back(std::move(r));
+  }
+  if (header.empty()) throw InputError(path + ": no header row (expected at least t_s,x_mm,...,roll_deg)");
+  return rows;
+}
+
+}  // namespace humanpt::report

@@ -1,0 +1,206 @@
+#include <humanpt/report/recorder.hpp>
+
+#include "temp_dir.hpp"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+
+using namespace humanpt;
+using namespace humanpt::report;
+
+namespace {
+
+using Recorder = TempDir;
+using ReadRecords = TempDir;
+
+constexpr double kPrinted = 1e-6;  // values are written with %.6f
+
+RecordRow row(std::uint64_t cycle, bool lost = false, bool truth = true, bool tip = true) {
+  RecordRow r;
+  r.t_s = 0.028 * cycle;
+  r.cycle = cycle;
+  r.n_sources = lost ? 0 : 3;
+  r.flags = lost ? "lost|returning" : "ok";
+  const double c = static_cast<double>(cycle);
+  if (!lost) r.X_WG = StateVector{236.1321234 + c, 1248.772, -85.284, -2.598, -0.8831117, 179.9999994};
+  if (!lost && tip) r.X_WP = StateVector{200.5, 1200.25, 40.125, -2.5, -0.75, -4.5};
+  if (truth) r.true_X_WG = StateVector{236.132 + c, 1248.772, -85.284, -2.598, -0.883, -4.535};
+  if (truth && tip) r.true_X_WP = StateVector{200.0, 1200.0, 40.0, -2.0, -1.0, -4.0};
+  return r;
+}
+
+void expect_state_near(const std::optional<StateVector>& got, const std::optional<StateVector>& want) {
+  ASSERT_EQ(got.has_value(), want.has_value());
+  if (!want) return;
+  const auto g = got->as_array(), w = want->as_array();
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(g[i], w[i], kPrinted) << "axis " << i;
+}
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string read_error(const std::string& path) {
+  try {
+    read_records(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+// Forks a child that records `n` rows and ends with `finish` (never running destructors).
+std::vector<RecordRow> rows_after_child(const std::string& path, int n, void (*finish)()) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlimit no_core{0, 0};
+    setrlimit(RLIMIT_CORE, &no_core);  // abort() must not leave a core file behind
+    auto* rec = new StateRecorder(path, true, "child");
+    for (int i = 0; i < n; ++i) rec->append(row(static_cast<std::uint64_t>(i)));
+    finish();
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return read_records(path);
+}
+
+}  // namespace
+
+TEST_F(Recorder, RoundTripKeepsValuesAndAbsentFields) {
+  const std::vector<RecordRow> rows = {row(0), row(1, /*lost=*/true), row(2, false, /*truth=*/false), row(3)};
+  {
+    StateRecorder rec(file("r.csv"), /*with_tip=*/true, "experiment: static");
+    for (const auto& r : rows) rec.append(r);
+  }
+  const auto back = read_records(file("r.csv"));
+  ASSERT_EQ(back.size(), rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    SCOPED_TRACE("row " + std::to_string(k));
+    EXPECT_NEAR(back[k].t_s, rows[k].t_s, kPrinted);
+    EXPECT_EQ(back[k].cycle, rows[k].cycle);
+    EXPECT_EQ(back[k].n_sources, rows[k].n_sources);
+    EXPECT_EQ(back[k].flags, rows[k].flags);
+    expect_state_near(back[k].X_WG, rows[k].X_WG);
+    expect_state_near(back[k].X_WP, rows[k].X_WP);
+    expect_state_near(back[k].true_X_WG, rows[k].true_X_WG);
+    expect_state_near(back[k].true_X_WP, rows[k].true_X_WP);
+  }
+}
+
+TEST_F(Recorder, FileStartsWithUnitsMetadataAndHeader) {
+  StateRecorder rec(file("r.csv"), /*with_tip=*/false, "config: a.yaml; experiment: circle");
+  std::ifstream in(file("r.csv"));
+  std::string units, meta, header;
+  std::getline(in, units);
+  std::getline(in, meta);
+  std::getline(in, header);
+  EXPECT_EQ(units.rfind("# units:", 0), 0u) << units;
+  EXPECT_EQ(meta, "# config: a.yaml; experiment: circle");
+  EXPECT_EQ(header,
+            "t_s,cycle,n_sources,flags,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,"
+            "true_x_mm,true_y_mm,true_z_mm,true_yaw_deg,true_pitch_deg,true_roll_deg");
+}
+
+TEST_F(Recorder, TipColumnsExistOnlyWhenAskedFor) {
+  const auto cols = record_columns(true);
+  ASSERT_EQ(cols.size(), 4u + 4 * 6);
+  EXPECT_EQ(cols[10], "xp_mm");
+  EXPECT_EQ(cols[15], "rollp_deg");
+  EXPECT_EQ(cols[22], "true_xp_mm");
+  EXPECT_EQ(record_columns(false).size(), 4u + 2 * 6);
+}
+
+TEST_F(Recorder, MetadataNamesExperimentConfigAndDate) {
+  const std::string m = recording_metadata("circle", "configs/sim.yaml");
+  EXPECT_NE(m.find("experiment: circle"), std::string::npos);
+  EXPECT_NE(m.find("config: configs/sim.yaml"), std::string::npos);
+  EXPECT_NE(m.find("date: 20"), std::string::npos) << m;
+}
+
+TEST_F(Recorder, RowsAreInTheFileWhileTheRecorderIsStillOpen) {
+  StateRecorder rec(file("r.csv"), true, "open");
+  for (std::uint64_t i = 0; i < 5; ++i) rec.append(row(i));
+  EXPECT_EQ(read_records(file("r.csv")).size(), 5u);
+  EXPECT_EQ(rec.rows_written(), 5u);
+}
+
+TEST_F(Recorder, ChildThatCallsExitWithoutDestructorsLeavesEveryRow) {
+  const auto rows = rows_after_child(file("r.csv"), 7, [] { _exit(0); });
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows.back().cycle, 6u);
+}
+
+TEST_F(Recorder, ChildThatAbortsLeavesEveryRow) {
+  const auto rows = rows_after_child(file("r.csv"), 7, [] { std::abort(); });
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows.back().cycle, 6u);
+}
+
+TEST_F(Recorder, UnopenableFileThrowsInputErrorNamingThePath) {
+  const std::string path = file("no/such/dir/r.csv");
+  try {
+    StateRecorder rec(path, false, "");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Recorder, FlagsThatWouldBreakTheCsvAreRejected) {
+  StateRecorder rec(file("r.csv"), false, "");
+  RecordRow r = row(0);
+  r.flags = "ok,partial";
+  EXPECT_THROW(rec.append(r), std::invalid_argument);
+}
+
+TEST_F(Recorder, AppendAfterCloseIsALogicError) {
+  StateRecorder rec(file("r.csv"), false, "");
+  rec.close();
+  EXPECT_THROW(rec.append(row(0)), std::logic_error);
+}
+
+TEST_F(ReadRecords, AcceptsAnyColumnOrderAndIgnoresExtraColumns) {
+  write_text(file("f.csv"),
+             "# other tool\nroll_deg,note,x_mm,t_s,pitch_deg,z_mm,yaw_deg,y_mm\n"
+             "3, a ,1,0.5,2.5,-7,9,4\n\n,b,,1.0,,,,\n");
+  const auto rows = read_records(file("f.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_TRUE(rows[0].X_WG);
+  EXPECT_DOUBLE_EQ(rows[0].t_s, 0.5);
+  EXPECT_DOUBLE_EQ(rows[0].X_WG->x_mm, 1);
+  EXPECT_DOUBLE_EQ(rows[0].X_WG->y_mm, 4);
+  EXPECT_DOUBLE_EQ(rows[0].X_WG->z_mm, -7);
+  EXPECT_DOUBLE_EQ(rows[0].X_WG->yaw_deg, 9);
+  EXPECT_DOUBLE_EQ(rows[0].X_WG->pitch_deg, 2.5);
+  EXPECT_DOUBLE_EQ(rows[0].X_WG->roll_deg, 3);
+  EXPECT_EQ(rows[0].cycle, 0u);  // no cycle column: the row index
+  EXPECT_EQ(rows[0].n_sources, -1);
+  EXPECT_FALSE(rows[1].X_WG.has_value());  // all six empty: lost
+}
+
+TEST_F(ReadRecords, MissingColumnNamesPathLineAndColumn) {
+  write_text(file("f.csv"), "# c\nt_s,x_mm,y_mm,z_mm,yaw_deg,roll_deg\n0,1,2,3,4,5\n");
+  EXPECT_EQ(read_error(file("f.csv")), file("f.csv") + ":2: missing required column 'pitch_deg'");
+}
+
+TEST_F(ReadRecords, NonNumericValueNamesLineColumnAndText) {
+  write_text(file("f.csv"), "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,2,3,4,5,6\n0,1,2,abc,4,5,6\n");
+  EXPECT_EQ(read_error(file("f.csv")), file("f.csv") + ":3: column 'z_mm': not a number: 'abc'");
+}
+
+TEST_F(ReadRecords, WrongFieldCountNamesTheLine) {
+  write_text(file("f.csv"), "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,2,3,4,5\n");
+  EXPECT_EQ(read_error(file("f.csv")), file("f.csv") + ":2: expected 7 fields, found 6");
+}
+
+TEST_F(ReadRecords, PartlyEmptyStateIsAnError) {
+  write_text(file("f.csv"), "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,,3,4,5,6\n");
+  EXPECT_EQ(read_error(file("f.csv")),
+            file("f.csv") + ":2: column 'y_mm': empty while other values of the state are set");
+}
+
+TEST_F(ReadRecords, MissingFileNamesThePath) {
+  EXPECT_NE(read_error(file("none.csv")).find(file("none.csv") + ": cannot open"), std::string::npos);
+}
