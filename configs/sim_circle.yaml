@@ -53,6 +53,7 @@ servo:
 
 robot:
   period_s: 0.028
+  base: [0, 0, 300, 0, 0, 0]   # ^W T_B: W on the robot base, 300 mm below the shoulder (frame B)
 
 world:
   path: circle

@@ -50,6 +50,7 @@ servo:
 
 robot:
   period_s: 0.028
+  base: [0, 0, 300, 0, 0, 0]   # ^W T_B: W on the robot base, 300 mm below the shoulder (frame B)
 
 world:
   # The paper's position, yaw and pitch; roll - 90 deg so that the TOB faces the robot (with the paper's

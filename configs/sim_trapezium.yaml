@@ -52,13 +52,14 @@ servo:
 
 robot:
   period_s: 0.028
+  base: [0, 0, 300, 0, 0, 0]   # ^W T_B: W on the robot base, 300 mm below the shoulder (frame B)
 
 world:
   path: trapezium
   b1_mm: 451
   b2_mm: 361
   h_mm: 45
-  origin_mm: [-80, 1150, 380]
+  origin_mm: [-40, 1378, 448]
   orientation_deg: [0, 0, -90]
   speed_mm_s: 15
   accel_mm_s2: 40

@@ -70,7 +70,7 @@ TEST(ClosedLoop, ConvergesFromAnInitialOffset) {
 TEST(ClosedLoop, StaticRecordsTheExpectedNumberOfVectors) {
   const RunSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) { c["run"]["samples"] = 106; }));
   EXPECT_EQ(s.samples, 106u);
-  EXPECT_EQ(s.cycles, 106u * 10u - 9u);  // one vector every 10 cycles, the first at cycle 0
+  EXPECT_EQ(s.cycles, 106u * 10u);  // one vector at the end of every 10 cycles
   std::ifstream csv(s.csv_path);
   std::string line;
   int data = 0;

@@ -9,6 +9,8 @@
 #include <humanpt/servo.hpp>
 #include <humanpt/tob_layout.hpp>
 
+#include <Eigen/SVD>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -30,12 +32,15 @@ struct RunParams {
   double max_duration_s = 600;      ///< safety stop
   double settle_s = 1.0;            ///< keep running this long after the operator stops
   StateVector initial_offset{};     ///< initial camera pose relative to the desired one (simulator)
+  bool average = true;              ///< record the mean of each window's measurements (else the last)
   std::string out_dir;
   static RunParams from_config(const Config& c) {
     RunParams p;
     const ConfigNode s = c.section("run");
     if (!s.defined()) return p;
-    s.check_keys({"experiment", "record_every", "samples", "max_duration_s", "settle_s", "initial_offset", "out"});
+    s.check_keys({"experiment", "record_every", "samples", "max_duration_s", "settle_s", "initial_offset", "out",
+                  "average"});
+    p.average = s.get<bool>("average", p.average);
     p.experiment = s.get<std::string>("experiment", p.experiment);
     if (p.experiment != "static" && p.experiment != "circle" && p.experiment != "trapezium" && p.experiment != "none")
       s.child("experiment").fail("expected static, circle, trapezium or none, got \"" + p.experiment + "\"");
@@ -71,6 +76,41 @@ struct CellParams {
     }
     return p;
   }
+};
+
+// Mean of rigid poses: translations averaged, rotations by the chordal mean (the SVD projection of
+// the summed matrices), which for the small spreads here equals the geodesic mean to 1e-9 deg.
+struct PoseMean {
+  Vec3 t = Vec3::Zero();
+  Mat3 r = Mat3::Zero();
+  int n = 0;
+  void add(const Pose& p) { t += p.translation(), r += p.linear(), ++n; }
+  Pose mean() const {
+    Pose m = Pose::Identity();
+    m.translation() = t / n;
+    const Eigen::JacobiSVD<Mat3> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 d = Mat3::Identity();
+    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1 : -1;
+    m.linear() = svd.matrixU() * d * svd.matrixV().transpose();
+    return m;
+  }
+};
+
+// The cycles between two recorded state vectors.
+struct RecordingWindow {
+  PoseMean measured, truth_g, truth_p;
+  double sum_t = 0, last_t_s = 0;
+  int n = 0, truth_n = 0;
+  void add_measured(const Pose& wTg, double t, const SceneTruth& truth) {
+    measured.add(wTg);
+    sum_t += t, ++n;
+    if (truth.valid) truth_g.add(truth.wTg), truth_p.add(truth.wTp), ++truth_n;
+  }
+  double mean_t() const { return sum_t / n; }
+  Pose mean_measured() const { return measured.mean(); }
+  Pose mean_truth_g() const { return truth_g.mean(); }
+  Pose mean_truth_p() const { return truth_p.mean(); }
+  void clear() { *this = RecordingWindow{}; }
 };
 
 // G from the visible sources of a partial view, using the last full pose's orientation and the labels;
@@ -141,6 +181,7 @@ RunSummary run_loop(const RunOptions& o) {
   Pose prev_wTf = state.wTf;
   Frame frame;
   std::vector<report::RecordRow> rows;
+  RecordingWindow window;
   for (std::uint64_t cycle = 0;; ++cycle) {
     if (g_interrupted) { sum.interrupted = true; break; }
     if (t > run.max_duration_s) break;
@@ -148,6 +189,12 @@ RunSummary run_loop(const RunOptions& o) {
     if (scene && scene->finished() && end_t < 0) end_t = t + run.settle_s;
     if (end_t >= 0 && t >= end_t) break;
 
+    auto tick = std::chrono::steady_clock::now();
+    auto lap = [&tick](double& acc) {
+      const auto now = std::chrono::steady_clock::now();
+      acc += std::chrono::duration<double>(now - tick).count();
+      tick = now;
+    };
     if (robot->read(state) == RobotStatus::Fault) throw InputError("robot: " + robot->last_error());
     if (cycle > 0) {  // measured flange speed over the last period
       const Pose d = prev_wTf.inverse() * state.wTf;
@@ -158,13 +205,17 @@ RunSummary run_loop(const RunOptions& o) {
     prev_wTf = state.wTf;
     const Pose wTc = state.wTf * cell.fTc;
     if (scene) scene->set_camera(wTc, t);
+    lap(sum.time_robot_s);
     const GrabStatus gs = source->grab(frame);
+    lap(sum.time_image_s);
     if (gs == GrabStatus::EndOfStream) break;
     Detection det;
     PoseResult pose;
     if (gs == GrabStatus::Ok) {
       det = detector->detect(frame.image);
+      lap(sum.time_detect_s);
       pose = estimator->estimate(det);
+      lap(sum.time_pose_s);
     }
     FlangeTwist cmd;
     std::string flags;
@@ -188,6 +239,7 @@ RunSummary run_loop(const RunOptions& o) {
         flags += "|returning";
       }
     }
+    lap(sum.time_servo_s);
     sum.error_mm_per_cycle.push_back(pose.ok ? servo.last_error_mm() : NAN);
     const double v = cmd.v_mm_s.norm(), w = rad2deg(cmd.w_rad_s.norm());
     sum.max_cmd_linear_mm_s = std::max(sum.max_cmd_linear_mm_s, v);
@@ -197,26 +249,38 @@ RunSummary run_loop(const RunOptions& o) {
     if (state.flags & kNearJointLimit) flags += "|joint_limit";
     if (state.flags & kNearSingularity) flags += "|singular";
 
-    if (cycle % static_cast<std::uint64_t>(run.record_every) == 0) {
+    // Recording: one state vector every record_every cycles. With run.average (default) it is the mean
+    // of the window's measurements, stamped at their mean time and scored against the mean of the truth
+    // over the same cycles; otherwise the last cycle's measurement.
+    if (!run.average) window.clear();
+    if (pose.ok) window.add_measured(wTc * pose.cTg, t, scene ? scene->truth() : SceneTruth{});
+    window.last_t_s = t;
+    if ((cycle + 1) % static_cast<std::uint64_t>(run.record_every) == 0) {
       report::RecordRow row;
-      row.t_s = t;
+      row.t_s = window.n ? window.mean_t() : t;
       row.cycle = cycle;
       row.n_sources = static_cast<int>(det.pairs.size());
       row.flags = flags;
-      if (pose.ok) {
-        const Pose wTg = wTc * pose.cTg;
+      if (window.n) {
+        const Pose wTg = window.mean_measured();
         row.X_WG = to_state(wTg);
         if (with_tip) row.X_WP = to_state(wTg * gTp);
-      }
-      if (scene && scene->truth().valid) {
+        if (window.truth_n) {
+          row.true_X_WG = to_state(window.mean_truth_g());
+          if (with_tip) row.true_X_WP = to_state(window.mean_truth_p());
+        }
+      } else if (scene && scene->truth().valid) {
         row.true_X_WG = to_state(scene->truth().wTg);
         if (with_tip) row.true_X_WP = to_state(scene->truth().wTp);
       }
       recorder.append(row);
       rows.push_back(row);
       ++sum.samples;
+      window.clear();
     }
+    lap(sum.time_record_s);
     robot->command(cmd);
+    lap(sum.time_robot_s);
     t += period;
     sum.cycles = cycle + 1;
     if (!o.quiet && cycle % 100 == 0) {
@@ -243,6 +307,17 @@ RunSummary run_loop(const RunOptions& o) {
   if (!scored.empty()) {
     sum.table = report::compute_errors(scored, with_tip);
     sum.has_table = true;
+    if (run.experiment == "static") {
+      // The paper's Table 1 has ME ~ 1e-13: its "true state" is the mean of its own samples. The same
+      // statistics about our sample mean show the precision on the paper's terms.
+      std::vector<StateVector> measured;
+      for (const auto& r : scored) measured.push_back(with_tip ? *r.X_WP : *r.X_WG);
+      std::array<double, 6> acc{};
+      for (const auto& m : measured)
+        for (std::size_t k = 0; k < 6; ++k) acc[k] += m.as_array()[k] / static_cast<double>(measured.size());
+      const StateVector mean{acc[0], acc[1], acc[2], acc[3], acc[4], acc[5]};
+      sum.table_about_mean = report::compute_errors(measured, std::vector<StateVector>(measured.size(), mean));
+    }
     if (scene && run.experiment != "static" && scene->ideal_path().size() > 1) {
       std::vector<double> d;
       const auto ideal = scene->ideal_path();
@@ -291,10 +366,18 @@ int run_experiment(const RunOptions& o) {
               s.max_flange_linear_mm_s, s.max_flange_angular_deg_s, static_cast<unsigned long long>(s.limit_violations));
   if (s.has_table) {
     const std::string name = s.experiment == "none" ? "" : s.experiment;
-    std::printf("%s", report::format_error_table(name, s.table, s.path_deviation).c_str());
+    std::printf("Errors against the simulator's ground truth:\n%s",
+                report::format_error_table(name, s.table, s.path_deviation).c_str());
+    if (s.table_about_mean)
+      std::printf("The same about the sample mean (the paper's Table 1 convention, a measure of precision):\n%s",
+                  report::format_error_table(name, *s.table_about_mean).c_str());
   } else {
     std::printf("no state vector with both a measurement and a ground truth: no error table\n");
   }
+  const double n = s.cycles ? double(s.cycles) : 1.0;
+  std::printf("per cycle: image %.0f us, detect %.0f us, pose %.0f us, servo %.0f us, robot %.0f us, recording %.0f us\n",
+              1e6 * s.time_image_s / n, 1e6 * s.time_detect_s / n, 1e6 * s.time_pose_s / n, 1e6 * s.time_servo_s / n,
+              1e6 * s.time_robot_s / n, 1e6 * s.time_record_s / n);
   std::printf("files: %s  %s\n", s.csv_path.c_str(), s.has_table ? s.metrics_path.c_str() : "");
   for (const auto& p : s.plots) std::printf("       %s\n", p.c_str());
   return 0;

@@ -24,10 +24,13 @@ struct RunSummary {
   double max_flange_linear_mm_s = 0, max_flange_angular_deg_s = 0;    ///< measured from ^W T_F
   std::uint64_t limit_violations = 0;                                 ///< cycles over a limit (must be 0)
   double simulated_s = 0, wall_s = 0;
+  /// Wall time per phase over the run (the simulator's per-cycle split), s.
+  double time_image_s = 0, time_detect_s = 0, time_pose_s = 0, time_servo_s = 0, time_robot_s = 0, time_record_s = 0;
   double final_error_mm = 0, final_error_deg = 0;
   std::vector<double> error_mm_per_cycle;   ///< servo error |D - G| each cycle
   report::ErrorTable table;                 ///< recorded vs truth
   bool has_table = false;
+  std::optional<report::ErrorTable> table_about_mean;  ///< static: spread about the sample mean
   std::optional<report::DistanceSummary> path_deviation;  ///< from the ideal path (circle, trapezium)
   std::string csv_path, metrics_path;
   std::vector<std::string> plots;

@@ -101,7 +101,7 @@ FlangeTwist PoseServo::limited(const FlangeTwist& fV) const {
 FlangeTwist PoseServo::track(const Pose& cTg) {
   // Desired camera pose: G seen at D, i.e. ^Cd T_G = ^C T_D. Hence ^Cd T_C = ^C T_D (^C T_G)^-1.
   const Pose cdTc = cTd() * cTg.inverse();
-  err_mm_ = cdTc.translation().norm();
+  err_mm_ = (cTg.translation() - cTd().translation()).norm();  // D onto G
   err_deg_ = rad2deg(Eigen::AngleAxisd(cdTc.linear()).angle());
   if (p_.law == ServoLaw::Pbvs) {
     const vpHomogeneousMatrix cdMc = to_visp(cdTc);

@@ -547,6 +547,7 @@ PsvsRenderer::PsvsRenderer(const PsvsModel& model, const RenderOptions& options)
       row[i] = static_cast<float>(level * vignetting.factor(i, j));
     }
   }
+  background_.convertTo(background8_, CV_8U);
   gaussian_table();  // build the table now, not inside the first frame
 }
 
@@ -555,7 +556,18 @@ std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::
   const int w = model_.params().image_width, h = model_.params().image_height;
   const Vignetting vignetting(w, h, opt_.vignetting);
   const auto views = views_of(model_);
-  cv::Mat work = background_.clone();
+  // Fast path (noise only around the discs, no defects): everything outside the disc boxes is the
+  // fixed background, so only the boxes are drawn in float; the rest is a copy of the 8-bit background.
+  const bool local = !opt_.noise_everywhere && opt_.speck_count == 0 && opt_.hot_pixel_count == 0 &&
+                     opt_.streaks.empty();
+  cv::Mat full;
+  cv::Mat& work = local ? work_ : full;
+  if (local) {
+    if (work_.empty()) work_ = background_.clone();
+    for (const cv::Rect& r : dirty_) background_(r).copyTo(work_(r));  // undo the last frame's discs
+  } else {
+    full = background_.clone();
+  }
 
   std::vector<DiscTruth> truths;
   std::vector<PixelBox> render_boxes;
@@ -575,8 +587,19 @@ std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::
         render_boxes.push_back(box->grown(kNoiseMarginPx).clipped(work.cols, work.rows));
   }
   add_noise(work, opt_, frame_seed, render_boxes);
-  paint_defects(work, opt_);
-  work.convertTo(image, CV_8U);  // rounds to nearest and saturates to [0, 255]
+  if (!local) {
+    paint_defects(work, opt_);
+    work.convertTo(image, CV_8U);  // rounds to nearest and saturates to [0, 255]
+    return truths;
+  }
+  background8_.copyTo(image);
+  dirty_.clear();
+  for (const PixelBox& b : render_boxes) {
+    const cv::Rect r(b.x0, b.y0, b.width(), b.height());
+    cv::Mat roi = image(r);
+    work_(r).convertTo(roi, CV_8U);
+    dirty_.push_back(r);
+  }
   return truths;
 }
 

@@ -43,7 +43,8 @@ BENCHMARK(BM_OdeStep);
 
 void BM_CommandPeriod(benchmark::State& state) {
   // One 28 ms period (28 steps of 1 ms), a moderate twist that reverses every 50 periods so the
-  // arm stays in the workspace. sim_s_per_wall_s = simulated seconds per wall-clock second.
+  // arm stays in the workspace. The counter "sim_s" (a rate: shown as N/s) is simulated seconds per
+  // wall-clock second.
   SimRobot robot{SimRobotParams{}};
   robot.start();
   FlangeTwist f;
@@ -57,7 +58,7 @@ void BM_CommandPeriod(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(robot.command(f));
   }
-  state.counters["sim_s_per_wall_s"] =
+  state.counters["sim_s"] =
       benchmark::Counter(robot.period_s() * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CommandPeriod)->UseRealTime()->Unit(benchmark::kMicrosecond);

@@ -18,8 +18,8 @@ constexpr double kRestRate_rad_s = 1e-5;
 // The final motion check aims just under the limits: the physics may add a little.
 constexpr double kPeriodMotionTarget = 0.995;
 // Joint position loop around ODE's velocity motors, as a real controller servos interpolated
-// setpoints: the torque-limited motors lag when the rates change, and without it the lag of the heavy
-// joints (2 and 3 reversing) bent the flange path by a few percent within a period.
+// setpoints: the torque-limited motors lag when the rates change; without the loop the lag of the
+// heavy joints (2 and 3 reversing) put one period's flange motion 2.8% over the speed limit.
 constexpr double kTrackingGain_1_s = 150;
 
 OdeArmParams arm_params(const SimRobotParams& p, const Joints& q_rad) {
@@ -89,7 +89,7 @@ RobotStatus SimRobot::command(const FlangeTwist& fV) {
   Twist bV;
   bV << bRf * f.v_mm_s, bRf * f.w_rad_s;
   q_dot_ref_rad_s_ = resolve(bV);
-  if (!run_period(q_dot_ref_rad_s_)) {
+  if (!run_period(q_dot_ref_rad_s_, true)) {
     q_dot_ref_rad_s_.setZero();
     arm_->set_rates(Joints::Zero());
     last_error_ = "command: the physics failed (ODE step error or non-finite state)";
@@ -164,13 +164,16 @@ void SimRobot::limit_period_motion(const Joints& q, Joints& q_dot) {
   }
 }
 
-bool SimRobot::run_period(const Joints& q_dot) {
+bool SimRobot::run_period(const Joints& q_dot, bool track_setpoints) {
   // Setpoints q_start + q_dot t; the correction is capped so a blocked joint cannot wind up.
   const Joints q_start = arm_->joints();
   const Joints cap = p_.max_joint_rad_s;
+  arm_->set_rates(q_dot);
   for (int k = 0; k < steps_per_period_; ++k) {
-    const Joints error = q_start + q_dot * (k * p_.physics_step_s) - arm_->joints();
-    arm_->set_rates(q_dot + (kTrackingGain_1_s * error).cwiseMax(-cap).cwiseMin(cap));
+    if (track_setpoints) {
+      const Joints error = q_start + q_dot * (k * p_.physics_step_s) - arm_->joints();
+      arm_->set_rates(q_dot + (kTrackingGain_1_s * error).cwiseMax(-cap).cwiseMin(cap));
+    }
     if (!arm_->step(p_.physics_step_s)) return false;
   }
   time_s_ += p_.period_s;
@@ -185,13 +188,10 @@ void SimRobot::stop() {
   for (double t_s = 0; t_s < kMaxStopTime_s; t_s += p_.period_s) {
     const Joints rates = arm_->rates();
     if ((j * rates).head<3>().norm() < kRestSpeed_mm_s && rates.cwiseAbs().maxCoeff() < kRestRate_rad_s) return;
-    for (int k = 0; k < steps_per_period_; ++k) {
-      if (!arm_->step(p_.physics_step_s)) {
-        last_error_ = "stop: the physics failed (ODE step error or non-finite state)";
-        return;
-      }
+    if (!run_period(Joints::Zero(), false)) {
+      last_error_ = "stop: the physics failed (ODE step error or non-finite state)";
+      return;
     }
-    time_s_ += p_.period_s;
   }
   last_error_ = "stop: the arm was still moving after 0.5 s";
 }
@@ -206,5 +206,26 @@ void SimRobot::set_joints(const Joints& q_rad) {
 }
 
 Joints SimRobot::joints() const { return arm_->joints(); }
+
+bool SimRobot::place_flange(const Pose& wTf) {
+  const Pose bTf = p_.wTb.inverse() * wTf;
+  // Seeds: where the arm is, the configured start, and the start turned towards the target (IK from
+  // a seed on the other side of the base does not converge).
+  std::vector<Joints> seeds{joints(), p_.q0_rad};
+  const double towards = std::atan2(bTf.translation().y(), bTf.translation().x());
+  for (double dq1 : {0.0, 0.3, -0.3}) {
+    Joints q = p_.q0_rad;
+    q(0) = towards + dq1;
+    seeds.push_back(q);
+  }
+  for (const Joints& seed : seeds) {
+    const auto q = kinematics_.inverse(bTf, seed);
+    if (q && kinematics_.within_limits(*q, p_.joint_limit_margin_rad)) {
+      set_joints(*q);
+      return true;
+    }
+  }
+  return false;
+}
 
 }  // namespace humanpt

@@ -19,8 +19,10 @@ struct SimRobotParams {
   double period_s = 0.028;          ///< the ALTER cycle
   double physics_step_s = 0.001;    ///< ODE step; must divide period_s
   /// Initial configuration [0, -60, -30, 0, 45, 0] deg: upper arm raised 60 deg, forearm level and
-  /// pointing forward, flange tilted 45 deg down. Every joint is >= 45 deg from its limits and from the
-  /// wrist (q5 = 0) and elbow (q3 = -90) singularities; the wrist centre is 0.93 m out from z_B.
+  /// pointing forward (+x_B), flange z tilted 45 deg down; ^B T_F at (1013.4, 190, 474.5) mm. Every
+  /// joint is >= 45 deg from its limits and from the wrist (q5 = 0) and elbow (q3 = -90) singularities;
+  /// the wrist centre is 925 mm forward of the shoulder (shoulder singularity: 0). Manipulability 0.22.
+  /// (The often quoted [0, -60, 150, 0, -45, 0] is outside the +-135 deg limit of joint 3.)
   Joints q0_rad = (Joints() << 0, deg2rad(-60), deg2rad(-30), 0, deg2rad(45), 0).finished();
   Pose wTb = Pose::Identity();      ///< `base`: [x, y, z, yaw, pitch, roll] in mm / deg
   double max_linear_mm_s = 100;     ///< flange origin speed limit (the paper's controller)
@@ -33,7 +35,7 @@ struct SimRobotParams {
   JointLimits limits = JointLimits::puma762();  ///< `joint_limits_deg`: 6 pairs [lower, upper]
   double joint_limit_margin_rad = deg2rad(5);  ///< a joint stops this far before its limit
   double dls_lambda_max = 0.05;                ///< units of the metre-scaled Jacobian (m/rad, rad/rad)
-  double manipulability_threshold = 0.04;      ///< metre-scaled, m^3; q0 has 0.22, the maximum is 0.49
+  double manipulability_threshold = 0.04;      ///< metre-scaled, m^3; q0 has 0.22, the maximum is 0.375
   Joints torque_limits_nm = (Joints() << 500, 500, 300, 60, 60, 40).finished();
   bool gravity = true;
 
@@ -42,7 +44,7 @@ struct SimRobotParams {
   static SimRobotParams from_config(const Config& config);
 };
 
-class SimRobot final : public RobotInterface {
+class SimRobot final : public RobotInterface, public SimulatedRobot {
  public:
   explicit SimRobot(const SimRobotParams& params);
   /// @throws ConfigError (see SimRobotParams::from_config)
@@ -73,6 +75,9 @@ class SimRobot final : public RobotInterface {
   /// Teleports the arm to q, at rest (rebuilds the ODE bodies). For tests and experiments.
   /// @throws std::invalid_argument when q is not finite or outside the joint limits.
   void set_joints(const Joints& q_rad);
+  /// SimulatedRobot: inverse kinematics to ^W T_F (several seeds, joint margins kept), then set_joints.
+  bool place_flange(const Pose& wTf) override;
+  SimulatedRobot* simulated_robot() override { return this; }
   /// Joint angles as ODE reports them, rad.
   Joints joints() const;
   /// Simulated time since start(), s.
@@ -87,7 +92,8 @@ class SimRobot final : public RobotInterface {
   void limit_acceleration(Joints& q_dot);
   void guard_joint_limits(const Joints& q, Joints& q_dot);
   void limit_period_motion(const Joints& q, Joints& q_dot);
-  bool run_period(const Joints& q_dot);  // false when the physics failed
+  // One period at q_dot, optionally servoing the joints onto q_start + q_dot t. False: physics failed.
+  bool run_period(const Joints& q_dot, bool track_setpoints);
 
   SimRobotParams p_;
   PumaKinematics kinematics_;

@@ -131,7 +131,9 @@ TEST(PumaDls, DampingGrowsSmoothlyTowardsTheSingularity) {
     const double q5_deg = 0.05 * step;
     const DlsSolution s = k.dls(deg(0, -60, -30, 0, q5_deg, 0), Twist::Ones(), lambda_max, threshold);
     const double lambda2 = s.lambda * s.lambda;
-    if (s.manipulability >= threshold) EXPECT_EQ(s.lambda, 0) << q5_deg;
+    if (s.manipulability >= threshold) {
+      EXPECT_EQ(s.lambda, 0) << q5_deg;
+    }
     EXPECT_GE(lambda2, previous2 - 1e-15) << q5_deg;
     EXPECT_LT(lambda2 - previous2, 0.02 * lambda_max * lambda_max) << q5_deg;
     previous2 = lambda2;

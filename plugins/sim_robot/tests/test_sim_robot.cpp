@@ -125,37 +125,87 @@ TEST(SimRobot, TwentyPeriodsOfConstantTwistTrack) {
   EXPECT_LT(rotation_angle_deg(a.wTf.linear(), b.wTf.linear()), 1e-3);
 }
 
-TEST(SimRobot, HugeCommandsNeverExceedTheSpeedLimits) {
-  // 200 periods of random huge twists (1e6 mm/s, 1e4 rad/s, one in ten NaN or inf). Every period's
-  // flange motion, measured from successive wTf, stays within 1.02 x (100 mm/s, 60 deg/s).
-  SimRobot robot(SimRobotParams{});
-  robot.start();
-  std::mt19937 rng(7);
+enum class Commands {
+  Huge,           ///< random directions at 1e6 mm/s and 1e4 rad/s
+  HugeReversing,  ///< as Huge, every other twist the negation of the one before
+  MixedWithPush,  ///< magnitudes log-uniform in 1e-6..1e6, and 1e6 mm/s along x_F in periods 51-99
+};
+
+FlangeTwist next_twist(Commands kind, int period, const FlangeTwist& last, std::mt19937& rng) {
   std::normal_distribution<double> n;
+  std::uniform_real_distribution<double> exponent(-6, 6);
+  if (kind == Commands::HugeReversing && period % 2) return FlangeTwist{-last.v_mm_s, -last.w_rad_s};
+  const bool mixed = kind == Commands::MixedWithPush;
+  FlangeTwist f;
+  f.v_mm_s = Vec3(n(rng), n(rng), n(rng)).normalized() * (mixed ? std::pow(10, exponent(rng)) : 1e6);
+  f.w_rad_s = Vec3(n(rng), n(rng), n(rng)).normalized() * (mixed ? std::pow(10, exponent(rng)) : 1e4);
+  if (mixed && period % 100 > 50) f.v_mm_s = Vec3(1e6, 0, 0);
+  return f;
+}
+
+// 200 periods of `kind` from q, one in ten twists made NaN or inf. Every period's flange motion,
+// measured from successive wTf, must stay within 1.02 x (100 mm/s, 60 deg/s) and the joints inside
+// their limits. Prints the worst period.
+void expect_speed_limits_hold(const Joints& q, Commands kind, unsigned seed) {
+  SimRobot robot(SimRobotParams{});
+  robot.set_joints(q);
+  robot.start();
+  std::mt19937 rng(seed);
   std::uniform_int_distribution<int> pick(0, 9);
   RobotState previous = read_state(robot);
   PeriodSpeed worst{0, 0};
+  FlangeTwist f;
   for (int period = 0; period < 200; ++period) {
-    FlangeTwist f;
-    f.v_mm_s = Vec3(n(rng), n(rng), n(rng)).normalized() * 1e6;
-    f.w_rad_s = Vec3(n(rng), n(rng), n(rng)).normalized() * 1e4;
-    const int kind = pick(rng);
-    if (kind == 0) f.v_mm_s.y() = std::numeric_limits<double>::quiet_NaN();
-    if (kind == 1) f.w_rad_s.z() = std::numeric_limits<double>::infinity();
-    const RobotStatus status = robot.command(f);
-    EXPECT_EQ(status, kind <= 1 ? RobotStatus::Warning : RobotStatus::Ok) << "period " << period;
+    f = next_twist(kind, period, f, rng);
+    FlangeTwist sent = f;
+    const int spoil = pick(rng);
+    if (spoil == 0) sent.v_mm_s.y() = std::numeric_limits<double>::quiet_NaN();
+    if (spoil == 1) sent.w_rad_s.z() = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(robot.command(sent), spoil <= 1 ? RobotStatus::Warning : RobotStatus::Ok) << "period " << period;
     const RobotState now = read_state(robot);
     const PeriodSpeed s = speed_between(previous, now, robot.period_s());
     EXPECT_LE(s.linear_mm_s, 100 * 1.02) << "period " << period;
     EXPECT_LE(s.angular_deg_s, 60 * 1.02) << "period " << period;
-    if (kind > 1) EXPECT_TRUE(now.flags & kSpeedClamped) << "period " << period;
+    EXPECT_TRUE(robot.kinematics().within_limits(robot.joints())) << "period " << period;
+    if (kind == Commands::Huge && spoil > 1) {
+      EXPECT_TRUE(now.flags & kSpeedClamped) << "period " << period;
+    }
     worst.linear_mm_s = std::max(worst.linear_mm_s, s.linear_mm_s);
     worst.angular_deg_s = std::max(worst.angular_deg_s, s.angular_deg_s);
     previous = now;
   }
-  RecordProperty("max_linear_mm_s", std::to_string(worst.linear_mm_s));
-  RecordProperty("max_angular_deg_s", std::to_string(worst.angular_deg_s));
   std::printf("worst period: %.4f mm/s, %.4f deg/s\n", worst.linear_mm_s, worst.angular_deg_s);
+}
+
+TEST(SimRobot, HugeCommandsNeverExceedTheSpeedLimits) {
+  // Measured worst period: 99.99 mm/s, 60.00 deg/s.
+  expect_speed_limits_hold(SimRobotParams{}.q0_rad, Commands::Huge, 7);
+}
+
+TEST(SimRobot, HugeReversingCommandsAtTheWristSingularityNeverExceedTheSpeedLimits) {
+  expect_speed_limits_hold(deg(0, -60, -30, 0, 0, 0), Commands::HugeReversing, 9);
+}
+
+TEST(SimRobot, MixedCommandsNearTheElbowSingularityNeverExceedTheSpeedLimits) {
+  // Stretched out near q3 = -90 deg the DLS runs large, nearly cancelling rates on joints 2 and 3;
+  // without the acceleration limit the lag of the torque-limited motors broke that cancellation
+  // (3.25 x the limit on this sequence; 0.9998 x with it).
+  expect_speed_limits_hold(deg(0, 5, -80, 0, 45, 0), Commands::MixedWithPush, 7);
+}
+
+TEST(SimRobot, FirstPeriodFromRestRespectsTheJointAccelerations) {
+  // From rest each joint's mean rate over the first period is at most max_joint_accel x period
+  // (5% for the tracking loop).
+  SimRobot robot(SimRobotParams{});
+  robot.start();
+  const Joints q0 = robot.joints();
+  FlangeTwist f;
+  f.v_mm_s = Vec3(1e6, -1e6, 1e6);
+  f.w_rad_s = Vec3(-1e4, 1e4, 1e4);
+  robot.command(f);
+  const Joints mean_rate = (robot.joints() - q0) / robot.period_s();
+  const Joints allowed = robot.params().max_joint_accel_rad_s2 * robot.period_s();
+  for (int i = 0; i < 6; ++i) EXPECT_LE(std::abs(mean_rate[i]), allowed[i] * 1.05) << "joint " << i + 1;
 }
 
 TEST(SimRobot, NonFiniteCommandHoldsAndWarns) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,7 @@ robot:
   max_linear_mm_s: 50
   max_angular_deg_s: 30
   max_joint_deg_s: [60, 60, 60, 90, 90, 90]
+  max_joint_accel_deg_s2: [100, 100, 200, 1000, 1000, 1000]
   joint_limits_deg: [[-150, 150], [-100, 100], [-130, 130], [-200, 200], [-90, 90], [-250, 250]]
   joint_limit_margin_deg: 3
   dls_lambda_max: 0.1
@@ -50,6 +52,7 @@ robot:
   EXPECT_NEAR(p.wTb.linear()(1, 0), 1, 1e-12);  // yaw 90: x_B along y_W
   EXPECT_DOUBLE_EQ(p.max_linear_mm_s, 50);
   EXPECT_NEAR(rad2deg(p.max_joint_rad_s[5]), 90, 1e-12);
+  EXPECT_NEAR(rad2deg(p.max_joint_accel_rad_s2[2]), 200, 1e-9);
   EXPECT_NEAR(rad2deg(p.limits.lower_rad[5]), -250, 1e-12);
   EXPECT_NEAR(rad2deg(p.joint_limit_margin_rad), 3, 1e-12);
   EXPECT_DOUBLE_EQ(p.dls_lambda_max, 0.1);
@@ -62,6 +65,7 @@ struct BadConfig {
   std::string yaml;
   std::vector<std::string> message_parts;  // each must appear in the ConfigError message
 };
+void PrintTo(const BadConfig& c, std::ostream* os) { *os << c.yaml; }
 
 class SimRobotBadConfig : public ::testing::TestWithParam<BadConfig> {};
 
@@ -90,6 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"robot: {max_angular_deg_s: 400}", {"robot.max_angular_deg_s", "(0, 360]"}},
         BadConfig{"robot: {max_joint_deg_s: [1, 2, 3, 4, 5]}", {"robot.max_joint_deg_s", "6"}},
         BadConfig{"robot: {max_joint_deg_s: [1, 2, 3, 4, 5, -6]}", {"robot.max_joint_deg_s[5]", "(0, 1000]"}},
+        BadConfig{"robot: {max_joint_accel_deg_s2: [1, 2, 3, 4, 5, 0]}",
+                  {"robot.max_joint_accel_deg_s2[5]", "(0, 1e+06]"}},
         BadConfig{"robot: {joint_limits_deg: [[-1, 1], [10, -10], [0, 1], [0, 1], [0, 1], [0, 1]]}",
                   {"robot.joint_limits_deg[1]", "lower < upper"}},
         BadConfig{"robot: {joint_limits_deg: [[-1, 1]]}", {"robot.joint_limits_deg", "6"}},

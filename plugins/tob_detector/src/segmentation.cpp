@@ -45,7 +45,7 @@ inline bool Segmenter::fg(const cv::Mat& im, int x, int y) const {
   return mask_.empty() || mask_.ptr<std::uint8_t>(y)[x] != 0;
 }
 
-void Segmenter::prepare_thresholds(const cv::Mat& im) {
+void Segmenter::prepare_thresholds(const cv::Mat& im, const std::vector<cv::Rect>& windows) {
   const int flip = p_.invert ? 255 : 0;
   if (p_.threshold_mode == ThresholdMode::Fixed) {
     block_shift_ = 20, block_ = 1 << block_shift_;
@@ -82,11 +82,22 @@ void Segmenter::prepare_thresholds(const cv::Mat& im) {
     block_ = 1 << block_shift_;
     blocks_x_ = (im.cols + block_ - 1) / block_;
     const int blocks_y = (im.rows + block_ - 1) / block_;
-    std::vector<int> med(static_cast<std::size_t>(blocks_x_) * blocks_y);
+    // Only the blocks a search can reach: the windows grown by the propagation window and the
+    // background ring. The others stay at 255 (never foreground). Tracking then costs a few blocks.
+    std::vector<int> med(static_cast<std::size_t>(blocks_x_) * blocks_y, -1);
+    std::vector<std::uint8_t> needed(med.size(), 0);
+    const int reach = p_.max_blob_px + 16;
+    for (const cv::Rect& w : windows) {
+      const int bx0 = std::max(0, (w.x - reach) >> block_shift_), bx1 = std::min(blocks_x_ - 1, (w.x + w.width + reach) >> block_shift_);
+      const int by0 = std::max(0, (w.y - reach) >> block_shift_), by1 = std::min(blocks_y - 1, (w.y + w.height + reach) >> block_shift_);
+      for (int by = by0; by <= by1; ++by)
+        for (int bx = bx0; bx <= bx1; ++bx) needed[static_cast<std::size_t>(by) * blocks_x_ + bx] = 1;
+    }
     std::vector<int> mads;
     std::vector<std::uint8_t> sample;
     for (int by = 0; by < blocks_y; ++by)
       for (int bx = 0; bx < blocks_x_; ++bx) {
+        if (!needed[static_cast<std::size_t>(by) * blocks_x_ + bx]) continue;
         sample.clear();
         const int y1 = std::min(im.rows, (by + 1) * block_), x1 = std::min(im.cols, (bx + 1) * block_);
         for (int y = by * block_ + 1; y < y1; y += 4) {
@@ -103,7 +114,7 @@ void Segmenter::prepare_thresholds(const cv::Mat& im) {
         mads.push_back(*mid);
       }
     int offset = p_.adaptive_offset;
-    if (offset <= 0) {
+    if (offset <= 0 && !mads.empty()) {
       // Typical noise from the median absolute deviation of all blocks; 1.4826 * MAD = sigma.
       auto mid = mads.begin() + mads.size() / 2;
       std::nth_element(mads.begin(), mid, mads.end());
@@ -111,7 +122,7 @@ void Segmenter::prepare_thresholds(const cv::Mat& im) {
     }
     block_thr_.resize(med.size());
     for (std::size_t i = 0; i < med.size(); ++i)
-      block_thr_[i] = static_cast<std::uint8_t>(std::clamp(med[i] + offset, 0, 254));
+      block_thr_[i] = med[i] < 0 ? 255 : static_cast<std::uint8_t>(std::clamp(med[i] + offset, 0, 254));
   }
   last_threshold_ = block_thr_[block_thr_.size() / 2];
 }
@@ -126,7 +137,7 @@ void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect
   taken_.clear();
   if (st) *st = SegmentationStats{};
   if (image.empty() || image.type() != CV_8UC1) return;
-  prepare_thresholds(image);
+  prepare_thresholds(image, windows);
   const cv::Rect frame(0, 0, image.cols, image.rows);
   for (const cv::Rect& w : windows) scan_rect(image, w & frame, blobs, st);
 }

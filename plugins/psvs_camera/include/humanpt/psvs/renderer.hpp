@@ -6,6 +6,7 @@
 #include <humanpt/tob_layout.hpp>
 
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
 
 #include <cstdint>
 #include <vector>
@@ -70,6 +71,11 @@ class PsvsRenderer {
   PsvsModel model_;
   RenderOptions opt_;
   cv::Mat background_;  // CV_32F background with gradient and vignetting, computed once
+  cv::Mat background8_;  // the same, rounded to 8 bits
+  // Fast path state (noise_everywhere = false): a float frame whose disc boxes are redrawn each frame.
+  // This makes render() not thread-safe for one renderer: use one renderer per thread.
+  mutable cv::Mat work_;
+  mutable std::vector<cv::Rect> dirty_;
 };
 
 /// The three discs of a TOB at pose ^C T_G (light face along -w). Order A, B, C.

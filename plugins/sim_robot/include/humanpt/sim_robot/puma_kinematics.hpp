@@ -70,9 +70,10 @@ class PumaKinematics {
   /// the angular velocity [rad/s per rad/s].
   Jacobian6 jacobian(const Joints& q_rad) const;
 
-  /// sqrt(det(Js Js^T)) = |det Js| with Js the metre-scaled Jacobian (m^3). Zero at the wrist (q5 = 0),
-  /// elbow (q3 = +-90 deg: forearm in line with the upper arm) and shoulder (wrist centre over the
-  /// z1 axis line) singularities. Largest value about 0.49.
+  /// sqrt(det(Js Js^T)) = |det Js| with Js the metre-scaled Jacobian, in m^3; in closed form
+  /// a2 d4 |c3| |a2 c2 - d4 s23| |s5|. Zero at the wrist (q5 = 0), elbow (q3 = +-90 deg: forearm in
+  /// line with the upper arm) and shoulder (wrist centre on the z1 axis) singularities; at most 0.375
+  /// (q3 = -19.4 deg, q5 = +-90 deg).
   double manipulability(const Joints& q_rad) const;
 
   /// Joint rates for a base-frame twist bV by damped least squares on the metre-scaled Jacobian:

@@ -24,7 +24,7 @@ struct OperatorParams {
   // Trapezium (experiment 3): the tip runs round b1 (bottom), the right leg, b2 (top), the left leg,
   // in the vertical plane through `origin_mm` (the b1 start vertex) spanned by world x and z.
   double b1_mm = 451, b2_mm = 361, h_mm = 45;
-  Vec3 origin_mm{-80, 1150, 380};
+  Vec3 origin_mm{-40, 1378, 448};
   std::string csv_file;                    ///< t_s, x_mm..roll_deg of ^W T_G (or of the tip)
   Vec3 orientation_deg{0, 0, -90};         ///< yaw pitch roll of the TOB on the arc/trapezium (face to -y)
   Vec3 tip_mm{0, 0, 0};                    ///< ^G t_P from tob.tip; the trapezium and csv paths move the tip

@@ -39,7 +39,7 @@ class Segmenter {
   int last_threshold() const { return last_threshold_; }
 
  private:
-  void prepare_thresholds(const cv::Mat& image);
+  void prepare_thresholds(const cv::Mat& image, const std::vector<cv::Rect>& windows);
   void scan_rect(const cv::Mat& image, const cv::Rect& r, std::vector<Blob>& blobs, SegmentationStats* st);
   bool grow(const cv::Mat& image, int x0, int y0, Blob& blob, SegmentationStats* st);
   void measure(const cv::Mat& image, Blob& blob) const;
