@@ -8,3 +8,8 @@ add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE humanpt_detector humanpt_pose humanpt_scenes benchmark::benchmark
   opencv_imgproc ${VISP_LIBRARIES})
 target_include_directories(bench_speed SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+
+add_executable(bench_simulation simulation.cpp)
+target_link_libraries(bench_simulation PRIVATE humanpt_run)
+add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
+  humanpt_plugin_sim_world humanpt_plugin_sim_robot)

@@ -1,10 +1,6 @@
 #!/usr/bin/env bash
-# The main job: renders unseen complex images of the TOB and runs `humanpt detect` on them.
+# The main job: the paper's circle experiment in simulation (ODE arm, rendered PSVS images, detector,
+# rigid fit, ViSP servo), ending with the error table next to the paper's Table 2 and the files.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=results/samples
-rm -rf "$out"
-./build/bin/psvs_render --config configs/psvs_example.yaml --out "$out" --count 2 --seed "${SEED:-$RANDOM}"
-./build/bin/humanpt detect --config configs/psvs_example.yaml "$out"/*.png
-echo "JSON lines: ./build/bin/humanpt detect --config configs/psvs_example.yaml --json $out/*.png"
-echo "ground truth: $out/truth.jsonl"
+./build/bin/humanpt run --config configs/sim_circle.yaml --out results/circle

@@ -13,7 +13,8 @@ PoseParams PoseParams::from_config(const Config& config) {
   PoseParams p;
   const ConfigNode s = config.section("pose");
   if (!s.defined()) return p;
-  s.check_keys({"max_rms_px", "max_iterations"});
+  s.check_keys({"max_rms_px", "max_iterations", "disc_bias_correction"});
+  p.disc_bias_correction = s.get<bool>("disc_bias_correction", p.disc_bias_correction);
   p.max_rms_px = s.get<double>("max_rms_px", p.max_rms_px);
   if (!(p.max_rms_px > 0)) s.child("max_rms_px").fail("expected > 0 px");
   p.max_iterations = s.get<int>("max_iterations", p.max_iterations);
@@ -101,21 +102,60 @@ PoseResult RigidFitEstimator::estimate(const Detection& d) {
     r.error = "sources are collinear";
     return r;
   }
-  const Eigen::AngleAxisd aa0(start->linear());
-  double aa[3] = {aa0.angle() * aa0.axis().x(), aa0.angle() * aa0.axis().y(), aa0.angle() * aa0.axis().z()};
-  double t[3] = {start->translation().x(), start->translation().y(), start->translation().z()};
+  // Targets per source and view (right, left). A disc's blob centre is the centre of its image ellipse,
+  // not the image of its centre: the difference (up to ~0.007 px, opposite in the two views, hence a
+  // depth bias) is computed at the first fit and taken off the measurements for a second one.
+  std::array<Vec2, 6> targets;
+  for (std::size_t i = 0; i < 3; ++i) targets[i] = d.pairs[i].right_px, targets[i + 3] = d.pairs[i].left_px;
+  Pose cTg = *start;
+  std::string failure;
+  const int passes = p_.disc_bias_correction ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass == 1) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        const Vec3 c = cTg * model_g_[i];
+        const Vec2 bias_r = disc_image_centre(model_, c, cTg.linear(), layout_.source_diameter_mm / 2, true) -
+                            model_.project_right(c);
+        const Vec2 bias_l = disc_image_centre(model_, c, cTg.linear(), layout_.source_diameter_mm / 2, false) -
+                            model_.project_left(c);
+        targets[i] = d.pairs[i].right_px - bias_r;
+        targets[i + 3] = d.pairs[i].left_px - bias_l;
+      }
+    }
+    if (!fit(targets, cTg, failure)) {
+      r.error = "rigid fit failed: " + failure;
+      return r;
+    }
+  }
+  r.cTg = cTg;
+  std::vector<SourcePair> corrected = d.pairs;
+  std::array<Vec3, 3> fitted;
+  for (std::size_t i = 0; i < 3; ++i) {
+    fitted[i] = r.cTg * model_g_[i];
+    r.pairs[i].point_mm = fitted[i];
+    corrected[i].right_px = targets[i], corrected[i].left_px = targets[i + 3];
+  }
+  r.rms_reprojection_px = rms_px(model_, corrected, fitted);
+  r.ok = r.rms_reprojection_px <= p_.max_rms_px;
+  if (!r.ok) r.error = "reprojection error " + std::to_string(r.rms_reprojection_px) + " px above pose.max_rms_px";
+  return r;
+}
 
+bool RigidFitEstimator::fit(const std::array<Vec2, 6>& targets, Pose& cTg, std::string& failure) const {
+  const Eigen::AngleAxisd aa0(cTg.linear());
+  double aa[3] = {aa0.angle() * aa0.axis().x(), aa0.angle() * aa0.axis().y(), aa0.angle() * aa0.axis().z()};
+  double t[3] = {cTg.translation().x(), cTg.translation().y(), cTg.translation().z()};
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   const auto& mp = model_.params();
   for (std::size_t i = 0; i < 3; ++i) {
     using Cost = ceres::AutoDiffCostFunction<ViewResidual, 2, 3, 3>;
-    problem.AddResidualBlock(new Cost(new ViewResidual(model_g_[i], model_.right_centre(), mp.au, mp.av, mp.u0R,
-                                                       mp.v0R, d.pairs[i].right_px)),
-                             nullptr, aa, t);
+    problem.AddResidualBlock(
+        new Cost(new ViewResidual(model_g_[i], model_.right_centre(), mp.au, mp.av, mp.u0R, mp.v0R, targets[i])),
+        nullptr, aa, t);
     problem.AddResidualBlock(new Cost(new ViewResidual(model_g_[i], model_.left_centre(), model_.au_left(),
-                                                       model_.av_left(), mp.u0L, mp.v0L, d.pairs[i].left_px)),
+                                                       model_.av_left(), mp.u0L, mp.v0L, targets[i + 3])),
                              nullptr, aa, t);
   }
   ceres::Solver::Options so;
@@ -129,23 +169,33 @@ PoseResult RigidFitEstimator::estimate(const Detection& d) {
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   if (!summary.IsSolutionUsable()) {
-    r.error = "rigid fit failed: " + summary.message;
-    return r;
+    failure = summary.message;
+    return false;
   }
   const Vec3 axis(aa[0], aa[1], aa[2]);
-  r.cTg = Pose::Identity();
-  r.cTg.linear() = axis.norm() > 0 ? Eigen::AngleAxisd(axis.norm(), axis.normalized()).toRotationMatrix()
-                                   : Mat3::Identity();
-  r.cTg.translation() = Vec3(t[0], t[1], t[2]);
-  std::array<Vec3, 3> fitted;
-  for (std::size_t i = 0; i < 3; ++i) {
-    fitted[i] = r.cTg * model_g_[i];
-    r.pairs[i].point_mm = fitted[i];
-  }
-  r.rms_reprojection_px = rms_px(model_, d.pairs, fitted);
-  r.ok = r.rms_reprojection_px <= p_.max_rms_px;
-  if (!r.ok) r.error = "reprojection error " + std::to_string(r.rms_reprojection_px) + " px above pose.max_rms_px";
-  return r;
+  cTg = Pose::Identity();
+  cTg.linear() = axis.norm() > 0 ? Eigen::AngleAxisd(axis.norm(), axis.normalized()).toRotationMatrix() : Mat3::Identity();
+  cTg.translation() = Vec3(t[0], t[1], t[2]);
+  return true;
+}
+
+Vec2 disc_image_centre(const PsvsModel& model, const Vec3& centre_c, const Mat3& cRg, double radius_mm, bool right) {
+  // The disc plane maps to the image by H = K [e1 e2 c - O]; the circle s^2 + t^2 = r^2 maps to the
+  // conic H^-T diag(1, 1, -r^2) H^-1, whose centre solves its upper 2x2 block against its last column.
+  const auto& p = model.params();
+  const Vec3 o = right ? model.right_centre() : model.left_centre();
+  Mat3 K = Mat3::Identity();
+  K(0, 0) = right ? p.au : model.au_left();
+  K(1, 1) = right ? p.av : model.av_left();
+  K(0, 2) = right ? p.u0R : p.u0L;
+  K(1, 2) = right ? p.v0R : p.v0L;
+  Mat3 M;
+  M.col(0) = cRg.col(0);
+  M.col(1) = cRg.col(1);
+  M.col(2) = centre_c - o;
+  const Mat3 Hinv = (K * M).inverse();
+  const Mat3 Ci = Hinv.transpose() * Eigen::Vector3d(1, 1, -radius_mm * radius_mm).asDiagonal() * Hinv;
+  return Ci.topLeftCorner<2, 2>().ldlt().solve(-Ci.topRightCorner<2, 1>());
 }
 
 }  // namespace humanpt

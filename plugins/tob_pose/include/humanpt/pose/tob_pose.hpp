@@ -5,6 +5,8 @@
 #include <humanpt/psvs/psvs_model.hpp>
 #include <humanpt/tob_layout.hpp>
 
+#include <string>
+
 namespace humanpt {
 
 class Config;
@@ -13,6 +15,7 @@ class Config;
 struct PoseParams {
   double max_rms_px = 1.5;  ///< a fit worse than this is refused (a mislabelled or merged blob)
   int max_iterations = 25;
+  bool disc_bias_correction = true;  ///< rigid fit: model the blob centre as the disc's image-ellipse centre
   static PoseParams from_config(const Config& config);
 };
 
@@ -37,10 +40,15 @@ class RigidFitEstimator final : public PoseEstimator {
   PoseResult estimate(const Detection& detection) override;
 
  private:
+  bool fit(const std::array<Vec2, 6>& targets, Pose& cTg, std::string& failure) const;
   PsvsModel model_;
   TobLayout layout_;
   std::array<Vec3, 3> model_g_;  // sources in G
   PoseParams p_;
 };
+
+/// Centre of the image ellipse of a disc (centre ^C c, in the plane of the TOB frame's u, v axes) in
+/// the right or left view: where a perfect blob centroid lands, which is not the projection of c.
+Vec2 disc_image_centre(const PsvsModel& model, const Vec3& centre_c, const Mat3& cRg, double radius_mm, bool right);
 
 }  // namespace humanpt
