@@ -14,3 +14,10 @@ target_compile_definitions(test_closed_loop PRIVATE
 add_dependencies(test_closed_loop humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
 gtest_discover_tests(test_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+add_executable(test_run_cli test_run_cli.cpp)
+target_link_libraries(test_run_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_cli PRIVATE
+  HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_run_cli humanpt)
+gtest_discover_tests(test_run_cli PROPERTIES TIMEOUT 120)
