@@ -148,6 +148,7 @@ OperatorPath::OperatorPath(const OperatorParams& params) : p_(params) {
   for (std::size_t i = 1; i < vertices_.size(); ++i)
     cum_mm_.push_back(cum_mm_.back() + (vertices_[i] - vertices_[i - 1]).norm());
   length_mm_ = cum_mm_.empty() ? 0 : cum_mm_.back();
+  if (p_.kind == PathKind::Circle) length_mm_ = p_.radius_mm * std::abs(deg2rad(p_.end_deg - p_.start_deg));
   ideal_ = p_.kind == PathKind::Static ? std::vector<Vec3>{wTp(0).translation()} : vertices_;
   if (p_.kind == PathKind::Circle)  // the arc is G's; the recorded point is the tip when there is one
     for (auto& v : ideal_) v += R_ * p_.tip_mm;
@@ -185,6 +186,11 @@ double OperatorPath::arclength_at(double t) const {
 }
 
 Vec3 OperatorPath::point_at_arclength(double s) const {
+  if (p_.kind == PathKind::Circle) {  // exact, not the polyline (whose chords are 2e-5 mm inside)
+    const double f = length_mm_ > 0 ? std::clamp(s / length_mm_, 0.0, 1.0) : 0.0;
+    const double a = deg2rad(p_.start_deg + (p_.end_deg - p_.start_deg) * f);
+    return p_.centre_mm + p_.radius_mm * Vec3(std::sin(a), -std::cos(a), 0);
+  }
   if (vertices_.size() < 2) return vertices_.empty() ? Vec3::Zero() : vertices_[0];
   const auto it = std::upper_bound(cum_mm_.begin(), cum_mm_.end(), s);
   const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(it - cum_mm_.begin()), 1, vertices_.size() - 1);

@@ -1,0 +1,3 @@
+add_executable(test_operator_path test_operator_path.cpp)
+target_link_libraries(test_operator_path PRIVATE humanpt_operator GTest::gtest_main)
+gtest_discover_tests(test_operator_path)

@@ -104,28 +104,22 @@ PoseResult RigidFitEstimator::estimate(const Detection& d) {
   }
   // Targets per source and view (right, left). A disc's blob centre is the centre of its image ellipse,
   // not the image of its centre: the difference (up to ~0.007 px, opposite in the two views, hence a
-  // depth bias) is computed at the first fit and taken off the measurements for a second one.
+  // depth bias) is taken off the measurements. It changes slowly with the pose, so the eq. 7-8 start
+  // (within ~0.1 deg and 0.1 mm of the answer) is close enough to compute it.
   std::array<Vec2, 6> targets;
-  for (std::size_t i = 0; i < 3; ++i) targets[i] = d.pairs[i].right_px, targets[i + 3] = d.pairs[i].left_px;
+  for (std::size_t i = 0; i < 3; ++i) {
+    targets[i] = d.pairs[i].right_px, targets[i + 3] = d.pairs[i].left_px;
+    if (!p_.disc_bias_correction) continue;
+    const Vec3 c = *start * model_g_[i];
+    const double radius = layout_.source_diameter_mm / 2;
+    targets[i] -= disc_image_centre(model_, c, start->linear(), radius, true) - model_.project_right(c);
+    targets[i + 3] -= disc_image_centre(model_, c, start->linear(), radius, false) - model_.project_left(c);
+  }
   Pose cTg = *start;
   std::string failure;
-  const int passes = p_.disc_bias_correction ? 2 : 1;
-  for (int pass = 0; pass < passes; ++pass) {
-    if (pass == 1) {
-      for (std::size_t i = 0; i < 3; ++i) {
-        const Vec3 c = cTg * model_g_[i];
-        const Vec2 bias_r = disc_image_centre(model_, c, cTg.linear(), layout_.source_diameter_mm / 2, true) -
-                            model_.project_right(c);
-        const Vec2 bias_l = disc_image_centre(model_, c, cTg.linear(), layout_.source_diameter_mm / 2, false) -
-                            model_.project_left(c);
-        targets[i] = d.pairs[i].right_px - bias_r;
-        targets[i + 3] = d.pairs[i].left_px - bias_l;
-      }
-    }
-    if (!fit(targets, cTg, failure)) {
-      r.error = "rigid fit failed: " + failure;
-      return r;
-    }
+  if (!fit(targets, cTg, failure)) {
+    r.error = "rigid fit failed: " + failure;
+    return r;
   }
   r.cTg = cTg;
   std::vector<SourcePair> corrected = d.pairs;

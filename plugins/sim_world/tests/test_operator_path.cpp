@@ -1,0 +1,105 @@
+// The simulated operator against the geometry it is configured with.
+#include <humanpt/config.hpp>
+#include <humanpt/sim_world/operator_path.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+using namespace humanpt;
+
+namespace {
+
+OperatorPath path_of(const std::string& yaml) { return OperatorPath(OperatorParams::from_config(Config::from_string(yaml, "w.yaml"))); }
+
+std::string error_of(const std::string& yaml) {
+  try {
+    path_of(yaml);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(OperatorPath, CircleStaysOnItsRadiusFromStartToEnd) {
+  const OperatorPath p = path_of("world: {path: circle, centre_mm: [147.5, 1378.5, 448.0], radius_mm: 246, "
+                                 "start_deg: 50, end_deg: -50, speed_mm_s: 20, start_delay_s: 1}\n");
+  const Vec3 c(147.5, 1378.5, 448.0);
+  for (double t = 0; t < p.duration_s(); t += 0.1)
+    EXPECT_NEAR((p.wTg(t).translation() - c).norm(), 246, 1e-9) << t;
+  const Vec3 start = p.wTg(0).translation(), end = p.wTg(p.duration_s() + 1).translation();
+  EXPECT_NEAR(start.x(), 147.5 + 246 * std::sin(deg2rad(50)), 1e-9);
+  EXPECT_NEAR(end.x(), 147.5 - 246 * std::sin(deg2rad(50)), 1e-9);
+  EXPECT_TRUE(p.finished(p.duration_s() + 0.01));
+  EXPECT_FALSE(p.finished(p.duration_s() - 0.5));
+}
+
+TEST(OperatorPath, SpeedProfileNeverExceedsTheConfiguredSpeed) {
+  const OperatorPath p = path_of("world: {path: circle, speed_mm_s: 30, accel_mm_s2: 50}\n");
+  double vmax = 0;
+  for (double t = 0; t < p.duration_s(); t += 0.01)
+    vmax = std::max(vmax, (p.wTg(t + 0.01).translation() - p.wTg(t).translation()).norm() / 0.01);
+  EXPECT_LE(vmax, 30.0 * 1.001);
+  EXPECT_GT(vmax, 29.0);
+}
+
+TEST(OperatorPath, TrapeziumTipRunsRoundTheEdges) {
+  const OperatorPath p = path_of("tob: {tip: [0, 0, 60]}\nworld: {path: trapezium, b1_mm: 451, b2_mm: 361, h_mm: 45, "
+                                 "origin_mm: [0, 1000, 400], speed_mm_s: 40}\n");
+  const auto& v = p.ideal_polyline();
+  ASSERT_EQ(v.size(), 5u);
+  EXPECT_NEAR((v[1] - v[0]).norm(), 451, 1e-9);
+  EXPECT_NEAR((v[3] - v[2]).norm(), 361, 1e-9);
+  EXPECT_NEAR(v[2].z() - v[1].z(), 45, 1e-9);
+  EXPECT_NEAR((v[4] - v[0]).norm(), 0, 1e-12);  // closed
+  // The tip, not G, is on the edges; G is 60 mm along -w from it.
+  const Pose g = p.wTg(3.0), tip = p.wTp(3.0);
+  EXPECT_NEAR((tip.translation() - g.translation()).norm(), 60, 1e-9);
+  EXPECT_NEAR(tip.translation().y(), 1000, 1e-9);
+}
+
+TEST(OperatorPath, TremorStaysWithinItsAmplitude) {
+  const OperatorPath still = path_of("world: {path: static}\n");
+  const OperatorPath shaky = path_of("world: {path: static, tremor_mm: 0.5, tremor_hz: 7}\n");
+  double worst = 0, any = 0;
+  for (double t = 0; t < 5; t += 0.005) {
+    const Vec3 d = shaky.wTg(t).translation() - still.wTg(t).translation();
+    worst = std::max(worst, d.cwiseAbs().maxCoeff());
+    any = std::max(any, d.norm());
+  }
+  EXPECT_LE(worst, 0.5 + 1e-12);
+  EXPECT_GT(any, 0.3);
+}
+
+TEST(OperatorPath, OcclusionHidesTheNamedSources) {
+  const OperatorPath p = path_of("world: {path: static, occlusions: [{from_s: 1, to_s: 2, sources: [B]}]}\n");
+  EXPECT_FALSE(p.hidden(0.5)[1]);
+  EXPECT_TRUE(p.hidden(1.5)[1]);
+  EXPECT_FALSE(p.hidden(1.5)[0]);
+  EXPECT_FALSE(p.hidden(2.0)[1]);
+}
+
+TEST(OperatorPath, CsvPathInterpolatesAndReportsBadLines) {
+  const auto dir = std::filesystem::temp_directory_path() / ("humanpt_op_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "p.csv") << "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,0,1000,400,0,0,-90\n2,20,1000,400,0,0,-90\n";
+  const OperatorPath p = path_of("world: {path: csv, csv: " + (dir / "p.csv").string() + "}\n");
+  EXPECT_NEAR(p.wTg(1.0).translation().x(), 10, 1e-9);
+  EXPECT_NEAR(p.duration_s(), 2, 1e-12);
+  std::ofstream(dir / "bad.csv") << "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,0,1000,400,0,0,-90\n1,abc,1000,400,0,0,-90\n";
+  const std::string e = error_of("world: {path: csv, csv: " + (dir / "bad.csv").string() + "}\n");
+  EXPECT_NE(e.find("bad.csv:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"abc\""), std::string::npos) << e;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(OperatorParams, BadValuesNameTheKey) {
+  EXPECT_NE(error_of("world: {path: spiral}\n").find("world.path"), std::string::npos);
+  EXPECT_NE(error_of("world: {radius_mm: -3}\n").find("world.radius_mm"), std::string::npos);
+  EXPECT_NE(error_of("world: {path: csv}\n").find("world.csv"), std::string::npos);
+  EXPECT_NE(error_of("world: {spead_mm_s: 3}\n").find("unknown key"), std::string::npos);
+}
