@@ -246,8 +246,8 @@ RunSummary run_loop(const RunOptions& o) {
     sum.max_cmd_angular_deg_s = std::max(sum.max_cmd_angular_deg_s, w);
     if (v > servo_params.max_linear_mm_s * (1 + 1e-9) || cmd.w_rad_s.norm() > max_rad_s * (1 + 1e-9))
       ++sum.limit_violations;
-    if (state.flags & kNearJointLimit) flags += "|joint_limit";
-    if (state.flags & kNearSingularity) flags += "|singular";
+    if (state.flags & kNearJointLimit) flags += "|joint_limit", ++sum.joint_limit_cycles;
+    if (state.flags & kNearSingularity) flags += "|singular", ++sum.singular_cycles;
 
     // Recording: one state vector every record_every cycles. With run.average (default) it is the mean
     // of the window's measurements, stamped at their mean time and scored against the mean of the truth
@@ -340,6 +340,8 @@ RunSummary run_loop(const RunOptions& o) {
                              {"max_flange_linear_mm_s", sum.max_flange_linear_mm_s},
                              {"max_flange_angular_deg_s", sum.max_flange_angular_deg_s},
                              {"limit_violations", double(sum.limit_violations)},
+                             {"joint_limit_cycles", double(sum.joint_limit_cycles)},
+                             {"singular_cycles", double(sum.singular_cycles)},
                              {"simulated_s", sum.simulated_s},
                              {"wall_s", sum.wall_s}};
   if (sum.has_table)
@@ -359,6 +361,9 @@ int run_experiment(const RunOptions& o) {
               s.experiment.c_str(), static_cast<unsigned long long>(s.cycles), s.simulated_s, s.wall_s,
               s.wall_s > 0 ? s.simulated_s / s.wall_s : 0.0, static_cast<unsigned long long>(s.samples),
               s.interrupted ? " (interrupted)" : "");
+  if (s.joint_limit_cycles || s.singular_cycles)
+    std::printf("warning: a joint near its limit for %llu cycles, near a singularity for %llu cycles\n",
+                static_cast<unsigned long long>(s.joint_limit_cycles), static_cast<unsigned long long>(s.singular_cycles));
   std::printf("TOB lost %llu cycles (%llu times), position-only %llu cycles; max commanded %.1f mm/s %.1f deg/s, "
               "max flange %.1f mm/s %.1f deg/s, limit violations %llu\n",
               static_cast<unsigned long long>(s.lost_cycles), static_cast<unsigned long long>(s.lost_events),

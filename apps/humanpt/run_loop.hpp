@@ -23,6 +23,7 @@ struct RunSummary {
   double max_cmd_linear_mm_s = 0, max_cmd_angular_deg_s = 0;          ///< commanded (servo output)
   double max_flange_linear_mm_s = 0, max_flange_angular_deg_s = 0;    ///< measured from ^W T_F
   std::uint64_t limit_violations = 0;                                 ///< cycles over a limit (must be 0)
+  std::uint64_t joint_limit_cycles = 0, singular_cycles = 0;          ///< robot warnings
   double simulated_s = 0, wall_s = 0;
   /// Wall time per phase over the run (the simulator's per-cycle split), s.
   double time_image_s = 0, time_detect_s = 0, time_pose_s = 0, time_servo_s = 0, time_robot_s = 0, time_record_s = 0;
