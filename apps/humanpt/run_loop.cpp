@@ -51,11 +51,7 @@ struct RunParams {
     p.max_duration_s = s.get<double>("max_duration_s", p.max_duration_s);
     if (!(p.max_duration_s > 0)) s.child("max_duration_s").fail("expected > 0 s");
     p.settle_s = s.get<double>("settle_s", p.settle_s);
-    if (s.has("initial_offset")) {
-      const auto v = s.require<std::vector<double>>("initial_offset");
-      if (v.size() != 6) s.child("initial_offset").fail("expected [x, y, z, yaw, pitch, roll] (mm, deg)");
-      p.initial_offset = {v[0], v[1], v[2], v[3], v[4], v[5]};
-    }
+    p.initial_offset = s.get<StateVector>("initial_offset", p.initial_offset);
     if (s.has("out")) p.out_dir = c.resolve_path(s.require<std::string>("out"));
     return p;
   }
@@ -69,11 +65,7 @@ struct CellParams {
     const ConfigNode s = c.section("cell");
     if (!s.defined()) return p;
     s.check_keys({"fTc"});
-    if (s.has("fTc")) {
-      const auto v = s.require<std::vector<double>>("fTc");
-      if (v.size() != 6) s.child("fTc").fail("expected [x, y, z, yaw, pitch, roll] of ^F T_C (mm, deg)");
-      p.fTc = from_state({v[0], v[1], v[2], v[3], v[4], v[5]});
-    }
+    if (s.has("fTc")) p.fTc = from_state(s.require<StateVector>("fTc"));  // ^F T_C
     return p;
   }
 };

@@ -137,6 +137,15 @@ Vec3 ConfigNode::as<Vec3>() const {
   return Vec3(v[0], v[1], v[2]);
 }
 
+template <>
+StateVector ConfigNode::as<StateVector>() const {
+  if (!node_.IsSequence()) fail("expected [x, y, z, yaw, pitch, roll] (mm, deg), got " + describe(node_));
+  const auto v = as<std::vector<double>>();
+  if (v.size() != 6)
+    fail("expected [x, y, z, yaw, pitch, roll] (mm, deg), got " + std::to_string(v.size()) + " values");
+  return {v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
 Config Config::load(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file + ": cannot open config file (" + std::strerror(errno) + ")");

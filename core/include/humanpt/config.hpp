@@ -69,7 +69,8 @@ class Config {
   std::string file_;
 };
 
-// Supported T: bool, int, double, std::string, std::vector<double>, std::vector<std::string>, Vec2, Vec3.
+// Supported T: bool, int, double, std::string, std::vector<double>, std::vector<std::string>, Vec2, Vec3,
+// StateVector.
 template <> bool ConfigNode::as<bool>() const;
 template <> int ConfigNode::as<int>() const;
 template <> double ConfigNode::as<double>() const;
@@ -78,6 +79,8 @@ template <> std::vector<double> ConfigNode::as<std::vector<double>>() const;
 template <> std::vector<std::string> ConfigNode::as<std::vector<std::string>>() const;
 template <> Vec2 ConfigNode::as<Vec2>() const;
 template <> Vec3 ConfigNode::as<Vec3>() const;
+/// A state vector [x, y, z, yaw, pitch, roll] in mm and degrees.
+template <> StateVector ConfigNode::as<StateVector>() const;
 
 template <class T>
 T ConfigNode::get(const std::string& key, const T& fallback) const {

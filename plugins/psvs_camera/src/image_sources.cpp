@@ -273,12 +273,7 @@ SyntheticImageSource::SyntheticImageSource(const Config& config)
   if (!list.yaml().IsSequence() || list.yaml().size() == 0)
     list.fail("expected a non-empty list of [x, y, z, yaw, pitch, roll] (mm, deg)");
   for (std::size_t i = 0; i < list.yaml().size(); ++i) {
-    const ConfigNode item = detail::list_item(list, i);
-    const auto v = item.as<std::vector<double>>();
-    if (v.size() != 6)
-      item.fail("expected [x, y, z, yaw, pitch, roll] (mm, deg), got " + std::to_string(v.size()) +
-                " numbers");
-    poses_.push_back(from_state(StateVector{v[0], v[1], v[2], v[3], v[4], v[5]}));
+    poses_.push_back(from_state(detail::list_item(list, i).as<StateVector>()));
   }
   const int frames = s.get<int>("frames", static_cast<int>(poses_.size()));
   if (frames < 1) s.child("frames").fail("expected a frame count >= 1, got " + std::to_string(frames));

@@ -108,12 +108,7 @@ SimRobotParams SimRobotParams::from_config(const Config& config) {
   p.torque_limits_nm = read_joints(s, "torque_limits_nm", p.torque_limits_nm, 0, 1e5, 1, "torques in N m");
   p.gravity = s.get<bool>("gravity", p.gravity);
 
-  const ConfigNode base = s.child("base");
-  if (base.defined()) {
-    const auto v = base.as<std::vector<double>>();
-    if (v.size() != 6) base.fail("expected [x, y, z, yaw, pitch, roll] (mm, deg), got " + std::to_string(v.size()) + " values");
-    p.wTb = from_state(StateVector{v[0], v[1], v[2], v[3], v[4], v[5]});
-  }
+  if (s.has("base")) p.wTb = from_state(s.require<StateVector>("base"));
 
   const ConfigNode q0 = s.child("q0_deg");
   if (q0.defined()) {

@@ -28,11 +28,7 @@ OperatorParams OperatorParams::from_config(const Config& config) {
     else if (k == "csv") p.kind = PathKind::Csv;
     else s.child("path").fail("expected static, circle, trapezium or csv, got \"" + k + "\"");
   }
-  if (s.has("state")) {
-    const auto v = s.require<std::vector<double>>("state");
-    if (v.size() != 6) s.child("state").fail("expected [x, y, z, yaw, pitch, roll] (mm, deg)");
-    p.static_state = {v[0], v[1], v[2], v[3], v[4], v[5]};
-  }
+  p.static_state = s.get<StateVector>("state", p.static_state);
   p.centre_mm = s.get<Vec3>("centre_mm", p.centre_mm);
   p.radius_mm = s.get<double>("radius_mm", p.radius_mm);
   if (!(p.radius_mm > 0)) s.child("radius_mm").fail("expected > 0 mm");
