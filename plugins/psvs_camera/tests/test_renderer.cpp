@@ -425,6 +425,22 @@ TEST(Renderer, NoiseOnlyAroundDiscsIsTheSameNoise) {
   EXPECT_GT(cv::countNonZero(everywhere(far) != kBackground), 20000);
 }
 
+// The fast path redraws only the disc boxes of a kept frame: after frames with the discs elsewhere,
+// a frame must be exactly what a fresh renderer draws (nothing of the old discs left behind).
+TEST(Renderer, FastPathLeavesNothingOfEarlierFrames) {
+  const PsvsModel model = default_model();
+  RenderOptions o = clean_options();
+  o.noise_sigma = 2;
+  o.noise_everywhere = false;
+  const PsvsRenderer reused(model, o);
+  cv::Mat img, fresh;
+  for (int f = 0; f < 5; ++f) reused.render({disc_at(Vec3(-60 + 25 * f, 20 - 8 * f, 620))}, img, f);
+  const std::vector<Disc> last{disc_at(Vec3(30, -40, 700)), disc_at(Vec3(50, -40, 700))};
+  reused.render(last, img, 9);
+  PsvsRenderer(model, o).render(last, fresh, 9);
+  EXPECT_EQ(cv::countNonZero(img != fresh), 0);
+}
+
 // ---- specks, hot pixels, streaks ----------------------------------------------------------------
 
 TEST(Renderer, HotPixelsAppearAtTheRequestedCount) {
