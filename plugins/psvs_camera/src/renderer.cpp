@@ -349,6 +349,8 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 // ---------------------------------------------------------------------------------------------
 // The steps of one frame.
 
+constexpr int kFine = 4;  // sub-pixel grid of a blurred disc
+
 /// Adds the image of one disc in one view (coverage, blur, vignetting) into `work`. Returns the box it
 /// touched, or nullopt when the view does not see the disc's face or the disc is outside the image.
 std::optional<PixelBox> add_disc(const Disc& disc, const ViewCamera& cam, const RenderOptions& opt,
@@ -361,13 +363,30 @@ std::optional<PixelBox> add_disc(const Disc& disc, const ViewCamera& cam, const 
   const PixelBox raster = ellipse.clipped(work.cols, work.rows);
   if (box.empty() || raster.empty()) return std::nullopt;
 
+  const float grey = static_cast<float>(opt.source_grey * disc.brightness);
   cv::Mat patch = cv::Mat::zeros(box.height(), box.width(), CV_32F);
-  rasterise_disc(*dv, raster, {box.x0, box.y0}, opt.supersampling,
-                 static_cast<float>(opt.source_grey * disc.brightness), patch);
-  if (blur_radius_px > 0) {
-    // Zero outside the patch: the margin holds the whole kernel, so the blur keeps the mass.
-    const int k = 2 * blur_radius_px + 1;
-    cv::GaussianBlur(patch, patch, cv::Size(k, k), opt.blur_sigma_px, opt.blur_sigma_px, cv::BORDER_CONSTANT);
+  if (blur_radius_px == 0) {
+    rasterise_disc(*dv, raster, {box.x0, box.y0}, opt.supersampling, grey, patch);
+  } else {
+    // A lens blurs before the pixels integrate. Blurring the pixel image instead keeps the sampling
+    // bias of a sharp disc (its pixel centroid is off the ellipse centre by up to 0.005 px), so the disc
+    // is drawn on a kFine x finer grid, blurred there, and each pixel is the mean of its kFine^2 cells.
+    ViewCamera fine = cam;
+    fine.au *= kFine, fine.av *= kFine;
+    fine.u0 = kFine * (cam.u0 - box.x0 + 0.5) - 0.5;
+    fine.v0 = kFine * (cam.v0 - box.y0 + 0.5) - 0.5;
+    const auto fdv = disc_view(disc, fine);  // the same disc: visible whenever dv is
+    if (!fdv) return std::nullopt;
+    cv::Mat fine_patch = cv::Mat::zeros(box.height() * kFine, box.width() * kFine, CV_32F);
+    const PixelBox fraster =
+        pixels_touching(fdv->u_min, fdv->u_max, fdv->v_min, fdv->v_max).clipped(fine_patch.cols, fine_patch.rows);
+    if (!fraster.empty())
+      rasterise_disc(*fdv, fraster, {0, 0}, std::max(2, opt.supersampling / kFine), grey, fine_patch);
+    const double sigma_fine = kFine * opt.blur_sigma_px;
+    const int k = 2 * static_cast<int>(std::ceil(3.5 * sigma_fine)) + 1;
+    // Zero outside the patch: its margin holds the whole kernel, so the blur keeps the mass.
+    cv::GaussianBlur(fine_patch, fine_patch, cv::Size(k, k), sigma_fine, sigma_fine, cv::BORDER_CONSTANT);
+    cv::resize(fine_patch, patch, patch.size(), 0, 0, cv::INTER_AREA);  // the mean of each pixel's cells
   }
   for (int r = 0; r < box.height(); ++r) {
     const int j = box.y0 + r;
