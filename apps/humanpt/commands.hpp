@@ -6,4 +6,8 @@ namespace humanpt::cli {
 void add_detect_command(CLI::App& app, int& exit_code);
 /// Registers `humanpt run`.
 void add_run_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt robot-server` (serves a robot plugin over ZeroMQ).
+void add_robot_server_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt keygen` (CURVE key pair files).
+void add_keygen_command(CLI::App& app, int& exit_code);
 }  // namespace humanpt::cli

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   humanpt::cli::add_detect_command(app, exit_code);
   humanpt::cli::add_run_command(app, exit_code);
+  humanpt::cli::add_robot_server_command(app, exit_code);
+  humanpt::cli::add_keygen_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

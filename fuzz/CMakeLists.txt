@@ -1,0 +1,10 @@
+# libFuzzer targets, only with -DHUMANPT_BUILD_FUZZ=ON and clang. Each folder is optional.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "HUMANPT_BUILD_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/alter/CMakeLists.txt)
+  add_subdirectory(alter)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/remote/CMakeLists.txt)
+  add_subdirectory(remote)
+endif()

@@ -1,0 +1,70 @@
+#pragma once
+// The client side: a RobotInterface whose robot runs in `humanpt robot-server`, over ZeroMQ REQ. Every
+// call waits at most its timeout; on a timeout the REQ socket is closed and recreated (a REQ socket
+// that lost its reply is stuck otherwise), the call returns Fault, and the next call tries again.
+#include "schema.hpp"
+
+#include <humanpt/interfaces.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace humanpt {
+class Config;
+struct ComponentContext;
+}
+
+namespace humanpt::remote {
+
+/// The `remote` config section.
+struct RemoteParams {
+  std::string endpoint = "tcp://127.0.0.1:5555";
+  int timeout_ms = 1000;            ///< read and command
+  int slow_timeout_ms = 10000;      ///< start, stop and place_flange (inverse kinematics on the server)
+  double period_s = 0.028;          ///< until start() reports the served robot's period
+  std::string secret_key_file;      ///< this client's CURVE secret key; empty: no CURVE
+  std::string server_key_file;      ///< the server's public key
+  /// @throws ConfigError naming the key (unknown key, bad value, unreadable key file, half the keys).
+  static RemoteParams from_config(const Config& config);
+};
+
+class RemoteRobot final : public RobotInterface, public SimulatedRobot {
+ public:
+  explicit RemoteRobot(const RemoteParams& params);
+  explicit RemoteRobot(const ComponentContext& ctx);
+  ~RemoteRobot() override;
+
+  /// Starts the served robot and learns its period and whether it is simulated.
+  RobotStatus start() override;
+  RobotStatus read(RobotState& state) override;
+  /// The server saturates fV to its own limits before the robot sees it.
+  RobotStatus command(const FlangeTwist& fV) override;
+  void stop() override;
+  double period_s() const override { return period_s_; }
+  std::string last_error() const override { return last_error_; }
+  /// Non-null once start() reported a simulated served robot.
+  SimulatedRobot* simulated_robot() override { return simulated_ ? this : nullptr; }
+  bool place_flange(const Pose& wTf) override;
+
+  /// How many times the socket was recreated after a timeout or a bad reply.
+  std::uint64_t reconnects() const { return reconnects_; }
+  const RemoteParams& params() const { return p_; }
+
+ private:
+  std::optional<Reply> call(Request request, int timeout_ms);
+  void reset_socket(const std::string& why);
+
+  RemoteParams p_;
+  struct Zmq;
+  std::unique_ptr<Zmq> zmq_;
+  std::uint32_t seq_ = 0;
+  double period_s_;
+  bool simulated_ = false;
+  bool reconnecting_ = false;
+  std::uint64_t reconnects_ = 0;
+  std::string last_error_;
+};
+
+}  // namespace humanpt::remote

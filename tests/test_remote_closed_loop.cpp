@@ -1,0 +1,90 @@
+// The circle experiment through remote_robot <-> RobotServer <-> sim_robot (loopback, server on a
+// thread), against the same run with sim_robot loaded directly. The server advances the arm by one
+// period per command and the doubles cross the wire bit-exactly, so the runs agree; measured: every
+// per-cycle servo error and every table entry identical (difference 0), bound asserted 1e-9.
+#include "run_loop.hpp"
+#include "test_remote_mock.hpp"
+
+#include <humanpt/config.hpp>
+#include <humanpt/pipeline.hpp>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+using namespace humanpt;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kConfigs = std::string(HUMANPT_SOURCE_DIR) + "/configs/";
+const fs::path kDir = fs::temp_directory_path() / ("humanpt_remote_loop_" + std::to_string(getpid()));
+
+std::string write(const YAML::Node& root, const std::string& name) {
+  fs::create_directories(kDir);
+  YAML::Emitter out;
+  out << root;
+  const fs::path file = kDir / name;
+  std::ofstream(file) << out.c_str();
+  return file.string();
+}
+
+// A short circle: 25 state vectors (250 cycles, 7 s simulated).
+YAML::Node short_circle(const std::string& file) {
+  YAML::Node root = YAML::LoadFile(kConfigs + file);
+  root["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
+  root["run"]["samples"] = 25;
+  root["run"].remove("out");
+  return root;
+}
+
+cli::RunSummary run(const std::string& config, const std::string& out) {
+  cli::RunOptions o;
+  o.config = config;
+  o.out_dir = (kDir / out).string();
+  o.quiet = true;
+  return cli::run_loop(o);
+}
+
+}  // namespace
+
+TEST(RemoteClosedLoop, CircleThroughTheServerMatchesTheDirectRun) {
+  const cli::RunSummary direct = run(write(short_circle("sim_circle.yaml"), "direct.yaml"), "direct");
+
+  YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_sim.yaml");
+  server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
+  server_cfg["server"]["bind"] = "tcp://127.0.0.1:*";
+  const Config server_config = Config::load(write(server_cfg, "server.yaml"));
+  const PluginSet plugins(server_config);
+  auto sim = plugins.robot();
+  test::ServerThread server(*sim, remote::ServerParams::from_config(server_config));
+
+  YAML::Node client_cfg = short_circle("remote_circle.yaml");
+  client_cfg["remote"]["endpoint"] = server.endpoint();
+  const cli::RunSummary remote = run(write(client_cfg, "remote.yaml"), "remote");
+
+  ASSERT_EQ(remote.samples, 25u);
+  ASSERT_EQ(remote.cycles, direct.cycles);
+  EXPECT_EQ(remote.lost_cycles, 0u);
+  EXPECT_EQ(remote.limit_violations, 0u);
+  ASSERT_EQ(remote.error_mm_per_cycle.size(), direct.error_mm_per_cycle.size());
+  double max_diff_mm = 0;
+  for (std::size_t i = 0; i < remote.error_mm_per_cycle.size(); ++i)
+    max_diff_mm = std::max(max_diff_mm, std::abs(remote.error_mm_per_cycle[i] - direct.error_mm_per_cycle[i]));
+  std::printf("remote vs direct: %zu cycles, max |servo error difference| %.3g mm, MAE y %.6f vs %.6f mm\n",
+              remote.error_mm_per_cycle.size(), max_diff_mm, remote.table.mae[1], direct.table.mae[1]);
+  EXPECT_LE(max_diff_mm, 1e-9);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(remote.table.mae[k], direct.table.mae[k], 1e-9) << "axis " << k;
+    EXPECT_NEAR(remote.table.max_e[k], direct.table.max_e[k], 1e-9) << "axis " << k;
+  }
+  EXPECT_NEAR(remote.final_error_mm, direct.final_error_mm, 1e-9);
+  EXPECT_LE(remote.max_flange_linear_mm_s, 100.0 * 1.02);
+  EXPECT_EQ(server.server().stats().watchdog_stops, 0u);
+  fs::remove_all(kDir);
+}

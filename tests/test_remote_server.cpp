@@ -1,0 +1,153 @@
+// The server's own guarantees, whatever the client does: speed limits, the watchdog, refused
+// requests, and the SimulatedRobot capability forwarded only for a simulated robot.
+#include "test_remote_mock.hpp"
+
+#include <humanpt/config.hpp>
+#include <humanpt/errors.hpp>
+
+#include <gtest/gtest.h>
+#include <zmq.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace humanpt;
+using namespace humanpt::remote;
+using humanpt::test::MockRobot;
+using humanpt::test::ServerThread;
+using Clock = std::chrono::steady_clock;
+
+TEST(RemoteServer, SaturatesEveryTwistToItsLimits) {
+  MockRobot robot;
+  ServerThread st(robot, test::loopback_params());
+  RemoteRobot client(test::client_params(st.endpoint()));
+  ASSERT_EQ(client.start(), RobotStatus::Ok) << client.last_error();
+  FlangeTwist fV;
+  fV.v_mm_s = Vec3(1e6, 0, -1e6);
+  fV.w_rad_s = Vec3(0, 1e3, 0);
+  ASSERT_EQ(client.command(fV), RobotStatus::Ok) << client.last_error();
+  const FlangeTwist got = robot.last();
+  EXPECT_NEAR(got.v_mm_s.norm(), 100.0, 1e-9);                    // server.max_linear_mm_s
+  EXPECT_NEAR(got.w_rad_s.norm(), 60.0 * M_PI / 180, 1e-12);      // server.max_angular_deg_s
+  EXPECT_NEAR(got.v_mm_s.normalized().dot(fV.v_mm_s.normalized()), 1.0, 1e-12);  // direction kept
+  RobotState s;
+  ASSERT_EQ(client.read(s), RobotStatus::Ok);
+  EXPECT_TRUE(s.flags & kSpeedClamped);
+  fV.v_mm_s = Vec3(10, 0, 0), fV.w_rad_s.setZero();  // within the limits: passed through untouched
+  ASSERT_EQ(client.command(fV), RobotStatus::Ok);
+  EXPECT_EQ(robot.last().v_mm_s, fV.v_mm_s);
+  ASSERT_EQ(client.read(s), RobotStatus::Ok);
+  EXPECT_FALSE(s.flags & kSpeedClamped);
+  EXPECT_EQ(st.server().stats().clamped, 1u);
+}
+
+TEST(RemoteServer, WatchdogStopsTheRobotOnceAndUntilCommanded) {
+  MockRobot robot(0.01);
+  ServerThread st(robot, test::loopback_params(5));  // 5 cycles of 10 ms
+  RemoteRobot client(test::client_params(st.endpoint()));
+  ASSERT_EQ(client.start(), RobotStatus::Ok);
+  FlangeTwist fV;
+  fV.v_mm_s = Vec3(20, 0, 0);
+  ASSERT_EQ(client.command(fV), RobotStatus::Ok);
+  const auto t_command = Clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(robot.stops(), 1);
+  const double after_ms = std::chrono::duration<double, std::milli>(robot.stop_time() - t_command).count();
+  std::printf("watchdog: robot stopped %.1f ms after the last command (limit 5 x 10 ms)\n", after_ms);
+  EXPECT_GE(after_ms, 50.0 - 1);   // not before watchdog_cycles * period
+  EXPECT_LE(after_ms, 50.0 + 40);  // within a poll period or so (measured about 60 ms)
+  EXPECT_FALSE(robot.moving());
+  RobotState s;  // reads do not feed the watchdog, and a stopped robot is not stopped again
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(client.read(s), RobotStatus::Ok);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_EQ(robot.stops(), 1);
+  ASSERT_EQ(client.command(fV), RobotStatus::Ok);  // commanding again re-arms it
+  EXPECT_TRUE(robot.moving());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(robot.stops(), 2);
+  EXPECT_EQ(st.server().stats().watchdog_stops, 2u);
+}
+
+TEST(RemoteServer, SteadyCommandsKeepTheWatchdogQuiet) {
+  MockRobot robot(0.01);
+  ServerThread st(robot, test::loopback_params(5));
+  RemoteRobot client(test::client_params(st.endpoint()));
+  ASSERT_EQ(client.start(), RobotStatus::Ok);
+  FlangeTwist fV;
+  fV.v_mm_s = Vec3(1, 0, 0);
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_EQ(client.command(fV), RobotStatus::Ok);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(robot.stops(), 0);
+}
+
+TEST(RemoteServer, RefusesAWrongSchemaVersionWithAClearError) {
+  MockRobot robot;
+  ServerThread st(robot, test::loopback_params());
+  zmq::context_t ctx;
+  zmq::socket_t s(ctx, zmq::socket_type::req);
+  s.set(zmq::sockopt::rcvtimeo, 2000);
+  s.set(zmq::sockopt::linger, 0);
+  s.connect(st.endpoint());
+  Request q;
+  q.type = MsgType::Command;
+  auto bytes = encode(q);
+  bytes[4] = 9;  // schema_version 9
+  ASSERT_TRUE(s.send(zmq::buffer(bytes)));
+  zmq::message_t msg;
+  ASSERT_TRUE(s.recv(msg));
+  const auto d = decode_reply(msg.data<std::uint8_t>(), msg.size());
+  ASSERT_TRUE(d.value) << d.message;
+  EXPECT_EQ(d.value->status, RobotStatus::Fault);
+  EXPECT_NE(d.value->error.find("wrong schema version: schema_version 9, this build speaks 1"), std::string::npos)
+      << d.value->error;
+  EXPECT_EQ(robot.commands(), 0);
+  EXPECT_EQ(st.server().stats().bad_requests, 1u);
+  ASSERT_TRUE(s.send(zmq::buffer(std::string("garbage"))));  // and it keeps serving
+  ASSERT_TRUE(s.recv(msg));
+  EXPECT_EQ(st.server().stats().bad_requests, 2u);
+}
+
+TEST(RemoteServer, PlaceFlangeOnlyForASimulatedRobot) {
+  MockRobot real(0.01, false), sim(0.01, true);
+  {
+    ServerThread st(real, test::loopback_params());
+    RemoteRobot client(test::client_params(st.endpoint()));
+    ASSERT_EQ(client.start(), RobotStatus::Ok);
+    EXPECT_EQ(client.simulated_robot(), nullptr);
+    EXPECT_EQ(client.period_s(), 0.01);  // the served robot's period
+    EXPECT_FALSE(client.place_flange(Pose::Identity()));
+    EXPECT_NE(client.last_error().find("not simulated"), std::string::npos) << client.last_error();
+  }
+  ServerThread st(sim, test::loopback_params());
+  RemoteRobot client(test::client_params(st.endpoint()));
+  ASSERT_EQ(client.start(), RobotStatus::Ok);
+  ASSERT_NE(client.simulated_robot(), nullptr);
+  Pose goal = Pose::Identity();
+  goal.translation() = Vec3(900, 100, 400);
+  EXPECT_TRUE(client.simulated_robot()->place_flange(goal));
+  RobotState s;
+  ASSERT_EQ(client.read(s), RobotStatus::Ok);
+  EXPECT_TRUE(s.wTf.isApprox(goal));
+}
+
+TEST(RemoteServer, ConfigRefusesANonLoopbackBindWithoutKeys) {
+  const Config c = Config::from_string("server:\n  bind: tcp://0.0.0.0:5555\n", "srv.yaml");
+  try {
+    ServerParams::from_config(c);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a loopback address"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("server.bind"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ServerParams::from_config(Config::from_string("server:\n  require_auth: true\n")), ConfigError);
+  EXPECT_THROW(ServerParams::from_config(Config::from_string("server:\n  bnid: tcp://127.0.0.1:1\n")), ConfigError);
+  EXPECT_TRUE(is_loopback("tcp://127.0.0.1:5555"));
+  EXPECT_TRUE(is_loopback("tcp://localhost:5555"));
+  EXPECT_FALSE(is_loopback("tcp://192.168.1.2:5555"));
+  EXPECT_FALSE(is_loopback("tcp://*:5555"));
+  EXPECT_FALSE(is_loopback("tcp://127.evil.example.com:5555"));
+  EXPECT_TRUE(is_loopback("tcp://127.0.0.1:*"));
+  EXPECT_TRUE(is_loopback("ipc:///tmp/humanpt.sock"));
+}
