@@ -349,7 +349,7 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 // ---------------------------------------------------------------------------------------------
 // The steps of one frame.
 
-constexpr int kFine = 4;  // sub-pixel grid of a blurred disc
+constexpr int kFine = 2;  // sub-pixel grid of a blurred disc
 
 /// Adds the image of one disc in one view (coverage, blur, vignetting) into `work`. Returns the box it
 /// touched, or nullopt when the view does not see the disc's face or the disc is outside the image.
