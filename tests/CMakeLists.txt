@@ -45,5 +45,6 @@ target_link_libraries(test_remote_closed_loop PRIVATE humanpt_run humanpt_remote
 target_compile_definitions(test_remote_closed_loop PRIVATE
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_remote_closed_loop humanpt_plugin_psvs_camera humanpt_plugin_tob_detector
-  humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot)
+  humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot
+  humanpt_plugin_puma_alter alter_emulator)
 gtest_discover_tests(test_remote_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

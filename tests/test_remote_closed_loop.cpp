@@ -88,3 +88,30 @@ TEST(RemoteClosedLoop, CircleThroughTheServerMatchesTheDirectRun) {
   EXPECT_EQ(server.server().stats().watchdog_stops, 0u);
   fs::remove_all(kDir);
 }
+
+// The paper's two-PC layout end to end: remote_robot <-> RobotServer <-> puma_alter <-> pty <->
+// alter_emulator <-> ODE. The ALTER wire rounds the corrections (1e-3 mm, 1e-5 deg), so the runs agree
+// closely but not bit for bit: per axis MAE within max(2x, +0.01) of the direct run, as for ALTER alone.
+TEST(RemoteClosedLoop, CircleThroughTheServerAndTheAlterEmulator) {
+  const cli::RunSummary direct = run(write(short_circle("sim_circle.yaml"), "direct2.yaml"), "direct2");
+
+  YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_alter.yaml");
+  server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
+  server_cfg["server"]["bind"] = "tcp://127.0.0.1:*";
+  const Config server_config = Config::load(write(server_cfg, "server_alter.yaml"));
+  const PluginSet plugins(server_config);
+  auto alter = plugins.robot();
+  test::ServerThread server(*alter, remote::ServerParams::from_config(server_config));
+
+  YAML::Node client_cfg = short_circle("remote_circle.yaml");
+  client_cfg["remote"]["endpoint"] = server.endpoint();
+  const cli::RunSummary remote = run(write(client_cfg, "remote_alter.yaml"), "remote_alter");
+
+  ASSERT_EQ(remote.samples, 25u);
+  EXPECT_EQ(remote.lost_cycles, 0u);
+  EXPECT_EQ(remote.limit_violations, 0u);
+  EXPECT_LE(remote.max_flange_linear_mm_s, 100.0 * 1.02);
+  for (int k = 0; k < 6; ++k)
+    EXPECT_LE(remote.table.mae[k], std::max(2 * direct.table.mae[k], direct.table.mae[k] + 0.01)) << "axis " << k;
+  fs::remove_all(kDir);
+}
