@@ -44,6 +44,8 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(core/report)
+add_subdirectory(core/path)
+add_subdirectory(core/calibration)
 add_subdirectory(plugins/psvs_camera)
 add_subdirectory(plugins/tob_detector)
 add_subdirectory(plugins/tob_pose)

@@ -5,8 +5,9 @@ target_include_directories(humanpt_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/humanp
 target_link_libraries(humanpt_run PUBLIC humanpt_core humanpt_servo humanpt_report)
 
 add_executable(humanpt humanpt/main.cpp humanpt/detect_command.cpp humanpt/run_command.cpp
-  humanpt/robot_server_command.cpp humanpt/keygen_command.cpp)
-target_link_libraries(humanpt PRIVATE humanpt_run humanpt_remote_server cppzmq CLI11::CLI11 nlohmann_json::nlohmann_json)
+  humanpt/robot_server_command.cpp humanpt/keygen_command.cpp humanpt/path_command.cpp
+  humanpt/calibrate_command.cpp humanpt/replay_command.cpp)
+target_link_libraries(humanpt PRIVATE humanpt_run humanpt_path humanpt_calibration humanpt_remote_server cppzmq CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(humanpt PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
 # The host finds plugins in <bin>/../plugins; make sure they are built with it.
 add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose

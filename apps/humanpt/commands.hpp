@@ -10,4 +10,10 @@ void add_run_command(CLI::App& app, int& exit_code);
 void add_robot_server_command(CLI::App& app, int& exit_code);
 /// Registers `humanpt keygen` (CURVE key pair files).
 void add_keygen_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt path` (clean-up, lines/arcs segmentation, VAL II and URScript export).
+void add_path_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt calibrate-tip` (pivot calibration of the TOB tip in simulation).
+void add_calibrate_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt replay` (the tool tip follows a path CSV).
+void add_replay_command(CLI::App& app, int& exit_code);
 }  // namespace humanpt::cli

@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
   humanpt::cli::add_run_command(app, exit_code);
   humanpt::cli::add_robot_server_command(app, exit_code);
   humanpt::cli::add_keygen_command(app, exit_code);
+  humanpt::cli::add_path_command(app, exit_code);
+  humanpt::cli::add_calibrate_command(app, exit_code);
+  humanpt::cli::add_replay_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

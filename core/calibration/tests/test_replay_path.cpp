@@ -1,0 +1,97 @@
+#include <humanpt/calibration/replay_path.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace humanpt;
+using namespace humanpt::calibration;
+
+namespace {
+std::vector<PathSample> line_path(const Vec3& from, const Vec3& to, int n) {
+  std::vector<PathSample> out;
+  for (int i = 0; i <= n; ++i) {
+    const Vec3 p = from + (to - from) * (double(i) / n);
+    out.push_back({double(i), {p.x(), p.y(), p.z(), 0, 90, 0}});  // torch pointing down (x_T along -z_W)
+  }
+  return out;
+}
+}  // namespace
+
+TEST(TrapezoidProfile, NeverExceedsSpeedOrAccelerationAtAnyStep) {
+  const double dt = 0.028;
+  for (double length : {0.5, 20.0, 451.0, 2000.0}) {
+    for (double v : {15.0, 100.0, 250.0}) {  // 250 is capped at 100
+      const TrapezoidProfile prof(length, v, 40);
+      const double v_max = std::min(v, kMaxReplaySpeed_mm_s);
+      double prev_s = 0, prev_v = 0;
+      const int steps = static_cast<int>(std::ceil(prof.duration_s() / dt)) + 2;
+      for (int k = 1; k <= steps; ++k) {
+        const double s = prof.s_at(k * dt), vel = (s - prev_s) / dt;
+        ASSERT_LE(vel, v_max + 1e-9) << "length " << length << " step " << k;
+        ASSERT_GE(vel, -1e-12);
+        ASSERT_LE(std::abs(vel - prev_v) / dt, 40 + 1e-6) << "length " << length << " step " << k;
+        ASSERT_LE(prof.v_at(k * dt), v_max + 1e-12);
+        prev_s = s;
+        prev_v = vel;
+      }
+      EXPECT_NEAR(prev_s, length, 1e-9);
+    }
+  }
+}
+
+TEST(PathGeometry, InterpolatesByArcLength) {
+  const PathGeometry g(line_path({0, 1000, 0}, {100, 1000, 0}, 4));
+  EXPECT_NEAR(g.length_mm(), 100, 1e-9);
+  EXPECT_NEAR(g.at(37).translation().x(), 37, 1e-9);
+}
+
+TEST(DryRun, AcceptsAReachablePath) {
+  const PumaKinematics kin;
+  Pose wTb = Pose::Identity();
+  wTb.translation() = Vec3(0, 0, 300);
+  Pose fTt = Pose::Identity();
+  const PathGeometry g(line_path({200, 700, 0}, {300, 700, 0}, 10));
+  Joints seed;
+  seed << deg2rad(90), deg2rad(-30), deg2rad(20), 0, deg2rad(-40), 0;
+  std::vector<Joints> q;
+  const auto f = dry_run(g, wTb, fTt, kin, seed, {}, &q);
+  EXPECT_FALSE(f.has_value()) << (f ? describe(*f) : "");
+  EXPECT_EQ(q.size(), g.size());
+}
+
+TEST(DryRun, RefusesAPointThreeMetresAwayNamingTheSample) {
+  const PumaKinematics kin;
+  Pose wTb = Pose::Identity();
+  wTb.translation() = Vec3(0, 0, 300);
+  auto samples = line_path({200, 700, 0}, {300, 700, 0}, 10);
+  samples[7].X_WP.y_mm = 3000;
+  const PathGeometry g(samples);
+  Joints seed;
+  seed << deg2rad(90), deg2rad(-30), deg2rad(20), 0, deg2rad(-40), 0;
+  ReachLimits samples_only;
+  samples_only.step_mm = 0;
+  const auto f = dry_run(g, wTb, Pose::Identity(), kin, seed, samples_only);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->index, 7u);
+  EXPECT_NE(describe(*f).find("sample 7 (270.00 3000.00 0.00 mm"), std::string::npos) << describe(*f);
+  EXPECT_NE(f->reason.find("no inverse kinematics"), std::string::npos);
+  // With the interpolated poses checked, the way there fails first, still naming sample 7.
+  const auto g7 = dry_run(g, wTb, Pose::Identity(), kin, seed, {});
+  ASSERT_TRUE(g7.has_value());
+  EXPECT_EQ(g7->index, 7u);
+  EXPECT_NE(g7->reason.find("between samples 6 and 7"), std::string::npos) << describe(*g7);
+}
+
+TEST(DryRun, ChecksBetweenSamples) {
+  const PumaKinematics kin;
+  Pose wTb = Pose::Identity();
+  wTb.translation() = Vec3(0, 0, 300);
+  // Both ends reachable, the straight line between them passes through the robot's base column.
+  std::vector<PathSample> s{{0, {300, 700, 0, 0, 90, 0}}, {1, {-300, -700, 0, 0, 90, 0}}};
+  const PathGeometry g(s);
+  Joints seed;
+  seed << deg2rad(90), deg2rad(-30), deg2rad(20), 0, deg2rad(-40), 0;
+  const auto f = dry_run(g, wTb, Pose::Identity(), kin, seed, {});
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->index, 1u);
+  EXPECT_NE(f->reason.find("between samples 0 and 1"), std::string::npos) << describe(*f);
+}

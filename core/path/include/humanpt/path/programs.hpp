@@ -1,0 +1,59 @@
+#pragma once
+// Robot programs from a cleaned path: VAL II (.PG text) and URScript, and parsers for exactly what
+// these writers emit (for round-trip tests). Conventions are derived in docs/path.md.
+#include <humanpt/path/path.hpp>
+
+#include <string>
+#include <vector>
+
+namespace humanpt::path {
+
+/// VAL II orientation: R = Rz(O) * Ry(A) * Rz(T) (Z-Y-Z Euler angles of the tool frame), degrees.
+struct Oat {
+  double o_deg = 0, a_deg = 0, t_deg = 0;
+};
+/// O, A, T of R; A in [0, 180]. At A = 0 or 180 (gimbal lock) O = 0 and T carries the rotation.
+Oat to_oat(const Mat3& R);
+Mat3 from_oat(const Oat& oat);
+
+struct ProgramOptions {
+  std::string name = "humanpt_path";  ///< program name (letters, digits, '_')
+  double speed_mm_s = 20;
+  double accel_mm_s2 = 200;           ///< URScript a=
+  double max_arc_piece_deg = 90;      ///< URScript: arcs are split into movec pieces of at most this
+};
+
+/// One motion of a program: straight to `target`, or circular through `via` to `target`
+/// (indices into the path).
+struct Move {
+  bool circular = false;
+  int via = -1;
+  int target = 0;
+};
+/// The moves of the URScript program: a move to sample 0, then per line segment one straight move to
+/// its end, per arc movec pieces. With `arcs_as_points` (VAL II, which has no circular move), an arc
+/// becomes straight moves through each of its samples.
+std::vector<Move> plan_moves(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
+                             bool arcs_as_points, double max_arc_piece_deg = 90);
+
+struct ProgramPose {
+  Vec3 p_mm = Vec3::Zero();
+  Mat3 R = Mat3::Identity();
+};
+
+/// VAL II program text: .PROGRAM, SPEED, MOVES per move, .END, then .LOCATIONS "name X Y Z O A T".
+std::string write_val2(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
+                       const ProgramOptions& options = {});
+/// URScript text: def name(): ... movel(p[x,y,z,rx,ry,rz], a=, v=) / movec(p[..], p[..], a=, v=) ... end
+/// (metres, m/s, m/s^2, rotation vectors in rad).
+std::string write_urscript(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
+                           const ProgramOptions& options = {});
+
+/// Poses visited by a program from write_val2, in order of the MOVES.
+/// @throws std::runtime_error naming the line for anything it does not understand.
+std::vector<ProgramPose> parse_val2(const std::string& text);
+/// Poses in a program from write_urscript, in order (for movec: via then target).
+/// @throws std::runtime_error naming the line for anything it does not understand.
+std::vector<ProgramPose> parse_urscript(const std::string& text);
+
+}  // namespace humanpt::path

@@ -1,0 +1,203 @@
+// VAL II and URScript writers and their parsers.
+#include <humanpt/path/programs.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace humanpt::path {
+namespace {
+
+std::string fmt(const char* f, double a, double b, double c, double d, double e, double g) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d, e, g);
+  return buf;
+}
+
+std::string location_name(int k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "p%05d", k);
+  return buf;
+}
+
+[[noreturn]] void fail(int line, const std::string& what) {
+  throw std::runtime_error("line " + std::to_string(line) + ": " + what);
+}
+
+std::vector<double> numbers(const std::string& text, int line) {
+  std::vector<double> v;
+  std::istringstream in(text);
+  for (std::string tok; in >> tok;) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0') fail(line, "not a number: '" + tok + "'");
+    v.push_back(x);
+  }
+  return v;
+}
+
+}  // namespace
+
+Oat to_oat(const Mat3& R) {
+  Oat r;
+  const double s = std::hypot(R(0, 2), R(1, 2));
+  r.a_deg = rad2deg(std::atan2(s, R(2, 2)));
+  if (s > 1e-9) {
+    r.o_deg = rad2deg(std::atan2(R(1, 2), R(0, 2)));
+    r.t_deg = rad2deg(std::atan2(R(2, 1), -R(2, 0)));
+  } else if (R(2, 2) > 0) {  // A = 0: R = Rz(O + T)
+    r.t_deg = rad2deg(std::atan2(R(1, 0), R(0, 0)));
+  } else {  // A = 180: R = Ry(180) Rz(T) with O = 0
+    r.t_deg = rad2deg(std::atan2(R(1, 0), R(1, 1)));
+  }
+  return r;
+}
+
+Mat3 from_oat(const Oat& o) {
+  return rot_z(deg2rad(o.o_deg)) * rot_y(deg2rad(o.a_deg)) * rot_z(deg2rad(o.t_deg));
+}
+
+std::vector<Move> plan_moves(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
+                             bool arcs_as_points, double max_arc_piece_deg) {
+  std::vector<Move> moves;
+  if (path.empty()) return moves;
+  moves.push_back({false, -1, 0});
+  for (const auto& seg : segments) {
+    if (seg.kind == SegmentKind::kLine) { moves.push_back({false, -1, seg.last}); continue; }
+    if (arcs_as_points) {
+      for (int i = seg.first + 1; i <= seg.last; ++i) moves.push_back({false, -1, i});
+      continue;
+    }
+    const double sweep = seg.end_angle_deg - seg.start_angle_deg;
+    const int pieces = std::max(1, int(std::ceil(sweep / max_arc_piece_deg)));
+    const int n = seg.last - seg.first;
+    int from = seg.first;
+    for (int k = 1; k <= pieces; ++k) {
+      const int to = seg.first + int(std::lround(double(n) * k / pieces));
+      if (to - from < 2) {  // too few samples for a via point: go straight
+        if (to > from) moves.push_back({false, -1, to});
+      } else {
+        moves.push_back({true, (from + to) / 2, to});
+      }
+      from = to;
+    }
+  }
+  return moves;
+}
+
+std::string write_val2(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
+                       const ProgramOptions& o) {
+  const std::vector<Move> moves = plan_moves(path, segments, true);
+  std::ostringstream out;
+  out << ".PROGRAM " << o.name << "()\n";
+  out << "; cleaned path from humanpt path: " << path.size() << " samples, " << segments.size()
+      << " segments; locations in W, X Y Z mm, O A T deg (R = Rz(O) Ry(A) Rz(T))\n";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f", o.speed_mm_s);
+  out << "  SPEED " << buf << " MMPS ALWAYS\n";
+  for (std::size_t k = 0; k < moves.size(); ++k) out << "  MOVES " << location_name(int(k)) << "\n";
+  out << ".END\n.LOCATIONS\n";
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const PathSample& s = path[moves[k].target];
+    const Oat oat = to_oat(s.q.normalized().toRotationMatrix());
+    out << location_name(int(k))
+        << fmt(" %.4f %.4f %.4f %.4f %.4f %.4f\n", s.p_mm.x(), s.p_mm.y(), s.p_mm.z(), oat.o_deg, oat.a_deg, oat.t_deg);
+  }
+  out << ".END\n";
+  return out.str();
+}
+
+std::string write_urscript(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
+                           const ProgramOptions& o) {
+  const std::vector<Move> moves = plan_moves(path, segments, false, o.max_arc_piece_deg);
+  auto pose = [&](int i) {
+    const Eigen::AngleAxisd aa(path[i].q.normalized());
+    const Vec3 rv = aa.axis() * aa.angle();
+    const Vec3 m = path[i].p_mm / 1000.0;
+    return fmt("p[%.7f, %.7f, %.7f, %.7f, %.7f, %.7f]", m.x(), m.y(), m.z(), rv.x(), rv.y(), rv.z());
+  };
+  char av[96];
+  std::snprintf(av, sizeof av, "a=%.4f, v=%.4f", o.accel_mm_s2 / 1000.0, o.speed_mm_s / 1000.0);
+  std::ostringstream out;
+  out << "def " << o.name << "():\n";
+  out << "  # cleaned path from humanpt path: base frame = W, metres, rotation vectors in rad\n";
+  for (const Move& m : moves) {
+    if (m.circular) out << "  movec(" << pose(m.via) << ", " << pose(m.target) << ", " << av << ", r=0)\n";
+    else out << "  movel(" << pose(m.target) << ", " << av << ")\n";
+  }
+  out << "end\n";
+  return out.str();
+}
+
+std::vector<ProgramPose> parse_val2(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> order;
+  std::map<std::string, ProgramPose> locations;
+  enum { kNone, kProgram, kLocations } part = kNone;
+  int no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++no;
+    std::istringstream words(line);
+    std::string w;
+    if (!(words >> w) || w[0] == ';') continue;
+    if (w == ".PROGRAM") { part = kProgram; continue; }
+    if (w == ".LOCATIONS") { part = kLocations; continue; }
+    if (w == ".END") { part = kNone; continue; }
+    if (part == kProgram) {
+      if (w == "SPEED") continue;
+      std::string name;
+      if (w != "MOVES" || !(words >> name)) fail(no, "expected MOVES <location>: '" + line + "'");
+      order.push_back(name);
+    } else if (part == kLocations) {
+      std::string rest;
+      std::getline(words, rest);
+      const std::vector<double> v = numbers(rest, no);
+      if (v.size() != 6) fail(no, "a location needs X Y Z O A T");
+      locations[w] = {Vec3(v[0], v[1], v[2]), from_oat({v[3], v[4], v[5]})};
+    } else {
+      fail(no, "text outside .PROGRAM/.LOCATIONS: '" + line + "'");
+    }
+  }
+  std::vector<ProgramPose> out;
+  for (const auto& name : order) {
+    const auto it = locations.find(name);
+    if (it == locations.end()) throw std::runtime_error("location " + name + " is not defined");
+    out.push_back(it->second);
+  }
+  return out;
+}
+
+std::vector<ProgramPose> parse_urscript(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<ProgramPose> out;
+  int no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++no;
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string body = line.substr(first);
+    if (body.rfind("def ", 0) == 0 || body == "end") continue;
+    if (body.rfind("movel(", 0) != 0 && body.rfind("movec(", 0) != 0) fail(no, "unknown statement: '" + body + "'");
+    const int count = body[4] == 'c' ? 2 : 1;
+    std::size_t at = 0;
+    for (int k = 0; k < count; ++k) {
+      const std::size_t open = body.find("p[", at), close = body.find(']', open);
+      if (open == std::string::npos || close == std::string::npos) fail(no, "expected a pose p[...]");
+      std::string inner = body.substr(open + 2, close - open - 2);
+      for (char& c : inner)
+        if (c == ',') c = ' ';
+      const std::vector<double> v = numbers(inner, no);
+      if (v.size() != 6) fail(no, "a pose needs 6 numbers");
+      const Vec3 rv(v[3], v[4], v[5]);
+      const double angle = rv.norm();
+      const Mat3 R = angle < 1e-15 ? Mat3::Identity() : Mat3(Eigen::AngleAxisd(angle, rv / angle));
+      out.push_back({Vec3(v[0], v[1], v[2]) * 1000.0, R});
+      at = close + 1;
+    }
+  }
+  return out;
+}
+
+}  // namespace humanpt::path

@@ -1,0 +1,91 @@
+#include <humanpt/path/programs.hpp>
+
+#include "synthetic.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace humanpt;
+using namespace humanpt::path;
+using namespace humanpt::path::test;
+
+namespace {
+
+constexpr double kPosTolMm = 0.01, kAngTolDeg = 0.01;  // the round-trip tolerances
+
+// A cleaned path with lines and an arc whose orientation turns along it.
+CleanResult lines_and_arc() {
+  std::vector<Vec3> v{{0, 1300, 400}, {200, 1300, 400}, {200, 1300, 500}};
+  RawPath raw = sample_polyline(v, 2.0, 0.0, 1);
+  const RawPath arc = sample_arc(Vec3(100, 1300, 500), Vec3::UnitX(), Vec3::UnitZ(), 100, 180, 2.0, 0.0, 1);
+  for (std::size_t i = 1; i < arc.p_mm.size(); ++i) { raw.p_mm.push_back(arc.p_mm[i]); raw.q.push_back(arc.q[i]); }
+  for (std::size_t i = 0; i < raw.q.size(); ++i)
+    raw.q[i] = Quat(Eigen::AngleAxisd(deg2rad(0.1 * double(i)), Vec3(0.3, 1, 0.2).normalized())) * raw.q[i];
+  return clean_path(raw);
+}
+
+void expect_poses(const std::vector<ProgramPose>& got, const std::vector<PathSample>& path, const std::vector<int>& idx) {
+  ASSERT_EQ(got.size(), idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const PathSample& s = path[idx[k]];
+    EXPECT_LT((got[k].p_mm - s.p_mm).norm(), kPosTolMm) << "pose " << k;
+    EXPECT_LT(rotation_angle_deg(got[k].R, s.q.normalized().toRotationMatrix()), kAngTolDeg) << "pose " << k;
+  }
+}
+
+TEST(Oat, RoundTripIncludingGimbalLock) {
+  for (const Vec3& ypr : {Vec3(10, 20, 30), Vec3(-170, 80, -90), Vec3(0, 0, -90), Vec3(30, 0, 0), Vec3(45, 90, 0)}) {
+    Mat3 R = rot_z(deg2rad(ypr[0])) * rot_y(deg2rad(ypr[1])) * rot_x(deg2rad(ypr[2]));
+    EXPECT_LT(rotation_angle_deg(from_oat(to_oat(R)), R), 1e-9);
+  }
+  const Mat3 flipped = rot_y(kPi) * rot_z(0.5);  // A = 180
+  EXPECT_LT(rotation_angle_deg(from_oat(to_oat(flipped)), flipped), 1e-9);
+  EXPECT_LT(rotation_angle_deg(from_oat(to_oat(rot_z(0.5))), rot_z(0.5)), 1e-9);
+}
+
+TEST(Oat, MatchesTheZyzDefinition) {
+  const Oat oat = to_oat(rot_z(deg2rad(30)) * rot_y(deg2rad(40)) * rot_z(deg2rad(50)));
+  EXPECT_NEAR(oat.o_deg, 30, 1e-9);
+  EXPECT_NEAR(oat.a_deg, 40, 1e-9);
+  EXPECT_NEAR(oat.t_deg, 50, 1e-9);
+  // The trapezium's tip (yaw 0, pitch 0, roll -90), the example in docs/path.md.
+  const Oat tip = to_oat(rot_x(deg2rad(-90)));
+  EXPECT_NEAR(tip.o_deg, 90, 1e-9);
+  EXPECT_NEAR(tip.a_deg, 90, 1e-9);
+  EXPECT_NEAR(tip.t_deg, -90, 1e-9);
+}
+
+TEST(Val2, ParsesBackToThePathPoses) {
+  const CleanResult r = lines_and_arc();
+  ASSERT_GE(r.segments.size(), 3u);
+  const std::string text = write_val2(r.path, r.segments);
+  EXPECT_NE(text.find(".PROGRAM humanpt_path()"), std::string::npos);
+  EXPECT_NE(text.find("SPEED 20.0 MMPS ALWAYS"), std::string::npos);
+  std::vector<int> idx;
+  for (const Move& m : plan_moves(r.path, r.segments, true)) idx.push_back(m.target);
+  expect_poses(parse_val2(text), r.path, idx);
+}
+
+TEST(UrScript, ParsesBackToThePathPosesWithMovecForArcs) {
+  const CleanResult r = lines_and_arc();
+  const std::string text = write_urscript(r.path, r.segments);
+  EXPECT_NE(text.find("def humanpt_path():"), std::string::npos);
+  EXPECT_NE(text.find("movec(p["), std::string::npos);
+  std::vector<int> idx;
+  for (const Move& m : plan_moves(r.path, r.segments, false)) {
+    if (m.circular) idx.push_back(m.via);
+    idx.push_back(m.target);
+  }
+  expect_poses(parse_urscript(text), r.path, idx);
+}
+
+TEST(Programs, ParsersNameTheBadLine) {
+  try {
+    parse_urscript("def a():\n  movej([0,0,0,0,0,0])\nend\n");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_val2(".PROGRAM a()\n  MOVES p1\n.END\n.LOCATIONS\np1 1 2 x 4 5 6\n.END\n"), std::runtime_error);
+}
+
+}  // namespace
