@@ -1,4 +1,5 @@
 // humanpt path: recorded states -> cleaned path, lines/arcs segments, plot, VAL II and URScript.
+#include <filesystem>
 #include "commands.hpp"
 
 #include <humanpt/path/path_io.hpp>
@@ -44,6 +45,10 @@ int run_path(const PathOptions& o) {
     } catch (const std::invalid_argument& e) {
       throw InputError(o.in + ": " + e.what());
     }
+    // Output folders are created, as `humanpt run --out` does.
+    for (const std::string& f : {o.out, o.plot, o.val2, o.urscript})
+      if (!f.empty() && std::filesystem::path(f).has_parent_path())
+        std::filesystem::create_directories(std::filesystem::path(f).parent_path());
     path::write_path_csv(o.out, r.path, loaded.tip);
     path::write_segments_json(segments_file(o), r.segments);
     std::printf("%s: %zu %s states, %zu outliers removed, %zu corners -> %zu samples at <= %.3g mm, %zu segments\n",
