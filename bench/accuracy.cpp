@@ -55,12 +55,16 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 2026;
   app.add_option("--count", count, "scenes per condition")->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "scene seed (tests use 7 and 4242; the default is used nowhere else)");
+  std::string centre = "disc_fit";
+  app.add_option("--centre", centre, "blob centre: mean or disc_fit (detector.centre)")
+      ->check(CLI::IsMember({"mean", "disc_fit"}));
   CLI11_PARSE(app, argc, argv);
 
   const PsvsModel model{PsvsParams{}};
   const TobLayout layout{};
   DetectorParams dp;
   dp.threshold_mode = ThresholdMode::Adaptive;  // as configs/psvs_example.yaml
+  dp.centre = centre == "disc_fit" ? CentreMethod::DiscFit : CentreMethod::Mean;
   TobDetector detector(model, layout, dp);
   RigidFitEstimator rigid(model, layout, PoseParams{});
   const auto model_g = layout.sources_in_g();
@@ -107,8 +111,9 @@ int main(int argc, char** argv) {
     rows.push_back(row);
   }
   std::cerr << "\n";
-  std::printf("3D point error (mm) against ground truth, median / max; seed %llu, %d scenes per condition,\n",
-              static_cast<unsigned long long>(seed), count);
+  std::printf("3D point error (mm) against ground truth, median / max; seed %llu, %d scenes per condition, "
+              "blob centre: %s,\n",
+              static_cast<unsigned long long>(seed), count, centre.c_str());
   std::printf("sigma = 2 grey noise, 550-750 mm, tilts up to 45 deg (see plugins/psvs_camera/src/scenes.cpp).\n\n");
   std::printf("| condition    | n    | complete  | ok! | eq. 4             | ML triangulation  | rigid fit         | rot. median deg |\n");
   std::printf("|--------------|------|-----------|-----|-------------------|-------------------|-------------------|--------|\n");

@@ -2,13 +2,19 @@
 // pose, servo, robot physics, recording), for each shipped experiment. Prints a markdown table.
 //
 // With --noise-sweep: the static experiment at several image noise levels (render.noise_sigma), its
-// MAE per axis against the paper's Table 1, and an analytic estimate of the noise floor that centroiding
-// the discs puts on the pose (see noise_floor() below and docs/experiments.md). Writes a CSV and a PNG.
+// MAE per axis against the paper's Table 1, an analytic estimate of the noise floor that centroiding
+// the discs puts on the pose (see noise_floor() below), and the Cramer-Rao bound that no estimator
+// reading the same frames can beat (see pose_bound() below and docs/experiments.md). Writes a CSV and
+// a PNG.
 #include "run_loop.hpp"
 
 #include <humanpt/config.hpp>
 #include <humanpt/detector/detector_params.hpp>
+#include <humanpt/detector/tob_detector.hpp>
+#include <humanpt/pose/tob_pose.hpp>
+#include <humanpt/psvs/pose_bound.hpp>
 #include <humanpt/psvs/psvs_model.hpp>
+#include <humanpt/psvs/renderer.hpp>
 #include <humanpt/report/paper_tables.hpp>
 #include <humanpt/report/plot.hpp>
 #include <humanpt/tob_layout.hpp>
@@ -32,8 +38,10 @@ using namespace humanpt;
 namespace fs = std::filesystem;
 
 int speed_table(const std::string& configs) {
-  std::printf("| experiment | cycles | simulated s | wall s | x real time | image us | detect us | pose us | servo us | robot us | record us |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  // Wall time is what a user waits; CPU time is what the run costs, and stays put when other jobs share
+  // the cores (a shared 2-core machine running a build halves the wall figure, not the CPU one).
+  std::printf("| experiment | cycles | simulated s | wall s | x real time | CPU s | x real time per CPU s | image us | detect us | pose us | servo us | robot us | record us |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* e : {"static", "circle", "trapezium"}) {
     cli::RunOptions o;
     o.config = configs + "/sim_" + e + ".yaml";
@@ -42,8 +50,9 @@ int speed_table(const std::string& configs) {
     std::fprintf(stderr, "running %s ...\n", o.config.c_str());
     const auto s = cli::run_loop(o);
     const double n = s.cycles ? double(s.cycles) : 1.0;
-    std::printf("| %s | %llu | %.1f | %.2f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", e,
-                static_cast<unsigned long long>(s.cycles), s.simulated_s, s.wall_s, s.simulated_s / s.wall_s,
+    std::printf("| %s | %llu | %.1f | %.2f | %.0f | %.2f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", e,
+                static_cast<unsigned long long>(s.cycles), s.simulated_s, s.wall_s, s.simulated_s / s.wall_s, s.cpu_s,
+                s.cpu_s > 0 ? s.simulated_s / s.cpu_s : 0.0,
                 1e6 * s.time_image_s / n, 1e6 * s.time_detect_s / n, 1e6 * s.time_pose_s / n, 1e6 * s.time_servo_s / n,
                 1e6 * s.time_robot_s / n, 1e6 * s.time_record_s / n);
   }
@@ -72,6 +81,7 @@ struct NoiseFloor {
 
 struct StaticGeometry {
   PsvsParams psvs;
+  RenderOptions render;
   TobLayout layout;
   Pose wTg = Pose::Identity();
   double z_mm = 600, source_grey = 200;
@@ -83,6 +93,7 @@ StaticGeometry read_geometry(const std::string& config_file) {
   const Config c = Config::load(config_file);
   StaticGeometry g;
   g.psvs = PsvsParams::from_config(c.section("psvs"));
+  g.render = RenderOptions::from_config(c.section("render"));
   g.layout = TobLayout::from_config(c.section("tob"));
   g.wTg = from_state(c.section("world").require<StateVector>("state"));
   g.z_mm = c.section("servo").get<double>("dz_mm", g.z_mm);
@@ -143,6 +154,92 @@ NoiseFloor noise_floor(const StaticGeometry& g, double sigma) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The Cramer-Rao bound of the static experiment: the Fisher information of the expected image about
+// the TOB's six pose parameters (pose_bound.hpp, by differentiating the renderer) at the converged
+// pose, ^C T_G = (0, 0, dz) with the frames aligned, into X_WG's axes. Each pixel's noise is the
+// image noise plus the 8-bit rounding (variance sigma^2 + 1/12; at sigma = 0 the rounding of a still
+// image is not random, so that row is only indicative). A state vector is the mean of n frames, so
+// its covariance is at least the bound / n; for Gaussian errors no estimator's expected absolute
+// error over a range of true poses is below sqrt(2 / pi) of the standard deviation that gives.
+struct PoseBoundUnitNoise {
+  Mat6 param_cov;  // of (t_u, t_v, t_w mm, r_u, r_v, r_w rad), G moved in its own frame; per frame and unit variance
+  Mat6 state_cov;  // of (x, y, z mm, yaw, pitch, roll deg) of X_WG, the same
+};
+
+PoseBoundUnitNoise pose_bound(const StaticGeometry& g) {
+  RenderOptions o = g.render;
+  o.noise_sigma = 0;
+  const PsvsRenderer renderer{PsvsModel(g.psvs), o};
+  const Pose cTg(Eigen::Translation3d(0, 0, g.z_mm));
+  const Mat6 crb = tob_pose_information(renderer, g.layout, cTg).inverse();
+  // d X_WG / d (pose parameters in G), by central differences; ^W T_C is exact in the simulator.
+  Mat6 J;
+  const double h = 1e-6;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> p = Eigen::Matrix<double, 6, 1>::Zero();
+    p[k] = h;
+    const StateVector plus = to_state(moved_in_g(g.wTg, p)), minus = to_state(moved_in_g(g.wTg, -p));
+    J(0, k) = (plus.x_mm - minus.x_mm) / (2 * h);
+    J(1, k) = (plus.y_mm - minus.y_mm) / (2 * h);
+    J(2, k) = (plus.z_mm - minus.z_mm) / (2 * h);
+    J(3, k) = report::wrap_angle_deg(plus.yaw_deg - minus.yaw_deg) / (2 * h);
+    J(4, k) = report::wrap_angle_deg(plus.pitch_deg - minus.pitch_deg) / (2 * h);
+    J(5, k) = report::wrap_angle_deg(plus.roll_deg - minus.roll_deg) / (2 * h);
+  }
+  return {crb, J * crb * J.transpose()};
+}
+
+/// The estimator alone at a still camera: the converged static pose rendered with fresh noise each
+/// frame, through the detector (tracking, as in the loop) and the rigid fit. Per frame, the spread of
+/// each of the six pose parameters (about their mean: the bias is not noise) over the bound's. What
+/// this leaves out of the loop's figures is the loop's own share: the camera moving, the mean of 10.
+struct StillCamera {
+  std::array<double, 6> sd{}, bound_sd{};
+  int frames = 0, failed = 0;
+};
+
+StillCamera still_camera(const std::string& config_file, const StaticGeometry& g, const PoseBoundUnitNoise& bound,
+                         double sigma, int frames) {
+  const Config c = Config::load(config_file);
+  RenderOptions o = g.render;
+  o.noise_sigma = sigma;
+  const PsvsRenderer renderer{PsvsModel(g.psvs), o};
+  TobDetector detector(c);
+  RigidFitEstimator estimator(c);
+  const Pose cTg(Eigen::Translation3d(0, 0, g.z_mm));
+  const auto discs = tob_discs(g.layout, cTg);
+  std::vector<Eigen::Matrix<double, 6, 1>> errors;
+  cv::Mat image;
+  StillCamera r;
+  for (int f = 0; f < frames; ++f) {
+    renderer.render(discs, image, static_cast<std::uint64_t>(f) + 1);
+    const PoseResult p = estimator.estimate(detector.detect(image));
+    if (!p.ok) { ++r.failed; continue; }
+    const Pose delta = cTg.inverse() * p.cTg;  // the error in G's own frame, as moved_in_g() moves it
+    const Eigen::AngleAxisd aa(delta.linear());
+    Eigen::Matrix<double, 6, 1> e;
+    e << delta.translation(), aa.angle() * aa.axis();
+    errors.push_back(e);
+  }
+  r.frames = static_cast<int>(errors.size());
+  Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const auto& e : errors) mean += e / double(errors.size());
+  for (int k = 0; k < 6; ++k) {
+    double ss = 0;
+    for (const auto& e : errors) ss += (e[k] - mean[k]) * (e[k] - mean[k]);
+    r.sd[k] = errors.size() > 1 ? std::sqrt(ss / double(errors.size() - 1)) : NAN;
+    r.bound_sd[k] = std::sqrt(bound.param_cov(k, k) * (sigma * sigma + 1.0 / 12));
+  }
+  return r;
+}
+
+/// The bound's MAE per axis of a state vector (the mean of n frames) at image noise sigma.
+report::AxisValues bound_mae(const PoseBoundUnitNoise& b, double sigma, int n) {
+  report::AxisValues mae{};
+  const double variance = sigma * sigma + 1.0 / 12;
+  for (int a = 0; a < 6; ++a) mae[a] = std::sqrt(2 / kPi) * std::sqrt(b.state_cov(a, a) * variance / n);
+  return mae;
+}
 
 /// The config text with the render section's noise_sigma replaced (exactly one such line must exist).
 std::string with_noise_sigma(const std::string& text, double sigma, const std::string& file) {
@@ -164,6 +261,8 @@ std::string fixed(double v, int digits = 4) {
   return buf;
 }
 
+constexpr int kStillFrames = 400;
+
 int noise_sweep(const std::string& base_config, const std::string& out_dir, const std::vector<double>& sigmas) {
   std::ifstream in(base_config);
   if (!in) throw std::runtime_error("cannot read " + base_config);
@@ -176,8 +275,11 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     double sigma;
     report::AxisValues mae, me, sd;
     NoiseFloor floor;
+    report::AxisValues bound;  // Cramer-Rao MAE of a state vector
     std::uint64_t samples, lost_cycles;
   };
+  std::fprintf(stderr, "Cramer-Rao bound: differentiating the rendered image at the static pose ...\n");
+  const PoseBoundUnitNoise bound = pose_bound(geometry);
   std::vector<Row> rows;
   for (std::size_t i = 0; i < sigmas.size(); ++i) {
     const double sigma = sigmas[i];
@@ -200,7 +302,8 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     std::fprintf(stderr, " %llu samples, %llu lost cycles, %.1f s\n", static_cast<unsigned long long>(s.samples),
                  static_cast<unsigned long long>(s.lost_cycles),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    rows.push_back({sigma, s.table.mae, s.table.me, s.table.sd, noise_floor(geometry, sigma), s.samples, s.lost_cycles});
+    rows.push_back({sigma, s.table.mae, s.table.me, s.table.sd, noise_floor(geometry, sigma),
+                    bound_mae(bound, sigma, geometry.record_every), s.samples, s.lost_cycles});
   }
 
   // Table: measured MAE per axis, the analytic MAE for the angles, and which columns beat the paper.
@@ -269,6 +372,39 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
                 r.floor.sd_per_cycle[4], r.floor.sd_per_cycle[5]);
   std::printf("(SD per cycle; the analytic MAE columns above are sqrt(2/pi) SD / sqrt(%d))\n", geometry.record_every);
 
+  // The bound: what no estimator reading the same n frames per vector can beat.
+  std::printf("\nCramer-Rao bound: the lowest MAE (mm, deg) any estimator could reach from the same %d frames per "
+              "state vector (pixel noise sigma^2 + 1/12 of the rounding; Gaussian, minimax), measured / bound, and "
+              "the frames per vector the bound needs to reach the paper's MAE\n\n",
+              geometry.record_every);
+  std::printf("| sigma | x | y | z | yaw | pitch | roll | ours / bound: yaw | pitch | roll | frames for paper: yaw | pitch | roll |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    std::printf("| %.2f |", r.sigma);
+    for (int a = 0; a < 6; ++a) std::printf(" %s |", fixed(r.bound[a], 5).c_str());
+    for (int a = 3; a < 6; ++a) std::printf(" %.1f |", r.mae[a] / r.bound[a]);
+    for (int a = 3; a < 6; ++a) {
+      const double ratio = r.bound[a] / paper.mae[a];
+      std::printf(" %.0f |", std::max(1.0, std::ceil(geometry.record_every * ratio * ratio)));
+    }
+    std::printf("\n");
+  }
+
+  // The estimator's own efficiency, without the loop.
+  std::printf("\nthe detector and the rigid fit at a still camera (the static pose, %d frames per sigma, fresh noise "
+              "each): per-frame SD of the pose in G's own axes over the Cramer-Rao bound's SD (1.0 = efficient)\n\n",
+              kStillFrames);
+  std::printf("| sigma | t_u | t_v | t_w (depth) | r_u (tilt) | r_v (tilt) | r_w (turn) | frames |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    if (!(r.sigma > 0)) continue;
+    std::fprintf(stderr, "still camera, sigma %.2f ...\n", r.sigma);
+    const StillCamera sc = still_camera(base_config, geometry, bound, r.sigma, kStillFrames);
+    std::printf("| %.2f |", r.sigma);
+    for (int k = 0; k < 6; ++k) std::printf(" %.2f |", sc.sd[k] / sc.bound_sd[k]);
+    std::printf(" %d (%d failed) |\n", sc.frames, sc.failed);
+  }
+
   // CSV and plot.
   const std::string csv = out_dir + "/noise_sweep.csv";
   std::ofstream c(csv);
@@ -277,6 +413,7 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
   for (const char* n : report::kAxisNames) c << ",me_" << n;
   for (const char* n : report::kAxisNames) c << ",sd_" << n;
   for (const char* n : report::kAxisNames) c << ",analytic_mae_" << n;
+  for (const char* n : report::kAxisNames) c << ",bound_mae_" << n;
   for (const char* n : report::kAxisNames) c << ",paper_mae_" << n;
   c << ",centroid_px,depth_mm,samples,lost_cycles\n";
   for (const Row& r : rows) {
@@ -285,6 +422,7 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     for (double v : r.me) c << ',' << v;
     for (double v : r.sd) c << ',' << v;
     for (double v : r.floor.mae_recorded) c << ',' << v;
+    for (double v : r.bound) c << ',' << v;
     for (double v : paper.mae) c << ',' << v;
     c << ',' << r.floor.centroid_px << ',' << r.floor.depth_mm << ',' << r.samples << ',' << r.lost_cycles << '\n';
   }
@@ -292,12 +430,14 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
   std::vector<double> x;
   for (const Row& r : rows) x.push_back(r.sigma);
   for (int a = 3; a < 6; ++a) {
-    std::vector<double> measured, analytic;
-    for (const Row& r : rows) measured.push_back(r.mae[a]), analytic.push_back(r.floor.mae_recorded[a]);
+    std::vector<double> measured, analytic, lowest;
+    for (const Row& r : rows)
+      measured.push_back(r.mae[a]), analytic.push_back(r.floor.mae_recorded[a]), lowest.push_back(r.bound[a]);
     report::LinePlot p(std::string(report::kAxisNames[a]) + " MAE", "image noise sigma (grey)", "MAE (deg)");
     report::Series m{x, measured, report::palette::kBlue, "measured", report::SeriesStyle::kLineAndMarkers};
     p.add(m);
     p.add_line(x, analytic, report::palette::kOrange, "analytic (noise only)");
+    p.add_line(x, lowest, report::palette::kGreen, "Cramer-Rao bound");
     p.add_line({x.front(), x.back()}, {paper.mae[a], paper.mae[a]}, report::palette::kGrey, "paper Table 1");
     panels.push_back(p);
   }

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 
@@ -167,6 +168,7 @@ RunSummary run_loop(const RunOptions& o) {
   const double period = robot->period_s();
   const double max_rad_s = deg2rad(servo_params.max_angular_deg_s);
   const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
   bool was_lost = false;
   std::optional<Pose> last_cTg;
   double t = 0, end_t = -1;
@@ -293,6 +295,7 @@ RunSummary run_loop(const RunOptions& o) {
   if (!o.quiet) std::fprintf(stderr, "\n");
   sum.simulated_s = t;
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  sum.cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   sum.final_error_mm = servo.last_error_mm();
   sum.final_error_deg = servo.last_error_deg();
 
@@ -340,7 +343,8 @@ RunSummary run_loop(const RunOptions& o) {
                              {"joint_limit_cycles", double(sum.joint_limit_cycles)},
                              {"singular_cycles", double(sum.singular_cycles)},
                              {"simulated_s", sum.simulated_s},
-                             {"wall_s", sum.wall_s}};
+                             {"wall_s", sum.wall_s},
+                             {"cpu_s", sum.cpu_s}};
   if (sum.has_table)
     report::write_metrics_json(sum.metrics_path, run.experiment, sum.table, deviation, extra);
   if (!rows.empty()) sum.plots = report::write_paper_figures(rows, out_dir, run.experiment);

@@ -39,6 +39,7 @@ struct RunSummary {
   std::uint64_t limit_violations = 0;                                 ///< cycles over a limit (must be 0)
   std::uint64_t joint_limit_cycles = 0, singular_cycles = 0;          ///< robot warnings
   double simulated_s = 0, wall_s = 0;
+  double cpu_s = 0;  ///< this process's CPU time over the loop: what the run costs, whatever else the machine runs
   /// Wall time per phase over the run (the simulator's per-cycle split), s.
   double time_image_s = 0, time_detect_s = 0, time_pose_s = 0, time_servo_s = 0, time_robot_s = 0, time_record_s = 0;
   double final_error_mm = 0, final_error_deg = 0;

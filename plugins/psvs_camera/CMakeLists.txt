@@ -3,7 +3,7 @@ add_library(humanpt_psvs_model SHARED src/psvs_model.cpp)
 target_include_directories(humanpt_psvs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_psvs_model PUBLIC humanpt_core PRIVATE opencv_calib3d)
 
-add_library(humanpt_psvs_render SHARED src/renderer.cpp src/disc_raster.cpp)
+add_library(humanpt_psvs_render SHARED src/renderer.cpp src/disc_raster.cpp src/pose_bound.cpp)
 target_link_libraries(humanpt_psvs_render PUBLIC humanpt_psvs_model PRIVATE opencv_imgproc)
 
 # Reproducible test scenes (psvs_render, benchmarks, tests).

@@ -503,6 +503,15 @@ std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::
   return truths;
 }
 
+cv::Mat PsvsRenderer::render_expected(const std::vector<Disc>& discs) const {
+  const int w = model_.params().image_width, h = model_.params().image_height;
+  const Vignetting vignetting(w, h, opt_.vignetting);
+  cv::Mat work = background_.clone();
+  for (const Disc& disc : discs)
+    for (const ViewCamera& cam : views_of(model_)) add_disc(disc, cam, opt_, vignetting, model_, work);
+  return work;
+}
+
 std::vector<Disc> tob_discs(const TobLayout& layout, const Pose& cTg) {
   const auto sources_g = layout.sources_in_g();
   const Vec3 normal = -cTg.linear().col(2);  // the light face looks along -w

@@ -10,7 +10,7 @@ DetectorParams DetectorParams::from_config(const Config& config) {
   if (!s.defined()) return p;
   s.check_keys({"threshold", "threshold_mode", "adaptive_offset", "adaptive_block_px", "invert", "mask",
                 "seed_cross_px", "max_blob_px", "min_area_px", "max_elongation", "min_fill",
-                "centroid_margin_px", "range_mm", "max_tilt_deg", "row_tolerance_px", "side_tolerance_mm",
+                "centroid_margin_px", "centre", "range_mm", "max_tilt_deg", "row_tolerance_px", "side_tolerance_mm",
                 "side_tolerance_rel", "triangulation", "tracking", "track_margin_px"});
   p.threshold = s.get<int>("threshold", p.threshold);
   if (p.threshold < 0 || p.threshold > 254) s.child("threshold").fail("expected a grey level in [0, 254]");
@@ -40,6 +40,12 @@ DetectorParams DetectorParams::from_config(const Config& config) {
   if (p.max_elongation < 1) s.child("max_elongation").fail("expected >= 1");
   p.min_fill = s.get<double>("min_fill", p.min_fill);
   if (p.min_fill < 0 || p.min_fill > 1) s.child("min_fill").fail("expected a fraction in [0, 1]");
+  if (s.has("centre")) {
+    const auto m = s.require<std::string>("centre");
+    if (m == "mean") p.centre = CentreMethod::Mean;
+    else if (m == "disc_fit") p.centre = CentreMethod::DiscFit;
+    else s.child("centre").fail("expected mean or disc_fit, got \"" + m + "\"");
+  }
   p.centroid_margin_px = s.get<int>("centroid_margin_px", p.centroid_margin_px);
   if (p.centroid_margin_px < 0 || p.centroid_margin_px > 10)
     s.child("centroid_margin_px").fail("expected [0, 10] px");

@@ -1,5 +1,7 @@
 #include <humanpt/detector/segmentation.hpp>
 
+#include <humanpt/detector/disc_fit.hpp>
+
 #include <emmintrin.h>
 
 #include <algorithm>
@@ -119,6 +121,26 @@ class Moments {
 };
 }  // namespace
 
+MedianMad median_and_mad(const std::uint8_t* samples, std::size_t n) {
+  std::uint32_t count[256] = {};
+  for (std::size_t i = 0; i < n; ++i) ++count[samples[i]];
+  // The element at index n / 2 of the sorted samples: the first value with more than n / 2 at or below it.
+  const std::size_t rank = n / 2 + 1;
+  MedianMad r;
+  std::size_t below = 0;
+  for (int v = 0; v < 256; ++v)
+    if ((below += count[v]) >= rank) { r.median = v; break; }
+  // The same rank of |s - median|: widen a band about the median until it holds that many samples.
+  std::size_t within = count[r.median];
+  for (int d = 0; within < rank; ) {
+    ++d;
+    if (r.median - d >= 0) within += count[r.median - d];
+    if (r.median + d < 256) within += count[r.median + d];
+    r.mad = d;
+  }
+  return r;
+}
+
 int automatic_cross_px(double au_px, double source_diameter_mm, double max_range_mm, double b_mm,
                        double max_tilt_deg) {
   // Smallest expected blob: the far end of the range, foreshortened by the largest tilt.
@@ -209,13 +231,9 @@ void Segmenter::prepare_thresholds(const cv::Mat& im, const std::vector<cv::Rect
           for (int x = bx * block_ + 1; x < x1; x += 4) sample.push_back(row[x] ^ flip);
         }
         if (sample.empty()) sample.push_back(im.ptr<std::uint8_t>(by * block_)[bx * block_] ^ flip);
-        auto mid = sample.begin() + sample.size() / 2;
-        std::nth_element(sample.begin(), mid, sample.end());
-        const int m = *mid;
-        med[static_cast<std::size_t>(by) * blocks_x_ + bx] = m;
-        for (auto& s : sample) s = static_cast<std::uint8_t>(std::abs(int(s) - m));
-        std::nth_element(sample.begin(), mid, sample.end());
-        mads.push_back(*mid);
+        const MedianMad mm = median_and_mad(sample.data(), sample.size());
+        med[static_cast<std::size_t>(by) * blocks_x_ + bx] = mm.median;
+        mads.push_back(mm.mad);
       }
     int offset = p_.adaptive_offset;
     if (offset <= 0 && !mads.empty()) {
@@ -544,6 +562,23 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   }
   b.centre_px = c;
   b.mass = mass;
+  if (p_.centre == CentreMethod::DiscFit && mass > 0) {
+    // From the mean, refit the disc: its rim carries the position, its flat inside only noise.
+    DiscFitStart start;
+    start.centre_px = c;
+    // Start values from the blob itself: the inside's grey from the 3 x 3 pixels about the centre
+    // (well inside any disc big enough to be fitted), the radius from that and the mass (A pi R^2).
+    const int qx = static_cast<int>(std::lround(c.x())), qy = static_cast<int>(std::lround(c.y()));
+    double inside = 0;
+    if (qx >= 1 && qy >= 1 && qx + 1 < im.cols && qy + 1 < im.rows)
+      for (int y = qy - 1; y <= qy + 1; ++y)
+        for (int x = qx - 1; x <= qx + 1; ++x)
+          inside += ((im.ptr<std::uint8_t>(y)[x] ^ flip) - (plane(0) + plane(1) * (x - c0.x()) + plane(2) * (y - c0.y()))) / 9;
+    start.amplitude = inside;
+    start.radius_px = inside > 0 ? std::sqrt(mass / (kPi * inside)) : 0;
+    const DiscFit fit = fit_disc(im, p_.invert, PlaneBackground{c0, plane(0), plane(1), plane(2)}, start);
+    if (fit.ok) b.centre_px = fit.centre_px;
+  }
 }
 
 }  // namespace humanpt

@@ -1,10 +1,16 @@
 // The detector on rendered complex images: every condition, labels against ground truth, partial views,
 // inversion, mask, thresholds, tracking. Scenes come from seeds that the benchmark does not use.
+#include <humanpt/detector/segmentation.hpp>
 #include <humanpt/detector/tob_detector.hpp>
 #include <humanpt/psvs/scenes.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
 
 using namespace humanpt;
 
@@ -337,3 +343,35 @@ TEST(Segmenter, RefusesABlobThatReachesBeyondThePreparedThresholds) {
   for (const Blob& b : tracked) EXPECT_TRUE(near_corner(b)) << "a cut blob measured at " << b.centre_px.transpose();
   EXPECT_GT(st.rejected_large, 0);
 }
+
+namespace humanpt {
+namespace {
+
+// The counting median and MAD against std::nth_element on the same samples (sizes 1-200, narrow and
+// wide spreads, ties, the extremes 0 and 255).
+TEST(MedianMad, EqualsNthElementOnRandomSamples) {
+  std::uint64_t state = 12345;
+  auto next = [&state]() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<std::uint32_t>(state >> 33);
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    const std::size_t n = 1 + next() % 200;
+    const int centre = static_cast<int>(next() % 256), spread = 1 + static_cast<int>(next() % (trial % 3 ? 8 : 300));
+    std::vector<std::uint8_t> s(n);
+    for (auto& v : s) v = static_cast<std::uint8_t>(std::clamp(centre + static_cast<int>(next() % spread) - spread / 2, 0, 255));
+    const MedianMad got = median_and_mad(s.data(), n);
+    std::vector<std::uint8_t> sorted = s;
+    auto mid = sorted.begin() + n / 2;
+    std::nth_element(sorted.begin(), mid, sorted.end());
+    const int median = *mid;
+    std::vector<int> dev(n);
+    for (std::size_t i = 0; i < n; ++i) dev[i] = std::abs(int(s[i]) - median);
+    std::nth_element(dev.begin(), dev.begin() + n / 2, dev.end());
+    ASSERT_EQ(got.median, median) << "trial " << trial << " n " << n;
+    ASSERT_EQ(got.mad, dev[n / 2]) << "trial " << trial << " n " << n;
+  }
+}
+
+}  // namespace
+}  // namespace humanpt

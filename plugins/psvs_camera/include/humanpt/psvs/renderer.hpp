@@ -74,6 +74,10 @@ class PsvsRenderer {
   std::vector<DiscTruth> render(const std::vector<Disc>& discs, cv::Mat& image,
                                 std::uint64_t frame_seed = 0) const;
 
+  /// The expected image (CV_32FC1, full frame): background, discs, blur and vignetting, before the
+  /// noise, the defects and the 8-bit rounding. What the Cramér-Rao bound (pose_bound.hpp) differentiates.
+  cv::Mat render_expected(const std::vector<Disc>& discs) const;
+
   const PsvsModel& model() const { return model_; }
   const RenderOptions& options() const { return opt_; }
 

@@ -23,6 +23,14 @@ struct SegmentationStats {
   int rejected_border = 0;     ///< cut by the image border (its centre would be biased)
 };
 
+/// Median and median absolute deviation about it of 8-bit samples (n > 0), by counting: exact, the
+/// values std::nth_element puts at index n / 2, without reordering anything (the adaptive threshold's
+/// background and noise per block).
+struct MedianMad {
+  int median = 0, mad = 0;
+};
+MedianMad median_and_mad(const std::uint8_t* samples, std::size_t n);
+
 class Segmenter {
  public:
   /// `cross_px` is the resolved cross size (odd, >= 3).
