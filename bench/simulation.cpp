@@ -309,7 +309,7 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
   // Table: measured MAE per axis, the analytic MAE for the angles, and which columns beat the paper.
   std::printf("static experiment, MAE of X_WG (mm, deg) vs render.noise_sigma; paper: Table 1; "
               "'<' = better than the paper\n\n");
-  std::printf("| sigma | x | y | z | yaw | pitch | roll | analytic yaw | analytic pitch | analytic roll | beaten |\n");
+  std::printf("| sigma | x | y | z | yaw | pitch | roll | analytic (mean) yaw | pitch | roll | beaten |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     std::printf("| %.2f |", r.sigma);
@@ -348,7 +348,7 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
 
   // The angles split into bias (ME) and spread (SD): the analytic floor predicts the SD only.
   const double mean_of_n = std::sqrt(static_cast<double>(geometry.record_every));
-  std::printf("angles, deg: measured ME and SD of the recorded vectors vs the analytic SD (noise only)\n\n");
+  std::printf("angles, deg: measured ME and SD of the recorded vectors vs the analytic SD of the grey-weighted mean (noise only)\n\n");
   std::printf("| sigma | ME yaw | ME pitch | ME roll | SD yaw | SD pitch | SD roll | analytic SD yaw | analytic SD pitch | analytic SD roll |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
@@ -436,7 +436,7 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     report::LinePlot p(std::string(report::kAxisNames[a]) + " MAE", "image noise sigma (grey)", "MAE (deg)");
     report::Series m{x, measured, report::palette::kBlue, "measured", report::SeriesStyle::kLineAndMarkers};
     p.add(m);
-    p.add_line(x, analytic, report::palette::kOrange, "analytic (noise only)");
+    p.add_line(x, analytic, report::palette::kOrange, "analytic, grey-weighted mean");
     p.add_line(x, lowest, report::palette::kGreen, "Cramer-Rao bound");
     p.add_line({x.front(), x.back()}, {paper.mae[a], paper.mae[a]}, report::palette::kGrey, "paper Table 1");
     panels.push_back(p);

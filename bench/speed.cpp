@@ -45,10 +45,11 @@ PsvsParams params_for(int width) {
   return p;
 }
 
-DetectorParams detector_params(bool tracking) {
+DetectorParams detector_params(bool tracking, CentreMethod centre = CentreMethod::Mean) {
   DetectorParams d;
   d.threshold = 60;
   d.tracking = tracking;
+  d.centre = centre;
   return d;
 }
 
@@ -101,9 +102,10 @@ void BM_CvThresholdFindContoursMoments(benchmark::State& st) {
   }
 }
 
-void BM_OursFullFrame(benchmark::State& st) {
+// The full-frame search with each blob centre method.
+void full_frame(benchmark::State& st, CentreMethod centre) {
   const auto& s = setup(static_cast<int>(st.range(0)));
-  Segmenter seg(detector_params(false), automatic_cross_px(s.model.params().au, 3.5, 1500, 100, 60));
+  Segmenter seg(detector_params(false, centre), automatic_cross_px(s.model.params().au, 3.5, 1500, 100, 60));
   std::vector<Blob> blobs;
   for (auto _ : st) {
     seg.segment(s.image, blobs);
@@ -112,9 +114,13 @@ void BM_OursFullFrame(benchmark::State& st) {
   st.counters["blobs"] = static_cast<double>(blobs.size());
 }
 
-void BM_OursTracking(benchmark::State& st) {
+void BM_OursFullFrameDiscFit(benchmark::State& st) { full_frame(st, CentreMethod::DiscFit); }
+void BM_OursFullFrameMean(benchmark::State& st) { full_frame(st, CentreMethod::Mean); }
+
+// Tracking with each blob centre method: the disc fit (default) and the grey-weighted mean.
+void tracking(benchmark::State& st, CentreMethod centre) {
   const auto& s = setup(static_cast<int>(st.range(0)));
-  TobDetector det(s.model, s.layout, detector_params(true));
+  TobDetector det(s.model, s.layout, detector_params(true, centre));
   det.detect(s.image);
   int tracked = 0, n = 0;
   std::vector<Vec2> centres;
@@ -128,6 +134,9 @@ void BM_OursTracking(benchmark::State& st) {
   st.counters["tracked_fraction"] = n ? double(tracked) / n : 0;
   st.counters["centre_err_px"] = centre_error_px(centres, s.true_centres_px);
 }
+
+void BM_OursTrackingDiscFit(benchmark::State& st) { tracking(st, CentreMethod::DiscFit); }
+void BM_OursTrackingMean(benchmark::State& st) { tracking(st, CentreMethod::Mean); }
 
 void BM_VispDot2TrackSixDots(benchmark::State& st) {
   const auto& s = setup(static_cast<int>(st.range(0)));
@@ -177,8 +186,10 @@ void BM_OursChainTrackingPose(benchmark::State& st) {
 BENCHMARK(BM_Memcpy) SIZES;
 BENCHMARK(BM_CvThresholdConnectedComponents) SIZES;
 BENCHMARK(BM_CvThresholdFindContoursMoments) SIZES;
-BENCHMARK(BM_OursFullFrame) SIZES;
-BENCHMARK(BM_OursTracking) SIZES;
+BENCHMARK(BM_OursFullFrameDiscFit) SIZES;
+BENCHMARK(BM_OursFullFrameMean) SIZES;
+BENCHMARK(BM_OursTrackingDiscFit) SIZES;
+BENCHMARK(BM_OursTrackingMean) SIZES;
 BENCHMARK(BM_VispDot2TrackSixDots) SIZES;
 BENCHMARK(BM_OursChainDetectPairTriangulatePose) SIZES;
 BENCHMARK(BM_OursChainTrackingPose) SIZES;

@@ -30,6 +30,7 @@ tob:
   source_diameter: 3.5
 
 detector:
+  centre: disc_fit          # fit each disc: 1.4x more accurate than the mean, ~3 us more per blob (docs/detector.md)
   threshold_mode: adaptive
   range_mm: [300, 1500]
 

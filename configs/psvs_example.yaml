@@ -29,6 +29,7 @@ tob:
   source_diameter: 3.5
 
 detector:
+  centre: disc_fit          # fit each disc: 1.4x more accurate than the mean, ~3 us more per blob (docs/detector.md)
   threshold: 60
   invert: false
   threshold_mode: adaptive   # fixed uses `threshold`; adaptive follows uneven light and vignetting

@@ -29,6 +29,7 @@ tob:
   tip: [0, 0, 60]           # ^G t_P: the needle tip on the w axis, behind the light face
 
 detector:
+  centre: disc_fit          # fit each disc: 1.4x more accurate than the mean, ~3 us more per blob (docs/detector.md)
   threshold_mode: adaptive
   range_mm: [300, 1500]
 

@@ -376,7 +376,7 @@ int run_experiment(const RunOptions& o) {
                 report::format_error_table(name, s.table, s.path_deviation).c_str());
     if (s.table_about_mean)
       std::printf("The same about the sample mean (the paper's Table 1 convention, a measure of precision):\n%s",
-                  report::format_error_table(name, *s.table_about_mean).c_str());
+                  report::format_error_table(name, *s.table_about_mean, std::nullopt, "their mean").c_str());
   } else {
     std::printf("no state vector with both a measurement and a ground truth: no error table\n");
   }

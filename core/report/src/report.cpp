@@ -76,9 +76,10 @@ double improvement_ratio(double paper, double ours) {
 }
 
 std::string format_error_table(const std::string& experiment, const ErrorTable& ours,
-                               const std::optional<DistanceSummary>& path_deviation) {
+                               const std::optional<DistanceSummary>& path_deviation, const std::string& reference) {
   const PaperTable* paper = find_paper_table(experiment);
-  std::string out = experiment + ": errors of " + ours.state + " (measured - truth), " + std::to_string(ours.samples) +
+  std::string out = experiment + ": errors of " + ours.state + " (measured - " + reference + "), " +
+                    std::to_string(ours.samples) +
                     " samples; mm and deg; SD with n-1";
   if (paper) out += "; paper: Table " + std::to_string(paper->number);
   out += "\n" + cells("", "", [](std::size_t i) { return std::string(kAxisNames[i]); });

@@ -142,7 +142,7 @@ TEST(DiscFit, ConfigChoosesTheCentreAndNamesABadValue) {
   EXPECT_EQ(DetectorParams::from_config(Config::from_string("detector: {centre: mean}")).centre, CentreMethod::Mean);
   EXPECT_EQ(DetectorParams::from_config(Config::from_string("detector: {centre: disc_fit}")).centre,
             CentreMethod::DiscFit);
-  EXPECT_EQ(DetectorParams::from_config(Config::from_string("detector: {}")).centre, CentreMethod::DiscFit);
+  EXPECT_EQ(DetectorParams::from_config(Config::from_string("detector: {}")).centre, CentreMethod::Mean);
   try {
     DetectorParams::from_config(Config::from_string("detector: {centre: median}", "cell.yaml"));
     FAIL() << "expected a ConfigError";

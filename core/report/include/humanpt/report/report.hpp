@@ -16,8 +16,10 @@ double improvement_ratio(double paper, double ours);
 /// our rows the paper's value ("-" where the paper gives none) and, for MAE and MaxE, the ratio
 /// r = paper/ours shown as "3.2x better" (r >= 1) or "2.0x worse" (1/r). Without a paper table for
 /// `experiment` only our values are shown. Ends with a path-deviation line when given. Ends in '\n'.
+/// `reference` names what the errors are taken from, in the heading ("measured - <reference>").
 std::string format_error_table(const std::string& experiment, const ErrorTable& ours,
-                               const std::optional<DistanceSummary>& path_deviation = std::nullopt);
+                               const std::optional<DistanceSummary>& path_deviation = std::nullopt,
+                               const std::string& reference = "truth");
 
 /// Free numeric fields for the "extra" object (e.g. "losses", "mean_speed_mm_s"); integral values are
 /// written as JSON integers.

@@ -27,7 +27,7 @@ struct DetectorParams {
   double max_elongation = 4.0;         ///< ratio of the principal axes above which a blob is a streak
   double min_fill = 0.45;              ///< area / bounding-box area below which a blob is not a disc
   int centroid_margin_px = 1;          ///< grey-weighted centre includes this ring around the blob
-  CentreMethod centre = CentreMethod::DiscFit;  ///< `centre: disc_fit | mean` (disc_fit.hpp: the mean, then a model fit)
+  CentreMethod centre = CentreMethod::Mean;  ///< `centre: mean | disc_fit` (disc_fit.hpp: the mean, then a model fit)
   // Pairing (step 5).
   double min_range_mm = 300, max_range_mm = 1500;  ///< working range of z, bounds the disparity
   double max_tilt_deg = 60;            ///< largest expected TOB tilt (for the automatic cross size)
