@@ -194,7 +194,7 @@ PoseBoundUnitNoise pose_bound(const StaticGeometry& g) {
 /// each of the six pose parameters (about their mean: the bias is not noise) over the bound's. What
 /// this leaves out of the loop's figures is the loop's own share: the camera moving, the mean of 10.
 struct StillCamera {
-  std::array<double, 6> sd{}, bound_sd{};
+  std::array<double, 6> sd{}, bound_sd{}, bias{};  // bias: the mean error (mm, rad)
   int frames = 0, failed = 0;
 };
 
@@ -225,6 +225,7 @@ StillCamera still_camera(const std::string& config_file, const StaticGeometry& g
   Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
   for (const auto& e : errors) mean += e / double(errors.size());
   for (int k = 0; k < 6; ++k) {
+    r.bias[k] = mean[k];
     double ss = 0;
     for (const auto& e : errors) ss += (e[k] - mean[k]) * (e[k] - mean[k]);
     r.sd[k] = errors.size() > 1 ? std::sqrt(ss / double(errors.size() - 1)) : NAN;
@@ -394,15 +395,16 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
   std::printf("\nthe detector and the rigid fit at a still camera (the static pose, %d frames per sigma, fresh noise "
               "each): per-frame SD of the pose in G's own axes over the Cramer-Rao bound's SD (1.0 = efficient)\n\n",
               kStillFrames);
-  std::printf("| sigma | t_u | t_v | t_w (depth) | r_u (tilt) | r_v (tilt) | r_w (turn) | frames |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| sigma | t_u | t_v | t_w (depth) | r_u (tilt) | r_v (tilt) | r_w (turn) | frames | bias t_u t_v t_w (um) | bias r_u r_v r_w (mdeg) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
-    if (!(r.sigma > 0)) continue;
     std::fprintf(stderr, "still camera, sigma %.2f ...\n", r.sigma);
     const StillCamera sc = still_camera(base_config, geometry, bound, r.sigma, kStillFrames);
     std::printf("| %.2f |", r.sigma);
     for (int k = 0; k < 6; ++k) std::printf(" %.2f |", sc.sd[k] / sc.bound_sd[k]);
-    std::printf(" %d (%d failed) |\n", sc.frames, sc.failed);
+    std::printf(" %d (%d failed) | %.2f %.2f %.2f | %.2f %.2f %.2f |\n", sc.frames, sc.failed, 1e3 * sc.bias[0],
+                1e3 * sc.bias[1], 1e3 * sc.bias[2], 1e3 * rad2deg(sc.bias[3]), 1e3 * rad2deg(sc.bias[4]),
+                1e3 * rad2deg(sc.bias[5]));
   }
 
   // CSV and plot.
