@@ -234,10 +234,14 @@ TEST(Segmenter, RejectsHotPixelsSpecksAndStreaks) {
 // A camera with lens distortion: the renderer draws through the lens and the detector undistorts the
 // measured centres, so the points are as good as without a lens. The control (a detector that ignores
 // the lens on the same images) shows that the lens matters on these scenes.
-TEST(Detector, LensDistortionIsUndoneBeforeTriangulation) {
+// Both blob centre methods: the disc fit works in the raw (distorted) image as the mean does.
+class LensDistortion : public ::testing::TestWithParam<CentreMethod> {};
+
+TEST_P(LensDistortion, IsUndoneBeforeTriangulation) {
   PsvsParams with_lens;
   with_lens.distortion = {-0.25, 0.08, 0.0005, -0.0005, 0.0};
   Rig rig;
+  rig.params.centre = GetParam();
   rig.model = PsvsModel(with_lens);
   TobDetector lens_aware = rig.detector();
   TobDetector lens_blind(PsvsModel(PsvsParams{}), rig.layout, rig.params);
@@ -261,15 +265,22 @@ TEST(Detector, LensDistortionIsUndoneBeforeTriangulation) {
   if (!err_blind.empty()) EXPECT_GT(median(err_blind), 3 * median(err_aware));
 }
 
+INSTANTIATE_TEST_SUITE_P(Detector, LensDistortion, ::testing::Values(CentreMethod::Mean, CentreMethod::DiscFit),
+                         [](const auto& info) { return info.param == CentreMethod::Mean ? "Mean" : "DiscFit"; });
+
 // Adaptive thresholds are prepared only around the tracking windows. A TOB that comes 25 mm closer per
 // frame grows its blobs by about a pixel a frame; whether a frame is tracked or falls back to the full
 // frame, every frame must give the full frame's answer, never a blob cut at an unprepared block.
-TEST(Detector, AdaptiveTrackingOfAnApproachingTobMatchesTheFullFrame) {
+class AdaptiveTracking : public ::testing::TestWithParam<CentreMethod> {};
+
+TEST_P(AdaptiveTracking, OfAnApproachingTobMatchesTheFullFrame) {
   Rig rig;
   rig.params.threshold_mode = ThresholdMode::Adaptive;
+  rig.params.centre = GetParam();
   auto tracked = rig.detector();
   Rig full_rig;
   full_rig.params.threshold_mode = ThresholdMode::Adaptive;
+  full_rig.params.centre = GetParam();
   full_rig.params.tracking = false;
   auto full = full_rig.detector();
   Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 5);
@@ -290,6 +301,9 @@ TEST(Detector, AdaptiveTrackingOfAnApproachingTobMatchesTheFullFrame) {
   }
   EXPECT_GT(tracked_frames, frames / 2);  // tracking still does most of the work
 }
+
+INSTANTIATE_TEST_SUITE_P(Detector, AdaptiveTracking, ::testing::Values(CentreMethod::Mean, CentreMethod::DiscFit),
+                         [](const auto& info) { return info.param == CentreMethod::Mean ? "Mean" : "DiscFit"; });
 
 // The same after a sudden sideways jump of 6-24 mm (14-56 px): the blobs land partly outside their
 // tracking windows and their prepared thresholds; each frame must still give the full frame's answer.
