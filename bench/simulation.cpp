@@ -103,6 +103,25 @@ StaticGeometry read_geometry(const std::string& config_file) {
   return g;
 }
 
+/// d X_WG / d (G moved along and turned about its own axes, moved_in_g()), mm and deg per mm and rad,
+/// by central differences.
+Mat6 state_jacobian_in_g(const Pose& wTg) {
+  Mat6 J;
+  const double h = 1e-6;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> p = Eigen::Matrix<double, 6, 1>::Zero();
+    p[k] = h;
+    const StateVector plus = to_state(moved_in_g(wTg, p)), minus = to_state(moved_in_g(wTg, -p));
+    J(0, k) = (plus.x_mm - minus.x_mm) / (2 * h);
+    J(1, k) = (plus.y_mm - minus.y_mm) / (2 * h);
+    J(2, k) = (plus.z_mm - minus.z_mm) / (2 * h);
+    J(3, k) = report::wrap_angle_deg(plus.yaw_deg - minus.yaw_deg) / (2 * h);
+    J(4, k) = report::wrap_angle_deg(plus.pitch_deg - minus.pitch_deg) / (2 * h);
+    J(5, k) = report::wrap_angle_deg(plus.roll_deg - minus.roll_deg) / (2 * h);
+  }
+  return J;
+}
+
 NoiseFloor noise_floor(const StaticGeometry& g, double sigma) {
   NoiseFloor nf;
   const double f = g.psvs.au, b = g.psvs.b_mm, z = g.z_mm;
@@ -128,20 +147,8 @@ NoiseFloor noise_floor(const StaticGeometry& g, double sigma) {
                          .asDiagonal() * (1.0 / 3);
   const Mat3 rwg = g.wTg.linear();
   const Mat3 cov_w = rwg * cov_g * rwg.transpose();
-  // d(yaw, pitch, roll) / d(rotation about G's axis k), deg per rad, by central differences.
-  Mat3 J;
-  constexpr double h = 1e-6;
-  for (int k = 0; k < 3; ++k) {
-    auto turned = [&](double a) {
-      Pose p = g.wTg;
-      p.linear() = rwg * Eigen::AngleAxisd(a, Vec3::Unit(k)).toRotationMatrix();
-      return to_state(p);
-    };
-    const StateVector plus = turned(h), minus = turned(-h);
-    J(0, k) = report::wrap_angle_deg(plus.yaw_deg - minus.yaw_deg) / (2 * h);
-    J(1, k) = report::wrap_angle_deg(plus.pitch_deg - minus.pitch_deg) / (2 * h);
-    J(2, k) = report::wrap_angle_deg(plus.roll_deg - minus.roll_deg) / (2 * h);
-  }
+  // d(yaw, pitch, roll) / d(rotation about G's axis k), deg per rad.
+  const Mat3 J = state_jacobian_in_g(g.wTg).bottomRightCorner<3, 3>();
   const Vec3 sd_angles_deg = (J.cwiseAbs2() * sd_rot_rad.cwiseAbs2()).cwiseSqrt();
   const double mean_of_n = std::sqrt(static_cast<double>(g.record_every));
   const double mae_per_sd = std::sqrt(2 / kPi);
@@ -172,20 +179,8 @@ PoseBoundUnitNoise pose_bound(const StaticGeometry& g) {
   const PsvsRenderer renderer{PsvsModel(g.psvs), o};
   const Pose cTg(Eigen::Translation3d(0, 0, g.z_mm));
   const Mat6 crb = tob_pose_information(renderer, g.layout, cTg).inverse();
-  // d X_WG / d (pose parameters in G), by central differences; ^W T_C is exact in the simulator.
-  Mat6 J;
-  const double h = 1e-6;
-  for (int k = 0; k < 6; ++k) {
-    Eigen::Matrix<double, 6, 1> p = Eigen::Matrix<double, 6, 1>::Zero();
-    p[k] = h;
-    const StateVector plus = to_state(moved_in_g(g.wTg, p)), minus = to_state(moved_in_g(g.wTg, -p));
-    J(0, k) = (plus.x_mm - minus.x_mm) / (2 * h);
-    J(1, k) = (plus.y_mm - minus.y_mm) / (2 * h);
-    J(2, k) = (plus.z_mm - minus.z_mm) / (2 * h);
-    J(3, k) = report::wrap_angle_deg(plus.yaw_deg - minus.yaw_deg) / (2 * h);
-    J(4, k) = report::wrap_angle_deg(plus.pitch_deg - minus.pitch_deg) / (2 * h);
-    J(5, k) = report::wrap_angle_deg(plus.roll_deg - minus.roll_deg) / (2 * h);
-  }
+  // Into X_WG's axes; ^W T_C is exact in the simulator.
+  const Mat6 J = state_jacobian_in_g(g.wTg);
   return {crb, J * crb * J.transpose()};
 }
 

@@ -39,6 +39,20 @@ const NormalTable& normal_table() {
 
 }  // namespace
 
+DiscFitStart disc_fit_start(const cv::Mat& im, bool invert, const PlaneBackground& bg, const Vec2& c, double mass) {
+  const int flip = invert ? 255 : 0;
+  const int qx = static_cast<int>(std::lround(c.x())), qy = static_cast<int>(std::lround(c.y()));
+  double inside = 0;
+  if (qx >= 1 && qy >= 1 && qx + 1 < im.cols && qy + 1 < im.rows)
+    for (int y = qy - 1; y <= qy + 1; ++y)
+      for (int x = qx - 1; x <= qx + 1; ++x) inside += ((im.ptr<std::uint8_t>(y)[x] ^ flip) - bg.at(x, y)) / 9;
+  DiscFitStart start;
+  start.centre_px = c;
+  start.amplitude = inside;
+  start.radius_px = inside > 0 && mass > 0 ? std::sqrt(mass / (kPi * inside)) : 0;
+  return start;
+}
+
 DiscFit fit_disc(const cv::Mat& im, bool invert, const PlaneBackground& bg, const DiscFitStart& start,
                  int max_iterations) {
   const NormalTable& nt = normal_table();
@@ -110,7 +124,7 @@ DiscFit fit_disc(const cv::Mat& im, bool invert, const PlaneBackground& bg, cons
         !(A > 0.25 * start.amplitude) || A > 4 * start.amplitude || s < 0.1 || s > 3)
       return out;
     // Near the answer the steps shrink quadratically: after one below 1e-3 px the next is ~1e-5.
-    if (std::hypot(step(0), step(1)) < 1e-3) break;  // the next step would be far below the noise
+    if (std::hypot(step(0), step(1)) < 1e-3) break;
   }
   out.centre_px = Vec2(cx, cy);
   out.radius_px = R, out.amplitude = A, out.edge_sigma_px = s;

@@ -563,22 +563,11 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   b.centre_px = c;
   b.mass = mass;
   if (p_.centre == CentreMethod::DiscFit && mass > 0) {
-    // From the mean, refit the disc: its rim carries the position, its flat inside only noise.
-    DiscFitStart start;
-    start.centre_px = c;
-    // Start values from the blob itself: the inside's grey from the 3 x 3 pixels about the centre
-    // (well inside any disc big enough to be fitted), the radius from that and the mass (A pi R^2).
-    const int qx = static_cast<int>(std::lround(c.x())), qy = static_cast<int>(std::lround(c.y()));
-    double inside = 0;
-    if (qx >= 1 && qy >= 1 && qx + 1 < im.cols && qy + 1 < im.rows)
-      for (int y = qy - 1; y <= qy + 1; ++y)
-        for (int x = qx - 1; x <= qx + 1; ++x)
-          inside += ((im.ptr<std::uint8_t>(y)[x] ^ flip) - (plane(0) + plane(1) * (x - c0.x()) + plane(2) * (y - c0.y()))) / 9;
-    start.amplitude = inside;
-    start.radius_px = inside > 0 ? std::sqrt(mass / (kPi * inside)) : 0;
-    // One Gauss-Newton step: from a start as good as the mean, one step is as efficient as the
-    // converged fit (measured: within 8% of the Cramer-Rao bound either way) at half the cost.
-    const DiscFit fit = fit_disc(im, p_.invert, PlaneBackground{c0, plane(0), plane(1), plane(2)}, start, 1);
+    // From the mean, refit the disc: its rim carries the position, its flat inside only noise. One
+    // Gauss-Newton step: from a start as good as the mean it is as efficient as the converged fit
+    // (measured: within 8% of the Cramer-Rao bound either way) at half the cost.
+    const PlaneBackground bg{c0, plane(0), plane(1), plane(2)};
+    const DiscFit fit = fit_disc(im, p_.invert, bg, disc_fit_start(im, p_.invert, bg, c, mass), 1);
     if (fit.ok) b.centre_px = fit.centre_px;
   }
 }

@@ -1,7 +1,8 @@
 #pragma once
 // A blob centre from a model fit instead of a mean: the grey of a blurred, uniformly bright disc,
 //   background plane + A E(R - |p - c|), E a step blurred by a Gaussian s and integrated over a pixel,
-// fitted by Gauss-Newton to the pixels within R + 4 s of the centre. The grey-weighted mean also
+// fitted by Gauss-Newton (c, R, A, s) to the pixels within R + 1 + 3 s of the centre (the background
+// plane is the caller's, from the ring around the blob). The grey-weighted mean also
 // weighs the disc's flat inside, whose pixels say nothing about where the disc is but add their noise;
 // the fit weighs each pixel by how much the disc's position changes it (the rim), which is what
 // the Cramer-Rao bound of the image asks (bench_simulation --noise-sweep measures both against it).
@@ -33,6 +34,13 @@ struct DiscFit {
   int iterations = 0;
   bool ok = false;  ///< false: the fit left its bounds (merged, cut or tiny blob); keep the start
 };
+
+/// Start values from a blob's mean centre and mass (its grey above the background, summed): the
+/// inside's grey from the 3 x 3 pixels about the centre (well inside any disc big enough to be
+/// fitted), the radius from that and the mass (A pi R^2). A radius of 0 (nothing above the
+/// background there) makes fit_disc() refuse.
+DiscFitStart disc_fit_start(const cv::Mat& image, bool invert, const PlaneBackground& background, const Vec2& centre_px,
+                            double mass);
 
 /// Fits the disc to `image` (CV_8UC1; grey ^ 255 when `invert`). Bounds: the centre stays within
 /// 1 px of the start, the radius within [0.5, 2] x its start, the amplitude within [0.25, 4] x its
