@@ -257,6 +257,7 @@ void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect
                                 std::vector<Blob>& blobs, SegmentationStats* st, const std::vector<Vec2>* hints) {
   blobs.clear();
   taken_.clear();
+  taken_runs_.clear();
   if (st) *st = SegmentationStats{};
   if (image.empty() || image.type() != CV_8UC1) return;
   // Tracking windows (with hints) hold their blob with a margin: thresholds are needed only as far as
@@ -269,10 +270,8 @@ void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect
     limit_ = i < prepared_.size() ? prepared_[i] : frame;
     if (hints && i < hints->size()) {
       const cv::Point at(static_cast<int>(std::lround((*hints)[i].x())), static_cast<int>(std::lround((*hints)[i].y())));
-      bool seen = false;
-      for (const cv::Rect& t : taken_) seen = seen || t.contains(at);
       Blob b;
-      if (!seen && w.contains(at) && fg(image, at.x, at.y) && grow(image, at.x, at.y, b, st)) {
+      if (!is_taken(at.x, at.y) && w.contains(at) && fg(image, at.x, at.y) && grow(image, at.x, at.y, b, st)) {
         measure(image, b);
         blobs.push_back(b);
         continue;
@@ -280,6 +279,15 @@ void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect
     }
     scan_rect(image, w, blobs, st);
   }
+}
+
+bool Segmenter::is_taken(int x, int y) const {
+  for (const Taken& t : taken_) {
+    if (!t.box.contains(cv::Point(x, y))) continue;
+    for (std::size_t r = t.first_run; r < t.end_run; ++r)
+      if (taken_runs_[r].y == y && taken_runs_[r].a <= x && x <= taken_runs_[r].b) return true;
+  }
+  return false;
 }
 
 void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob>& blobs, SegmentationStats* st) {
@@ -321,10 +329,7 @@ void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob
           bits &= bits - 1;
           if (px >= seg_end) break;
           if (mrow && !mrow[px]) continue;
-          bool seen = false;
-          for (const cv::Rect& t : taken_)
-            if (t.contains(cv::Point(px, y))) { seen = true; break; }
-          if (seen) continue;
+          if (is_taken(px, y)) continue;
           Blob b;
           if (grow(im, px, y, b, st)) {
             measure(im, b);
@@ -394,7 +399,8 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   const bool hits_image = minx == 0 || miny == 0 || maxx == im.cols - 1 || maxy == im.rows - 1;
   blob.bbox_x = minx, blob.bbox_y = miny, blob.bbox_w = maxx - minx + 1, blob.bbox_h = maxy - miny + 1;
   blob.area_px = n;
-  taken_.emplace_back(minx, miny, blob.bbox_w, blob.bbox_h);
+  taken_.push_back({cv::Rect(minx, miny, blob.bbox_w, blob.bbox_h), taken_runs_.size(), taken_runs_.size() + runs_.size()});
+  taken_runs_.insert(taken_runs_.end(), runs_.begin(), runs_.end());
 
   // Cross seed: the centre pixel and both arms, all foreground of this blob.
   const int h = cross_ / 2;

@@ -389,3 +389,43 @@ TEST(MedianMad, EqualsNthElementOnRandomSamples) {
 
 }  // namespace
 }  // namespace humanpt
+
+namespace humanpt {
+namespace {
+
+// A long diagonal streak (a reflection, a cable) 10-45 px from a disc: the streak is refused (it runs
+// out of its fill window), and the disc, inside the streak's bounding box but not touching it, must
+// still be found. (It was not: the scan skipped every pixel inside the box of any blob grown before.)
+TEST(Segmenter, FindsADiscInsideTheBoxOfARefusedStreak) {
+  const PsvsModel model{PsvsParams{}};
+  DetectorParams p;
+  p.threshold_mode = ThresholdMode::Adaptive;
+  Segmenter seg(p, 5);
+  Disc disc;
+  disc.centre_mm = Vec3(20, 10, 600);
+  disc.normal = Vec3(0, 0, -1);
+  for (const double distance_px : {10.0, 16.0, 25.0, 35.0, 45.0})
+    for (const double side : {-1.0, 1.0}) {
+      RenderOptions o;
+      o.noise_sigma = 2;
+      o.blur_sigma_px = 0.5;
+      cv::Mat image;
+      const PsvsRenderer renderer(model, o);
+      const Vec2 c = renderer.render({disc}, image, 1)[0].centre_px.right;
+      // Along (1, 1) / sqrt 2, offset across it by the distance.
+      const Vec2 along = Vec2(1, 1).normalized(), across(-along.y(), along.x());
+      const Vec2 mid = c + side * distance_px * across;
+      o.streaks = {Streak{mid - 400 * along, mid + 400 * along, 2.0, 180}};
+      PsvsRenderer(model, o).render({disc}, image, 1);
+      std::vector<Blob> blobs;
+      SegmentationStats st;
+      seg.segment(image, blobs, &st);
+      double nearest = 1e9;
+      for (const Blob& b : blobs) nearest = std::min(nearest, (b.centre_px - c).norm());
+      EXPECT_LT(nearest, 0.2) << "streak " << side * distance_px << " px from the disc";
+      EXPECT_GT(st.rejected_large, 0) << "the streak must be refused, not taken for a source";
+    }
+}
+
+}  // namespace
+}  // namespace humanpt

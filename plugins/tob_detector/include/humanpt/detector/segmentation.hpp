@@ -71,7 +71,16 @@ class Segmenter {
   std::vector<std::uint8_t> visited_;
   struct Run { int y, a, b; };  // foreground pixels a..b of row y
   std::vector<Run> runs_;
-  std::vector<cv::Rect> taken_;
+  // Every blob grown in this call, kept or refused: its box and its runs (in taken_runs_). A pixel
+  // is taken when one of those runs holds it; its box alone is not enough (a diagonal streak's box
+  // holds discs that do not touch it).
+  struct Taken {
+    cv::Rect box;
+    std::size_t first_run, end_run;
+  };
+  std::vector<Taken> taken_;
+  std::vector<Run> taken_runs_;
+  bool is_taken(int x, int y) const;
   // Support mask of the last grown blob (blob dilated by the centroid margin), origin (sup_x_, sup_y_).
   std::vector<std::uint8_t> support_;
   int sup_x_ = 0, sup_y_ = 0, sup_w_ = 0, sup_h_ = 0;
