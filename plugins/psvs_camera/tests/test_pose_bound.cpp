@@ -4,6 +4,7 @@
 #include "renderer_test_util.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include <cmath>
 
@@ -133,6 +134,33 @@ TEST(TobPoseInformation, TiltsAreTheWeakDirectionsAndTheBoundFallsWithTheLayoutS
   }
   // The image size of a known triangle tells its distance too: the larger one's depth bound is lower.
   EXPECT_LT(crb_large(2, 2), crb_small(2, 2));
+}
+
+}  // namespace
+}  // namespace humanpt
+
+namespace humanpt {
+namespace {
+
+// The expected image is the rendered one before noise and rounding: without noise, render() must be
+// render_expected() rounded to 8 bits, pixel for pixel, in both render paths (fast and full frame).
+TEST(RenderExpected, RoundsToTheRenderedImageWithoutNoise) {
+  for (const bool everywhere : {false, true}) {
+    RenderOptions o = test::clean_options();
+    o.blur_sigma_px = 0.6;
+    o.vignetting = 0.2;
+    o.background_gradient = Vec2(0.01, -0.005);
+    o.noise_everywhere = everywhere;
+    const PsvsRenderer renderer(test::default_model(), o);
+    const auto discs = tob_discs(TobLayout{}, Pose(Eigen::Translation3d(12, -7, 640)) * Pose(rot_x(0.3)));
+    cv::Mat rendered, rounded;
+    renderer.render(discs, rendered, 3);
+    renderer.render_expected(discs).convertTo(rounded, CV_8U);
+    ASSERT_EQ(rendered.size(), rounded.size());
+    EXPECT_EQ(cv::countNonZero(rendered != rounded), 0) << "noise_everywhere " << everywhere;
+    // And the discs are in it: the expected image is not just the background.
+    EXPECT_GT(cv::countNonZero(rounded > 150), 50);
+  }
 }
 
 }  // namespace
