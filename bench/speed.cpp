@@ -22,7 +22,10 @@ struct Setup {
   cv::Mat image;
   Detection truth_detection;
   std::vector<Vec2> true_centres_px;  ///< projected disc centres, both views (the renderer's truth)
+  std::vector<cv::Mat> noisy_frames;  ///< the same scene with fresh noise: precision over many frames
 };
+
+constexpr int kNoisyFrames = 30;
 
 // Mean distance from each centre to the nearest true centre, px: what a speed comparison must not hide.
 double centre_error_px(const std::vector<Vec2>& centres, const std::vector<Vec2>& truth) {
@@ -33,6 +36,33 @@ double centre_error_px(const std::vector<Vec2>& centres, const std::vector<Vec2>
     sum += best;
   }
   return centres.empty() ? NAN : sum / static_cast<double>(centres.size());
+}
+
+// Spread of each centre over frames of fresh noise (2D SD about its own mean, RMS over the blobs),
+// px: one frame's error (centre_error_px) is mostly that frame's noise and hides what a method gains,
+// and the truth here is the projected disc centre, which a tilted disc's image-ellipse centre (what
+// any centroid finds, and the pose model expects) is not.
+template <class Measure>
+double centre_sd_px(const std::vector<cv::Mat>& frames, const std::vector<Vec2>& truth, Measure measure) {
+  std::vector<std::vector<Vec2>> per_blob(truth.size());
+  for (const cv::Mat& f : frames)
+    for (const Vec2& c : measure(f)) {
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < truth.size(); ++k)
+        if ((c - truth[k]).squaredNorm() < (c - truth[best]).squaredNorm()) best = k;
+      per_blob[best].push_back(c);
+    }
+  double sum = 0;
+  int blobs = 0;
+  for (const auto& v : per_blob) {
+    if (v.size() < 2) continue;
+    Vec2 mean(0, 0);
+    for (const Vec2& c : v) mean += c / double(v.size());
+    double ss = 0;
+    for (const Vec2& c : v) ss += (c - mean).squaredNorm();
+    sum += ss / double(v.size() - 1), ++blobs;
+  }
+  return blobs ? std::sqrt(sum / blobs) : NAN;
 }
 
 PsvsParams params_for(int width) {
@@ -61,6 +91,11 @@ const Setup& setup(int width) {
   const Scene scene = make_scene(SceneCondition::Nominal, s.model, s.layout, RenderOptions{}, 99, 0);
   for (const DiscTruth& t : PsvsRenderer(s.model, scene.render).render(scene.discs, s.image, 0))
     s.true_centres_px.push_back(t.centre_px.right), s.true_centres_px.push_back(t.centre_px.left);
+  for (int f = 1; f <= kNoisyFrames; ++f) {
+    cv::Mat frame;
+    PsvsRenderer(s.model, scene.render).render(scene.discs, frame, static_cast<std::uint64_t>(f));
+    s.noisy_frames.push_back(frame);
+  }
   TobDetector det(s.model, s.layout, detector_params(false));
   s.truth_detection = det.detect(s.image);
   if (!s.truth_detection.complete()) std::fprintf(stderr, "warning: %dpx scene not detected\n", width);
@@ -133,6 +168,11 @@ void tracking(benchmark::State& st, CentreMethod centre) {
   }
   st.counters["tracked_fraction"] = n ? double(tracked) / n : 0;
   st.counters["centre_err_px"] = centre_error_px(centres, s.true_centres_px);
+  st.counters["centre_sd_px"] = centre_sd_px(s.noisy_frames, s.true_centres_px, [&](const cv::Mat& f) {
+    std::vector<Vec2> c;
+    for (const Blob& b : det.detect(f).blobs) c.push_back(b.centre_px);
+    return c;
+  });
 }
 
 void BM_OursTrackingDiscFit(benchmark::State& st) { tracking(st, CentreMethod::DiscFit); }
@@ -156,6 +196,16 @@ void BM_VispDot2TrackSixDots(benchmark::State& st) {
   std::vector<Vec2> centres;
   for (const auto& dot : dots) centres.emplace_back(dot.getCog().get_u(), dot.getCog().get_v());
   st.counters["centre_err_px"] = centre_error_px(centres, s.true_centres_px);
+  st.counters["centre_sd_px"] = centre_sd_px(s.noisy_frames, s.true_centres_px, [&](const cv::Mat& f) {
+    vpImage<unsigned char> J;
+    vpImageConvert::convert(f, J);
+    std::vector<Vec2> c;
+    for (auto& dot : dots) {
+      dot.track(J);
+      c.emplace_back(dot.getCog().get_u(), dot.getCog().get_v());
+    }
+    return c;
+  });
 }
 
 void BM_OursChainDetectPairTriangulatePose(benchmark::State& st) {
