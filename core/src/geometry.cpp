@@ -39,6 +39,11 @@ Pose from_state(const StateVector& s) {
   return p;
 }
 
+Mat3 rotation_from_vector(const Vec3& r) {
+  const double angle = r.norm();
+  return angle > 0 ? Eigen::AngleAxisd(angle, r / angle).toRotationMatrix() : Mat3::Identity();
+}
+
 double rotation_angle_deg(const Mat3& a, const Mat3& b) {
   return rad2deg(Eigen::AngleAxisd(a.transpose() * b).angle());
 }

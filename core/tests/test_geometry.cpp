@@ -26,3 +26,21 @@ TEST(StateVector, GimbalLockStillRoundTripsTheRotation) {
   const Pose p = from_state({0, 0, 0, 10, 90, 25});
   EXPECT_NEAR(rotation_angle_deg(from_state(to_state(p)).linear(), p.linear()), 0, 1e-6);
 }
+
+namespace humanpt {
+namespace {
+
+TEST(RotationFromVector, TurnsAboutTheAxisByTheVectorsLengthAndIsTheIdentityAtZero) {
+  EXPECT_TRUE(rotation_from_vector(Vec3::Zero()).isApprox(Mat3::Identity()));
+  // A quarter turn about z takes x to y.
+  EXPECT_TRUE((rotation_from_vector(Vec3(0, 0, kPi / 2)) * Vec3::UnitX()).isApprox(Vec3::UnitY(), 1e-12));
+  // The axis is fixed, the angle is the length, and the inverse is the opposite vector.
+  const Vec3 r(0.3, -0.2, 0.5);
+  const Mat3 R = rotation_from_vector(r);
+  EXPECT_TRUE((R * r).isApprox(r, 1e-12));
+  EXPECT_NEAR(rotation_angle_deg(Mat3::Identity(), R), rad2deg(r.norm()), 1e-9);
+  EXPECT_TRUE((R * rotation_from_vector(-r)).isApprox(Mat3::Identity(), 1e-12));
+}
+
+}  // namespace
+}  // namespace humanpt

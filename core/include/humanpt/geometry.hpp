@@ -31,6 +31,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double deg2rad(double deg) { return deg * kPi / 180.0; }
 constexpr double rad2deg(double rad) { return rad * 180.0 / kPi; }
 
+/// Rotation from a rotation vector (axis times angle, radians); the identity for the zero vector.
+Mat3 rotation_from_vector(const Vec3& axis_angle_rad);
+
 /// Angle of the rotation between two orientations, degrees.
 double rotation_angle_deg(const Mat3& a, const Mat3& b);
 

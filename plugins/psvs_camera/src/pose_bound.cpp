@@ -32,15 +32,15 @@ Eigen::MatrixXd image_information(const PsvsRenderer& renderer, const SceneOfPar
 
 Pose moved_in_g(const Pose& cTg, const Eigen::Matrix<double, 6, 1>& p) {
   Pose delta = Pose::Identity();
-  const Vec3 r = p.tail<3>();
-  if (r.norm() > 0) delta.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  delta.linear() = rotation_from_vector(p.tail<3>());
   delta.translation() = p.head<3>();
   return cTg * delta;
 }
 
 Mat6 tob_pose_information(const PsvsRenderer& renderer, const TobLayout& layout, const Pose& cTg) {
-  // Steps that move the image by about 0.05 px at the TOB's depth: lateral au * t / z, tilts by the
-  // depth change of a source at the layout's radius.
+  // Steps that move the image by about 0.05 px at the TOB's depth: lateral au * t / z and the in-plane
+  // turn by that at the layout's radius; depth and the tilts 10x more, as a millimetre of depth moves
+  // the image about 10x less (disparity and perspective) than one across the line of sight.
   const double z = std::max(cTg.translation().z(), 1.0);
   const double px_per_mm = renderer.model().params().au / z;
   double radius_mm = 0;

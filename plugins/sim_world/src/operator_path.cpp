@@ -247,7 +247,7 @@ Pose OperatorPath::wTp(double t) const {
       const double w = 2 * kPi * p_.tremor_hz, lever = std::max(p_.tip_mm.norm(), 1.0);
       const Vec3 rv = p_.tremor_mm / lever * Vec3(std::sin(w * t + tremor_phase_.x()), std::sin(1.13 * w * t + tremor_phase_.y()),
                                                   std::sin(0.87 * w * t + tremor_phase_.z()));
-      p.linear() = Eigen::AngleAxisd(rv.norm(), rv.norm() > 0 ? Vec3(rv.normalized()) : Vec3::UnitX()).toRotationMatrix() * p.linear();
+      p.linear() = rotation_from_vector(rv) * p.linear();
     }
     p.translation() = p_.pivot_mm;
     return p;

@@ -181,7 +181,7 @@ bool RigidFitEstimator::fit(const std::array<Vec2, 6>& targets, Pose& cTg, std::
   }
   const Vec3 axis(aa[0], aa[1], aa[2]);
   cTg = Pose::Identity();
-  cTg.linear() = axis.norm() > 0 ? Eigen::AngleAxisd(axis.norm(), axis.normalized()).toRotationMatrix() : Mat3::Identity();
+  cTg.linear() = rotation_from_vector(axis);
   cTg.translation() = Vec3(t[0], t[1], t[2]);
   return true;
 }
