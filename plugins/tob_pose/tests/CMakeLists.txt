@@ -1,3 +1,3 @@
-add_executable(test_tob_pose test_tob_pose.cpp)
-target_link_libraries(test_tob_pose PRIVATE humanpt_pose GTest::gtest_main)
+add_executable(test_tob_pose test_tob_pose.cpp test_pose_efficiency.cpp)
+target_link_libraries(test_tob_pose PRIVATE humanpt_pose humanpt_detector humanpt_psvs_render GTest::gtest_main)
 gtest_discover_tests(test_tob_pose)
