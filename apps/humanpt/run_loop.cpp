@@ -374,9 +374,13 @@ int run_experiment(const RunOptions& o) {
     const std::string name = s.experiment == "none" ? "" : s.experiment;
     std::printf("Errors against the simulator's ground truth:\n%s",
                 report::format_error_table(name, s.table, s.path_deviation).c_str());
-    if (s.table_about_mean)
+    if (s.table_about_mean) {
       std::printf("The same about the sample mean (the paper's Table 1 convention, a measure of precision):\n%s",
                   report::format_error_table(name, *s.table_about_mean, std::nullopt, "their mean").c_str());
+      // Where the static tilts cannot beat Table 1, the user should learn why here, not guess.
+      std::printf("(the lowest MAE any estimator could reach from these images, the Cramer-Rao bound, and this run's "
+                  "distance from it: scripts/noise_sweep.sh, docs/experiments.md)\n");
+    }
   } else {
     std::printf("no state vector with both a measurement and a ground truth: no error table\n");
   }
