@@ -1,13 +1,9 @@
-# humanpt: the thin host. It links only the core; every role comes from a plugin named in the config.
-# The run loop as a library, so that the integration tests drive it without a process.
-add_library(humanpt_run STATIC humanpt/run_loop.cpp)
-target_include_directories(humanpt_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/humanpt)
-target_link_libraries(humanpt_run PUBLIC humanpt_core humanpt_servo humanpt_report)
-
+# humanpt: the thin host (CLI parsing and printing). It links only core libraries (the loop is
+# core/session); every role comes from a plugin named in the config.
 add_executable(humanpt humanpt/main.cpp humanpt/detect_command.cpp humanpt/run_command.cpp
   humanpt/robot_server_command.cpp humanpt/keygen_command.cpp humanpt/path_command.cpp
-  humanpt/calibrate_command.cpp humanpt/replay_command.cpp)
-target_link_libraries(humanpt PRIVATE humanpt_run humanpt_path humanpt_calibration humanpt_remote_server cppzmq CLI11::CLI11 nlohmann_json::nlohmann_json)
+  humanpt/calibrate_command.cpp humanpt/replay_command.cpp humanpt/session_print.cpp)
+target_link_libraries(humanpt PRIVATE humanpt_session humanpt_path humanpt_calibration humanpt_remote_server cppzmq CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(humanpt PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
 # The host finds plugins in <bin>/../plugins; make sure they are built with it.
 add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose

@@ -10,6 +10,6 @@ target_link_libraries(bench_speed PRIVATE humanpt_detector humanpt_pose humanpt_
 target_include_directories(bench_speed SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 
 add_executable(bench_simulation simulation.cpp)
-target_link_libraries(bench_simulation PRIVATE humanpt_run humanpt_report humanpt_psvs_render humanpt_detector humanpt_pose CLI11::CLI11)
+target_link_libraries(bench_simulation PRIVATE humanpt_session humanpt_report humanpt_psvs_render humanpt_detector humanpt_pose CLI11::CLI11)
 add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)

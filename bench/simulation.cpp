@@ -6,7 +6,8 @@
 // the discs puts on the pose (see noise_floor() below), and the Cramer-Rao bound that no estimator
 // reading the same frames can beat (see pose_bound() below and docs/experiments.md). Writes a CSV and
 // a PNG.
-#include "run_loop.hpp"
+#include <humanpt/session/params.hpp>
+#include <humanpt/session/session.hpp>
 
 #include <humanpt/config.hpp>
 #include <humanpt/detector/detector_params.hpp>
@@ -37,18 +38,22 @@ namespace {
 using namespace humanpt;
 namespace fs = std::filesystem;
 
+// A teach session as `humanpt run --quiet --out DIR` runs it.
+SessionSummary run_quiet(const std::string& config, const std::string& out_dir) {
+  SessionOptions o;
+  o.out_dir = out_dir;
+  return run_config(config, o);
+}
+
 int speed_table(const std::string& configs) {
   // Wall time is what a user waits; CPU time is what the run costs, and stays put when other jobs share
   // the cores (a shared 2-core machine running a build halves the wall figure, not the CPU one).
   std::printf("| experiment | cycles | simulated s | wall s | x real time | CPU s | x real time per CPU s | image us | detect us | pose us | servo us | robot us | record us |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* e : {"static", "circle", "trapezium"}) {
-    cli::RunOptions o;
-    o.config = configs + "/sim_" + e + ".yaml";
-    o.out_dir = (fs::temp_directory_path() / ("humanpt_bench_sim_" + std::string(e))).string();
-    o.quiet = true;
-    std::fprintf(stderr, "running %s ...\n", o.config.c_str());
-    const auto s = cli::run_loop(o);
+    const std::string config = configs + "/sim_" + e + ".yaml";
+    std::fprintf(stderr, "running %s ...\n", config.c_str());
+    const auto s = run_quiet(config, (fs::temp_directory_path() / ("humanpt_bench_sim_" + std::string(e))).string());
     const double n = s.cycles ? double(s.cycles) : 1.0;
     std::printf("| %s | %llu | %.1f | %.2f | %.0f | %.2f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", e,
                 static_cast<unsigned long long>(s.cycles), s.simulated_s, s.wall_s, s.simulated_s / s.wall_s, s.cpu_s,
@@ -86,7 +91,7 @@ struct StaticGeometry {
   Pose wTg = Pose::Identity();
   double z_mm = 600, source_grey = 200;
   int centroid_margin_px = DetectorParams{}.centroid_margin_px;  // the detector's own default
-  int record_every = 10;
+  int record_every = 0;
 };
 
 StaticGeometry read_geometry(const std::string& config_file) {
@@ -96,10 +101,10 @@ StaticGeometry read_geometry(const std::string& config_file) {
   g.render = RenderOptions::from_config(c.section("render"));
   g.layout = TobLayout::from_config(c.section("tob"));
   g.wTg = from_state(c.section("world").require<StateVector>("state"));
-  g.z_mm = c.section("servo").get<double>("dz_mm", g.z_mm);
+  g.z_mm = ServoParams::from_config(c).dz_mm;
   g.source_grey = c.section("render").get<double>("source_grey", g.source_grey);
   g.centroid_margin_px = c.section("detector").get<int>("centroid_margin_px", g.centroid_margin_px);
-  g.record_every = c.section("run").get<int>("record_every", g.record_every);
+  g.record_every = RunParams::from_config(c).record_every;
   return g;
 }
 
@@ -289,17 +294,13 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     std::fprintf(stderr, "[%zu/%zu] sigma %.2f: humanpt run --config %s --out %s ...", i + 1, sigmas.size(), sigma,
                  config.c_str(), dir.c_str());
     const auto t0 = std::chrono::steady_clock::now();
-    cli::RunOptions o;
-    o.config = config;
-    o.out_dir = dir;
-    o.quiet = true;
-    const auto s = cli::run_loop(o);
-    if (!s.has_table) throw std::runtime_error("sigma " + fixed(sigma, 2) + ": the run recorded no scored sample");
+    const auto s = run_quiet(config, dir);
+    if (!s.score.table.has_value()) throw std::runtime_error("sigma " + fixed(sigma, 2) + ": the run recorded no scored sample");
     std::fprintf(stderr, " %llu samples, %llu lost cycles, %.1f s\n", static_cast<unsigned long long>(s.samples),
-                 static_cast<unsigned long long>(s.lost_cycles),
+                 static_cast<unsigned long long>(s.tracking.lost_cycles),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    rows.push_back({sigma, s.table.mae, s.table.me, s.table.sd, noise_floor(geometry, sigma),
-                    bound_mae(bound, sigma, geometry.record_every), s.samples, s.lost_cycles});
+    rows.push_back({sigma, s.score.table->mae, s.score.table->me, s.score.table->sd, noise_floor(geometry, sigma),
+                    bound_mae(bound, sigma, geometry.record_every), s.samples, s.tracking.lost_cycles});
   }
 
   // Table: measured MAE per axis, the analytic MAE for the angles, and which columns beat the paper.

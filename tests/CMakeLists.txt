@@ -8,7 +8,7 @@ add_dependencies(test_detect_cli humanpt psvs_render)
 gtest_discover_tests(test_detect_cli)
 
 add_executable(test_closed_loop test_closed_loop.cpp)
-target_link_libraries(test_closed_loop PRIVATE humanpt_test_support humanpt_run GTest::gtest_main yaml-cpp)
+target_link_libraries(test_closed_loop PRIVATE humanpt_test_support humanpt_session GTest::gtest_main yaml-cpp)
 target_compile_definitions(test_closed_loop PRIVATE
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_closed_loop humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
@@ -41,10 +41,26 @@ add_dependencies(test_remote_process humanpt test_remote_client_helper)
 gtest_discover_tests(test_remote_process PROPERTIES TIMEOUT 60)
 
 add_executable(test_remote_closed_loop test_remote_closed_loop.cpp)
-target_link_libraries(test_remote_closed_loop PRIVATE humanpt_run humanpt_remote_server GTest::gtest_main yaml-cpp)
+target_link_libraries(test_remote_closed_loop PRIVATE humanpt_test_support humanpt_session humanpt_remote_server GTest::gtest_main yaml-cpp)
 target_compile_definitions(test_remote_closed_loop PRIVATE
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_remote_closed_loop humanpt_plugin_psvs_camera humanpt_plugin_tob_detector
   humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot
   humanpt_plugin_puma_alter alter_emulator)
 gtest_discover_tests(test_remote_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# Signals during run (simulator, ALTER emulator), calibrate-tip and replay, as processes.
+add_executable(test_signals test_signals.cpp)
+target_link_libraries(test_signals PRIVATE humanpt_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_signals PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
+add_dependencies(test_signals humanpt alter_emulator)
+gtest_discover_tests(test_signals PROPERTIES TIMEOUT 180)
+
+# Devices that cannot be opened: exit 2, named, no signal.
+add_executable(test_hardware_errors test_hardware_errors.cpp)
+target_link_libraries(test_hardware_errors PRIVATE humanpt_test_support GTest::gtest_main)
+target_compile_definitions(test_hardware_errors PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
+add_dependencies(test_hardware_errors humanpt humanpt_plugin_puma_alter)
+gtest_discover_tests(test_hardware_errors PROPERTIES TIMEOUT 60)

@@ -2,7 +2,7 @@
 // rigid fit + ViSP servo. Each test changes one thing in a shipped config and checks one behaviour
 // against the simulator's ground truth.
 #include <humanpt/test/config_variant.hpp>
-#include "run_loop.hpp"
+#include <humanpt/test/session_run.hpp>
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -15,8 +15,7 @@
 
 namespace fs = std::filesystem;
 using namespace humanpt;
-using humanpt::cli::RunOptions;
-using humanpt::cli::RunSummary;
+using humanpt::SessionSummary;
 
 namespace {
 
@@ -26,15 +25,11 @@ std::string variant(const std::string& base, const std::function<void(YAML::Node
   return humanpt::test::config_variant(kConfigs + base, HUMANPT_PLUGIN_DIR, "humanpt_loop", edit);
 }
 
-RunSummary run(const std::string& config) {
-  RunOptions o;
-  o.config = config;
-  o.out_dir = fs::path(config).replace_extension("").string() + "_out";
-  o.quiet = true;
-  return humanpt::cli::run_loop(o);
+SessionSummary run(const std::string& config) {
+  return humanpt::test::run_session(config, fs::path(config).replace_extension("").string() + "_out");
 }
 
-void expect_within_limits(const RunSummary& s) {
+void expect_within_limits(const SessionSummary& s) {
   EXPECT_EQ(s.limit_violations, 0u);                    // every commanded twist, every cycle
   EXPECT_LE(s.max_cmd_linear_mm_s, 100.0 + 1e-9);
   EXPECT_LE(s.max_cmd_angular_deg_s, 60.0 + 1e-9);
@@ -45,7 +40,7 @@ void expect_within_limits(const RunSummary& s) {
 }  // namespace
 
 TEST(ClosedLoop, ConvergesFromAnInitialOffset) {
-  const RunSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) {
+  const SessionSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) {
     c["run"]["samples"] = 40;
     c["run"]["initial_offset"] = std::vector<double>{30, -20, 40, 4, -3, 5};
   }));
@@ -53,12 +48,12 @@ TEST(ClosedLoop, ConvergesFromAnInitialOffset) {
   // Gain 1.5/s: from ~55 mm the error is below 0.5 mm after ~4 s (150 cycles); check at 200 cycles.
   for (std::size_t k = 200; k < s.error_mm_per_cycle.size(); ++k)
     ASSERT_LT(s.error_mm_per_cycle[k], 0.5) << "cycle " << k;
-  EXPECT_EQ(s.lost_cycles, 0u);
+  EXPECT_EQ(s.tracking.lost_cycles, 0u);
   expect_within_limits(s);
 }
 
 TEST(ClosedLoop, StaticRecordsTheExpectedNumberOfVectors) {
-  const RunSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) { c["run"]["samples"] = 106; }));
+  const SessionSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) { c["run"]["samples"] = 106; }));
   EXPECT_EQ(s.samples, 106u);
   EXPECT_EQ(s.cycles, 106u * 10u);  // one vector at the end of every 10 cycles
   std::ifstream csv(s.csv_path);
@@ -67,33 +62,33 @@ TEST(ClosedLoop, StaticRecordsTheExpectedNumberOfVectors) {
   while (std::getline(csv, line))
     if (!line.empty() && line[0] != '#' && line.rfind("t_s", 0) != 0) ++data;
   EXPECT_EQ(data, 106);
-  ASSERT_TRUE(s.has_table);
-  EXPECT_LT(s.table.mae[0] + s.table.mae[1] + s.table.mae[2], 0.3);  // mm, against the truth
+  ASSERT_TRUE(s.score.table.has_value());
+  EXPECT_LT(s.score.table->mae[0] + s.score.table->mae[1] + s.score.table->mae[2], 0.3);  // mm, against the truth
 }
 
 TEST(ClosedLoop, TracksTheCircleWithoutLosingTheTob) {
-  const RunSummary s = run(variant("sim_circle.yaml", [](YAML::Node&) {}));
-  EXPECT_EQ(s.lost_cycles, 0u);
-  EXPECT_EQ(s.partial_cycles, 0u);
+  const SessionSummary s = run(variant("sim_circle.yaml", [](YAML::Node&) {}));
+  EXPECT_EQ(s.tracking.lost_cycles, 0u);
+  EXPECT_EQ(s.tracking.partial_cycles, 0u);
   EXPECT_GT(s.samples, 90u);
-  ASSERT_TRUE(s.path_deviation);
-  EXPECT_LT(s.path_deviation->max_mm, 1.0);
+  ASSERT_TRUE(s.score.deviation);
+  EXPECT_LT(s.score.deviation->max_mm, 1.0);
   expect_within_limits(s);
 }
 
 TEST(ClosedLoop, TracksTheCircleAtTheSpeedLimit) {
   // The operator at 90 mm/s: the servo saturates at 100 mm/s and must still keep all sources in view.
-  const RunSummary s = run(variant("sim_circle.yaml", [](YAML::Node& c) {
+  const SessionSummary s = run(variant("sim_circle.yaml", [](YAML::Node& c) {
     c["world"]["speed_mm_s"] = 90;
     c["world"]["accel_mm_s2"] = 200;
   }));
-  EXPECT_EQ(s.lost_cycles, 0u);
-  EXPECT_EQ(s.partial_cycles, 0u);
+  EXPECT_EQ(s.tracking.lost_cycles, 0u);
+  EXPECT_EQ(s.tracking.partial_cycles, 0u);
   expect_within_limits(s);
 }
 
 TEST(ClosedLoop, LostTobStopsOnTheCurrentLocation) {
-  const RunSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) {
+  const SessionSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) {
     c["run"]["samples"] = 60;
     c["servo"]["on_loss"] = "stop";
     YAML::Node occ;
@@ -101,16 +96,16 @@ TEST(ClosedLoop, LostTobStopsOnTheCurrentLocation) {
     occ["to_s"] = 9.0;
     c["world"]["occlusions"].push_back(occ);
   }));
-  EXPECT_GT(s.lost_cycles, 90u);  // 3 s / 28 ms = 107 cycles
-  EXPECT_EQ(s.lost_events, 1u);
-  EXPECT_EQ(s.returning_cycles, 0u);
+  EXPECT_GT(s.tracking.lost_cycles, 90u);  // 3 s / 28 ms = 107 cycles
+  EXPECT_EQ(s.tracking.lost_events, 1u);
+  EXPECT_EQ(s.tracking.returning_cycles, 0u);
   // Reacquired after the occlusion and converged again.
   EXPECT_LT(s.final_error_mm, 0.5);
   expect_within_limits(s);
 }
 
 TEST(ClosedLoop, LostTobReturnsToTheInitialLocation) {
-  const RunSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) {
+  const SessionSummary s = run(variant("sim_static.yaml", [](YAML::Node& c) {
     c["run"]["samples"] = 60;
     c["run"]["initial_offset"] = std::vector<double>{40, 0, 0, 0, 0, 0};
     c["servo"]["on_loss"] = "return";
@@ -119,20 +114,20 @@ TEST(ClosedLoop, LostTobReturnsToTheInitialLocation) {
     occ["to_s"] = 12.0;
     c["world"]["occlusions"].push_back(occ);
   }));
-  EXPECT_GT(s.returning_cycles, 150u);
-  EXPECT_EQ(s.lost_events, 1u);
+  EXPECT_GT(s.tracking.returning_cycles, 150u);
+  EXPECT_EQ(s.tracking.lost_events, 1u);
   expect_within_limits(s);
 }
 
 TEST(ClosedLoop, PositionOnlyWithOneSourceHidden) {
-  const RunSummary s = run(variant("sim_circle.yaml", [](YAML::Node& c) {
+  const SessionSummary s = run(variant("sim_circle.yaml", [](YAML::Node& c) {
     YAML::Node occ;
     occ["from_s"] = 8.0;
     occ["to_s"] = 14.0;
     occ["sources"] = std::vector<std::string>{"C"};
     c["world"]["occlusions"].push_back(occ);
   }));
-  EXPECT_GT(s.partial_cycles, 180u);  // 6 s of position-only control
-  EXPECT_EQ(s.lost_cycles, 0u);       // the two remaining sources kept in view
+  EXPECT_GT(s.tracking.partial_cycles, 180u);  // 6 s of position-only control
+  EXPECT_EQ(s.tracking.lost_cycles, 0u);       // the two remaining sources kept in view
   expect_within_limits(s);
 }

@@ -2,7 +2,7 @@
 // thread), against the same run with sim_robot loaded directly. The server advances the arm by one
 // period per command and the doubles cross the wire bit-exactly, so the runs agree; measured: every
 // per-cycle servo error and every table entry identical (difference 0), bound asserted 1e-9.
-#include "run_loop.hpp"
+#include <humanpt/test/session_run.hpp>
 #include "test_remote_mock.hpp"
 
 #include <humanpt/config.hpp>
@@ -43,18 +43,14 @@ YAML::Node short_circle(const std::string& file) {
   return root;
 }
 
-cli::RunSummary run(const std::string& config, const std::string& out) {
-  cli::RunOptions o;
-  o.config = config;
-  o.out_dir = (kDir / out).string();
-  o.quiet = true;
-  return cli::run_loop(o);
+SessionSummary run(const std::string& config, const std::string& out) {
+  return humanpt::test::run_session(config, (kDir / out).string());
 }
 
 }  // namespace
 
 TEST(RemoteClosedLoop, CircleThroughTheServerMatchesTheDirectRun) {
-  const cli::RunSummary direct = run(write(short_circle("sim_circle.yaml"), "direct.yaml"), "direct");
+  const SessionSummary direct = run(write(short_circle("sim_circle.yaml"), "direct.yaml"), "direct");
 
   YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_sim.yaml");
   server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
@@ -66,22 +62,22 @@ TEST(RemoteClosedLoop, CircleThroughTheServerMatchesTheDirectRun) {
 
   YAML::Node client_cfg = short_circle("remote_circle.yaml");
   client_cfg["remote"]["endpoint"] = server.endpoint();
-  const cli::RunSummary remote = run(write(client_cfg, "remote.yaml"), "remote");
+  const SessionSummary remote = run(write(client_cfg, "remote.yaml"), "remote");
 
   ASSERT_EQ(remote.samples, 25u);
   ASSERT_EQ(remote.cycles, direct.cycles);
-  EXPECT_EQ(remote.lost_cycles, 0u);
+  EXPECT_EQ(remote.tracking.lost_cycles, 0u);
   EXPECT_EQ(remote.limit_violations, 0u);
   ASSERT_EQ(remote.error_mm_per_cycle.size(), direct.error_mm_per_cycle.size());
   double max_diff_mm = 0;
   for (std::size_t i = 0; i < remote.error_mm_per_cycle.size(); ++i)
     max_diff_mm = std::max(max_diff_mm, std::abs(remote.error_mm_per_cycle[i] - direct.error_mm_per_cycle[i]));
   std::printf("remote vs direct: %zu cycles, max |servo error difference| %.3g mm, MAE y %.6f vs %.6f mm\n",
-              remote.error_mm_per_cycle.size(), max_diff_mm, remote.table.mae[1], direct.table.mae[1]);
+              remote.error_mm_per_cycle.size(), max_diff_mm, remote.score.table->mae[1], direct.score.table->mae[1]);
   EXPECT_LE(max_diff_mm, 1e-9);
   for (int k = 0; k < 6; ++k) {
-    EXPECT_NEAR(remote.table.mae[k], direct.table.mae[k], 1e-9) << "axis " << k;
-    EXPECT_NEAR(remote.table.max_e[k], direct.table.max_e[k], 1e-9) << "axis " << k;
+    EXPECT_NEAR(remote.score.table->mae[k], direct.score.table->mae[k], 1e-9) << "axis " << k;
+    EXPECT_NEAR(remote.score.table->max_e[k], direct.score.table->max_e[k], 1e-9) << "axis " << k;
   }
   EXPECT_NEAR(remote.final_error_mm, direct.final_error_mm, 1e-9);
   EXPECT_LE(remote.max_flange_linear_mm_s, 100.0 * 1.02);
@@ -93,7 +89,7 @@ TEST(RemoteClosedLoop, CircleThroughTheServerMatchesTheDirectRun) {
 // alter_emulator <-> ODE. The ALTER wire rounds the corrections (1e-3 mm, 1e-5 deg), so the runs agree
 // closely but not bit for bit: per axis MAE within max(2x, +0.01) of the direct run, as for ALTER alone.
 TEST(RemoteClosedLoop, CircleThroughTheServerAndTheAlterEmulator) {
-  const cli::RunSummary direct = run(write(short_circle("sim_circle.yaml"), "direct2.yaml"), "direct2");
+  const SessionSummary direct = run(write(short_circle("sim_circle.yaml"), "direct2.yaml"), "direct2");
 
   YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_alter.yaml");
   server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
@@ -105,13 +101,13 @@ TEST(RemoteClosedLoop, CircleThroughTheServerAndTheAlterEmulator) {
 
   YAML::Node client_cfg = short_circle("remote_circle.yaml");
   client_cfg["remote"]["endpoint"] = server.endpoint();
-  const cli::RunSummary remote = run(write(client_cfg, "remote_alter.yaml"), "remote_alter");
+  const SessionSummary remote = run(write(client_cfg, "remote_alter.yaml"), "remote_alter");
 
   ASSERT_EQ(remote.samples, 25u);
-  EXPECT_EQ(remote.lost_cycles, 0u);
+  EXPECT_EQ(remote.tracking.lost_cycles, 0u);
   EXPECT_EQ(remote.limit_violations, 0u);
   EXPECT_LE(remote.max_flange_linear_mm_s, 100.0 * 1.02);
   for (int k = 0; k < 6; ++k)
-    EXPECT_LE(remote.table.mae[k], std::max(2 * direct.table.mae[k], direct.table.mae[k] + 0.01)) << "axis " << k;
+    EXPECT_LE(remote.score.table->mae[k], std::max(2 * direct.score.table->mae[k], direct.score.table->mae[k] + 0.01)) << "axis " << k;
   fs::remove_all(kDir);
 }

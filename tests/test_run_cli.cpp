@@ -82,9 +82,9 @@ TEST(RunCli, CtrlCStillPrintsTheReportAndKeepsEveryRow) {
   int status = 0;
   waitpid(c.pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(WEXITSTATUS(status), 130);  // 128 + SIGINT: not a complete run
   const std::string out = read(c.out_file);
-  EXPECT_NE(out.find("(interrupted)"), std::string::npos) << out;
+  EXPECT_NE(out.find("interrupted by SIGINT"), std::string::npos) << out;
   EXPECT_NE(out.find("MAE"), std::string::npos) << out;
   std::size_t bad = 0;
   const int rows = data_lines((dir / "out/states.csv").string(), &bad);

@@ -7,12 +7,13 @@
 //      (measured in 1. or given as calibration.point_mm) so does the paper's eq. 12-13.
 // In simulation, world.path: pivot is that operator, and the scene's truth gives the error.
 #include "commands.hpp"
-#include "run_loop.hpp"
+#include "session_print.hpp"
 
 #include <humanpt/calibration/station_collector.hpp>
 #include <humanpt/calibration/tip_calibration.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/session/session.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -112,11 +113,10 @@ int calibrate(const CalibrateOptions& o) {
     std::printf("\n");
     std::fflush(stdout);
   };
-  RunOptions ro;
-  ro.config = o.config;
-  ro.out_dir = out_dir;
-  ro.quiet = true;
-  ro.on_cycle = [&](const CycleView& v) {
+  SessionOptions so;
+  so.out_dir = out_dir;
+  so.write_figures = false;  // the trajectory plots say nothing about a calibration
+  so.on_cycle = [&](const CycleView& v) {
     bool new_pose = false;
     if (v.pose.ok) {
       seen_tob = true;
@@ -141,9 +141,10 @@ int calibrate(const CalibrateOptions& o) {
     }
     return collector.stations().size() < static_cast<std::size_t>(p.poses);
   };
-  const RunSummary run = run_loop(ro);
+  Session session(cfg, SessionParts::teach(cfg), so);
+  const SessionSummary run = session.run();
   if (collector.interrupt() && !o.quiet) std::printf("  pose %2zu/%d at the end of the run\n", collector.stations().size(), p.poses);
-  if (run.interrupted) std::printf("interrupted\n");
+  print_end(run);
   const auto& stations = collector.stations();
   write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles());
   if (stations.size() < 3) {
@@ -151,7 +152,7 @@ int calibrate(const CalibrateOptions& o) {
                  "hold the TOB still for %d cycles at each tilt, %.1f deg or more apart (calibration.min_cycles, "
                  "min_separation_deg); measurements in %s\n", stations.size(), run.simulated_s, p.poses,
                  p.stations.min_cycles, p.stations.min_separation_deg, run.csv_path.c_str());
-    return 3;
+    return run.exit_code ? run.exit_code : 3;
   }
   if (stations.size() < static_cast<std::size_t>(p.poses))
     std::printf("warning: %zu of the %d poses asked for (the run ended first)\n", stations.size(), p.poses);
@@ -187,7 +188,7 @@ int calibrate(const CalibrateOptions& o) {
   }
   std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s\n", yaml.c_str(),
               out_dir.c_str(), run.csv_path.c_str());
-  return run.interrupted ? 130 : 0;
+  return run.exit_code;
 }
 
 }  // namespace

@@ -1,21 +1,72 @@
-// humanpt run: the closed loop. Each cycle: robot state -> camera view -> detect -> pose -> servo ->
-// one command of the robot; every N cycles a state vector is recorded. At the end (or on Ctrl-C) the
-// error table against the simulator's ground truth, next to the paper's, plus CSV, metrics and plots.
+// humanpt run: the teach session (core/session) and its printed report: why it ended, the error table
+// against the simulator's ground truth next to the paper's, the files written.
 #include "commands.hpp"
-#include "run_loop.hpp"
+#include "session_print.hpp"
 
 #include <humanpt/config.hpp>
+#include <humanpt/report/report.hpp>
+#include <humanpt/session/session.hpp>
 
+#include <cstdio>
 #include <memory>
 
 namespace humanpt::cli {
+namespace {
+
+struct RunOptions {
+  std::string config, out_dir;
+  bool quiet = false;
+};
+
+int run_experiment(const RunOptions& o) {
+  SessionOptions so;
+  so.out_dir = o.out_dir;
+  if (!o.quiet) so.on_progress = print_progress;
+  const SessionSummary s = run_config(o.config, so);
+  if (!o.quiet) end_progress_line();
+  std::printf("%s: %llu cycles (%.1f s simulated in %.1f s wall, %.0fx real time), %llu state vectors\n",
+              s.experiment.c_str(), static_cast<unsigned long long>(s.cycles), s.simulated_s, s.wall_s,
+              s.wall_s > 0 ? s.simulated_s / s.wall_s : 0.0, static_cast<unsigned long long>(s.samples));
+  print_end(s);
+  if (s.joint_limit_cycles || s.singular_cycles)
+    std::printf("warning: a joint near its limit for %llu cycles, near a singularity for %llu cycles\n",
+                static_cast<unsigned long long>(s.joint_limit_cycles), static_cast<unsigned long long>(s.singular_cycles));
+  std::printf("TOB lost %llu cycles (%llu times), position-only %llu cycles; max commanded %.1f mm/s %.1f deg/s, "
+              "max flange %.1f mm/s %.1f deg/s, limit violations %llu\n",
+              static_cast<unsigned long long>(s.tracking.lost_cycles),
+              static_cast<unsigned long long>(s.tracking.lost_events),
+              static_cast<unsigned long long>(s.tracking.partial_cycles), s.max_cmd_linear_mm_s, s.max_cmd_angular_deg_s,
+              s.max_flange_linear_mm_s, s.max_flange_angular_deg_s, static_cast<unsigned long long>(s.limit_violations));
+  if (s.score.table) {
+    const std::string name = s.experiment == "none" ? "" : s.experiment;
+    std::printf("Errors against the simulator's ground truth:\n%s",
+                report::format_error_table(name, *s.score.table, s.score.deviation).c_str());
+    if (s.score.about_mean) {
+      std::printf("The same about the sample mean (the paper's Table 1 convention, a measure of precision):\n%s",
+                  report::format_error_table(name, *s.score.about_mean, std::nullopt, "their mean").c_str());
+      // Where the static tilts cannot beat Table 1, the user should learn why here, not guess.
+      std::printf("(the lowest MAE any estimator could reach from these images, the Cramer-Rao bound, and this run's "
+                  "distance from it: scripts/noise_sweep.sh, docs/experiments.md)\n");
+    }
+  } else {
+    std::printf("no state vector with both a measurement and a ground truth: no error table\n");
+  }
+  const double n = s.cycles ? double(s.cycles) : 1.0;
+  std::printf("per cycle: image %.0f us, detect %.0f us, pose %.0f us, servo %.0f us, robot %.0f us, recording %.0f us\n",
+              1e6 * s.time_image_s / n, 1e6 * s.time_detect_s / n, 1e6 * s.time_pose_s / n, 1e6 * s.time_servo_s / n,
+              1e6 * s.time_robot_s / n, 1e6 * s.time_record_s / n);
+  print_files(s);
+  return s.exit_code;
+}
+
+}  // namespace
 
 void add_run_command(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Run the servo loop and record the TOB path (simulator or robot)");
   cmd->add_option("--config", opts->config, "YAML config (plugins, psvs, tob, detector, servo, cell, world, run)")
       ->required();
-  cmd->add_option("--out", opts->out_dir, "output folder (default: results/<experiment>)");
+  cmd->add_option("--out", opts->out_dir, "output folder (default: run.out or results/<experiment>)");
   cmd->add_flag("--quiet", opts->quiet, "no progress line");
   cmd->callback([opts, &exit_code] { exit_code = run_experiment(*opts); });
 }

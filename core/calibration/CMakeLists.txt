@@ -5,7 +5,7 @@ add_library(humanpt_calibration SHARED
   src/path_file.cpp
   src/replay_path.cpp)
 target_include_directories(humanpt_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(humanpt_calibration PUBLIC humanpt_core humanpt_puma_kinematics)
+target_link_libraries(humanpt_calibration PUBLIC humanpt_core)
 install(TARGETS humanpt_calibration LIBRARY DESTINATION lib)
 
 if(HUMANPT_BUILD_TESTS)

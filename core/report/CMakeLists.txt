@@ -5,7 +5,8 @@ add_library(humanpt_report SHARED
   src/paper_tables.cpp
   src/report.cpp
   src/plot.cpp
-  src/figures.cpp)
+  src/figures.cpp
+  src/recording.cpp)
 target_include_directories(humanpt_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_report PUBLIC humanpt_core
   PRIVATE opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)

@@ -1,5 +1,8 @@
 #include <humanpt/geometry.hpp>
 
+#include <Eigen/SVD>
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,6 +45,23 @@ Pose from_state(const StateVector& s) {
 Mat3 rotation_from_vector(const Vec3& r) {
   const double angle = r.norm();
   return angle > 0 ? Eigen::AngleAxisd(angle, r / angle).toRotationMatrix() : Mat3::Identity();
+}
+
+void PoseMean::add(const Pose& p) {
+  t_sum_ += p.translation();
+  r_sum_ += p.linear();
+  ++n_;
+}
+
+Pose PoseMean::mean() const {
+  if (n_ == 0) throw std::logic_error("PoseMean::mean() of no pose");
+  Pose m = Pose::Identity();
+  m.translation() = t_sum_ / n_;
+  const Eigen::JacobiSVD<Mat3> svd(r_sum_, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 d = Mat3::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1 : -1;  // a rotation, not a reflection
+  m.linear() = svd.matrixU() * d * svd.matrixV().transpose();
+  return m;
 }
 
 double rotation_angle_deg(const Mat3& a, const Mat3& b) {

@@ -35,6 +35,26 @@ std::vector<std::string> split_colon(const char* s) {
   throw PluginError("plugin " + path + ": " + why);
 }
 
+// Runs a factory. Whatever it throws is re-created here, in the host, with the same type (for the
+// project's own error classes) and the component named: the host never depends on an exception object
+// whose code lives in the plugin.
+void* create_guarded(const ComponentDescriptor& c, const ComponentContext& ctx, const std::string& path) {
+  const std::string who = std::string(c.name) + " (" + path + ")";
+  try {
+    return c.create(ctx);
+  } catch (const ConfigError& e) {
+    throw ConfigError(e.what());
+  } catch (const InputError& e) {
+    throw InputError(e.what());
+  } catch (const PluginError& e) {
+    throw PluginError(e.what());
+  } catch (const std::exception& e) {
+    throw PluginError("component " + who + ": " + e.what());
+  } catch (...) {
+    throw PluginError("component " + who + ": unknown exception");
+  }
+}
+
 }  // namespace
 
 std::string PluginLoader::file_name(const std::string& name) { return "humanpt_" + name + ".so"; }
@@ -72,7 +92,10 @@ std::shared_ptr<const LoadedPlugin> PluginLoader::load(const std::string& name) 
   }
 
   dlerror();
-  void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // RTLD_NODELETE: a plugin's code stays mapped until the process exits, even after its last handle is
+  // closed. Objects that outlive their component (an exception in flight, a static destructor, a vtable
+  // pointer in a log message) can then never jump into unmapped memory; and leak reports can name it.
+  void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
   if (!raw) {
     const char* err = dlerror();
     refuse(path, std::string("not a loadable shared library: ") + (err ? err : "unknown dlopen error"));
@@ -117,7 +140,7 @@ void* LoadedPlugin::create(const std::string& component, Role role, const Compon
   for (std::uint32_t i = 0; i < descriptor_->component_count; ++i) {
     const ComponentDescriptor& c = descriptor_->components[i];
     if (c.role == role && component == c.name) {
-      void* obj = c.create(ctx);
+      void* obj = create_guarded(c, ctx, path_);
       if (!obj) throw PluginError("plugin " + path_ + ": component " + component + " returned nothing");
       return obj;
     }

@@ -23,6 +23,10 @@ target_compile_definitions(test_core PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}
 add_dependencies(test_core test_plugin_mock ${broken_targets})
 gtest_discover_tests(test_core)
 
+add_executable(test_psvs_model test_psvs_model.cpp)
+target_link_libraries(test_psvs_model PRIVATE humanpt_psvs_model GTest::gtest_main)
+gtest_discover_tests(test_psvs_model)
+
 add_executable(test_servo test_servo.cpp)
 target_link_libraries(test_servo PRIVATE humanpt_servo GTest::gtest_main)
 gtest_discover_tests(test_servo)

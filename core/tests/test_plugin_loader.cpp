@@ -28,7 +28,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 TEST(PluginLoader, LoadsAValidPluginAndCreatesItsComponent) {
   const auto plugin = PluginLoader({kDir}).load("mock");
   EXPECT_EQ(plugin->name(), "mock");
-  ASSERT_EQ(plugin->components().size(), 1u);
+  ASSERT_EQ(plugin->components().size(), 4u);  // blank and the three throwing factories
   EXPECT_EQ(plugin->components()[0].role, Role::ImageSource);
   auto source = plugin->create_image_source("blank", ComponentContext{});
   Frame f;
@@ -104,7 +104,7 @@ TEST(PluginLoader, UnknownComponentListsTheAvailableOnes) {
     FAIL() << "expected PluginError";
   } catch (const PluginError& e) {
     EXPECT_TRUE(contains(e.what(), "\"colour\"")) << e.what();
-    EXPECT_TRUE(contains(e.what(), "it has: blank")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "it has: blank, throws_input")) << e.what();
   }
   EXPECT_THROW(plugin->create_detector("blank", ComponentContext{}), PluginError);  // wrong role
 }
@@ -114,4 +114,30 @@ TEST(PluginLoader, EnvironmentVariableExtendsTheSearchPath) {
   const PluginLoader loader;
   unsetenv("HUMANPT_PLUGIN_PATH");
   EXPECT_EQ(loader.load("mock")->name(), "mock");
+}
+
+// The class of bug behind the SIGSEGV of a missing camera: an exception thrown in a plugin's factory
+// used to be reported after the library was unloaded, with its vtable gone. The host now re-creates it.
+TEST(PluginLoader, AFactoryExceptionOutlivesThePlugin) {
+  const PluginLoader loader({kDir});
+  ComponentContext ctx;
+  try {
+    loader.load("mock")->create_image_source("throws_input", ctx);  // the LoadedPlugin dies during unwinding
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "camera /dev/video9: cannot open (as the mock is told to)");
+  }
+  try {
+    loader.load("mock")->create_image_source("throws_runtime", ctx);
+    FAIL() << "no exception";
+  } catch (const PluginError& e) {
+    EXPECT_TRUE(contains(e.what(), "component throws_runtime (")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "mock runtime failure")) << e.what();
+  }
+  try {
+    loader.load("mock")->create_image_source("throws_int", ctx);
+    FAIL() << "no exception";
+  } catch (const PluginError& e) {
+    EXPECT_TRUE(contains(e.what(), "unknown exception")) << e.what();
+  }
 }

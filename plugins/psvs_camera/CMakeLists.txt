@@ -1,9 +1,7 @@
-# The PSVS camera model (eq. 2-6), the synthetic renderer, and the image-source plugin.
-add_library(humanpt_psvs_model SHARED src/psvs_model.cpp)
-target_include_directories(humanpt_psvs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(humanpt_psvs_model PUBLIC humanpt_core PRIVATE opencv_calib3d)
-
+# The synthetic renderer and the image-source plugin. (The PSVS camera model, eq. 2-6, is core:
+# humanpt_psvs_model in core/CMakeLists.txt.)
 add_library(humanpt_psvs_render SHARED src/renderer.cpp src/disc_raster.cpp src/pose_bound.cpp)
+target_include_directories(humanpt_psvs_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_psvs_render PUBLIC humanpt_psvs_model PRIVATE opencv_imgproc)
 
 # Reproducible test scenes (psvs_render, benchmarks, tests).
@@ -21,7 +19,7 @@ humanpt_add_plugin(psvs_camera
   SOURCES src/plugin.cpp
   LIBS humanpt_psvs_sources)
 
-install(TARGETS humanpt_psvs_model humanpt_psvs_render humanpt_scenes LIBRARY DESTINATION lib)
+install(TARGETS humanpt_psvs_render humanpt_scenes LIBRARY DESTINATION lib)
 
 if(HUMANPT_BUILD_TESTS)
   add_subdirectory(tests)

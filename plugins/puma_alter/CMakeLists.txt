@@ -9,7 +9,7 @@ target_link_libraries(humanpt_alter_protocol PUBLIC humanpt_core)
 add_library(humanpt_alter_robot_lib STATIC src/alter_robot.cpp src/alter_config.cpp)
 set_target_properties(humanpt_alter_robot_lib PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(humanpt_alter_robot_lib PUBLIC humanpt_alter_protocol ${CMAKE_DL_LIBS})
+target_link_libraries(humanpt_alter_robot_lib PUBLIC humanpt_alter_protocol humanpt_puma_kinematics ${CMAKE_DL_LIBS})
 
 humanpt_add_plugin(puma_alter SOURCES src/plugin.cpp LIBS humanpt_alter_robot_lib)
 

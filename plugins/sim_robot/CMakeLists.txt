@@ -1,5 +1,5 @@
 # sim_robot: PUMA 762 kinematics, the ODE arm behind RobotInterface, and its plugin.
-add_library(humanpt_puma_kinematics SHARED src/puma_kinematics.cpp)
+add_library(humanpt_puma_kinematics SHARED src/puma_kinematics.cpp src/puma_arm.cpp)
 target_include_directories(humanpt_puma_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_puma_kinematics PUBLIC humanpt_core)
 install(TARGETS humanpt_puma_kinematics LIBRARY DESTINATION lib)

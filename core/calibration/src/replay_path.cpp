@@ -114,19 +114,20 @@ double StopProfile::v_at(double t) const {
   return pieces_[i].v_at(t - start_s_[i]);
 }
 
-std::optional<ReachFailure> dry_run(const PathGeometry& path, const Pose& wTb, const Pose& fTt,
-                                    const PumaKinematics& kin, const Joints& seed, const ReachLimits& limits,
-                                    std::vector<Joints>* joints) {
-  Joints q = seed;
-  const Pose bTw = wTb.inverse(), tTf = fTt.inverse();
+std::optional<ReachFailure> dry_run(const PathGeometry& path, const Pose& fTt, const ArmKinematics& arm,
+                                    const ArmKinematics::JointVector& seed, const ReachLimits& limits,
+                                    std::vector<ArmKinematics::JointVector>* joints) {
+  ArmKinematics::JointVector q = seed;
+  const Pose tTf = fTt.inverse();
   if (joints) joints->clear();
   auto check = [&](std::size_t i, const Pose& wTt, const std::string& where) -> std::optional<ReachFailure> {
     auto fail = [&](const std::string& why) { return ReachFailure{i, to_state(wTt), where + why}; };
-    const auto sol = kin.inverse(bTw * wTt * tTf, q);
+    if (!wTt.matrix().allFinite()) return fail("not a finite pose");
+    const auto sol = arm.inverse(wTt * tTf, q);
     if (!sol) return fail("no inverse kinematics solution (out of reach or outside the joint limits)");
-    if (!kin.within_limits(*sol, deg2rad(limits.joint_margin_deg)))
+    if (arm.limit_margin_rad(*sol) < deg2rad(limits.joint_margin_deg))
       return fail("a joint within " + std::to_string(limits.joint_margin_deg) + " deg of its limit");
-    const double w = kin.manipulability(*sol);
+    const double w = arm.manipulability(*sol);
     if (w < limits.min_manipulability)
       return fail("manipulability " + std::to_string(w) + " < " + std::to_string(limits.min_manipulability) +
                   " (near a singularity)");

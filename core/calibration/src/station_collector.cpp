@@ -5,19 +5,10 @@ namespace {
 double angle_deg(const Mat3& a, const Mat3& b) { return rad2deg(Eigen::AngleAxisd(a.transpose() * b).angle()); }
 }  // namespace
 
-Pose StationCollector::run_mean() const {
-  Pose m = Pose::Identity();
-  m.linear() = Eigen::Quaterniond(q_sum_.normalized()).toRotationMatrix();
-  m.translation() = t_sum_ / n_;
-  return m;
-}
-
 bool StationCollector::finish_run() {
-  const int n = n_;
-  const Pose mean = n ? run_mean() : Pose::Identity();
-  n_ = 0;
-  t_sum_.setZero();
-  q_sum_.setZero();
+  const int n = run_.count();
+  const Pose mean = n ? run_.mean() : Pose::Identity();
+  run_.clear();
   if (n < limits_.min_cycles) return false;
   // Close to a pose already taken: the same pause seen twice (e.g. the slow end of the approach
   // counted first, then the pause proper). Keep the longer, better averaged one.
@@ -34,17 +25,13 @@ bool StationCollector::finish_run() {
 
 bool StationCollector::add(const Pose& wTg) {
   bool finished = false;
-  if (n_) {
-    const Pose m = run_mean();
+  if (run_.count()) {
+    const Pose m = run_.mean();
     if (angle_deg(m.linear(), wTg.linear()) > limits_.steady_deg ||
         (m.translation() - wTg.translation()).norm() > limits_.steady_mm)
       finished = finish_run();
   }
-  Eigen::Quaterniond q(wTg.linear());
-  if (n_ && q_sum_.dot(q.coeffs()) < 0) q.coeffs() *= -1;  // same hemisphere as the sum
-  q_sum_ += q.coeffs();
-  t_sum_ += wTg.translation();
-  ++n_;
+  run_.add(wTg);
   return finished;
 }
 

@@ -102,54 +102,56 @@ TEST(PathGeometry, InterpolatesByArcLength) {
   EXPECT_NEAR(g.at(37).translation().x(), 37, 1e-9);
 }
 
-TEST(DryRun, AcceptsAReachablePath) {
-  const PumaKinematics kin;
-  Pose wTb = Pose::Identity();
-  wTb.translation() = Vec3(0, 0, 300);
-  Pose fTt = Pose::Identity();
-  const PathGeometry g(line_path({200, 700, 0}, {300, 700, 0}, 10));
-  Joints seed;
-  seed << deg2rad(90), deg2rad(-30), deg2rad(20), 0, deg2rad(-40), 0;
-  std::vector<Joints> q;
-  const auto f = dry_run(g, wTb, fTt, kin, seed, {}, &q);
-  EXPECT_FALSE(f.has_value()) << (f ? describe(*f) : "");
-  EXPECT_EQ(q.size(), g.size());
-}
+// A planar "arm" whose joints are the flange position (x, y, z in mm as "rad"), reachable inside a
+// sphere of 1000 mm about the origin, with the limit margin the distance to that sphere and the
+// manipulability 1 - (r / 1000)^2: enough to check what the dry run does with what the arm says.
+class SphereArm final : public ArmKinematics {
+ public:
+  int joint_count() const override { return 3; }
+  Pose forward(const JointVector& q) const override {
+    Pose p = Pose::Identity();
+    p.translation() = q;
+    return p;
+  }
+  std::optional<JointVector> inverse(const Pose& wTf, const JointVector&) const override {
+    if (wTf.translation().norm() > 1000) return std::nullopt;
+    return JointVector(wTf.translation());
+  }
+  double limit_margin_rad(const JointVector& q) const override { return (1000 - q.norm()) / 1000; }
+  double manipulability(const JointVector& q) const override { return 1 - q.squaredNorm() / 1e6; }
+};
 
-TEST(DryRun, RefusesAPointThreeMetresAwayNamingTheSample) {
-  const PumaKinematics kin;
-  Pose wTb = Pose::Identity();
-  wTb.translation() = Vec3(0, 0, 300);
+TEST(DryRun, NamesTheFirstSampleOutOfReach) {
   auto samples = line_path({200, 700, 0}, {300, 700, 0}, 10);
   samples[7].X_WP.y_mm = 3000;
   const PathGeometry g(samples);
-  Joints seed;
-  seed << deg2rad(90), deg2rad(-30), deg2rad(20), 0, deg2rad(-40), 0;
   ReachLimits samples_only;
   samples_only.step_mm = 0;
-  const auto f = dry_run(g, wTb, Pose::Identity(), kin, seed, samples_only);
+  samples_only.joint_margin_deg = 0;
+  samples_only.min_manipulability = 0;
+  std::vector<ArmKinematics::JointVector> q;
+  const auto f = dry_run(g, Pose::Identity(), SphereArm(), Eigen::Vector3d::Zero(), samples_only, &q);
   ASSERT_TRUE(f.has_value());
   EXPECT_EQ(f->index, 7u);
-  EXPECT_NE(describe(*f).find("sample 7 (270.00 3000.00 0.00 mm"), std::string::npos) << describe(*f);
-  EXPECT_NE(f->reason.find("no inverse kinematics"), std::string::npos);
-  // With the interpolated poses checked, the way there fails first, still naming sample 7.
-  const auto g7 = dry_run(g, wTb, Pose::Identity(), kin, seed, {});
-  ASSERT_TRUE(g7.has_value());
-  EXPECT_EQ(g7->index, 7u);
-  EXPECT_NE(g7->reason.find("between samples 6 and 7"), std::string::npos) << describe(*g7);
+  EXPECT_NE(f->reason.find("no inverse kinematics"), std::string::npos) << describe(*f);
 }
 
-TEST(DryRun, ChecksBetweenSamples) {
-  const PumaKinematics kin;
-  Pose wTb = Pose::Identity();
-  wTb.translation() = Vec3(0, 0, 300);
-  // Both ends reachable, the straight line between them passes through the robot's base column.
-  std::vector<PathSample> s{{0, {300, 700, 0, 0, 90, 0}}, {1, {-300, -700, 0, 0, 90, 0}}};
-  const PathGeometry g(s);
-  Joints seed;
-  seed << deg2rad(90), deg2rad(-30), deg2rad(20), 0, deg2rad(-40), 0;
-  const auto f = dry_run(g, wTb, Pose::Identity(), kin, seed, {});
+TEST(DryRun, RefusesNearTheWorkspaceBoundaryByManipulability) {
+  const PathGeometry g(line_path({0, 0, 0}, {990, 0, 0}, 9));
+  ReachLimits limits;
+  limits.joint_margin_deg = 0;
+  limits.min_manipulability = 0.1;  // r > 949 mm
+  const auto f = dry_run(g, Pose::Identity(), SphereArm(), Eigen::Vector3d::Zero(), limits);
   ASSERT_TRUE(f.has_value());
-  EXPECT_EQ(f->index, 1u);
-  EXPECT_NE(f->reason.find("between samples 0 and 1"), std::string::npos) << describe(*f);
+  EXPECT_NE(f->reason.find("manipulability"), std::string::npos) << describe(*f);
+  EXPECT_NEAR(f->X_WT.x_mm, 950, 10.0 + 1e-9);  // the first pose past 949 mm, checked every 10 mm
+}
+
+TEST(DryRun, RefusesANonFinitePose) {
+  auto samples = line_path({0, 0, 0}, {100, 0, 0}, 4);
+  samples[2].X_WP.z_mm = std::nan("");
+  const PathGeometry g(samples);
+  const auto f = dry_run(g, Pose::Identity(), SphereArm(), Eigen::Vector3d::Zero(), {});
+  ASSERT_TRUE(f.has_value());
+  EXPECT_NE(f->reason.find("not a finite pose"), std::string::npos) << describe(*f);
 }

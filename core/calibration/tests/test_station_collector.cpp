@@ -52,9 +52,9 @@ TEST(StationCollector, ShortPausesAndRepeatsDoNotCount) {
   for (int k = 0; k < 9; ++k) c.add(tilted(0, 0));  // 9 < 10 cycles
   EXPECT_FALSE(c.add(tilted(5, 0)));
   for (int k = 0; k < 20; ++k) c.add(tilted(5, 0));
-  EXPECT_TRUE(c.add(tilted(5.5 + 1, 0)));  // the 5 deg pause ends: first station
-  for (int k = 0; k < 20; ++k) c.add(tilted(6.5, 0));
-  EXPECT_FALSE(c.interrupt());  // 1.5 deg from the first station: a repeat
+  EXPECT_TRUE(c.add(tilted(6.4, 0)));  // the 5 deg pause ends: first station
+  for (int k = 0; k < 20; ++k) c.add(tilted(6.4, 0));
+  EXPECT_FALSE(c.interrupt());  // 1.4 deg from the first station (< min_separation_deg 1.5): a repeat
   EXPECT_EQ(c.rejected_repeats(), 1);
   EXPECT_FALSE(c.interrupt());  // nothing pending
   EXPECT_EQ(c.stations().size(), 1u);

@@ -6,8 +6,11 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include <Eigen/Core>
+
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +26,7 @@ class NonCopyable {
 
 class SimulatedScene;
 class SimulatedRobot;
+class ArmKinematics;
 
 /// One complex image: 8-bit grey, CV_8UC1, of the configured size.
 struct Frame {
@@ -96,6 +100,29 @@ class RobotInterface : public NonCopyable {
   virtual std::string last_error() const = 0;
   /// Non-null for simulated robots (their capability interface); real robots return nullptr.
   virtual SimulatedRobot* simulated_robot() { return nullptr; }
+  /// Non-null for robots that offer their arm's kinematics (capability interface): the host checks a
+  /// path's reachability with it before anything moves. A robot without it returns nullptr.
+  virtual const ArmKinematics* arm_kinematics() const { return nullptr; }
+};
+
+/// Capability of a robot whose kinematics the host may use without moving it (the dry run of a replay).
+/// Frames: W world (the frame of RobotState::wTf), F flange; joint vectors in rad, in the robot's order.
+class ArmKinematics {
+ public:
+  using JointVector = Eigen::VectorXd;
+  virtual int joint_count() const = 0;
+  /// ^W T_F at joint angles q.
+  virtual Pose forward(const JointVector& q_rad) const = 0;
+  /// Joint angles reaching ^W T_F, started from `seed` (staying on its branch where it can).
+  /// @return nullopt when the pose is out of reach or only reachable outside the joint limits.
+  virtual std::optional<JointVector> inverse(const Pose& wTf, const JointVector& seed_rad) const = 0;
+  /// Smallest distance of a joint to its limit, rad (negative when outside).
+  virtual double limit_margin_rad(const JointVector& q_rad) const = 0;
+  /// The arm's manipulability at q (unit documented by the robot; 0 at a singularity).
+  virtual double manipulability(const JointVector& q_rad) const = 0;
+
+ protected:
+  ~ArmKinematics() = default;
 };
 
 /// Capability of a simulated robot: it can be put in a given flange pose at rest (inverse kinematics),

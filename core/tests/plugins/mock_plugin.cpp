@@ -1,5 +1,8 @@
 // A valid plugin for the loader tests: one image source that yields two blank frames.
+#include <humanpt/errors.hpp>
 #include <humanpt/plugin_api.hpp>
+
+#include <stdexcept>
 
 namespace {
 
@@ -19,8 +22,19 @@ class BlankSource final : public humanpt::ImageSource {
   int n_ = 0;
 };
 
+// Factories that fail the way a device that cannot be opened does: the host must be able to report the
+// exception after this library's last handle is gone.
+void* throw_input_error(const humanpt::ComponentContext&) {
+  throw humanpt::InputError("camera /dev/video9: cannot open (as the mock is told to)");
+}
+void* throw_runtime_error(const humanpt::ComponentContext&) { throw std::runtime_error("mock runtime failure"); }
+void* throw_int(const humanpt::ComponentContext&) { throw 42; }
+
 const humanpt::ComponentDescriptor kComponents[] = {
     {"blank", humanpt::Role::ImageSource, &humanpt::make_component<humanpt::ImageSource, BlankSource>},
+    {"throws_input", humanpt::Role::ImageSource, &throw_input_error},
+    {"throws_runtime", humanpt::Role::ImageSource, &throw_runtime_error},
+    {"throws_int", humanpt::Role::ImageSource, &throw_int},
 };
 
 }  // namespace

@@ -186,12 +186,16 @@ VideoImageSource::VideoImageSource(const Config& config) {
   if (!fs::is_regular_file(path)) throw InputError("video " + shown + ": no such file");
   if (!capture_.open(path) || !capture_.isOpened())
     throw InputError("video " + shown + ": cannot open (not a video, or no decoder for it)");
+  // Some backends "open" any file; only a decoded frame shows that it is a video.
+  if (!capture_.read(first_) || first_.empty())
+    throw InputError("video " + shown + ": no frame could be decoded (not a video, or no decoder for it)");
   fps_ = capture_.get(cv::CAP_PROP_FPS);
 }
 
 GrabStatus VideoImageSource::grab(Frame& frame) {
   cv::Mat raw;
-  if (!capture_.read(raw) || raw.empty()) return GrabStatus::EndOfStream;
+  if (!first_.empty()) std::swap(raw, first_);
+  else if (!capture_.read(raw) || raw.empty()) return GrabStatus::EndOfStream;
   const std::uint64_t index = index_++;
   cv::Mat image;
   const std::string why = to_complex_image(raw, image, width_px_, height_px_, bit_shift_);

@@ -1,7 +1,3 @@
-add_executable(test_psvs_model test_psvs_model.cpp)
-target_link_libraries(test_psvs_model PRIVATE humanpt_psvs_model GTest::gtest_main)
-gtest_discover_tests(test_psvs_model)
-
 add_executable(test_renderer test_renderer.cpp test_renderer_noise.cpp test_pose_bound.cpp)
 target_link_libraries(test_renderer PRIVATE humanpt_psvs_render opencv_imgproc GTest::gtest_main)
 gtest_discover_tests(test_renderer)

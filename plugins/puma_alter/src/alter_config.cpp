@@ -28,6 +28,7 @@ AlterParams AlterParams::from_config(const Config& config) {
   p.period_s = robot.get<double>("period_s", p.period_s);
   if (!(p.period_s > 0 && p.period_s < 1)) robot.child("period_s").fail("expected a cycle in (0, 1) s");
   p.config_file = config.file();
+  p.wTb = from_state(robot.get<StateVector>("base", StateVector{}));
   const ConfigNode s = robot.child("alter");
   if (!s.defined()) return p;
   s.check_keys({"device", "baud", "frame", "cumulative", "max_linear_mm_s", "max_angular_deg_s", "report_timeout_ms",

@@ -6,6 +6,7 @@
 #include "serial_port.hpp"
 
 #include <humanpt/interfaces.hpp>
+#include <humanpt/sim_robot/puma_arm.hpp>
 
 #include <string>
 #include <sys/types.h>
@@ -34,6 +35,7 @@ struct AlterParams {
   std::string emulator_path;          ///< default: <plugin dir>/../bin/alter_emulator
   std::vector<std::string> emulator_args;  ///< extra flags (time scale, faults), see docs/alter.md
   std::string config_file;            ///< handed to the emulator for its `robot:` section
+  Pose wTb = Pose::Identity();        ///< `robot.base`: the controller's base frame in W (VAL II: W = base)
 
   /// @throws ConfigError naming the key and what was expected.
   static AlterParams from_config(const Config& config);
@@ -59,6 +61,8 @@ class AlterRobot final : public RobotInterface, public SimulatedRobot {
   /// Only with the emulator (test-only Place frame); a real controller returns nullptr.
   SimulatedRobot* simulated_robot() override { return p_.emulator ? this : nullptr; }
   bool place_flange(const Pose& wTf) override;
+  /// The PUMA 762's kinematics in W (robot.base), for the host's dry runs.
+  const ArmKinematics* arm_kinematics() const override { return &arm_; }
 
   // Link counters (also logged to stderr as they change).
   std::uint64_t late_answers() const { return late_answers_; }      ///< cycles the controller got no answer in time
@@ -80,6 +84,7 @@ class AlterRobot final : public RobotInterface, public SimulatedRobot {
   void log_counters(const char* what);
 
   AlterParams p_;
+  PumaArm arm_{PumaKinematics(), p_.wTb};
   SerialPort port_;
   FrameReader reader_;
   pid_t emulator_pid_ = -1;

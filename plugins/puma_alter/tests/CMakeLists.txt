@@ -13,7 +13,7 @@ add_dependencies(test_alter_link alter_emulator humanpt_plugin_puma_alter humanp
 gtest_discover_tests(test_alter_link DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 add_executable(test_alter_circle test_alter_circle.cpp)
-target_link_libraries(test_alter_circle PRIVATE humanpt_test_support humanpt_run GTest::gtest_main yaml-cpp)
+target_link_libraries(test_alter_circle PRIVATE humanpt_test_support humanpt_session GTest::gtest_main yaml-cpp)
 target_compile_definitions(test_alter_circle PRIVATE
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}"
   HUMANPT_EMULATOR="$<TARGET_FILE:alter_emulator>")

@@ -3,6 +3,7 @@
 // by damped least squares, held on ODE velocity motors for the period. The joint angles ODE reports
 // are the truth: ^W T_F = ^W T_B * forward(q_ode).
 #include <humanpt/interfaces.hpp>
+#include <humanpt/sim_robot/puma_arm.hpp>
 #include <humanpt/sim_robot/puma_kinematics.hpp>
 
 #include <memory>
@@ -78,6 +79,8 @@ class SimRobot final : public RobotInterface, public SimulatedRobot {
   /// SimulatedRobot: inverse kinematics to ^W T_F (several seeds, joint margins kept), then set_joints.
   bool place_flange(const Pose& wTf) override;
   SimulatedRobot* simulated_robot() override { return this; }
+  /// The PUMA's kinematics in W (with robot.base), for the host's dry runs.
+  const ArmKinematics* arm_kinematics() const override { return &arm_kinematics_; }
   /// Joint angles as ODE reports them, rad.
   Joints joints() const;
   /// Simulated time since start(), s.
@@ -97,6 +100,7 @@ class SimRobot final : public RobotInterface, public SimulatedRobot {
 
   SimRobotParams p_;
   PumaKinematics kinematics_;
+  PumaArm arm_kinematics_{kinematics_, p_.wTb};
   std::unique_ptr<OdeArm> arm_;
   int steps_per_period_ = 28;
   double time_s_ = 0;

@@ -8,3 +8,8 @@ target_link_libraries(test_sim_robot PRIVATE humanpt_sim_robot_lib GTest::gtest_
 target_compile_definitions(test_sim_robot PRIVATE HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_sim_robot humanpt_plugin_sim_robot)
 gtest_discover_tests(test_sim_robot)
+
+# The replay's dry run through the PUMA's ArmKinematics.
+add_executable(test_puma_arm test_puma_arm.cpp)
+target_link_libraries(test_puma_arm PRIVATE humanpt_puma_kinematics humanpt_calibration GTest::gtest_main)
+gtest_discover_tests(test_puma_arm)

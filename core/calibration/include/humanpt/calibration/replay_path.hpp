@@ -2,7 +2,7 @@
 // Replay of a taught tip path: the arc-length geometry, a trapezoidal speed profile on it, and the
 // reachability dry run. Frames: W world, B robot base, F flange, T the torch tip (TCP). mm, deg, s.
 #include <humanpt/calibration/path_file.hpp>
-#include <humanpt/sim_robot/puma_kinematics.hpp>
+#include <humanpt/interfaces.hpp>
 
 #include <optional>
 #include <string>
@@ -77,17 +77,18 @@ struct ReachFailure {
 };
 struct ReachLimits {
   double joint_margin_deg = 5;
-  double min_manipulability = 0.01;   ///< of PumaKinematics::manipulability (m^3)
+  double min_manipulability = 0.01;   ///< of ArmKinematics::manipulability (the PUMA's: m^3)
   double step_mm = 10;                ///< also check interpolated poses this far apart between samples
 };
 
 /// Checks every path sample in order, and the interpolated poses every step_mm before it (a failure
-/// there names the sample the segment leads to, with "between samples i-1 and i"): IK of ^B T_F = (^W T_B)^-1 ^W T_T (^F T_T)^-1 seeded with the
-/// previous solution (the first with `seed`), joint limits with a margin, manipulability. On success
-/// `joints` holds one solution per sample.
-std::optional<ReachFailure> dry_run(const PathGeometry& path, const Pose& wTb, const Pose& fTt,
-                                    const PumaKinematics& kin, const Joints& seed, const ReachLimits& limits,
-                                    std::vector<Joints>* joints = nullptr);
+/// there names the sample the segment leads to, with "between samples i-1 and i"): the arm's inverse
+/// kinematics of ^W T_F = ^W T_T (^F T_T)^-1 seeded with the previous solution (the first with `seed`),
+/// joint limits with a margin, manipulability. On success `joints` holds one solution per sample.
+/// The arm comes from the robot plugin (RobotInterface::arm_kinematics()).
+std::optional<ReachFailure> dry_run(const PathGeometry& path, const Pose& fTt, const ArmKinematics& arm,
+                                    const ArmKinematics::JointVector& seed, const ReachLimits& limits,
+                                    std::vector<ArmKinematics::JointVector>* joints = nullptr);
 
 /// Text of a failure: "sample 12 (x y z mm, yaw pitch roll deg): reason".
 std::string describe(const ReachFailure& f);

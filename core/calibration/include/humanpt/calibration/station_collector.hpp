@@ -32,12 +32,9 @@ class StationCollector {
   int rejected_repeats() const { return repeats_; }
 
  private:
-  Pose run_mean() const;
   bool finish_run();
   StationLimits limits_;
-  Vec3 t_sum_ = Vec3::Zero();
-  Eigen::Vector4d q_sum_ = Eigen::Vector4d::Zero();
-  int n_ = 0;
+  PoseMean run_;  // the current pause
   int repeats_ = 0;
   std::vector<Pose> stations_;
   std::vector<int> cycles_;

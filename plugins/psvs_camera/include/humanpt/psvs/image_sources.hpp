@@ -63,7 +63,8 @@ class FileImageSource final : public ImageSource {
 /// Component `video`. Config: image_source: {video: path, bit_shift: 0} (path relative to the config file).
 class VideoImageSource final : public ImageSource {
  public:
-  /// @throws ConfigError on a bad key; InputError naming the file when it cannot be opened.
+  /// @throws ConfigError on a bad key; InputError naming the file when it cannot be opened or no
+  /// frame of it can be decoded.
   explicit VideoImageSource(const Config& config);
   explicit VideoImageSource(const ComponentContext& ctx);
 
@@ -74,6 +75,7 @@ class VideoImageSource final : public ImageSource {
 
  private:
   cv::VideoCapture capture_;
+  cv::Mat first_;  // decoded when opened, to tell a video from any other file
   std::string name_;
   int bit_shift_ = 0;
   int width_px_ = 0, height_px_ = 0;

@@ -1,0 +1,195 @@
+// The session's loops. Both share one skeleton (cycle_prologue, the guarded plugin calls, the robot's
+// status handling, the recording) and differ only in where the command comes from: the supervisor
+// (teach) or the path follower (replay).
+#include <humanpt/session/session.hpp>
+
+#include "session_loop.hpp"
+
+#include <humanpt/config.hpp>
+#include <humanpt/errors.hpp>
+#include <humanpt/session/path_follower.hpp>
+
+#include <filesystem>
+
+namespace humanpt {
+
+Session::Session(const Config& config, SessionParts parts, SessionOptions options)
+    : config_file_(config.file()),
+      parts_(std::move(parts)),
+      options_(std::move(options)),
+      run_(RunParams::from_config(config)),
+      cell_(CellParams::from_config(config)),
+      servo_params_(ServoParams::from_config(config)),
+      layout_(TobLayout::from_config(config.section("tob"))) {
+  if (!parts_.robot) throw std::invalid_argument("Session: no robot");
+  servo_ = std::make_unique<PoseServo>(servo_params_, cell_.fTc);
+  supervisor_ = std::make_unique<TrackingSupervisor>(*servo_, layout_.sources_in_g());
+  out_dir_ = !options_.out_dir.empty() ? options_.out_dir
+             : !run_.out_dir.empty()   ? run_.out_dir
+                                       : "results/" + run_.experiment;
+}
+
+Session::~Session() = default;
+
+SessionSummary Session::run() {
+  if (!parts_.source || !parts_.detector || !parts_.estimator)
+    throw std::logic_error("Session::run needs an image source, a detector and a pose estimator");
+  const bool with_tip = layout_.tip_mm.has_value();
+  std::optional<Pose> gTp;
+  if (with_tip) gTp = Pose(Eigen::Translation3d(*layout_.tip_mm));
+  SimulatedScene* scene = parts_.source->simulated_scene();
+
+  Loop L(*this, Loop::Mode::Teach);
+  L.sum.experiment = run_.experiment;
+  L.with_tip = with_tip;
+  L.open_record(out_dir_, options_.record_name, with_tip,
+                report::recording_metadata(run_.experiment, config_file_));
+  if (scene) L.ideal_path = scene->ideal_path();
+
+  std::optional<SignalScope> signals;
+  if (options_.handle_signals) signals.emplace();
+  RobotState state;
+  if (L.start(state)) {
+    // Simulator: put the arm where an operator would, looking at the TOB, off by the configured offset.
+    if (scene && parts_.robot->simulated_robot()) {
+      const Pose wTc_goal = scene->initial_tob() * servo_->cTd().inverse();
+      const Pose wTf0 = wTc_goal * from_state(run_.initial_offset) * cell_.fTc.inverse();
+      bool placed = false;
+      if (L.call(parts_.robot_name + " place_flange()", L.sum.time_robot_s,
+                 [&] { placed = parts_.robot->simulated_robot()->place_flange(wTf0); }) &&
+          !placed)
+        L.end(EndReason::StartFailed, "the initial pose (TOB at dz with run.initial_offset) is out of reach of the arm");
+      L.prev_wTf.reset();  // a placement is no motion: the speeds are measured from here
+      if (!L.ended) L.read(state);
+    }
+  }
+  if (!L.ended) supervisor_->set_initial_location(state.wTf);
+
+  report::RecordingWindow window(run_.average, gTp);
+  Frame frame;
+  double t = 0, end_t = -1;
+  std::uint64_t cycle = 0;
+  int errors_in_row = 0;
+  for (; !L.ended; ++cycle) {
+    if (!L.prologue(t, cycle)) break;
+    if (scene && L.call(parts_.source_name + " finished()", L.sum.time_image_s, [&] {
+          if (scene->finished() && end_t < 0) end_t = t + run_.settle_s;
+        }) &&
+        end_t >= 0 && t >= end_t) {
+      L.end(EndReason::Completed, "the simulated operator finished the path");
+      break;
+    }
+    if (L.ended || !L.read(state)) break;
+    const Pose wTc = state.wTf * cell_.fTc;
+    if (scene && !L.call(parts_.source_name + " set_camera()", L.sum.time_image_s, [&] { scene->set_camera(wTc, t); }))
+      break;
+    GrabStatus gs = GrabStatus::Error;
+    if (!L.call(parts_.source_name + " grab()", L.sum.time_image_s, [&] { gs = parts_.source->grab(frame); })) break;
+    if (gs == GrabStatus::EndOfStream) {
+      L.end(EndReason::EndOfStream, parts_.source_name + ": no more frames");
+      break;
+    }
+    Detection det;
+    PoseResult pose;
+    if (gs == GrabStatus::Error) {
+      ++L.sum.source_errors;
+      std::string why;
+      L.call(parts_.source_name + " last_error()", L.sum.time_image_s, [&] { why = parts_.source->last_error(); });
+      L.sum.last_source_error = why;
+      if (++errors_in_row >= run_.max_source_errors) {
+        L.end(EndReason::SourceErrors, parts_.source_name + ": " + std::to_string(errors_in_row) +
+                                           " frames in a row could not be read (run.max_source_errors), last: " + why);
+        break;
+      }
+    } else {
+      errors_in_row = 0;
+      if (!L.call(parts_.detector_name + " detect()", L.sum.time_detect_s, [&] { det = parts_.detector->detect(frame.image); }))
+        break;
+      if (!finite_detection(det)) {
+        L.end(EndReason::InvalidOutput, parts_.detector_name + ": a non-finite point or blob centre");
+        break;
+      }
+      if (!L.call(parts_.estimator_name + " estimate()", L.sum.time_pose_s, [&] { pose = parts_.estimator->estimate(det); }))
+        break;
+      if (pose.ok && !finite_pose(pose.cTg)) {
+        L.end(EndReason::InvalidOutput, parts_.estimator_name + ": a non-finite or non-rigid pose ^C T_G");
+        break;
+      }
+    }
+    const auto lap0 = Clock::now();
+    FlangeTwist cmd;  // a frame that could not be read: the arm holds still, the TOB is not counted lost
+    std::string flags = "source_error";
+    if (gs == GrabStatus::Ok) {
+      cmd = supervisor_->step(det, pose, state.wTf);
+      flags = to_string(supervisor_->last());
+    }
+    L.sum.time_servo_s += seconds_since(lap0);
+    L.sum.error_mm_per_cycle.push_back(pose.ok ? servo_->last_error_mm() : NAN);
+    L.robot_flags(state.flags, flags);
+
+    const auto lap1 = Clock::now();
+    const SceneTruth truth = scene ? scene->truth() : SceneTruth{};
+    window.add(t, pose.ok ? std::optional<Pose>(wTc * pose.cTg) : std::nullopt, truth);
+    if ((cycle + 1) % static_cast<std::uint64_t>(run_.record_every) == 0 &&
+        !L.record(window.take(t, cycle, static_cast<int>(det.pairs.size()), flags, truth)))
+      break;
+    L.sum.time_record_s += seconds_since(lap1);
+    if (!L.hook(CycleView{t, cycle, state.wTf, wTc, det, pose, supervisor_->last(), truth})) break;
+    if (!L.command(cmd, servo_params_.max_linear_mm_s, deg2rad(servo_params_.max_angular_deg_s))) break;
+    t += L.period_s;
+    L.sum.cycles = cycle + 1;
+    L.progress(t, cycle, servo_->last_error_mm(), servo_->last_error_deg(), 0, 0);
+  }
+  L.sum.simulated_s = t;
+  L.sum.final_error_mm = servo_->last_error_mm();
+  L.sum.final_error_deg = servo_->last_error_deg();
+  L.sum.tracking = supervisor_->counts();
+  L.stop_robot();
+  signals.reset();
+  return finish(L);
+}
+
+SessionSummary Session::follow(const PathFollower& follower, const FollowOptions& fo) {
+  Loop L(*this, Loop::Mode::Follow);
+  L.sum.experiment = "replay";
+  L.open_record(out_dir_, options_.record_name, false, fo.metadata);
+  std::optional<SignalScope> signals;
+  if (options_.handle_signals) signals.emplace();
+  RobotState state;
+  if (L.start(state)) L.prepare_follow(follower, fo, state);
+
+  const double dt = L.period_s;
+  const int periods = static_cast<int>(std::ceil(follower.duration_s() / dt)) + static_cast<int>(1.0 / dt);
+  double t = 0;
+  for (int k = 0; !L.ended && k <= periods; ++k) {
+    t = k * dt;
+    const auto cycle = static_cast<std::uint64_t>(k);
+    if (!L.prologue(t, cycle) || !L.read(state)) break;
+    const Pose wTt_path = follower.tip_target(t);
+    report::RecordRow row;
+    row.t_s = t;
+    row.cycle = cycle;
+    row.n_sources = -1;
+    row.flags = "replay";
+    L.robot_flags(state.flags, row.flags);
+    row.X_WG = to_state(state.wTf * follower.fTt());
+    row.true_X_WG = to_state(wTt_path);
+    if (!L.record(row)) break;
+    const FlangeTwist cmd = follower.command(t, dt, state.wTf);
+    const Detection none;
+    const PoseResult no_pose;
+    if (!L.hook(CycleView{t, cycle, state.wTf, state.wTf * cell_.fTc, none, no_pose, Tracking::Lost, SceneTruth{}}))
+      break;
+    if (!L.command(cmd, kMaxFollowLinear_mm_s, deg2rad(kMaxFollowAngular_deg_s))) break;
+    L.sum.cycles = cycle + 1;
+    L.progress(t, cycle, 0, 0, follower.duration_s(),
+               ((state.wTf * follower.fTt()).translation() - wTt_path.translation()).norm());
+  }
+  if (!L.ended) L.end(EndReason::Completed, "the path was followed to its end");
+  L.sum.simulated_s = t;
+  L.stop_robot();
+  signals.reset();
+  return finish(L);
+}
+
+}  // namespace humanpt
