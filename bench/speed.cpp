@@ -75,9 +75,11 @@ PsvsParams params_for(int width) {
   return p;
 }
 
-DetectorParams detector_params(bool tracking, CentreMethod centre = CentreMethod::Mean) {
+DetectorParams detector_params(bool tracking, CentreMethod centre = CentreMethod::Mean,
+                               ThresholdMode mode = ThresholdMode::Fixed) {
   DetectorParams d;
   d.threshold = 60;
+  d.threshold_mode = mode;
   d.tracking = tracking;
   d.centre = centre;
   return d;
@@ -137,10 +139,10 @@ void BM_CvThresholdFindContoursMoments(benchmark::State& st) {
   }
 }
 
-// The full-frame search with each blob centre method.
-void full_frame(benchmark::State& st, CentreMethod centre) {
+// The full-frame search with each blob centre method and threshold mode.
+void full_frame(benchmark::State& st, CentreMethod centre, ThresholdMode mode) {
   const auto& s = setup(static_cast<int>(st.range(0)));
-  Segmenter seg(detector_params(false, centre), automatic_cross_px(s.model.params().au, 3.5, 1500, 100, 60));
+  Segmenter seg(detector_params(false, centre, mode), automatic_cross_px(s.model.params().au, 3.5, 1500, 100, 60));
   std::vector<Blob> blobs;
   for (auto _ : st) {
     seg.segment(s.image, blobs);
@@ -149,13 +151,14 @@ void full_frame(benchmark::State& st, CentreMethod centre) {
   st.counters["blobs"] = static_cast<double>(blobs.size());
 }
 
-void BM_OursFullFrameDiscFit(benchmark::State& st) { full_frame(st, CentreMethod::DiscFit); }
-void BM_OursFullFrameMean(benchmark::State& st) { full_frame(st, CentreMethod::Mean); }
+void BM_OursFullFrameDiscFit(benchmark::State& st) { full_frame(st, CentreMethod::DiscFit, ThresholdMode::Fixed); }
+void BM_OursFullFrameMean(benchmark::State& st) { full_frame(st, CentreMethod::Mean, ThresholdMode::Fixed); }
+void BM_OursFullFrameMeanAdaptive(benchmark::State& st) { full_frame(st, CentreMethod::Mean, ThresholdMode::Adaptive); }
 
-// Tracking with each blob centre method: the disc fit (default) and the grey-weighted mean.
-void tracking(benchmark::State& st, CentreMethod centre) {
+// Tracking with each blob centre method: the disc fit and the grey-weighted mean.
+void tracking(benchmark::State& st, CentreMethod centre, ThresholdMode mode) {
   const auto& s = setup(static_cast<int>(st.range(0)));
-  TobDetector det(s.model, s.layout, detector_params(true, centre));
+  TobDetector det(s.model, s.layout, detector_params(true, centre, mode));
   det.detect(s.image);
   int tracked = 0, n = 0;
   std::vector<Vec2> centres;
@@ -175,8 +178,9 @@ void tracking(benchmark::State& st, CentreMethod centre) {
   });
 }
 
-void BM_OursTrackingDiscFit(benchmark::State& st) { tracking(st, CentreMethod::DiscFit); }
-void BM_OursTrackingMean(benchmark::State& st) { tracking(st, CentreMethod::Mean); }
+void BM_OursTrackingDiscFit(benchmark::State& st) { tracking(st, CentreMethod::DiscFit, ThresholdMode::Fixed); }
+void BM_OursTrackingMean(benchmark::State& st) { tracking(st, CentreMethod::Mean, ThresholdMode::Fixed); }
+void BM_OursTrackingMeanAdaptive(benchmark::State& st) { tracking(st, CentreMethod::Mean, ThresholdMode::Adaptive); }
 
 void BM_VispDot2TrackSixDots(benchmark::State& st) {
   const auto& s = setup(static_cast<int>(st.range(0)));
@@ -238,8 +242,10 @@ BENCHMARK(BM_CvThresholdConnectedComponents) SIZES;
 BENCHMARK(BM_CvThresholdFindContoursMoments) SIZES;
 BENCHMARK(BM_OursFullFrameDiscFit) SIZES;
 BENCHMARK(BM_OursFullFrameMean) SIZES;
+BENCHMARK(BM_OursFullFrameMeanAdaptive) SIZES;
 BENCHMARK(BM_OursTrackingDiscFit) SIZES;
 BENCHMARK(BM_OursTrackingMean) SIZES;
+BENCHMARK(BM_OursTrackingMeanAdaptive) SIZES;
 BENCHMARK(BM_VispDot2TrackSixDots) SIZES;
 BENCHMARK(BM_OursChainDetectPairTriangulatePose) SIZES;
 BENCHMARK(BM_OursChainTrackingPose) SIZES;

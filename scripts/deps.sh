@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libopencv-dev libvisp-dev libceres-dev libode-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev cppzmq-dev libzmq3-dev
   libcli11-dev nlohmann-json3-dev
+  visp-images-data  # real footage for the detector tests (ViSP-images/mire-2); they say SKIPPED without it
 )
 missing=()
 for p in "${packages[@]}"; do

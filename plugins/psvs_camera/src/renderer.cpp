@@ -294,10 +294,22 @@ void add_noise(cv::Mat& work, const RenderOptions& opt, std::uint64_t frame_seed
   }
 }
 
-/// Specks, hot pixels and streaks, drawn over everything else.
+void paint_streak(cv::Mat& work, const Streak& s, int samples) {
+  const double half = 0.5 * s.width_px;
+  const PixelBox bounds = pixels_touching(
+      std::min(s.from_px.x(), s.to_px.x()) - half, std::max(s.from_px.x(), s.to_px.x()) + half,
+      std::min(s.from_px.y(), s.to_px.y()) - half, std::max(s.from_px.y(), s.to_px.y()) + half);
+  paint_shape(
+      work, bounds, [&](double u, double v) { return distance_to_segment(Vec2(u, v), s.from_px, s.to_px) - half; },
+      static_cast<float>(s.grey), samples);
+}
+
+int shape_samples(const RenderOptions& opt) { return std::clamp(opt.supersampling, 4, 16); }
+
+/// Specks, hot pixels and the streaks in front, drawn over everything else.
 void paint_defects(cv::Mat& work, const RenderOptions& opt) {
   const int w = work.cols, h = work.rows;
-  const int samples = std::clamp(opt.supersampling, 4, 16);
+  const int samples = shape_samples(opt);
   for (const Speck& s : speck_positions(opt, w, h)) {
     const double r = s.radius_px;
     const PixelBox bounds =
@@ -307,16 +319,8 @@ void paint_defects(cv::Mat& work, const RenderOptions& opt) {
         static_cast<float>(opt.speck_grey), samples);
   }
   for (int k : hot_pixel_indices(opt, w, h)) work.at<float>(k / w, k % w) = 255.0f;
-  for (const Streak& s : opt.streaks) {
-    const double half = 0.5 * s.width_px;
-    const PixelBox bounds = pixels_touching(
-        std::min(s.from_px.x(), s.to_px.x()) - half, std::max(s.from_px.x(), s.to_px.x()) + half,
-        std::min(s.from_px.y(), s.to_px.y()) - half, std::max(s.from_px.y(), s.to_px.y()) + half);
-    paint_shape(
-        work, bounds,
-        [&](double u, double v) { return distance_to_segment(Vec2(u, v), s.from_px, s.to_px) - half; },
-        static_cast<float>(s.grey), samples);
-  }
+  for (const Streak& s : opt.streaks)
+    if (!s.behind_sources) paint_streak(work, s, samples);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -354,8 +358,8 @@ std::optional<OptionProblem> find_problem(const RenderOptions& o) {
   if ((p = range("supersampling", o.supersampling, 1, 64, false))) return p;
   for (int i = 0; i < static_cast<int>(o.streaks.size()); ++i) {
     const Streak& s = o.streaks[i];
-    if (!(s.width_px > 0 && s.width_px <= 100))
-      return OptionProblem{"width_px", i, "expected a value in (0, 100], got " + number_text(s.width_px)};
+    if (!(s.width_px > 0 && s.width_px <= 2000))
+      return OptionProblem{"width_px", i, "expected a value in (0, 2000], got " + number_text(s.width_px)};
     if ((p = range("grey", s.grey, 0, 255, false, i))) return p;
   }
   return std::nullopt;
@@ -394,15 +398,17 @@ RenderOptions RenderOptions::from_config(const ConfigNode& s) {
 
   const ConfigNode list = s.child("streaks");
   if (list.defined()) {
-    if (!list.yaml().IsSequence()) list.fail("expected a list of {from: [u, v], to: [u, v], width_px, grey}");
+    if (!list.yaml().IsSequence())
+      list.fail("expected a list of {from: [u, v], to: [u, v], width_px, grey, behind}");
     for (int i = 0; i < static_cast<int>(list.yaml().size()); ++i) {
       const ConfigNode e = detail::list_item(list, i);
-      e.check_keys({"from", "to", "width_px", "grey"});
+      e.check_keys({"from", "to", "width_px", "grey", "behind"});
       Streak st;
       st.from_px = e.require<Vec2>("from");
       st.to_px = e.require<Vec2>("to");
       st.width_px = e.get<double>("width_px", st.width_px);
       st.grey = e.get<double>("grey", st.grey);
+      st.behind_sources = e.get<bool>("behind", st.behind_sources);
       o.streaks.push_back(st);
     }
   }
@@ -452,6 +458,9 @@ std::vector<DiscTruth> PsvsRenderer::render(const std::vector<Disc>& discs, cv::
     for (const cv::Rect& r : dirty_) background_(r).copyTo(work_(r));  // undo the last frame's discs
   } else {
     full = background_.clone();
+    // Lit regions behind the TOB: part of the background, so the discs add on them and the noise covers them.
+    for (const Streak& st : opt_.streaks)
+      if (st.behind_sources) paint_streak(full, st, shape_samples(opt_));
   }
 
   std::vector<DiscTruth> truths;
@@ -507,6 +516,8 @@ cv::Mat PsvsRenderer::render_expected(const std::vector<Disc>& discs) const {
   const int w = model_.params().image_width, h = model_.params().image_height;
   const Vignetting vignetting(w, h, opt_.vignetting);
   cv::Mat work = background_.clone();
+  for (const Streak& st : opt_.streaks)
+    if (st.behind_sources) paint_streak(work, st, shape_samples(opt_));
   for (const Disc& disc : discs)
     for (const ViewCamera& cam : views_of(model_)) add_disc(disc, cam, opt_, vignetting, model_, work);
   return work;

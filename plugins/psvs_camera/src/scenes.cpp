@@ -10,7 +10,8 @@ const std::vector<SceneCondition>& all_conditions() {
   static const std::vector<SceneCondition> all{SceneCondition::Nominal,     SceneCondition::Tilt45,
                                                SceneCondition::SameRow,     SceneCondition::Border,
                                                SceneCondition::LowContrast, SceneCondition::Clutter,
-                                               SceneCondition::Defocus,     SceneCondition::Partial};
+                                               SceneCondition::Defocus,     SceneCondition::Glare,
+                                               SceneCondition::LitBackground, SceneCondition::Partial};
   return all;
 }
 
@@ -23,6 +24,8 @@ const char* to_string(SceneCondition c) {
     case SceneCondition::LowContrast: return "low_contrast";
     case SceneCondition::Clutter: return "clutter";
     case SceneCondition::Defocus: return "defocus";
+    case SceneCondition::Glare: return "glare";
+    case SceneCondition::LitBackground: return "lit_background";
     case SceneCondition::Partial: return "partial";
   }
   return "?";
@@ -85,6 +88,30 @@ bool streak_hits_discs(const PsvsModel& m, const std::vector<Disc>& discs, const
   return false;
 }
 
+// The six blob centres (right and left view of each disc) and their image radii: the disc's radius at
+// its depth in that view, 2% over (a tilted disc's image is an ellipse with that semi-major axis), px.
+struct BlobTruth {
+  Vec2 centre_px;
+  double radius_px;
+};
+
+std::vector<BlobTruth> blob_truths(const PsvsModel& m, const std::vector<Disc>& discs) {
+  std::vector<BlobTruth> blobs;
+  for (const auto& d : discs) {
+    const auto s = *m.project(d.centre_mm);
+    const double depth_r = d.centre_mm.z() - m.right_centre().z(), depth_l = d.centre_mm.z() - m.left_centre().z();
+    blobs.push_back({s.right, 1.02 * m.params().au * 0.5 * d.diameter_mm / depth_r});
+    blobs.push_back({s.left, 1.02 * m.au_left() * 0.5 * d.diameter_mm / depth_l});
+  }
+  return blobs;
+}
+
+double distance_to_segment_px(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
 }  // namespace
 
 Scene make_scene(SceneCondition condition, const PsvsModel& model, const TobLayout& layout,
@@ -139,6 +166,43 @@ Scene make_scene(SceneCondition condition, const PsvsModel& model, const TobLayo
     s.discs = tob_discs(layout, s.cTg);
     // A streak across a disc destroys that blob (an occlusion, tested separately): keep it clear.
     if (condition == SceneCondition::Clutter && streak_hits_discs(model, s.discs, s.render.streaks[0])) continue;
+    if (condition == SceneCondition::Glare || condition == SceneCondition::LitBackground) {
+      // Glare: a saturated band or a bright patch whose edge passes 1-3 px from one blob's edge (their
+      // blurred rims join at a threshold just above the background) and which covers much of that
+      // blob's threshold block; clear of the other blobs by 1 px. Lit background: a wide region behind
+      // the TOB whose edges cross no disc (each blob lies on it or off it, 2 px clear), one blob at
+      // least on it.
+      const auto blobs = blob_truths(model, s.discs);
+      const BlobTruth& bk = blobs[static_cast<std::size_t>(rng() % blobs.size())];
+      const double angle = uni(-kPi, kPi);
+      const Vec2 across(std::cos(angle), std::sin(angle)), along(-across.y(), across.x());
+      Streak st;
+      bool ok = true;
+      if (condition == SceneCondition::Glare) {
+        const bool band = rng() % 2 == 0;
+        st.width_px = band ? uni(40, 160) : uni(30, 100);
+        st.grey = band ? 255 : uni(160, 255);
+        const double length = band ? uni(150, 500) : 0;
+        const Vec2 mid = bk.centre_px + (bk.radius_px + uni(1.0, 3.0) + 0.5 * st.width_px) * across;
+        st.from_px = mid - 0.5 * length * along, st.to_px = mid + 0.5 * length * along;
+        for (const BlobTruth& b : blobs)
+          ok = ok && distance_to_segment_px(b.centre_px, st.from_px, st.to_px) >= 0.5 * st.width_px + b.radius_px + 0.99;
+      } else {
+        st.behind_sources = true;
+        st.width_px = uni(60, 200);
+        st.grey = uni(90, 170);
+        const double length = uni(300, 1200);
+        const Vec2 mid = bk.centre_px + uni(-0.35, 0.35) * st.width_px * across;
+        st.from_px = mid - 0.5 * length * along, st.to_px = mid + 0.5 * length * along;
+        for (const BlobTruth& b : blobs) {
+          const double d = distance_to_segment_px(b.centre_px, st.from_px, st.to_px);
+          ok = ok && (d <= 0.5 * st.width_px - b.radius_px - 2 || d >= 0.5 * st.width_px + b.radius_px + 2);
+        }
+        ok = ok && distance_to_segment_px(bk.centre_px, st.from_px, st.to_px) <= 0.5 * st.width_px - bk.radius_px - 2;
+      }
+      if (!ok) continue;
+      s.render.streaks = {st};
+    }
     // Discs at least 12 px from the border (border condition: between 5 and 12 px).
     if (condition == SceneCondition::Border) {
       if (!all_inside(model, s.discs, 5.0)) continue;

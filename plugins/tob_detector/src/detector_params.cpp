@@ -19,7 +19,8 @@ DetectorParams DetectorParams::from_config(const Config& config) {
     if (m == "fixed") p.threshold_mode = ThresholdMode::Fixed;
     else if (m == "otsu") p.threshold_mode = ThresholdMode::Otsu;
     else if (m == "adaptive") p.threshold_mode = ThresholdMode::Adaptive;
-    else s.child("threshold_mode").fail("expected fixed, otsu or adaptive, got \"" + m + "\"");
+    else if (m == "block_median") p.threshold_mode = ThresholdMode::BlockMedian;
+    else s.child("threshold_mode").fail("expected fixed, otsu, adaptive or block_median, got \"" + m + "\"");
   }
   p.adaptive_offset = s.get<int>("adaptive_offset", p.adaptive_offset);
   if (p.adaptive_offset < 0 || p.adaptive_offset > 200)

@@ -121,26 +121,6 @@ class Moments {
 };
 }  // namespace
 
-MedianMad median_and_mad(const std::uint8_t* samples, std::size_t n) {
-  std::uint32_t count[256] = {};
-  for (std::size_t i = 0; i < n; ++i) ++count[samples[i]];
-  // The element at index n / 2 of the sorted samples: the first value with more than n / 2 at or below it.
-  const std::size_t rank = n / 2 + 1;
-  MedianMad r;
-  std::size_t below = 0;
-  for (int v = 0; v < 256; ++v)
-    if ((below += count[v]) >= rank) { r.median = v; break; }
-  // The same rank of |s - median|: widen a band about the median until it holds that many samples.
-  std::size_t within = count[r.median];
-  for (int d = 0; within < rank; ) {
-    ++d;
-    if (r.median - d >= 0) within += count[r.median - d];
-    if (r.median + d < 256) within += count[r.median + d];
-    r.mad = d;
-  }
-  return r;
-}
-
 int automatic_cross_px(double au_px, double source_diameter_mm, double max_range_mm, double b_mm,
                        double max_tilt_deg) {
   // Smallest expected blob: the far end of the range, foreshortened by the largest tilt.
@@ -157,96 +137,11 @@ Segmenter::Segmenter(const DetectorParams& params, int cross_px, cv::Mat mask)
   runs_.reserve(static_cast<std::size_t>(w) * 4);
 }
 
-inline int Segmenter::thr_at(int x, int y) const {
-  return block_thr_[static_cast<std::size_t>((y >> block_shift_) * blocks_x_ + (x >> block_shift_))];
-}
-
 inline bool Segmenter::fg(const cv::Mat& im, int x, int y) const {
   int v = im.ptr<std::uint8_t>(y)[x];
   if (p_.invert) v = 255 - v;
   if (v <= thr_at(x, y)) return false;
   return mask_.empty() || mask_.ptr<std::uint8_t>(y)[x] != 0;
-}
-
-void Segmenter::prepare_thresholds(const cv::Mat& im, const std::vector<cv::Rect>& windows, int reach) {
-  const int flip = p_.invert ? 255 : 0;
-  prepared_.assign(windows.size(), cv::Rect(0, 0, im.cols, im.rows));  // one threshold for the frame
-  if (p_.threshold_mode == ThresholdMode::Fixed) {
-    block_shift_ = 20, block_ = 1 << block_shift_;
-    blocks_x_ = 1;
-    block_thr_.assign(1, static_cast<std::uint8_t>(std::clamp(p_.threshold, 0, 254)));
-  } else if (p_.threshold_mode == ThresholdMode::Otsu) {
-    // Otsu on a sparse sample (every 4th pixel of every 4th row): the histogram shape is what matters.
-    double hist[256] = {0};
-    double n = 0;
-    for (int y = 0; y < im.rows; y += 4) {
-      const std::uint8_t* row = im.ptr<std::uint8_t>(y);
-      for (int x = 0; x < im.cols; x += 4) hist[row[x] ^ flip] += 1, n += 1;
-    }
-    double sum = 0;
-    for (int i = 0; i < 256; ++i) sum += i * hist[i];
-    double w0 = 0, sum0 = 0, best = -1;
-    int t = 128;
-    for (int i = 0; i < 255; ++i) {
-      w0 += hist[i];
-      sum0 += i * hist[i];
-      if (w0 == 0 || w0 == n) continue;
-      const double m0 = sum0 / w0, m1 = (sum - sum0) / (n - w0);
-      const double between = w0 * (n - w0) * (m0 - m1) * (m0 - m1);
-      if (between > best) best = between, t = i;
-    }
-    block_shift_ = 20, block_ = 1 << block_shift_;
-    blocks_x_ = 1;
-    block_thr_.assign(1, static_cast<std::uint8_t>(std::clamp(t, 0, 254)));
-  } else {
-    // Local background per block: median of a sparse sample; the blobs cover a small part of a block.
-    // Power-of-two blocks: the per-pixel lookup is then two shifts (a division costs ~25 cycles).
-    block_shift_ = 3;
-    while ((2 << block_shift_) <= p_.adaptive_block_px) ++block_shift_;
-    block_ = 1 << block_shift_;
-    blocks_x_ = (im.cols + block_ - 1) / block_;
-    const int blocks_y = (im.rows + block_ - 1) / block_;
-    // Only the blocks a search can reach: the windows grown by `reach`. The others stay at 255 (never
-    // foreground); a blob that would need one is refused by grow() (prepared_, below), not cut short.
-    std::vector<int> med(static_cast<std::size_t>(blocks_x_) * blocks_y, -1);
-    std::vector<std::uint8_t> needed(med.size(), 0);
-    prepared_.clear();
-    for (const cv::Rect& w : windows) {
-      const int bx0 = std::max(0, (w.x - reach) >> block_shift_), bx1 = std::min(blocks_x_ - 1, (w.x + w.width + reach) >> block_shift_);
-      const int by0 = std::max(0, (w.y - reach) >> block_shift_), by1 = std::min(blocks_y - 1, (w.y + w.height + reach) >> block_shift_);
-      for (int by = by0; by <= by1; ++by)
-        for (int bx = bx0; bx <= bx1; ++bx) needed[static_cast<std::size_t>(by) * blocks_x_ + bx] = 1;
-      prepared_.emplace_back(bx0 << block_shift_, by0 << block_shift_, (bx1 - bx0 + 1) << block_shift_,
-                             (by1 - by0 + 1) << block_shift_);
-    }
-    std::vector<int> mads;
-    std::vector<std::uint8_t> sample;
-    for (int by = 0; by < blocks_y; ++by)
-      for (int bx = 0; bx < blocks_x_; ++bx) {
-        if (!needed[static_cast<std::size_t>(by) * blocks_x_ + bx]) continue;
-        sample.clear();
-        const int y1 = std::min(im.rows, (by + 1) * block_), x1 = std::min(im.cols, (bx + 1) * block_);
-        for (int y = by * block_ + 1; y < y1; y += 4) {
-          const std::uint8_t* row = im.ptr<std::uint8_t>(y);
-          for (int x = bx * block_ + 1; x < x1; x += 4) sample.push_back(row[x] ^ flip);
-        }
-        if (sample.empty()) sample.push_back(im.ptr<std::uint8_t>(by * block_)[bx * block_] ^ flip);
-        const MedianMad mm = median_and_mad(sample.data(), sample.size());
-        med[static_cast<std::size_t>(by) * blocks_x_ + bx] = mm.median;
-        mads.push_back(mm.mad);
-      }
-    int offset = p_.adaptive_offset;
-    if (offset <= 0 && !mads.empty()) {
-      // Typical noise from the median absolute deviation of all blocks; 1.4826 * MAD = sigma.
-      auto mid = mads.begin() + mads.size() / 2;
-      std::nth_element(mads.begin(), mid, mads.end());
-      offset = std::max(10, static_cast<int>(std::lround(6 * 1.4826 * std::max(1, *mid))));
-    }
-    block_thr_.resize(med.size());
-    for (std::size_t i = 0; i < med.size(); ++i)
-      block_thr_[i] = med[i] < 0 ? 255 : static_cast<std::uint8_t>(std::clamp(med[i] + offset, 0, 254));
-  }
-  last_threshold_ = block_thr_[block_thr_.size() / 2];
 }
 
 void Segmenter::segment(const cv::Mat& image, std::vector<Blob>& blobs, SegmentationStats* st) {
@@ -257,7 +152,7 @@ void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect
                                 std::vector<Blob>& blobs, SegmentationStats* st, const std::vector<Vec2>* hints) {
   blobs.clear();
   taken_.clear();
-  taken_runs_.clear();
+  split_taken_.clear();
   if (st) *st = SegmentationStats{};
   if (image.empty() || image.type() != CV_8UC1) return;
   // Tracking windows (with hints) hold their blob with a margin: thresholds are needed only as far as
@@ -270,22 +165,19 @@ void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect
     limit_ = i < prepared_.size() ? prepared_[i] : frame;
     if (hints && i < hints->size()) {
       const cv::Point at(static_cast<int>(std::lround((*hints)[i].x())), static_cast<int>(std::lround((*hints)[i].y())));
-      Blob b;
-      if (!is_taken(at.x, at.y) && w.contains(at) && fg(image, at.x, at.y) && grow(image, at.x, at.y, b, st)) {
-        measure(image, b);
-        blobs.push_back(b);
+      if (!is_taken(at.x, at.y) && w.contains(at) && fg(image, at.x, at.y) && find_at(image, at.x, at.y, blobs, st) > 0)
         continue;
-      }
     }
     scan_rect(image, w, blobs, st);
   }
 }
 
-bool Segmenter::is_taken(int x, int y) const {
-  for (const Taken& t : taken_) {
+bool Segmenter::TakenSet::holds(int x, int y, std::size_t first) const {
+  for (std::size_t i = first; i < regions.size(); ++i) {
+    const Taken& t = regions[i];
     if (!t.box.contains(cv::Point(x, y))) continue;
     for (std::size_t r = t.first_run; r < t.end_run; ++r)
-      if (taken_runs_[r].y == y && taken_runs_[r].a <= x && x <= taken_runs_[r].b) return true;
+      if (runs[r].y == y && runs[r].a <= x && x <= runs[r].b) return true;
   }
   return false;
 }
@@ -330,11 +222,7 @@ void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob
           if (px >= seg_end) break;
           if (mrow && !mrow[px]) continue;
           if (is_taken(px, y)) continue;
-          Blob b;
-          if (grow(im, px, y, b, st)) {
-            measure(im, b);
-            blobs.push_back(b);
-          }
+          find_at(im, px, y, blobs, st);
         }
       }
       x = seg_end;
@@ -342,7 +230,7 @@ void Segmenter::scan_rect(const cv::Mat& im, const cv::Rect& r, std::vector<Blob
   }
 }
 
-bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, SegmentationStats* st) {
+Segmenter::Grown Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, SegmentationStats* st, int level) {
   if (st) ++st->candidates;
   // Row-run flood fill (8-connected) inside a window of 2M+1 px around the hit: each pixel is tested
   // about once, and no per-pixel division is needed to walk the window.
@@ -360,12 +248,16 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
     std::uint8_t* seen;
     const std::uint8_t* thr;
   };
+  // One grey level: a one-entry table that every x maps to (x >> 30 is 0 for any image column).
+  const std::uint8_t one_level = static_cast<std::uint8_t>(std::clamp(level, 0, 255));
+  const int shift = level < 0 ? block_shift_ : 30;
   auto row_view = [&](int y) {
     return RowView{im.ptr<std::uint8_t>(y), mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y), &vis(wx, y) - wx,
-                   block_thr_.data() + static_cast<std::size_t>((y >> block_shift_) * blocks_x_)};
+                   level < 0 ? block_thr_.data() + static_cast<std::size_t>((y >> block_shift_) * blocks_x_)
+                             : &one_level};
   };
   auto is_fg = [&](const RowView& r, int x) {
-    return (r.grey[x] ^ flip) > r.thr[x >> block_shift_] && (!r.mask || r.mask[x]);
+    return (r.grey[x] ^ flip) > r.thr[x >> shift] && (!r.mask || r.mask[x]);
   };
   // Extends a run from a foreground pixel, marks it, and records it; returns its last pixel.
   auto add_run = [&](const RowView& r, int x, int y) {
@@ -399,8 +291,9 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   const bool hits_image = minx == 0 || miny == 0 || maxx == im.cols - 1 || maxy == im.rows - 1;
   blob.bbox_x = minx, blob.bbox_y = miny, blob.bbox_w = maxx - minx + 1, blob.bbox_h = maxy - miny + 1;
   blob.area_px = n;
-  taken_.push_back({cv::Rect(minx, miny, blob.bbox_w, blob.bbox_h), taken_runs_.size(), taken_runs_.size() + runs_.size()});
-  taken_runs_.insert(taken_runs_.end(), runs_.begin(), runs_.end());
+  TakenSet& taken = level < 0 ? taken_ : split_taken_;
+  taken.regions.push_back({cv::Rect(minx, miny, blob.bbox_w, blob.bbox_h), taken.runs.size(), taken.runs.size() + runs_.size()});
+  taken.runs.insert(taken.runs.end(), runs_.begin(), runs_.end());
 
   // Cross seed: the centre pixel and both arms, all foreground of this blob.
   const int h = cross_ / 2;
@@ -417,21 +310,22 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   }
   for (const Run& r : runs_) std::fill(&vis(r.a, r.y), &vis(r.a, r.y) + (r.b - r.a + 1), std::uint8_t{0});
 
-  auto reject = [&](int SegmentationStats::*counter) {
+  auto reject = [&](int SegmentationStats::*counter, Grown why) {
     if (st) ++(st->*counter);
-    return false;
+    return why;
   };
-  if (hits_window) return reject(&SegmentationStats::rejected_large);
-  // The blob and its background ring must lie where thresholds were prepared (adaptive mode), or the
+  if (hits_window) return reject(&SegmentationStats::rejected_large, Grown::Large);
+  // The blob and its background ring must lie where thresholds were prepared (adaptive modes), or the
   // fill may have stopped at an unprepared block and the ring read none: refuse rather than measure.
+  // (A fill at one grey level reads no block threshold.)
   const int ring = p_.centroid_margin_px + 4;
   const cv::Rect needs = cv::Rect(cv::Point(minx - ring, miny - ring), cv::Point(maxx + ring + 1, maxy + ring + 1)) &
                          cv::Rect(0, 0, im.cols, im.rows);
-  if ((needs & limit_) != needs) return reject(&SegmentationStats::rejected_large);
-  if (blob.area_px < p_.min_area_px) return reject(&SegmentationStats::rejected_small);
-  if (!seed) return reject(&SegmentationStats::rejected_no_seed);
+  if (level < 0 && (needs & limit_) != needs) return reject(&SegmentationStats::rejected_large, Grown::Unprepared);
+  if (blob.area_px < p_.min_area_px) return reject(&SegmentationStats::rejected_small, Grown::Small);
+  if (!seed) return reject(&SegmentationStats::rejected_no_seed, Grown::NoSeed);
   // A blob cut by the image border has a biased centre: better no measurement than a wrong one.
-  if (hits_image) return reject(&SegmentationStats::rejected_border);
+  if (hits_image) return reject(&SegmentationStats::rejected_border, Grown::Border);
   const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
   const double cxy = sxy / n - (sx / n) * (sy / n);
   const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
@@ -439,7 +333,7 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
   const double l1 = tr / 2 + disc, l2 = std::max(tr / 2 - disc, 1e-6);
   const double fill = n / (double(blob.bbox_w) * blob.bbox_h);
   if (std::sqrt(l1 / l2) > p_.max_elongation || fill < p_.min_fill)
-    return reject(&SegmentationStats::rejected_shape);
+    return reject(&SegmentationStats::rejected_shape, Grown::Shape);
   blob.centre_px = Vec2(sx / n, sy / n);
   // Support of the grey-weighted centre: the blob dilated by the margin. Bright pixels beyond it (a hot
   // pixel, a speck next to the disc) must not pull the centre.
@@ -452,10 +346,10 @@ bool Segmenter::grow(const cv::Mat& im, int x0, int y0, Blob& blob, Segmentation
     for (int dy = -m; dy <= m; ++dy)
       std::fill_n(support_.begin() + (r.y + dy - sup_y_) * sup_w_ + (r.a - m - sup_x_), r.b - r.a + 1 + 2 * m,
                   std::uint8_t{1});
-  return true;
+  return Grown::Ok;
 }
 
-void Segmenter::measure(const cv::Mat& im, Blob& b) const {
+void Segmenter::measure(const cv::Mat& im, Blob& b, int level) const {
   // Background: a plane fitted to a ring just outside the blob, so that uneven light and vignetting
   // do not pull the centre. Centre: grey-weighted mean of (grey - plane) over a disc around the blob,
   // re-centred (at most twice) so that the window is symmetric about the answer.
@@ -470,6 +364,7 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
   // Moments (16 at a time).
   const int ix = static_cast<int>(std::lround(c0.x())), iy = static_cast<int>(std::lround(c0.y()));
   Moments ring;
+  const std::uint8_t one_level = static_cast<std::uint8_t>(std::clamp(level, 0, 255));  // as in grow()
   const double r_in2 = (rho + 0.5) * (rho + 0.5), r_out2 = (rho + 3) * (rho + 3);
   const int rows = y1 - y0 + 1;
   if (half_out_.size() < static_cast<std::size_t>(rows)) half_out_.resize(rows), half_in_.resize(rows);
@@ -487,9 +382,10 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
       ia = iceil(c0.x() - wi), ib = ifloor(c0.x() + wi);
     }
     const std::uint8_t* row = im.ptr<std::uint8_t>(y);
-    const std::uint8_t* trow = block_thr_.data() + static_cast<std::size_t>((y >> block_shift_) * blocks_x_);
+    const std::uint8_t* trow =
+        level < 0 ? block_thr_.data() + static_cast<std::size_t>((y >> block_shift_) * blocks_x_) : &one_level;
     // The ring's pixels of this row: [xa, xb] without the inner disc [ia, ib].
-    ring.add_row(row, im.cols, xa, xb, ia, ib, ix, y - iy, flip, trow, block_shift_, nullptr);
+    ring.add_row(row, im.cols, xa, xb, ia, ib, ix, y - iy, flip, trow, level < 0 ? block_shift_ : 30, nullptr);
   }
   ring.reduce();
   const long n = ring.n, sx = ring.x, sy = ring.y, sxx = ring.xx, sxy = ring.xy, syy = ring.yy;
@@ -509,7 +405,7 @@ void Segmenter::measure(const cv::Mat& im, Blob& b) const {
     const double q2 = (c02 * r0 + c12 * r1 + c22 * r2) / det;
     plane << q0 + q1 * (c0.x() - ix) + q2 * (c0.y() - iy), q1, q2;
   } else {
-    plane(0) = thr_at(int(c0.x()), int(c0.y())) / 2.0;
+    plane(0) = (level < 0 ? thr_at(int(c0.x()), int(c0.y())) : level) / 2.0;
   }
 
   const int sup_h = sup_h_;

@@ -39,8 +39,7 @@ class EveryCondition : public ::testing::TestWithParam<SceneCondition> {};
 }  // namespace
 
 TEST_P(EveryCondition, FindsAllThreeSourcesWithTheRightLabels) {
-  Rig rig;
-  if (GetParam() == SceneCondition::LowContrast) rig.params.threshold_mode = ThresholdMode::Adaptive;
+  Rig rig;  // the library default: the adaptive threshold
   auto det = rig.detector();
   for (int i = 0; i < 12; ++i) {
     const Scene s = make_scene(GetParam(), rig.model, rig.layout, RenderOptions{}, kTestSeed, i);
@@ -52,12 +51,16 @@ TEST_P(EveryCondition, FindsAllThreeSourcesWithTheRightLabels) {
       // Triangulated points (before the rigid fit): typically 0.05 mm. Dim sources have 3-4x the noise;
       // a speck that touches a disc merges with it and pulls its centre by up to ~0.2 px (known
       // limitation, see docs/detector.md).
+      // Saturated discs on a lit region (clipped profiles): up to ~1.1 mm.
       const bool loose = GetParam() == SceneCondition::LowContrast || GetParam() == SceneCondition::Clutter;
-      const double bound_mm = loose ? 1.0 : 0.5;
+      const double bound_mm = GetParam() == SceneCondition::LitBackground ? 1.5 : loose ? 1.0 : 0.5;
       EXPECT_LT(point_error(d.pairs[static_cast<std::size_t>(k)], s), bound_mm) << to_string(GetParam()) << " scene " << i;
     }
-    // Specks of 1-3 px are disc-like and may be kept as blobs; they must never be paired (checked above).
-    if (GetParam() != SceneCondition::Clutter)
+    // Specks of 1-3 px and a round specular patch are disc-like and may be kept as blobs; so may 1-4
+    // pieces of a lit region's edge that its split leaves (known limitation, docs/detector.md). They
+    // must never be paired (checked above).
+    if (GetParam() != SceneCondition::Clutter && GetParam() != SceneCondition::Glare &&
+        GetParam() != SceneCondition::LitBackground)
       EXPECT_EQ(d.blobs.size(), 6u) << "spurious blobs accepted in scene " << i;
   }
 }
@@ -65,7 +68,8 @@ TEST_P(EveryCondition, FindsAllThreeSourcesWithTheRightLabels) {
 INSTANTIATE_TEST_SUITE_P(Detector, EveryCondition,
                          ::testing::Values(SceneCondition::Nominal, SceneCondition::Tilt45, SceneCondition::SameRow,
                                            SceneCondition::Border, SceneCondition::LowContrast,
-                                           SceneCondition::Clutter, SceneCondition::Defocus),
+                                           SceneCondition::Clutter, SceneCondition::Defocus,
+                                           SceneCondition::Glare, SceneCondition::LitBackground),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 TEST(Detector, PartialViewNeverInventsASource) {
@@ -136,7 +140,7 @@ TEST(Detector, MaskHidesOneView) {
 }
 
 TEST(Detector, ThresholdModesAgreeOnANominalScene) {
-  for (auto mode : {ThresholdMode::Fixed, ThresholdMode::Otsu, ThresholdMode::Adaptive}) {
+  for (auto mode : {ThresholdMode::Fixed, ThresholdMode::Otsu, ThresholdMode::Adaptive, ThresholdMode::BlockMedian}) {
     Rig rig;
     rig.params.threshold_mode = mode;
     const Scene s = make_scene(SceneCondition::Nominal, rig.model, rig.layout, RenderOptions{}, kTestSeed, 9);
@@ -148,6 +152,7 @@ TEST(Detector, ThresholdModesAgreeOnANominalScene) {
 
 TEST(Detector, FixedThresholdLosesDimSourcesThatAdaptiveFinds) {
   Rig rig;
+  rig.params.threshold_mode = ThresholdMode::Fixed;
   rig.params.threshold = 120;
   const Scene s = make_scene(SceneCondition::LowContrast, rig.model, rig.layout, RenderOptions{}, kTestSeed, 1);
   const cv::Mat img = rig.render(s);

@@ -23,10 +23,16 @@ struct Disc {
   double brightness = 1.0;   ///< multiplies RenderOptions::source_grey
 };
 
+/// A bright capsule in the image: the points within width_px / 2 of the segment from..to (from == to: a
+/// round patch), painted up to `grey` (never darker than what is below). A thin one is a streak (a
+/// cable, a reflection); a wide one at 255 a saturated band or a specular patch; behind the sources, a
+/// lit wall seen behind the TOB.
 struct Streak {
   Vec2 from_px{0, 0}, to_px{0, 0};
-  double width_px = 1.5;
+  double width_px = 1.5;               ///< (0, 2000] px
   double grey = 200;
+  bool behind_sources = false;         ///< false: over everything, unblurred (in front); true: into the
+                                       ///< background before the discs (and the noise), which add on it
 };
 
 /// The `render` config section (all keys optional).
@@ -41,7 +47,7 @@ struct RenderOptions {
   int speck_count = 0;               ///< random small bright specks (radius 0.5-1.5 px)
   double speck_grey = 150;
   int hot_pixel_count = 0;           ///< single saturated pixels
-  std::vector<Streak> streaks;
+  std::vector<Streak> streaks;       ///< streaks, glare and lit regions (see Streak)
   int supersampling = 8;             ///< samples per pixel edge on the disc boundary
   std::uint64_t seed = 1;
 
@@ -74,8 +80,9 @@ class PsvsRenderer {
   std::vector<DiscTruth> render(const std::vector<Disc>& discs, cv::Mat& image,
                                 std::uint64_t frame_seed = 0) const;
 
-  /// The expected image (CV_32FC1, full frame): background, discs, blur and vignetting, before the
-  /// noise, the defects and the 8-bit rounding. What the Cramér-Rao bound (pose_bound.hpp) differentiates.
+  /// The expected image (CV_32FC1, full frame): background (and the streaks behind the sources), discs,
+  /// blur and vignetting, before the noise, the defects and the 8-bit rounding. What the Cramér-Rao
+  /// bound (pose_bound.hpp) differentiates.
   cv::Mat render_expected(const std::vector<Disc>& discs) const;
 
   const PsvsModel& model() const { return model_; }

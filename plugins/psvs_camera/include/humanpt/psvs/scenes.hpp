@@ -18,6 +18,8 @@ enum class SceneCondition {
   LowContrast,  ///< dim sources, uneven light and strong vignetting
   Clutter,      ///< hot pixels, specks and a streak
   Defocus,      ///< Gaussian blur of 1.2-2 px
+  Glare,        ///< a saturated band or a bright specular patch 1-3 px from one disc image's edge
+  LitBackground,  ///< a lit region (grey 90-170) behind part of the TOB; the discs on it saturate
   Partial,      ///< one or two sources hidden (no pose may be reported)
 };
 const std::vector<SceneCondition>& all_conditions();

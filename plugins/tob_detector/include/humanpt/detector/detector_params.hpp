@@ -9,16 +9,24 @@ namespace humanpt {
 class Config;
 class ConfigNode;
 
-enum class ThresholdMode { Fixed, Otsu, Adaptive };
+/// How the foreground threshold is set (docs/detector.md, "Threshold").
+enum class ThresholdMode {
+  Fixed,        ///< one grey level `threshold` for the whole frame
+  Otsu,         ///< Otsu's level of a sparse histogram of the frame
+  Adaptive,     ///< per block: the darkest median of its 3x3 blocks + offset; a refused bright region
+                ///< is searched again at higher levels for the sources it swallowed (the default)
+  BlockMedian,  ///< per block: its own median + offset (the adaptive mode before issue 11; loses a
+                ///< source whose block is mostly bright; kept for comparison)
+};
 enum class Triangulation { Eq4, MaximumLikelihood };
 enum class CentreMethod { Mean, DiscFit };
 
 struct DetectorParams {
   // Segmentation (paper section 4, steps 2-4).
   int threshold = 60;                  ///< grey level T of the fixed mode
-  ThresholdMode threshold_mode = ThresholdMode::Fixed;
-  int adaptive_offset = 0;             ///< adaptive mode: T = local background + offset (0: from noise)
-  int adaptive_block_px = 32;          ///< adaptive mode: size of the background blocks (rounded down to 2^k)
+  ThresholdMode threshold_mode = ThresholdMode::Adaptive;
+  int adaptive_offset = 0;             ///< adaptive modes: T = local background + offset (0: from noise)
+  int adaptive_block_px = 32;          ///< adaptive modes: size of the background blocks (rounded down to 2^k)
   bool invert = false;                 ///< dark blobs on a bright background
   std::string mask_file;               ///< optional: pixels where the mask is 0 are ignored
   int seed_cross_px = 0;               ///< cross template size (odd, 3..9; paper: 9); 0 = from the geometry

@@ -21,6 +21,7 @@ struct SegmentationStats {
   int rejected_large = 0;      ///< reaches the window border (glare, reflections)
   int rejected_shape = 0;      ///< elongated or sparse (streaks)
   int rejected_border = 0;     ///< cut by the image border (its centre would be biased)
+  int split_regions = 0;       ///< adaptive mode: refused regions searched again at a higher level
 };
 
 /// Median and median absolute deviation about it of 8-bit samples (n > 0), by counting: exact, the
@@ -46,15 +47,33 @@ class Segmenter {
                        SegmentationStats* stats = nullptr, const std::vector<Vec2>* hints = nullptr);
 
   int cross_px() const { return cross_; }
-  /// Threshold used in the last call (for the fixed and Otsu modes; the adaptive mode's block mean).
+  /// Threshold used in the last call (for the fixed and Otsu modes; an adaptive mode's middle block).
   int last_threshold() const { return last_threshold_; }
 
  private:
+  struct Run { int y, a, b; };  // foreground pixels a..b of row y
+  enum class Grown { Ok, Large, Unprepared, Small, NoSeed, Border, Shape };
+
   void prepare_thresholds(const cv::Mat& image, const std::vector<cv::Rect>& windows, int reach);
   void scan_rect(const cv::Mat& image, const cv::Rect& r, std::vector<Blob>& blobs, SegmentationStats* st);
-  bool grow(const cv::Mat& image, int x0, int y0, Blob& blob, SegmentationStats* st);
-  void measure(const cv::Mat& image, Blob& blob) const;
-  inline int thr_at(int x, int y) const;
+  /// Grows the region at (x0, y0) and keeps it when it is a blob; in the adaptive mode a region refused
+  /// as too large or not disc-like is searched again at higher levels (split_region). Returns the
+  /// number of blobs added.
+  int find_at(const cv::Mat& image, int x0, int y0, std::vector<Blob>& blobs, SegmentationStats* st);
+  void split_region(const cv::Mat& image, const std::vector<Run>& region, int level, int depth,
+                    std::vector<Blob>& blobs, SegmentationStats* st, int& found);
+  /// Brightest grey (after inversion) of the last grown region.
+  int peak_of_region(const cv::Mat& image) const;
+  /// Number of 8-connected groups of the last grown region's pixels above `level`.
+  int cores_above(int level, const cv::Mat& image);
+  /// Fills from a foreground pixel at the block thresholds (level < 0) or at one grey level.
+  Grown grow(const cv::Mat& image, int x0, int y0, Blob& blob, SegmentationStats* st, int level = -1);
+  /// Sub-pixel centre; the background ring takes the pixels at or below the blob's level (level < 0:
+  /// the block thresholds).
+  void measure(const cv::Mat& image, Blob& blob, int level = -1) const;
+  int thr_at(int x, int y) const {
+    return block_thr_[static_cast<std::size_t>((y >> block_shift_) * blocks_x_ + (x >> block_shift_))];
+  }
   inline bool fg(const cv::Mat& image, int x, int y) const;
 
   DetectorParams p_;
@@ -64,23 +83,33 @@ class Segmenter {
   // Per-block thresholds (one block for the fixed and Otsu modes).
   int block_shift_ = 20, block_ = 1 << 20, blocks_x_ = 1;
   std::vector<std::uint8_t> block_thr_;
+  int offset_ = 10;  // adaptive modes: grey levels above the background (the split levels use it too)
   // Per window, the pixels whose thresholds were prepared (block aligned); the current window's.
   std::vector<cv::Rect> prepared_;
   cv::Rect limit_;
   // Scratch buffers of the window propagation, reused across calls (no allocation per frame).
   std::vector<std::uint8_t> visited_;
-  struct Run { int y, a, b; };  // foreground pixels a..b of row y
   std::vector<Run> runs_;
-  // Every blob grown in this call, kept or refused: its box and its runs (in taken_runs_). A pixel
-  // is taken when one of those runs holds it; its box alone is not enough (a diagonal streak's box
-  // holds discs that do not touch it).
+  std::vector<Run> cores_;    // cores_above() scratch
+  std::vector<int> parent_;
+  // Every region grown in this call, kept or refused: its box and its runs. A pixel is taken when one
+  // of those runs holds it; its box alone is not enough (a diagonal streak's box holds discs that do
+  // not touch it). Regions grown at the block thresholds (taken_: the scan skips their pixels) apart
+  // from those grown at one level by split_region (split_taken_: only a split skips them, so that a
+  // source a split left unexplored, at a window's edge, is still found from another region).
   struct Taken {
     cv::Rect box;
     std::size_t first_run, end_run;
   };
-  std::vector<Taken> taken_;
-  std::vector<Run> taken_runs_;
-  bool is_taken(int x, int y) const;
+  struct TakenSet {
+    std::vector<Taken> regions;
+    std::vector<Run> runs;
+    void clear() { regions.clear(), runs.clear(); }
+    /// Whether a run of a region, from regions[first] on, holds (x, y).
+    bool holds(int x, int y, std::size_t first = 0) const;
+  };
+  TakenSet taken_, split_taken_;
+  bool is_taken(int x, int y) const { return taken_.holds(x, y); }
   // Support mask of the last grown blob (blob dilated by the centroid margin), origin (sup_x_, sup_y_).
   std::vector<std::uint8_t> support_;
   int sup_x_ = 0, sup_y_ = 0, sup_w_ = 0, sup_h_ = 0;
