@@ -22,26 +22,9 @@ target_compile_definitions(test_run_cli PRIVATE
 add_dependencies(test_run_cli humanpt)
 gtest_discover_tests(test_run_cli PROPERTIES TIMEOUT 120)
 
-# The remote robot (ZeroMQ): schema, server guarantees, CURVE, killed peers, closed loop through it.
-add_executable(test_remote_schema test_remote_schema.cpp)
-target_link_libraries(test_remote_schema PRIVATE humanpt_remote_proto GTest::gtest_main)
-gtest_discover_tests(test_remote_schema)
-
-add_executable(test_remote_server test_remote_server.cpp test_remote_curve.cpp)
-target_link_libraries(test_remote_server PRIVATE humanpt_remote_server GTest::gtest_main)
-gtest_discover_tests(test_remote_server PROPERTIES TIMEOUT 60)
-
-add_executable(test_remote_client_helper test_remote_client_helper.cpp)
-target_link_libraries(test_remote_client_helper PRIVATE humanpt_remote_proto)
-add_executable(test_remote_process test_remote_process.cpp)
-target_link_libraries(test_remote_process PRIVATE humanpt_remote_server GTest::gtest_main)
-target_compile_definitions(test_remote_process PRIVATE
-  HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
-add_dependencies(test_remote_process humanpt test_remote_client_helper)
-gtest_discover_tests(test_remote_process PROPERTIES TIMEOUT 60)
-
+# The closed loop through the remote robot (the other remote tests: plugins/remote_robot/tests).
 add_executable(test_remote_closed_loop test_remote_closed_loop.cpp)
-target_link_libraries(test_remote_closed_loop PRIVATE humanpt_run humanpt_remote_server GTest::gtest_main yaml-cpp)
+target_link_libraries(test_remote_closed_loop PRIVATE humanpt_run humanpt_remote_test_support GTest::gtest_main yaml-cpp)
 target_compile_definitions(test_remote_closed_loop PRIVATE
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_remote_closed_loop humanpt_plugin_psvs_camera humanpt_plugin_tob_detector

@@ -179,10 +179,36 @@ EmulatorStats run_emulator(const EmulatorOptions& o) {
     }
     last_late = !answered;
     robot.command(fV);
+    RobotState after;
+    robot.read(after);
+    st.last_speed_mm_s = (after.wTf.translation() - s.wTf.translation()).norm() / period;
+    st.last_speed_deg_s = Eigen::AngleAxisd(s.wTf.linear().transpose() * after.wTf.linear()).angle() * (180 / kPi) / period;
+    st.max_speed_mm_s = std::max(st.max_speed_mm_s, st.last_speed_mm_s);
     ++cycle, st.cycles = cycle;
     if (o.time_scale > 0) std::this_thread::sleep_until(cycle_end);
   }
   return st;
+}
+
+void write_stats(const EmulatorStats& s, const std::string& file) {
+  const std::string tmp = file + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << "cycles " << s.cycles << "\nanswers " << s.answers << "\nlate_answers " << s.late_answers
+        << "\nstale_answers " << s.stale_answers << "\nbad_frames " << s.bad_frames << "\nplaces " << s.places
+        << "\nlast_speed_mm_s " << s.last_speed_mm_s << "\nlast_speed_deg_s " << s.last_speed_deg_s
+        << "\nmax_speed_mm_s " << s.max_speed_mm_s << "\n";
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError("cannot write the stats file " + file + ": " + std::strerror(errno));
+    }
+  }
+  if (std::rename(tmp.c_str(), file.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw InputError("cannot write the stats file " + file + ": rename: " + why);
+  }
 }
 
 }  // namespace humanpt::alter

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app.add_option("--answer-timeout-ms", o.answer_timeout_ms, "with --time-scale 0: wall deadline for an answer");
   app.add_option("--connect-timeout-ms", o.connect_timeout_ms, "wait this long for the host's Start frame");
   app.add_option("--max-cycles", o.max_cycles, "stop after this many cycles (0: until the host hangs up)");
+  app.add_option("--stats-file", o.stats_file, "write the counters and the last cycle's flange speed here at exit");
   auto& f = o.faults;
   app.add_option("--drop-byte-every", f.drop_byte_every, "drop one byte of every Nth report");
   app.add_option("--corrupt-byte-every", f.corrupt_byte_every, "flip one byte of every Nth report");
@@ -32,10 +33,12 @@ int main(int argc, char** argv) {
   try {
     const EmulatorStats s = run_emulator(o);
     std::fprintf(stderr, "alter_emulator: %llu cycles, %llu answers, %llu late (zero applied), %llu stale, "
-                 "%llu bad frames, %llu places\n",
+                 "%llu bad frames, %llu places; last cycle %.3g mm/s %.3g deg/s\n",
                  static_cast<unsigned long long>(s.cycles), static_cast<unsigned long long>(s.answers),
                  static_cast<unsigned long long>(s.late_answers), static_cast<unsigned long long>(s.stale_answers),
-                 static_cast<unsigned long long>(s.bad_frames), static_cast<unsigned long long>(s.places));
+                 static_cast<unsigned long long>(s.bad_frames), static_cast<unsigned long long>(s.places),
+                 s.last_speed_mm_s, s.last_speed_deg_s);
+    if (!o.stats_file.empty()) write_stats(s, o.stats_file);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "alter_emulator: %s\n", e.what());

@@ -8,8 +8,12 @@ target_include_directories(humanpt_remote_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(humanpt_remote_proto PUBLIC humanpt_core cppzmq)
 
 # The server saturates with the core's saturate() (humanpt_servo).
-add_library(humanpt_remote_server STATIC src/robot_server.cpp src/server_params.cpp)
+add_library(humanpt_remote_server STATIC src/robot_server.cpp src/server_params.cpp src/rate_limited_log.cpp)
 set_target_properties(humanpt_remote_server PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(humanpt_remote_server PUBLIC humanpt_remote_proto humanpt_servo)
 
 humanpt_add_plugin(remote_robot SOURCES src/plugin.cpp LIBS humanpt_remote_proto)
+
+if(HUMANPT_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

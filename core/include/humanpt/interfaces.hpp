@@ -76,6 +76,7 @@ enum RobotFlag : std::uint32_t {
   kNearJointLimit = 1u << 0,   ///< a joint is within its warning margin of a limit
   kNearSingularity = 1u << 1,  ///< the damped least squares is damping (small manipulability)
   kSpeedClamped = 1u << 2,     ///< the last command exceeded a limit and was scaled down
+  kStaleState = 1u << 3,       ///< the state is older than one period: the link delivered no new report
 };
 
 enum class RobotStatus { Ok, Warning, Fault };

@@ -40,6 +40,11 @@ AlterRobot::AlterRobot(const AlterParams& params) : p_(params) {
 }
 
 AlterRobot::~AlterRobot() {
+  // The arm holds before the line goes: a zero correction, and the report that shows it was applied.
+  if (started_ && !faulted_) {
+    stop();
+    if (!faulted_) pump(p_.report_timeout_ms, FrameType::Report);
+  }
   std::fprintf(stderr, "puma762_alter: %s closed after %llu reports: late answers %llu, missed reports %llu, "
                "checksum errors %llu, resyncs %llu\n", p_.device.c_str(), static_cast<unsigned long long>(reports_),
                static_cast<unsigned long long>(late_answers_), static_cast<unsigned long long>(missed_reports_),
@@ -101,6 +106,7 @@ void AlterRobot::handle(const Frame& f) {
     if (have_report_ && f.seq == latest_seq_) return;  // a repeated report: nothing new
     latest_ = r, latest_seq_ = f.seq, have_report_ = true, ++reports_, silent_cycles_ = 0;
     stamp_s_ += p_.period_s;
+    report_time_ = Clock::now(), report_read_ = false;
     if (r.status & kStatusLastLate) ++late_answers_, log_counters("late answer (controller applied zero)");
     if (want_ == FrameType::Report) got_want_ = true;
   } else if (decode_place_ack(f, ok)) {
@@ -152,19 +158,31 @@ RobotStatus AlterRobot::start() {
   if (!pump(p_.connect_timeout_ms, FrameType::Report))
     return fault("no controller report within " + std::to_string(p_.connect_timeout_ms) + " ms of Start (baud " +
                  std::to_string(p_.baud) + ")");
+  started_ = true;
   return RobotStatus::Ok;
 }
 
 RobotStatus AlterRobot::read(RobotState& state) {
+  // Reports keep coming while nobody commands (the watchdog holding the arm): take them, so that the
+  // pose is the controller's newest, not the one of the last command.
+  if (!faulted_) while (pump(0, FrameType::Report)) {}
+  bool stale = false;
   if (have_report_) {
     state.wTf = from_state(latest_.wTf);
     state.stamp_s = stamp_s_;
-    state.flags = latest_.robot_flags | (clamped_ ? kSpeedClamped : 0u);
+    state.flags = (latest_.robot_flags & ~std::uint32_t{kStaleState}) | (clamped_ ? kSpeedClamped : 0u);  // staleness is the host's call
     state.q_rad.clear();
+    // Stale: this report was returned before and no newer one came within a period of wall time. A
+    // report read for the first time is the newest the controller sent (the controller's cycle waits
+    // for the host's answer), however long the host took to ask.
+    const auto period = std::chrono::duration<double>(p_.period_s);
+    stale = report_read_ && Clock::now() - report_time_ > period;
+    if (stale) state.flags |= kStaleState;
+    report_read_ = true;
   }
   if (faulted_) return RobotStatus::Fault;
   if (latest_.status & kStatusFault) return fault("the controller reports a fault");
-  return silent_cycles_ > 0 ? RobotStatus::Warning : RobotStatus::Ok;
+  return silent_cycles_ > 0 || stale ? RobotStatus::Warning : RobotStatus::Ok;
 }
 
 RobotStatus AlterRobot::command(const FlangeTwist& fV) {
@@ -190,8 +208,14 @@ RobotStatus AlterRobot::command(const FlangeTwist& fV) {
 }
 
 void AlterRobot::stop() {
-  // The controller holds the arm when the answers stop; a zero correction makes that explicit.
-  if (!faulted_ && have_report_ && !p_.cumulative) send(FrameType::Correction, encode_correction_payload({}), latest_seq_);
+  // The controller holds the arm when the answers stop; an explicit hold makes that certain: a zero
+  // correction, or in cumulative mode the same running total (no further motion), answering the
+  // newest report so that the controller applies it this cycle.
+  if (faulted_ || !have_report_) return;
+  while (pump(0, FrameType::Report)) {}
+  if (faulted_) return;
+  clamped_ = false;
+  send(FrameType::Correction, encode_correction_payload(p_.cumulative ? total_ : Correction{}), latest_seq_);
 }
 
 bool AlterRobot::place_flange(const Pose& wTf) {

@@ -7,6 +7,7 @@
 
 #include <humanpt/interfaces.hpp>
 
+#include <chrono>
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -48,12 +49,19 @@ class AlterRobot final : public RobotInterface, public SimulatedRobot {
   /// Opens the device (or spawns the emulator). @throws ConfigError, InputError with the device/baud.
   explicit AlterRobot(const AlterParams& params);
   explicit AlterRobot(const ComponentContext& ctx);
-  ~AlterRobot() override;
 
+  /// Sends Start and waits connect_timeout_ms for the first report.
   RobotStatus start() override;
+  /// Takes the reports waiting on the line, then returns the newest ^W T_F. Sets kStaleState (and
+  /// returns Warning) when that report was already returned and no newer one came for a period of
+  /// wall time: the link delivered nothing new (line silent, or the controller not cycling).
   RobotStatus read(RobotState& state) override;
   RobotStatus command(const FlangeTwist& fV) override;
+  /// Holds the arm: answers the newest report with a zero correction (cumulative: the same total).
   void stop() override;
+  /// Stops a started arm (and waits up to report_timeout_ms for the report that shows the hold) before
+  /// the line is closed.
+  ~AlterRobot() override;
   double period_s() const override { return p_.period_s; }
   std::string last_error() const override { return last_error_; }
   /// Only with the emulator (test-only Place frame); a real controller returns nullptr.
@@ -89,7 +97,9 @@ class AlterRobot final : public RobotInterface, public SimulatedRobot {
   bool have_report_ = false, got_want_ = false, place_ok_ = false;
   std::uint64_t reports_ = 0, late_answers_ = 0, missed_reports_ = 0, logged_errors_ = 0;
   int silent_cycles_ = 0;
-  bool faulted_ = false, clamped_ = false;
+  bool faulted_ = false, clamped_ = false, started_ = false;
+  std::chrono::steady_clock::time_point report_time_{};  // when the latest report arrived
+  bool report_read_ = false;                              // read() has returned the latest report
   Correction total_;  // running sum for cumulative mode
   double stamp_s_ = 0;
   std::string last_error_;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <thread>
 #include <unistd.h>
 
@@ -192,3 +193,120 @@ TEST_P(AlterModes, MoveTheFlangeAlongItsOwnX) {
 INSTANTIATE_TEST_SUITE_P(Modes, AlterModes,
                          ::testing::Values(std::make_pair(false, false), std::make_pair(true, false),
                                            std::make_pair(false, true), std::make_pair(true, true)));
+
+namespace {
+
+struct Sample {
+  double t_s, stamp_s;
+  bool stale;
+  RobotStatus status;
+};
+
+// Only reads (no command: the server's watchdog holding the arm), every 10 ms for `seconds`.
+std::vector<Sample> read_only(AlterRobot& r, double seconds) {
+  std::vector<Sample> out;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (t > seconds) break;
+    RobotState s;
+    const RobotStatus st = r.read(s);
+    out.push_back({t, s.stamp_s, (s.flags & humanpt::kStaleState) != 0, st});
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return out;
+}
+
+std::map<std::string, double> read_stats(const std::string& file) {
+  std::map<std::string, double> m;
+  std::ifstream in(file);
+  std::string key;
+  double v;
+  while (in >> key >> v) m[key] = v;
+  return m;
+}
+
+}  // namespace
+
+TEST(AlterLink, ReadTakesTheReportsWhileNoCommandArrives) {
+  // The real 28 ms cycle; the host holds the arm and only reads, as robot-server does under its watchdog.
+  AlterRobot r(params({}, 1.0));
+  ASSERT_EQ(r.start(), RobotStatus::Ok);
+  EXPECT_EQ(drive(r, 5), 0);
+  r.stop();
+  const auto samples = read_only(r, 0.6);
+  const double advanced_s = samples.back().stamp_s - samples.front().stamp_s;
+  int stale = 0;
+  for (const auto& s : samples) stale += s.stale;
+  std::printf("read-only for 0.6 s: stamp advanced %.3f s over %zu reads, %d flagged stale\n", advanced_s,
+              samples.size(), stale);
+  EXPECT_GE(advanced_s, 0.6 * 0.6);   // the controller's clock, not frozen at the last command
+  EXPECT_LE(advanced_s, 0.6 + 0.06);
+  EXPECT_LE(stale, static_cast<int>(samples.size()) / 4);  // a report every period: fresh but for late ones
+  EXPECT_FALSE(r.faulted());
+}
+
+TEST(AlterLink, ReadsSayWhenThePoseIsStale) {
+  // The line goes silent for 0.5 s: every read in it past one period is flagged and Warning, its stamp
+  // frozen; afterwards the reads are fresh again.
+  AlterRobot r(params({"--unplug-at-cycle", "10", "--unplug-s", "0.5"}, 1.0));
+  ASSERT_EQ(r.start(), RobotStatus::Ok);
+  EXPECT_EQ(drive(r, 8), 0);
+  const auto samples = read_only(r, 1.2);
+  // The longest run of consecutive stale reads: the silence.
+  std::size_t best_begin = 0, best_end = 0;
+  for (std::size_t i = 0; i < samples.size();) {
+    std::size_t j = i;
+    while (j < samples.size() && samples[j].stale) ++j;
+    if (j - i > best_end - best_begin) best_begin = i, best_end = j;
+    i = j + 1;
+  }
+  int stale = 0, stale_ok = 0, fresh_after = 0;
+  for (const auto& s : samples) stale += s.stale, stale_ok += s.stale && s.status == RobotStatus::Ok;
+  bool frozen = best_end > best_begin;
+  for (std::size_t i = best_begin; i < best_end; ++i) frozen = frozen && samples[i].stamp_s == samples[best_begin].stamp_s;
+  for (std::size_t i = best_end; i < samples.size(); ++i) fresh_after += !samples[i].stale && samples[i].status == RobotStatus::Ok;
+  const double run_s = best_end > best_begin ? samples[best_end - 1].t_s - samples[best_begin].t_s : 0;
+  std::printf("silent line: %d of %zu reads stale, the longest run %zu reads over %.3f s, %d fresh after it\n", stale,
+              samples.size(), best_end - best_begin, run_s, fresh_after);
+  EXPECT_GE(run_s, 0.4);                 // 0.5 s less one period
+  EXPECT_LE(run_s, 0.5 + 0.05);
+  EXPECT_EQ(stale_ok, 0);                // each stale read is a Warning
+  EXPECT_TRUE(frozen);                   // and says the same stamp: nothing new arrived
+  EXPECT_GE(fresh_after, 10);
+}
+
+TEST(AlterLink, AReportIsFreshWhenFirstReadThenStaleAfterAPeriod) {
+  // --time-scale 0: the controller waits (500 ms) for the answer to its report.
+  AlterRobot r(params({}));
+  ASSERT_EQ(r.start(), RobotStatus::Ok);
+  RobotState a, b, c;
+  EXPECT_EQ(r.read(a), RobotStatus::Ok);
+  EXPECT_FALSE(a.flags & humanpt::kStaleState);
+  std::this_thread::sleep_for(std::chrono::milliseconds(80));
+  EXPECT_EQ(r.read(b), RobotStatus::Warning);
+  EXPECT_TRUE(b.flags & humanpt::kStaleState);
+  EXPECT_EQ(b.stamp_s, a.stamp_s);
+  ASSERT_EQ(drive(r, 1), 0);  // answered: the next report comes at once
+  EXPECT_EQ(r.read(c), RobotStatus::Ok);
+  EXPECT_FALSE(c.flags & humanpt::kStaleState);
+  EXPECT_NEAR(c.stamp_s - a.stamp_s, 0.028, 1e-12);
+}
+
+TEST(AlterLink, DestroyingAStartedRobotBringsTheArmToRest) {
+  const std::string stats = (fs::temp_directory_path() / ("humanpt_alter_stats_" + std::to_string(getpid()))).string();
+  {
+    AlterRobot r(params({"--stats-file", stats}));
+    ASSERT_EQ(r.start(), RobotStatus::Ok);
+    EXPECT_EQ(drive(r, 30), 0);  // 10 mm/s
+  }  // no stop() called: the destructor must hold the arm before closing the line
+  const auto m = read_stats(stats);
+  std::remove(stats.c_str());
+  ASSERT_TRUE(m.count("last_speed_mm_s")) << "no stats from the emulator in " << stats;
+  std::printf("emulated arm: peak %.3f mm/s while driven, %.6f mm/s %.6f deg/s over its last cycle\n",
+              m.at("max_speed_mm_s"), m.at("last_speed_mm_s"), m.at("last_speed_deg_s"));
+  EXPECT_GE(m.at("max_speed_mm_s"), 8.0);  // it was moving: the measure sees motion
+  EXPECT_LT(m.at("last_speed_mm_s"), 1e-3);
+  EXPECT_LT(m.at("last_speed_deg_s"), 1e-3);
+  EXPECT_GE(m.at("answers"), 31);          // 30 commands and the hold
+}

@@ -8,6 +8,7 @@
 
 #include <zmq.hpp>
 
+#include <chrono>
 #include <iostream>
 
 namespace humanpt::remote {
@@ -30,7 +31,7 @@ RemoteParams RemoteParams::from_config(const Config& config) {
   if (s.has("server_key_file")) p.server_key_file = config.resolve_path(s.require<std::string>("server_key_file"));
   if (p.secret_key_file.empty() != p.server_key_file.empty())
     s.fail("CURVE needs both remote.secret_key_file and remote.server_key_file");
-  if (!p.secret_key_file.empty()) read_key_file(p.secret_key_file), read_key_file(p.server_key_file);
+  if (!p.secret_key_file.empty()) read_secret_key_file(p.secret_key_file), read_key_file(p.server_key_file);
   return p;
 }
 
@@ -42,7 +43,7 @@ struct RemoteRobot::Zmq {
 RemoteRobot::RemoteRobot(const RemoteParams& params)
     : p_(params), zmq_(std::make_unique<Zmq>()), period_s_(params.period_s) {
   if (!p_.secret_key_file.empty()) {  // fail at start-up, not in the loop
-    const std::string secret = read_key_file(p_.secret_key_file);
+    const std::string secret = read_secret_key_file(p_.secret_key_file);
     public_from_secret(secret, p_.secret_key_file);
     read_key_file(p_.server_key_file);
   }
@@ -127,9 +128,18 @@ RobotStatus RemoteRobot::start() {
 RobotStatus RemoteRobot::read(RobotState& state) {
   Request q;
   q.type = MsgType::Read;
+  const auto t0 = std::chrono::steady_clock::now();
   const auto r = call(q, p_.timeout_ms);
-  if (!r) return RobotStatus::Fault;
-  if (r->status != RobotStatus::Fault) state = r->state;
+  const double round_trip_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r || r->status == RobotStatus::Fault) {  // nothing new: the last state received, said to be stale
+    if (last_state_) state = *last_state_;
+    state.flags |= kStaleState;
+    return RobotStatus::Fault;
+  }
+  state = r->state;
+  last_state_ = r->state;
+  // The server read the robot somewhere within the round trip: longer than a period, the state may be too old.
+  if (round_trip_s > period_s_) state.flags |= kStaleState;
   return r->status;
 }
 

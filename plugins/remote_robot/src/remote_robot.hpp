@@ -38,6 +38,9 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
 
   /// Starts the served robot and learns its period and whether it is simulated.
   RobotStatus start() override;
+  /// The served robot's state (its kStaleState passed on). Also sets kStaleState when the round trip
+  /// took longer than one period; when no state came back (timeout, bad reply, Fault), returns Fault
+  /// with the last state received (if any) flagged kStaleState.
   RobotStatus read(RobotState& state) override;
   /// The server saturates fV to its own limits before the robot sees it.
   RobotStatus command(const FlangeTwist& fV) override;
@@ -65,6 +68,7 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
   bool reconnecting_ = false;
   std::uint64_t reconnects_ = 0;
   std::string last_error_;
+  std::optional<RobotState> last_state_;  // the last state a read received
 };
 
 }  // namespace humanpt::remote

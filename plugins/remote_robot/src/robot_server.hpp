@@ -2,6 +2,9 @@
 // Serves one RobotInterface over ZeroMQ REP (schema.hpp). The server, not the client, enforces the
 // speed limits and the watchdog: every command is saturated before it reaches the robot, and when no
 // command arrives for watchdog_cycles periods the robot is stopped until a client commands again.
+// Whatever a socket delivers (multipart, empty, oversized, malformed, floods) is answered or dropped;
+// nothing but a decoded, saturated command reaches the robot, and nothing ends the serve loop but `stop`.
+#include "rate_limited_log.hpp"
 #include "schema.hpp"
 
 #include <humanpt/interfaces.hpp>
@@ -32,34 +35,58 @@ struct ServerParams {
   static ServerParams from_config(const Config& config);
 };
 
-/// True for tcp://127.x.x.x:PORT (numeric), tcp://localhost, tcp://[::1], tcp://lo, ipc:// and inproc://.
+/// True for tcp://127.x.x.x:PORT (numeric), tcp://localhost, tcp://[::1], tcp://lo and inproc:// (this
+/// process only). False for ipc:// (any local process, of any user for an abstract socket, can reach it).
 bool is_loopback(const std::string& endpoint);
+
+/// The endpoint handed to zmq bind: libzmq binds interfaces and numeric addresses but does not resolve
+/// host names, so tcp://localhost:PORT becomes tcp://127.0.0.1:PORT. Others are returned unchanged.
+std::string bind_address(const std::string& endpoint);
+
+/// One received frame (bytes owned by the caller).
+struct FrameView {
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
 
 struct ServerStats {
   std::uint64_t requests = 0, commands = 0, clamped = 0, bad_requests = 0, watchdog_stops = 0;
   std::uint64_t refused_clients = 0;
+  std::uint64_t socket_resets = 0;  ///< the REP socket was recreated after an error it could not recover from
 };
 
 class RobotServer {
  public:
   /// Binds the endpoint (and the ZAP handler when CURVE is on). The robot must outlive the server.
-  /// @throws ConfigError when the params are unsafe, InputError when the endpoint cannot be bound.
-  RobotServer(RobotInterface& robot, const ServerParams& params);
+  /// Refused requests and refused clients go to `log` (default stderr), at a bounded rate.
+  /// @throws ConfigError when the params are unsafe (non-loopback without CURVE, a secret key file
+  /// readable by others), InputError when the endpoint cannot be bound.
+  RobotServer(RobotInterface& robot, const ServerParams& params, LogSink log = {});
   ~RobotServer();
   RobotServer(const RobotServer&) = delete;
   RobotServer& operator=(const RobotServer&) = delete;
 
-  /// Serves until `stop` becomes true (checked every period). Call from one thread only.
+  /// Serves until `stop` becomes true (checked every period). Call from one thread only. Nothing a
+  /// peer sends makes it return or throw; it throws InputError only when the socket, after an error,
+  /// cannot be bound again (the robot is stopped first).
   void run(const std::atomic<bool>& stop);
-  /// One request, without the socket (what run() does for each message).
+  /// One message as the REP socket delivered it (its frames, envelope removed): the reply to send.
+  /// A message of one frame holding a valid request is handled; anything else (no frame, several
+  /// frames, bytes that do not decode) is refused with a Fault reply of type stop and seq 0, counted in
+  /// bad_requests, logged at a bounded rate, and never reaches the robot. Does not throw.
+  std::vector<std::uint8_t> answer(const std::vector<FrameView>& frames);
+  /// One decoded request, without the socket (what answer() does with a valid one).
   Reply handle(const Request& request);
+  /// Stops a moving robot after watchdog_cycles periods without a command (run() calls it each poll).
+  void watchdog();
   /// The bound endpoint, with the port chosen by the system for "tcp://127.0.0.1:*".
   std::string endpoint() const;
   ServerStats stats() const;
   bool auth_enabled() const;
 
  private:
-  void watchdog();
+  void serve_one();
+  void reset_socket(const std::string& why);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -9,10 +9,18 @@
 namespace humanpt::remote {
 
 bool is_loopback(const std::string& e) {
-  if (e.rfind("ipc://", 0) == 0 || e.rfind("inproc://", 0) == 0) return true;
+  // inproc:// reaches only threads of this process. ipc:// is not loopback in this sense: any local
+  // process can connect to it (an abstract socket has no file permissions at all), as on the network.
+  if (e.rfind("inproc://", 0) == 0) return true;
   // tcp://HOST:PORT with HOST a numeric 127.x.x.x, localhost, [::1] or the loopback interface "lo".
   static const std::regex tcp(R"(tcp://(127\.\d{1,3}\.\d{1,3}\.\d{1,3}|localhost|\[::1\]|lo):(\d+|\*))");
   return std::regex_match(e, tcp);
+}
+
+std::string bind_address(const std::string& e) {
+  static const std::string localhost = "tcp://localhost:";
+  if (e.rfind(localhost, 0) == 0) return "tcp://127.0.0.1:" + e.substr(localhost.size());
+  return e;
 }
 
 ServerParams ServerParams::from_config(const Config& config) {
@@ -47,7 +55,7 @@ ServerParams ServerParams::from_config(const Config& config) {
   if (keys && !curve_available())
     s.child("secret_key_file").fail("this libzmq has no CURVE support (zmq_has(\"curve\") is false)");
   // Read now, so that a bad key file stops the start-up with its name.
-  if (keys) read_key_file(p.secret_key_file);
+  if (keys) read_secret_key_file(p.secret_key_file);
   for (const auto& f : p.allowed_client_key_files) read_key_file(f);
   return p;
 }

@@ -4,6 +4,7 @@
 #include "test_remote_mock.hpp"
 
 #include <gtest/gtest.h>
+#include <zmq.hpp>
 
 #include <csignal>
 #include <filesystem>
@@ -159,4 +160,52 @@ TEST(RemoteProcess, ServerRefusesToBindAPublicAddressWithoutKeys) {
   const std::string err = read_file(server.log);
   EXPECT_NE(err.find("server.bind"), std::string::npos) << err;
   EXPECT_NE(err.find("not a loopback address"), std::string::npos) << err;
+}
+
+TEST(RemoteProcess, ServerProcessSurvivesMultipartEmptyAndOversizedMessages) {
+  // The message that used to end `humanpt robot-server` (exit 3, "Operation cannot be accomplished
+  // in current state"), then the other kinds; the process must still serve afterwards.
+  ServerProcess server;
+  server.start(1);
+  RemoteRobot client(test::client_params(server.endpoint, 300));
+  RobotState s;
+  ASSERT_TRUE(read_within(client, s, 10)) << client.last_error() << "\n" << read_file(server.log);
+  zmq::context_t ctx;
+  auto req = [&] {
+    zmq::socket_t q(ctx, zmq::socket_type::req);
+    q.set(zmq::sockopt::rcvtimeo, 1000);
+    q.set(zmq::sockopt::linger, 0);
+    q.connect(server.endpoint);
+    return q;
+  };
+  Request cmd;
+  cmd.type = MsgType::Command;
+  cmd.twist.v_mm_s = Vec3(50, 0, 0);
+  const auto bytes = encode(cmd);
+  zmq::message_t msg;
+  {
+    auto q = req();
+    ASSERT_TRUE(q.send(zmq::buffer(bytes), zmq::send_flags::sndmore));
+    ASSERT_TRUE(q.send(zmq::buffer(bytes), zmq::send_flags::none));
+    ASSERT_TRUE(q.recv(msg)) << read_file(server.log);
+    const auto d = decode_reply(msg.data<std::uint8_t>(), msg.size());
+    ASSERT_TRUE(d.value) << d.message;
+    EXPECT_EQ(d.value->status, RobotStatus::Fault);
+    EXPECT_NE(d.value->error.find("a message of 2 frames"), std::string::npos) << d.value->error;
+    ASSERT_TRUE(q.send(zmq::buffer(std::string())));  // empty
+    ASSERT_TRUE(q.recv(msg));
+  }
+  {
+    auto q = req();
+    ASSERT_TRUE(q.send(zmq::buffer(std::vector<std::uint8_t>(5000, 0x48))));  // oversized: dropped
+    EXPECT_FALSE(q.recv(msg));
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(server.pid, &status, WNOHANG), 0) << "the server exited: " << read_file(server.log);
+  RobotState a;  // sim_robot moves only on a command: the refused 50 mm/s one did not reach it
+  ASSERT_EQ(client.read(a), RobotStatus::Ok) << client.last_error();
+  EXPECT_EQ((a.wTf.translation() - s.wTf.translation()).norm(), 0.0);
+  ASSERT_EQ(client.start(), RobotStatus::Ok) << client.last_error();
+  ASSERT_EQ(client.command(FlangeTwist{}), RobotStatus::Ok) << client.last_error();
+  EXPECT_NE(read_file(server.log).find("refused request"), std::string::npos) << read_file(server.log);
 }

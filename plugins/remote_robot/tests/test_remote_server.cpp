@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
 using namespace humanpt;
 using namespace humanpt::remote;
@@ -149,5 +150,76 @@ TEST(RemoteServer, ConfigRefusesANonLoopbackBindWithoutKeys) {
   EXPECT_FALSE(is_loopback("tcp://*:5555"));
   EXPECT_FALSE(is_loopback("tcp://127.evil.example.com:5555"));
   EXPECT_TRUE(is_loopback("tcp://127.0.0.1:*"));
-  EXPECT_TRUE(is_loopback("ipc:///tmp/humanpt.sock"));
+  EXPECT_TRUE(is_loopback("inproc://humanpt"));  // this process only
+}
+
+TEST(RemoteServer, IpcEndpointsNeedCurveLikeNetworkOnes) {
+  // Any local process (of any user, for an abstract socket) can connect to an ipc:// endpoint.
+  EXPECT_FALSE(is_loopback("ipc:///tmp/humanpt.sock"));
+  EXPECT_FALSE(is_loopback("ipc://@humanpt"));
+  for (const std::string bind : {"ipc:///tmp/humanpt_test.sock", "ipc://@humanpt_test"}) {
+    try {
+      ServerParams::from_config(Config::from_string("server:\n  bind: " + bind + "\n", "srv.yaml"));
+      FAIL() << bind << ": expected ConfigError";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("server.bind"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("\"" + bind + "\" is not a loopback address"), std::string::npos) << e.what();
+    }
+    MockRobot robot;
+    ServerParams p;
+    p.bind = bind;
+    EXPECT_THROW(RobotServer(robot, p), ConfigError) << bind;
+  }
+}
+
+TEST(RemoteServer, LocalhostBindsAs127001AndServes) {
+  EXPECT_EQ(bind_address("tcp://localhost:5555"), "tcp://127.0.0.1:5555");
+  EXPECT_EQ(bind_address("tcp://localhost:*"), "tcp://127.0.0.1:*");
+  EXPECT_EQ(bind_address("tcp://127.0.0.2:5555"), "tcp://127.0.0.2:5555");
+  EXPECT_EQ(bind_address("tcp://lo:5555"), "tcp://lo:5555");  // an interface: libzmq binds it itself
+  const ServerParams from_yaml =
+      ServerParams::from_config(Config::from_string("server:\n  bind: tcp://localhost:5555\n", "srv.yaml"));
+  EXPECT_EQ(from_yaml.bind, "tcp://localhost:5555");
+  MockRobot robot;
+  ServerParams p = test::loopback_params();
+  p.bind = "tcp://localhost:*";
+  ServerThread st(robot, p);
+  const std::string ep = st.endpoint();
+  ASSERT_EQ(ep.rfind("tcp://127.0.0.1:", 0), 0u) << ep;
+  // The client names it localhost too (connect resolves host names).
+  RemoteRobot client(test::client_params("tcp://localhost:" + ep.substr(ep.rfind(':') + 1)));
+  ASSERT_EQ(client.start(), RobotStatus::Ok) << client.last_error();
+  FlangeTwist fV;
+  fV.v_mm_s = Vec3(3, 0, 0);
+  ASSERT_EQ(client.command(fV), RobotStatus::Ok);
+  EXPECT_EQ(robot.last().v_mm_s, fV.v_mm_s);
+}
+
+TEST(RemoteServer, Ipv6LoopbackBindsAndServes) {
+  std::ifstream if6("/proc/net/if_inet6");
+  std::string line;
+  bool lo6 = false;
+  while (std::getline(if6, line)) lo6 = lo6 || line.rfind("00000000000000000000000000000001", 0) == 0;
+  if (!lo6) GTEST_SKIP() << "SKIPPED: no IPv6 loopback address (::1) on this machine";
+  MockRobot robot;
+  ServerParams p = test::loopback_params();
+  p.bind = "tcp://[::1]:*";
+  ServerThread st(robot, p);
+  ASSERT_EQ(st.endpoint().rfind("tcp://[::1]:", 0), 0u) << st.endpoint();
+  zmq::context_t ctx;  // RemoteRobot's socket has IPv6 off; a raw REQ with it on
+  zmq::socket_t s(ctx, zmq::socket_type::req);
+  s.set(zmq::sockopt::ipv6, 1);
+  s.set(zmq::sockopt::rcvtimeo, 2000);
+  s.set(zmq::sockopt::linger, 0);
+  s.connect(st.endpoint());
+  Request q;
+  q.type = MsgType::Read;
+  q.seq = 3;
+  ASSERT_TRUE(s.send(zmq::buffer(encode(q))));
+  zmq::message_t msg;
+  ASSERT_TRUE(s.recv(msg));
+  const auto d = decode_reply(msg.data<std::uint8_t>(), msg.size());
+  ASSERT_TRUE(d.value) << d.message;
+  EXPECT_EQ(d.value->status, RobotStatus::Ok);
+  EXPECT_EQ(d.value->seq, 3u);
 }

@@ -6,7 +6,9 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace humanpt::test {
 
@@ -60,10 +62,33 @@ class MockRobot final : public RobotInterface, public SimulatedRobot {
   std::chrono::steady_clock::time_point stop_time_;
 };
 
+/// Collects log lines (thread-safe: the ZAP thread logs too).
+class LogLines {
+ public:
+  remote::LogSink sink() {
+    return [this](const std::string& line) {
+      std::lock_guard<std::mutex> l(m_);
+      lines_.push_back(line);
+    };
+  }
+  std::vector<std::string> lines() const { std::lock_guard<std::mutex> l(m_); return lines_; }
+  std::size_t count(const std::string& part) const {
+    std::lock_guard<std::mutex> l(m_);
+    std::size_t n = 0;
+    for (const auto& s : lines_) n += s.find(part) != std::string::npos;
+    return n;
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::vector<std::string> lines_;
+};
+
 /// A RobotServer serving on its own thread until destroyed.
 class ServerThread {
  public:
-  ServerThread(RobotInterface& robot, const remote::ServerParams& p) : server_(robot, p) {
+  ServerThread(RobotInterface& robot, const remote::ServerParams& p, remote::LogSink log = {})
+      : server_(robot, p, std::move(log)) {
     thread_ = std::thread([this] { server_.run(stop_); });
   }
   ~ServerThread() {

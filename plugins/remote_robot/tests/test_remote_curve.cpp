@@ -107,3 +107,76 @@ TEST_F(RemoteCurve, ConfigAcceptsANonLoopbackBindOnlyWithKeys) {
   const std::string no_clients = "server:\n  bind: tcp://0.0.0.0:5555\n  secret_key_file: " + keys_.file("server.key") + "\n";
   EXPECT_THROW(ServerParams::from_config(Config::from_string(no_clients)), ConfigError);
 }
+
+TEST_F(RemoteCurve, ASecretKeyReadableByOthersIsRefusedWithItsPathAndMode) {
+  const std::string key = keys_.file("server.key");
+  const std::string yaml = "server:\n  bind: tcp://0.0.0.0:5555\n  secret_key_file: " + key + "\n  allowed_clients: [" +
+                           keys_.file("client.pub") + "]\n";
+  for (const auto& [mode, text] : {std::pair{fs::perms(0640), "0640"}, std::pair{fs::perms(0604), "0604"},
+                                   std::pair{fs::perms(0644), "0644"}}) {
+    fs::permissions(key, mode);
+    try {
+      ServerParams::from_config(Config::from_string(yaml));
+      FAIL() << text << ": expected ConfigError";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("key file " + key + ": mode " + text), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("chmod 600"), std::string::npos) << e.what();
+    }
+    test::MockRobot robot;
+    EXPECT_THROW(RobotServer(robot, auth_params()), ConfigError) << text;
+  }
+  fs::permissions(key, fs::perms(0600));
+  EXPECT_NO_THROW(ServerParams::from_config(Config::from_string(yaml)));
+  // The client's secret key likewise; public keys may be read by anyone.
+  fs::permissions(keys_.file("client.key"), fs::perms(0644));
+  EXPECT_THROW(RemoteRobot(client("tcp://127.0.0.1:1", "client")), ConfigError);
+  const std::string client_yaml = "remote:\n  secret_key_file: " + keys_.file("client.key") +
+                                  "\n  server_key_file: " + keys_.file("server.pub") + "\n";
+  EXPECT_THROW(RemoteParams::from_config(Config::from_string(client_yaml)), ConfigError);
+  fs::permissions(keys_.file("client.key"), fs::perms(0600));
+  EXPECT_NO_THROW(RemoteParams::from_config(Config::from_string(client_yaml)));
+  EXPECT_EQ(fs::status(keys_.file("server.pub")).permissions() & fs::perms::others_read, fs::perms::others_read);
+}
+
+TEST_F(RemoteCurve, RefusedClientsAreLoggedAtABoundedRate) {
+  test::MockRobot robot;
+  test::LogLines log;
+  std::uint64_t refused = 0;
+  {
+    test::ServerThread st(robot, auth_params(), log.sink());
+    // libzmq does not retry a handshake the server refused; the client's new socket after each
+    // timeout does: one refusal per call.
+    RemoteParams quick = client(st.endpoint(), "stranger");
+    quick.timeout_ms = quick.slow_timeout_ms = 100;
+    RemoteRobot stranger(quick);
+    for (int k = 0; k < 20; ++k) EXPECT_EQ(stranger.start(), RobotStatus::Fault);
+    refused = st.server().stats().refused_clients;
+    EXPECT_EQ(log.count("robot-server: refused client"), 5u);
+  }
+  std::printf("stranger key, 20 calls: %llu refusals, %zu log lines\n", static_cast<unsigned long long>(refused),
+              log.lines().size());
+  EXPECT_GE(refused, 8u);
+  EXPECT_EQ(robot.commands(), 0);
+  // At shutdown the rest is summarised in one line.
+  EXPECT_EQ(log.count("robot-server: refused client"), 5u);
+  EXPECT_EQ(log.count(std::to_string(refused - 5) + " more refused clients"), 1u);
+}
+
+TEST_F(RemoteCurve, IpcEndpointsServeWithCurve) {
+  const std::string path_ep = "ipc://" + keys_.file("server.sock");
+  const std::string abstract_ep = "ipc://@humanpt_curve_" + std::to_string(getpid());
+  for (const std::string& ep : {path_ep, abstract_ep}) {
+    test::MockRobot robot;
+    ServerParams p = auth_params();
+    p.bind = ep;
+    test::ServerThread st(robot, p);
+    RemoteRobot stranger(client(ep, "stranger"));
+    EXPECT_EQ(stranger.start(), RobotStatus::Fault) << ep;
+    RemoteRobot c(client(ep, "client"));
+    ASSERT_EQ(c.start(), RobotStatus::Ok) << ep << ": " << c.last_error();
+    FlangeTwist fV;
+    fV.v_mm_s = Vec3(2, 0, 0);
+    ASSERT_EQ(c.command(fV), RobotStatus::Ok) << ep;
+    EXPECT_EQ(robot.commands(), 1) << ep;
+  }
+}

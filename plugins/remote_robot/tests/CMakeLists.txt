@@ -1,0 +1,23 @@
+# The remote robot (ZeroMQ): schema, server guarantees and hostile input, CURVE, killed peers.
+# test_remote_mock.hpp (MockRobot, ServerThread) is shared with tests/test_remote_closed_loop.cpp.
+add_library(humanpt_remote_test_support INTERFACE)
+target_include_directories(humanpt_remote_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(humanpt_remote_test_support INTERFACE humanpt_remote_server)
+
+add_executable(test_remote_schema test_remote_schema.cpp)
+target_link_libraries(test_remote_schema PRIVATE humanpt_remote_proto GTest::gtest_main)
+gtest_discover_tests(test_remote_schema)
+
+add_executable(test_remote_server test_remote_server.cpp test_remote_hostile.cpp test_remote_curve.cpp
+  test_remote_stale.cpp)
+target_link_libraries(test_remote_server PRIVATE humanpt_remote_test_support GTest::gtest_main)
+gtest_discover_tests(test_remote_server PROPERTIES TIMEOUT 60)
+
+add_executable(test_remote_client_helper test_remote_client_helper.cpp)
+target_link_libraries(test_remote_client_helper PRIVATE humanpt_remote_proto)
+add_executable(test_remote_process test_remote_process.cpp)
+target_link_libraries(test_remote_process PRIVATE humanpt_remote_test_support GTest::gtest_main)
+target_compile_definitions(test_remote_process PRIVATE
+  HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
+add_dependencies(test_remote_process humanpt test_remote_client_helper)
+gtest_discover_tests(test_remote_process PROPERTIES TIMEOUT 60)
