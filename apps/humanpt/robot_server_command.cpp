@@ -31,12 +31,18 @@ int serve(const std::string& config_file) {
   g_stop = false;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  server.run(g_stop);
+  try {
+    server.run(g_stop);  // throws only when its socket cannot be bound again after an error
+  } catch (...) {
+    robot->stop();
+    throw;
+  }
   robot->stop();
   const auto s = server.stats();
   std::cerr << "robot-server: stopped after " << s.requests << " requests (" << s.commands << " commands, "
             << s.clamped << " clamped, " << s.bad_requests << " refused, " << s.watchdog_stops
-            << " watchdog stops, " << s.refused_clients << " clients refused)" << std::endl;
+            << " watchdog stops, " << s.refused_clients << " clients refused, " << s.socket_resets
+            << " socket resets)" << std::endl;
   return 0;
 }
 
