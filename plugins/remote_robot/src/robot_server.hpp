@@ -30,8 +30,9 @@ struct ServerParams {
   bool require_auth = false;         ///< CURVE even on loopback (tests); forced on for other addresses
   std::string secret_key_file;       ///< the server's CURVE secret key (humanpt keygen)
   std::vector<std::string> allowed_client_key_files;  ///< public keys of the clients let in
-  /// @throws ConfigError naming the key: unknown key, bad value, a non-loopback bind without keys,
-  /// require_auth without keys, an unreadable or malformed key file.
+  /// @throws ConfigError naming the key: unknown key, bad value, a non-loopback bind (ipc:// included)
+  /// without keys, require_auth without keys, an unreadable or malformed key file, a secret key file
+  /// whose mode gives group or others access.
   static ServerParams from_config(const Config& config);
 };
 

@@ -180,3 +180,27 @@ TEST_F(RemoteCurve, IpcEndpointsServeWithCurve) {
     EXPECT_EQ(robot.commands(), 1) << ep;
   }
 }
+
+TEST_F(RemoteCurve, KeygenThatCannotWriteSaysWhereAndWhy) {
+  // A folder under a regular file cannot be created (whoever runs the test, root included).
+  std::ofstream(keys_.file("plain")) << "x\n";
+  const std::string dir = keys_.file("plain") + "/keys";
+  try {
+    write_keypair(generate_keypair(), dir, "cell");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("keygen: cannot create the folder " + dir), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Not a directory"), std::string::npos) << e.what();
+  }
+  // A key file name that is a folder: the rename over it fails, and no temporary file is left behind.
+  fs::create_directories(keys_.dir / "busy.key");
+  try {
+    write_keypair(generate_keypair(), keys_.dir.string(), "busy");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write " + keys_.file("busy.key") + ": rename: "), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(keys_.file("busy.key.tmp")));
+  EXPECT_FALSE(fs::exists(keys_.file("busy.pub")));  // the secret key failed first: nothing after it
+}
