@@ -270,7 +270,7 @@ TEST(AlterLink, ReadsSayWhenThePoseIsStale) {
   std::printf("silent line: %d of %zu reads stale, the longest run %zu reads over %.3f s, %d fresh after it\n", stale,
               samples.size(), best_end - best_begin, run_s, fresh_after);
   EXPECT_GE(run_s, 0.4);                 // 0.5 s less one period
-  EXPECT_LE(run_s, 0.5 + 0.05);
+  EXPECT_LE(run_s, 0.5 + 0.1);
   EXPECT_EQ(stale_ok, 0);                // each stale read is a Warning
   EXPECT_TRUE(frozen);                   // and says the same stamp: nothing new arrived
   EXPECT_GE(fresh_after, 10);

@@ -168,7 +168,7 @@ TEST(RemoteHostile, AFloodFromManyPeersMovesNothingAndTheClientIsStillServed) {
   LogLines log;
   ServerThread st(robot, test::loopback_params(), log.sink());
   constexpr int kPeers = 4, kEach = 2000;
-  std::atomic<bool> go{false};
+  std::atomic<bool> go{false}, done{false};
   std::vector<std::thread> flooders;
   for (int p = 0; p < kPeers; ++p)
     flooders.emplace_back([&, p] {
@@ -185,7 +185,7 @@ TEST(RemoteHostile, AFloodFromManyPeersMovesNothingAndTheClientIsStillServed) {
         d.send(zmq::buffer(std::string()), zmq::send_flags::sndmore);
         d.send(zmq::buffer(g), zmq::send_flags::none);
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // keep the connection until served
+      while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // connected until all served
     });
   go = true;
   // Meanwhile the real client runs its loop: every call answered within its timeout.
@@ -203,6 +203,10 @@ TEST(RemoteHostile, AFloodFromManyPeersMovesNothingAndTheClientIsStillServed) {
     worst_ms = std::max(worst_ms, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  const auto deadline = Clock::now() + std::chrono::seconds(20);
+  while (st.server().stats().bad_requests < kPeers * kEach && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  done = true;
   for (auto& t : flooders) t.join();
   std::printf("flood of %d garbage messages from %d peers: client %d/100 calls Ok, worst read+command %.1f ms, "
               "server refused %llu\n", kPeers * kEach, kPeers, ok, worst_ms,

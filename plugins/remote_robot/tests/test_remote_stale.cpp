@@ -13,10 +13,11 @@ using humanpt::test::ServerThread;
 
 namespace {
 
-// A MockRobot whose read() takes `read_ms` and reports `flags`.
+// A robot whose read() takes `read_ms` and reports `flags`, with a period of `period_s`.
 class SlowRobot final : public RobotInterface {
  public:
-  SlowRobot(int read_ms, std::uint32_t flags) : read_ms_(read_ms), flags_(flags) {}
+  SlowRobot(int read_ms, std::uint32_t flags, double period_s = 0.01)
+      : read_ms_(read_ms), flags_(flags), period_s_(period_s) {}
   RobotStatus start() override { return RobotStatus::Ok; }
   RobotStatus read(RobotState& s) override {
     std::this_thread::sleep_for(std::chrono::milliseconds(read_ms_));
@@ -28,30 +29,32 @@ class SlowRobot final : public RobotInterface {
   }
   RobotStatus command(const FlangeTwist&) override { return RobotStatus::Ok; }
   void stop() override {}
-  double period_s() const override { return 0.01; }
+  double period_s() const override { return period_s_; }
   std::string last_error() const override { return ""; }
 
  private:
   int read_ms_;
   std::uint32_t flags_;
+  double period_s_;
   int reads_ = 0;
 };
 
 }  // namespace
 
 TEST(RemoteStale, AFreshStateIsNotFlaggedAndTheServedRobotsFlagIsPassedOn) {
-  SlowRobot fresh(0, 0), stale(0, kStaleState | kNearSingularity);
+  // A 200 ms period: a loopback round trip (~0.1 ms) stays far below it even on a loaded machine.
+  SlowRobot fresh(0, 0, 0.2), stale(0, kStaleState | kNearSingularity, 0.2);
   {
     ServerThread st(fresh, test::loopback_params());
     RemoteRobot client(test::client_params(st.endpoint()));
-    ASSERT_EQ(client.start(), RobotStatus::Ok);  // period 10 ms from the server
+    ASSERT_EQ(client.start(), RobotStatus::Ok);  // the period comes from the server
     RobotState s;
     int flagged = 0;
     for (int k = 0; k < 20; ++k) {
       ASSERT_EQ(client.read(s), RobotStatus::Ok);
       flagged += (s.flags & kStaleState) != 0;
     }
-    EXPECT_LE(flagged, 2);  // a loopback round trip is ~0.1 ms; allow the odd descheduled one
+    EXPECT_EQ(flagged, 0);
   }
   ServerThread st(stale, test::loopback_params());
   RemoteRobot client(test::client_params(st.endpoint()));
