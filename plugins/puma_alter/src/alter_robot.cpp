@@ -170,7 +170,8 @@ RobotStatus AlterRobot::read(RobotState& state) {
   if (have_report_) {
     state.wTf = from_state(latest_.wTf);
     state.stamp_s = stamp_s_;
-    state.flags = (latest_.robot_flags & ~std::uint32_t{kStaleState}) | (clamped_ ? kSpeedClamped : 0u);  // staleness is the host's call
+    // Staleness is the host's call, never the controller's flag byte.
+    state.flags = (latest_.robot_flags & ~std::uint32_t{kStaleState}) | (clamped_ ? kSpeedClamped : 0u);
     state.q_rad.clear();
     // Stale: this report was returned before and no newer one came within a period of wall time. A
     // report read for the first time is the newest the controller sent (the controller's cycle waits
