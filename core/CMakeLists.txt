@@ -1,7 +1,9 @@
 add_library(humanpt_core SHARED
+  src/atomic_file.cpp
   src/config.cpp
   src/geometry.cpp
   src/names.cpp
+  src/numbers.cpp
   src/plugin_loader.cpp
   src/pipeline.cpp
   src/tob_layout.cpp)

@@ -1,12 +1,13 @@
 // humanpt path: recorded states -> cleaned path, lines/arcs segments, plot, VAL II and URScript.
-#include <filesystem>
 #include "commands.hpp"
+#include "number_option.hpp"
 
+#include <humanpt/atomic_file.hpp>
 #include <humanpt/path/path_io.hpp>
 #include <humanpt/path/programs.hpp>
 
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -18,12 +19,6 @@ struct PathOptions {
   path::CleanOptions clean;
   path::ProgramOptions program;
 };
-
-void write_text(const std::string& file, const std::string& text) {
-  std::ofstream out(file);
-  out << text;
-  if (!out) throw InputError(file + ": cannot write");
-}
 
 // Default segments file: <out without .csv>_segments.json.
 std::string segments_file(const PathOptions& o) {
@@ -45,24 +40,47 @@ int run_path(const PathOptions& o) {
     } catch (const std::invalid_argument& e) {
       throw InputError(o.in + ": " + e.what());
     }
+    // Every output is made first (the programs' last guard may refuse a value), then each is written
+    // atomically; "wrote" lists only the files that were written.
+    std::string val2, urscript;
+    try {
+      if (!o.val2.empty()) val2 = path::write_val2(r.path, r.segments, o.program);
+      if (!o.urscript.empty()) urscript = path::write_urscript(r.path, r.segments, o.program);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(o.in + ": " + e.what());
+    }
     // Output folders are created, as `humanpt run --out` does.
-    for (const std::string& f : {o.out, o.plot, o.val2, o.urscript})
-      if (!f.empty() && std::filesystem::path(f).has_parent_path())
-        std::filesystem::create_directories(std::filesystem::path(f).parent_path());
-    path::write_path_csv(o.out, r.path, loaded.tip);
-    path::write_segments_json(segments_file(o), r.segments);
+    for (const std::string& f : {o.out, o.plot, o.val2, o.urscript, segments_file(o)})
+      if (!f.empty() && std::filesystem::path(f).has_parent_path()) {
+        std::error_code ec;
+        std::filesystem::create_directories(std::filesystem::path(f).parent_path(), ec);
+        if (ec) throw InputError(f + ": cannot create its folder: " + ec.message());
+      }
     std::printf("%s: %zu %s states, %zu outliers removed, %zu corners -> %zu samples at <= %.3g mm, %zu segments\n",
                 o.in.c_str(), loaded.raw.p_mm.size(), loaded.tip ? "tip" : "G", r.outliers.size(),
                 r.corners_mm.size(), r.path.size(), o.clean.spacing_mm, r.segments.size());
     std::printf("%s", path::segment_table(r.segments).c_str());
-    std::printf("wrote %s, %s", o.out.c_str(), segments_file(o).c_str());
-    if (!o.plot.empty()) { path::write_path_plot(o.plot, loaded.raw, r); std::printf(", %s", o.plot.c_str()); }
-    if (!o.val2.empty()) { write_text(o.val2, path::write_val2(r.path, r.segments, o.program)); std::printf(", %s", o.val2.c_str()); }
-    if (!o.urscript.empty()) {
-      write_text(o.urscript, path::write_urscript(r.path, r.segments, o.program));
-      std::printf(", %s", o.urscript.c_str());
+    std::vector<std::string> wrote;
+    auto report_written = [&] {
+      if (wrote.empty()) return;
+      std::string line = "wrote ";
+      for (std::size_t i = 0; i < wrote.size(); ++i) line += (i ? ", " : "") + wrote[i];
+      std::printf("%s\n", line.c_str());
+    };
+    try {
+      path::write_path_csv(o.out, r.path, loaded.tip);
+      wrote.push_back(o.out);
+      path::write_segments_json(segments_file(o), r.segments);
+      wrote.push_back(segments_file(o));
+      if (!o.plot.empty()) { path::write_path_plot(o.plot, loaded.raw, r); wrote.push_back(o.plot); }
+      if (!o.val2.empty()) { write_file_atomic(o.val2, val2); wrote.push_back(o.val2); }
+      if (!o.urscript.empty()) { write_file_atomic(o.urscript, urscript); wrote.push_back(o.urscript); }
+    } catch (const InputError&) {
+      report_written();  // what was complete before the failure is there and says so
+      std::fflush(stdout);
+      throw;
     }
-    std::printf("\n");
+    report_written();
     return 0;
   } catch (const InputError& e) {
     std::cerr << "humanpt path: " << e.what() << "\n";
@@ -80,16 +98,22 @@ void add_path_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--segments", o->segments, "segments JSON (default: <out>_segments.json)");
   cmd->add_option("--source", o->source, "auto (tip if recorded, else G), tip or g")
       ->check(CLI::IsMember({"auto", "tip", "g"}));
-  cmd->add_option("--spacing-mm", o->clean.spacing_mm, "resampling step along the arc length")->check(CLI::PositiveNumber);
-  cmd->add_option("--tolerance-mm", o->clean.tolerance_mm, "max fit error of a line or arc")->check(CLI::PositiveNumber);
-  cmd->add_option("--outlier-mm", o->clean.outlier_mm, "outlier threshold against the local fits")->check(CLI::PositiveNumber);
-  cmd->add_option("--corner-deg", o->clean.corner_angle_deg, "turning angle that makes a corner");
-  cmd->add_option("--smooth-mm", o->clean.smooth_half_width_mm, "half-width of the smoothing window");
+  cmd->add_option("--spacing-mm", o->clean.spacing_mm, "resampling step along the arc length")
+      ->check(NumberIn(path::CleanLimits::spacing_mm()));
+  cmd->add_option("--tolerance-mm", o->clean.tolerance_mm, "max fit error of a line or arc")
+      ->check(NumberIn(path::CleanLimits::tolerance_mm()));
+  cmd->add_option("--outlier-mm", o->clean.outlier_mm, "outlier threshold against the local fits")
+      ->check(NumberIn(path::CleanLimits::outlier_mm()));
+  cmd->add_option("--corner-deg", o->clean.corner_angle_deg, "turning angle that makes a corner")
+      ->check(NumberIn(path::CleanLimits::corner_angle_deg()));
+  cmd->add_option("--smooth-mm", o->clean.smooth_half_width_mm, "half-width of the smoothing window")
+      ->check(NumberIn(path::CleanLimits::smooth_half_width_mm()));
   cmd->add_option("--plot", o->plot, "PNG of raw vs cleaned path with breakpoints");
   cmd->add_option("--val2", o->val2, "VAL II program (.PG text)");
   cmd->add_option("--urscript", o->urscript, "URScript program");
   cmd->add_option("--program-name", o->program.name, "name of the exported program");
-  cmd->add_option("--speed-mm-s", o->program.speed_mm_s, "speed in the exported programs")->check(CLI::PositiveNumber);
+  cmd->add_option("--speed-mm-s", o->program.speed_mm_s, "speed in the exported programs")
+      ->check(NumberIn(path::ProgramLimits::speed_mm_s()));
   cmd->callback([o, &exit_code] { exit_code = run_path(*o); });
 }
 

@@ -98,6 +98,22 @@ double ConfigNode::as<double>() const {
   return v;
 }
 
+double ConfigNode::as_number(const NumberRange& range) const {
+  const double v = as<double>();
+  const std::string problem = number_problem(v, range);
+  if (!problem.empty()) fail(problem);
+  return v;
+}
+
+double ConfigNode::get_number(const std::string& key, double fallback, const NumberRange& range) const {
+  const ConfigNode c = child(key);
+  return c.defined() ? c.as_number(range) : fallback;
+}
+
+double ConfigNode::require_number(const std::string& key, const NumberRange& range) const {
+  return require_child(key, range.describe()).as_number(range);
+}
+
 template <>
 std::string ConfigNode::as<std::string>() const {
   if (!node_.IsScalar()) fail("expected a string, got " + describe(node_));

@@ -1,8 +1,8 @@
 #include <humanpt/calibration/path_file.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/numbers.hpp>
 
 #include <array>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -62,17 +62,16 @@ std::vector<PathSample> read_path_csv(const std::string& path) {
     bool all_empty = true;
     for (int c : col) all_empty = all_empty && f[static_cast<std::size_t>(c)].empty();
     if (all_empty) continue;  // TOB lost in this sample: nothing to follow
-    auto num = [&](int c) {
-      const std::string& s = f[static_cast<std::size_t>(c)];
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || end != s.c_str() + s.size())
-        throw InputError(where + "column '" + header[static_cast<std::size_t>(c)] + "': not a number: '" + s + "'");
-      return v;
+    // Every value finite and in range here, at its line: not left to the reachability check of replay.
+    auto num = [&](int c, const NumberRange& range) {
+      return parse_number(f[static_cast<std::size_t>(c)], range,
+                          where + "column '" + header[static_cast<std::size_t>(c)] + "'");
     };
+    const NumberRange pos = NumberRange::closed(-kMaxCoordinate_mm, kMaxCoordinate_mm);
+    const NumberRange ang = NumberRange::closed(-kMaxAngle_deg, kMaxAngle_deg);
     PathSample p;
-    p.key = num(key);
-    p.X_WP = {num(col[0]), num(col[1]), num(col[2]), num(col[3]), num(col[4]), num(col[5])};
+    p.key = num(key, NumberRange::finite());
+    p.X_WP = {num(col[0], pos), num(col[1], pos), num(col[2], pos), num(col[3], ang), num(col[4], ang), num(col[5], ang)};
     out.push_back(p);
   }
   if (out.size() < 2) throw InputError(path + ": a path needs at least 2 samples, got " + std::to_string(out.size()));

@@ -1,4 +1,5 @@
 #include <humanpt/calibration/tip_calibration.hpp>
+#include <humanpt/atomic_file.hpp>
 #include <humanpt/errors.hpp>
 
 #include <Eigen/SVD>
@@ -109,8 +110,9 @@ TipResult tip_pivot(const std::vector<Pose>& wTg, const PivotLimits& limits) {
 }
 
 void write_tip_yaml(const std::string& path, const TipResult& r) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write the tip calibration");
+  // A tip that is not finite would go into a run config and from there into every recorded path.
+  if (!r.gTp_mm.allFinite() || !r.wPivot_mm.allFinite())
+    throw InputError(path + ": the tip calibration is not finite; not written");
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "# ^G t_P of the TOB driver tip; copy the tip line into the tob section of a run config\n"
@@ -119,10 +121,10 @@ void write_tip_yaml(const std::string& path, const TipResult& r) {
                 r.gTp_mm.x(), r.gTp_mm.y(), r.gTp_mm.z(), to_string(r.method).c_str(), r.residual_rms_mm,
                 r.n_poses, r.rotation_spread_deg, r.condition_number, r.wPivot_mm.x(), r.wPivot_mm.y(),
                 r.wPivot_mm.z());
-  out << buf << "warnings: [";
-  for (std::size_t i = 0; i < r.warnings.size(); ++i) out << (i ? ", " : "") << '"' << r.warnings[i] << '"';
-  out << "]\n";
-  if (!out) throw InputError(path + ": write failed");
+  std::string text = std::string(buf) + "warnings: [";
+  for (std::size_t i = 0; i < r.warnings.size(); ++i) text += (i ? ", " : "") + ('"' + r.warnings[i] + '"');
+  text += "]\n";
+  write_file_atomic(path, text);
 }
 
 }  // namespace humanpt::calibration

@@ -51,7 +51,23 @@ TEST(PathFile, MissingColumnIsNamed) {
 TEST(PathFile, NonNumericValueNamesTheLine) {
   const std::string e = error_of(write("nan.csv", "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n"
                                                   "0,1,2,3,4,5,6\n1,1,abc,3,4,5,6\n"));
-  EXPECT_NE(e.find("nan.csv:3: column 'y_mm': not a number: 'abc'"), std::string::npos) << e;
+  EXPECT_NE(e.find("nan.csv:3: column 'y_mm': expected a number in [-1000000, 1000000], got 'abc'"),
+            std::string::npos) << e;
+}
+
+// NaN/inf in a path are bad input at their line (replay used to refuse them only as "not reachable").
+TEST(PathFile, NonFiniteOrHugeValueIsRefusedAtItsLine) {
+  const std::string head = "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,2,3,4,5,6\n";
+  const struct { const char* row; const char* message; } cases[] = {
+      {"1,1,nan,3,4,5,6", "bad.csv:3: column 'y_mm': expected a number in [-1000000, 1000000], got 'nan'"},
+      {"1,1,2,inf,4,5,6", "bad.csv:3: column 'z_mm': expected a number in [-1000000, 1000000], got 'inf'"},
+      {"1,1,2,3,4,1e308,6", "bad.csv:3: column 'pitch_deg': expected a number in [-10000, 10000], got '1e308'"},
+      {"nan,1,2,3,4,5,6", "bad.csv:3: column 's_mm': expected a finite number, got 'nan'"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of(write("bad.csv", head + c.row + "\n"));
+    EXPECT_NE(e.find(c.message), std::string::npos) << c.row << ": " << e;
+  }
 }
 
 TEST(PathFile, WrongFieldCountNamesTheLine) {

@@ -200,5 +200,5 @@ TEST(Replay, BadPathFileNamesTheLine) {
   std::ofstream(out + "/path.csv") << "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,2,3,4,5,6\n1,x,2,3,4,5,6\n";
   const Result r = run("replay --quiet --config " + kSrc + "/configs/sim_replay.yaml " + out + "/path.csv");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("path.csv:3: column 'x_mm': not a number: 'x'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("path.csv:3: column 'x_mm': expected a number in [-1000000, 1000000], got 'x'"), std::string::npos) << r.out;
 }

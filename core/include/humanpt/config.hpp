@@ -3,6 +3,7 @@
 // the keys it accepts so that a misspelt key is an error, not a silently ignored default.
 #include <humanpt/errors.hpp>
 #include <humanpt/geometry.hpp>
+#include <humanpt/numbers.hpp>
 
 #include <yaml-cpp/yaml.h>
 
@@ -38,6 +39,12 @@ class ConfigNode {
   template <class T> T require(const std::string& key) const;
   /// This node's own value.
   template <class T> T as() const;
+
+  /// Numbers with their allowed range (every double read is finite; these also check the range).
+  /// @throws ConfigError "file:line: path: expected <range.describe()>, got <value>".
+  double as_number(const NumberRange& range) const;
+  double get_number(const std::string& key, double fallback, const NumberRange& range) const;
+  double require_number(const std::string& key, const NumberRange& range) const;
 
   /// Error with this node's location: "file:line: path: what".
   [[noreturn]] void fail(const std::string& what) const;

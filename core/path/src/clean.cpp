@@ -100,6 +100,21 @@ std::vector<int> find_corners(const std::vector<Vec3>& p, double angle_deg, doub
   return corners;
 }
 
+void check_options(const CleanOptions& o) {
+  auto check = [](double v, const NumberRange& r, const char* name) {
+    const std::string problem = number_problem(v, r);
+    if (!problem.empty()) throw std::invalid_argument(std::string("clean_path: ") + name + ": " + problem);
+  };
+  check(o.outlier_mm, CleanLimits::outlier_mm(), "outlier_mm");
+  check(o.outlier_half_window, NumberRange::closed(1, 1000), "outlier_half_window");
+  check(o.corner_angle_deg, CleanLimits::corner_angle_deg(), "corner_angle_deg");
+  check(o.corner_window_mm, CleanLimits::corner_window_mm(), "corner_window_mm");
+  check(o.smooth_half_width_mm, CleanLimits::smooth_half_width_mm(), "smooth_half_width_mm");
+  check(o.spacing_mm, CleanLimits::spacing_mm(), "spacing_mm");
+  check(o.orientation_half_width_mm, CleanLimits::orientation_half_width_mm(), "orientation_half_width_mm");
+  check(o.tolerance_mm, CleanLimits::tolerance_mm(), "tolerance_mm");
+}
+
 CleanResult clean_path(const RawPath& raw, const CleanOptions& o) {
   if (raw.p_mm.size() != raw.q.size()) throw std::invalid_argument("clean_path: positions and orientations differ in count");
   if (raw.p_mm.size() < 5)
@@ -107,8 +122,7 @@ CleanResult clean_path(const RawPath& raw, const CleanOptions& o) {
   for (std::size_t i = 0; i < raw.p_mm.size(); ++i)
     if (!raw.p_mm[i].allFinite() || !raw.q[i].coeffs().allFinite())
       throw std::invalid_argument("clean_path: point " + std::to_string(i) + " is not finite");
-  if (!(o.spacing_mm > 0) || !(o.tolerance_mm > 0))
-    throw std::invalid_argument("clean_path: spacing_mm and tolerance_mm must be > 0");
+  check_options(o);
 
   CleanResult result;
   result.outliers = find_outliers(raw.p_mm, o.outlier_mm, o.outlier_half_window);

@@ -1,5 +1,7 @@
 #include <humanpt/path/path_io.hpp>
 
+#include <humanpt/atomic_file.hpp>
+
 #include <humanpt/report/plot.hpp>
 #include <humanpt/report/recorder.hpp>
 
@@ -62,20 +64,25 @@ LoadedPath load_path(const std::string& file, PathSource source, int min_points)
 }
 
 void write_path_csv(const std::string& file, const std::vector<PathSample>& path, bool tip) {
-  std::FILE* f = std::fopen(file.c_str(), "w");
-  if (!f) throw InputError(file + ": cannot open for writing");
-  std::fprintf(f, "# units: s and positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frame W; %s\n",
-               tip ? "tip P" : "TOB frame G");
-  std::fprintf(f, "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment\n");
-  for (const auto& s : path) {
+  std::string text = std::string("# units: s and positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frame W; ") +
+                     (tip ? "tip P" : "TOB frame G") + "\n";
+  text += "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment\n";
+  char buf[256];
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PathSample& s = path[i];
     Pose pose = Pose::Identity();
     pose.linear() = s.q.normalized().toRotationMatrix();
     pose.translation() = s.p_mm;
     const StateVector st = to_state(pose);
-    std::fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d\n", s.s_mm, st.x_mm, st.y_mm, st.z_mm, st.yaw_deg,
-                 st.pitch_deg, st.roll_deg, s.segment);
+    // The file replay reads: never a non-finite number in it (read_path_csv would refuse it anyway).
+    const double v[7] = {s.s_mm, st.x_mm, st.y_mm, st.z_mm, st.yaw_deg, st.pitch_deg, st.roll_deg};
+    for (double x : v)
+      if (!std::isfinite(x)) throw InputError(file + ": sample " + std::to_string(i) + " is not finite; not written");
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d\n", v[0], v[1], v[2], v[3], v[4], v[5], v[6],
+                  s.segment);
+    text += buf;
   }
-  if (std::fclose(f) != 0) throw InputError(file + ": write failed");
+  write_file_atomic(file, text);
 }
 
 void write_segments_json(const std::string& file, const std::vector<Segment>& segments) {
@@ -96,10 +103,7 @@ void write_segments_json(const std::string& file, const std::vector<Segment>& se
     }
     j.push_back(e);
   }
-  std::ofstream out(file);
-  if (!out) throw InputError(file + ": cannot open for writing");
-  out << j.dump(2) << "\n";
-  if (!out) throw InputError(file + ": write failed");
+  write_file_atomic(file, j.dump(2) + "\n");
 }
 
 std::string segment_table(const std::vector<Segment>& segments) {

@@ -1,6 +1,8 @@
 // VAL II and URScript writers and their parsers.
 #include <humanpt/path/programs.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -36,6 +38,34 @@ std::vector<double> numbers(const std::string& text, int line) {
     v.push_back(x);
   }
   return v;
+}
+
+// The writers' last guard: a value that is not finite or not in range never reaches a program.
+void guard(const char* writer, const std::string& where, double v, const NumberRange& r) {
+  const std::string problem = number_problem(v, r);
+  if (!problem.empty()) throw std::invalid_argument(std::string(writer) + ": " + where + ": " + problem);
+}
+
+void guard_options(const char* writer, const ProgramOptions& o) {
+  const bool name_ok = !o.name.empty() && o.name.size() <= 64 && std::isalpha(static_cast<unsigned char>(o.name[0])) &&
+                       std::all_of(o.name.begin(), o.name.end(),
+                                   [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  if (!name_ok)
+    throw std::invalid_argument(std::string(writer) + ": program name: expected letters, digits and '_' (a letter "
+                                "first, at most 64), got '" + o.name + "'");
+  guard(writer, "speed_mm_s", o.speed_mm_s, ProgramLimits::speed_mm_s());
+  guard(writer, "accel_mm_s2", o.accel_mm_s2, ProgramLimits::accel_mm_s2());
+  guard(writer, "max_arc_piece_deg", o.max_arc_piece_deg, ProgramLimits::max_arc_piece_deg());
+}
+
+void guard_path(const char* writer, const std::vector<PathSample>& path) {
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string at = "path sample " + std::to_string(i);
+    for (int a = 0; a < 3; ++a)
+      guard(writer, at + " " + "XYZ"[a] + "_mm", path[i].p_mm[a], ProgramLimits::position_mm());
+    if (!path[i].q.coeffs().allFinite() || path[i].q.norm() < 1e-6)
+      throw std::invalid_argument(std::string(writer) + ": " + at + ": orientation is not a finite rotation");
+  }
 }
 
 }  // namespace
@@ -89,6 +119,9 @@ std::vector<Move> plan_moves(const std::vector<PathSample>& path, const std::vec
 
 std::string write_val2(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
                        const ProgramOptions& o) {
+  constexpr const char* kWriter = "write_val2";
+  guard_options(kWriter, o);
+  guard_path(kWriter, path);
   const std::vector<Move> moves = plan_moves(path, segments, true);
   std::ostringstream out;
   out << ".PROGRAM " << o.name << "()\n";
@@ -102,8 +135,13 @@ std::string write_val2(const std::vector<PathSample>& path, const std::vector<Se
   for (std::size_t k = 0; k < moves.size(); ++k) {
     const PathSample& s = path[moves[k].target];
     const Oat oat = to_oat(s.q.normalized().toRotationMatrix());
-    out << location_name(int(k))
-        << fmt(" %.4f %.4f %.4f %.4f %.4f %.4f\n", s.p_mm.x(), s.p_mm.y(), s.p_mm.z(), oat.o_deg, oat.a_deg, oat.t_deg);
+    const std::string name = location_name(int(k));
+    const double v[6] = {s.p_mm.x(), s.p_mm.y(), s.p_mm.z(), oat.o_deg, oat.a_deg, oat.t_deg};
+    static const char* const kField[6] = {"X", "Y", "Z", "O", "A", "T"};
+    for (int i = 0; i < 6; ++i)
+      guard(kWriter, "location " + name + " " + kField[i], v[i],
+            i < 3 ? ProgramLimits::position_mm() : ProgramLimits::angle_deg());
+    out << name << fmt(" %.4f %.4f %.4f %.4f %.4f %.4f\n", v[0], v[1], v[2], v[3], v[4], v[5]);
   }
   out << ".END\n";
   return out.str();
@@ -111,11 +149,19 @@ std::string write_val2(const std::vector<PathSample>& path, const std::vector<Se
 
 std::string write_urscript(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
                            const ProgramOptions& o) {
+  constexpr const char* kWriter = "write_urscript";
+  guard_options(kWriter, o);
+  guard_path(kWriter, path);
   const std::vector<Move> moves = plan_moves(path, segments, false, o.max_arc_piece_deg);
   auto pose = [&](int i) {
     const Eigen::AngleAxisd aa(path[i].q.normalized());
     const Vec3 rv = aa.axis() * aa.angle();
     const Vec3 m = path[i].p_mm / 1000.0;
+    const std::string at = "pose of path sample " + std::to_string(i);
+    for (int a = 0; a < 3; ++a) {
+      guard(kWriter, at + " " + "xyz"[a] + "_m", m[a] * 1000.0, ProgramLimits::position_mm());
+      guard(kWriter, at + " r" + "xyz"[a] + "_rad", rv[a], NumberRange::closed(-4, 4));  // |angle| <= pi
+    }
     return fmt("p[%.7f, %.7f, %.7f, %.7f, %.7f, %.7f]", m.x(), m.y(), m.z(), rv.x(), rv.y(), rv.z());
   };
   char av[96];

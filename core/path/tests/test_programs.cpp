@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <functional>
+#include <limits>
+
 using namespace humanpt;
 using namespace humanpt::path;
 using namespace humanpt::path::test;
@@ -89,3 +93,65 @@ TEST(Programs, ParsersNameTheBadLine) {
 }
 
 }  // namespace
+
+// ---- the writers' last guard: no non-finite or out-of-range number in a robot program ----
+namespace {
+
+std::string writer_error(const std::function<std::string()>& write) {
+  try {
+    write();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool holds_non_finite(const std::string& text) {
+  std::string lower = text;
+  for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos;
+}
+
+}  // namespace
+
+TEST(Programs, WritersRefuseANonFiniteOrHugePosition) {
+  const CleanResult r = lines_and_arc();
+  std::vector<PathSample> path = r.path;
+  path[3].p_mm.y() = std::numeric_limits<double>::quiet_NaN();
+  const std::string v = writer_error([&] { return write_val2(path, r.segments); });
+  EXPECT_EQ(v, "write_val2: path sample 3 Y_mm: expected a number in [-1000000, 1000000], got nan") << v;
+  const std::string u = writer_error([&] { return write_urscript(path, r.segments); });
+  EXPECT_EQ(u, "write_urscript: path sample 3 Y_mm: expected a number in [-1000000, 1000000], got nan") << u;
+  path = r.path;
+  path.back().p_mm.z() = 1e308;
+  EXPECT_NE(writer_error([&] { return write_val2(path, r.segments); }).find("got 1e+308"), std::string::npos);
+  path = r.path;
+  path[0].q.coeffs() << std::numeric_limits<double>::infinity(), 0, 0, 1;
+  EXPECT_NE(writer_error([&] { return write_urscript(path, r.segments); }).find("path sample 0: orientation"),
+            std::string::npos);
+}
+
+TEST(Programs, WritersRefuseBadOptions) {
+  const CleanResult r = lines_and_arc();
+  ProgramOptions o;
+  o.speed_mm_s = std::numeric_limits<double>::quiet_NaN();  // was written as "SPEED nan MMPS ALWAYS"
+  EXPECT_EQ(writer_error([&] { return write_val2(r.path, r.segments, o); }),
+            "write_val2: speed_mm_s: expected a number in [0.1, 2000], got nan");
+  o.speed_mm_s = 20;
+  o.accel_mm_s2 = -1;
+  EXPECT_EQ(writer_error([&] { return write_urscript(r.path, r.segments, o); }),
+            "write_urscript: accel_mm_s2: expected a number in (0, 100000], got -1");
+  o.accel_mm_s2 = 200;
+  o.name = "seam\n.END";  // would end the program early
+  EXPECT_NE(writer_error([&] { return write_val2(r.path, r.segments, o); }).find("program name"), std::string::npos);
+}
+
+// The round trip: what the writers emit parses back, holds no "nan"/"inf", and every number is finite.
+TEST(Programs, WrittenProgramsNeverHoldNonFiniteText) {
+  const CleanResult r = lines_and_arc();
+  const std::string val2 = write_val2(r.path, r.segments), ur = write_urscript(r.path, r.segments);
+  EXPECT_FALSE(holds_non_finite(val2.substr(val2.find(".LOCATIONS"))));
+  EXPECT_FALSE(holds_non_finite(ur.substr(ur.find("\n"))));  // after "def humanpt_path():" (no "inf" in it)
+  for (const auto& p : parse_val2(val2)) EXPECT_TRUE(p.p_mm.allFinite() && p.R.allFinite());
+  for (const auto& p : parse_urscript(ur)) EXPECT_TRUE(p.p_mm.allFinite() && p.R.allFinite());
+}

@@ -1,5 +1,7 @@
 #include <humanpt/report/plot.hpp>
 
+#include <humanpt/atomic_file.hpp>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -281,11 +283,7 @@ void draw_plot(cv::Mat& img, cv::Rect area, const LinePlot& p, const Style& st, 
 void write_png(const std::string& path, const cv::Mat& img) {
   std::vector<uchar> png;
   if (!cv::imencode(".png", img, png)) throw InputError(path + ": PNG encoding failed");
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path + ": cannot open for writing");
-  out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-  out.close();
-  if (!out) throw InputError(path + ": write failed");
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 void check_size(int width_px, int height_px) {

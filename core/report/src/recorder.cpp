@@ -1,5 +1,7 @@
 #include <humanpt/report/recorder.hpp>
 
+#include <humanpt/numbers.hpp>
+
 #include <array>
 #include <cerrno>
 #include <cstdlib>
@@ -134,13 +136,9 @@ class RowParser {
   }
   const std::string& text(int col) const { return fields_[static_cast<std::size_t>(col)]; }
 
-  double number(int col) const {
-    const std::string& s = text(col);
-    if (s.empty()) fail("column '" + header_[col] + "': empty value");
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end != s.c_str() + s.size()) fail("column '" + header_[col] + "': not a number: '" + s + "'");
-    return v;
+  /// The column's number, finite and in `range`.
+  double number(int col, const NumberRange& range = NumberRange::finite()) const {
+    return parse_number(text(col), range, path_ + ":" + std::to_string(line_no_) + ": column '" + header_[col] + "'");
   }
   long long integer(int col) const {
     const std::string& s = text(col);
@@ -160,7 +158,9 @@ class RowParser {
       for (int c : cols)
         if (text(c).empty()) fail("column '" + header_[c] + "': empty while other values of the state are set");
     std::array<double, 6> v{};
-    for (std::size_t i = 0; i < 6; ++i) v[i] = number(cols[i]);
+    for (std::size_t i = 0; i < 6; ++i)
+      v[i] = number(cols[i], i < 3 ? NumberRange::closed(-kMaxCoordinate_mm, kMaxCoordinate_mm)
+                                   : NumberRange::closed(-kMaxAngle_deg, kMaxAngle_deg));
     return StateVector{v[0], v[1], v[2], v[3], v[4], v[5]};
   }
 

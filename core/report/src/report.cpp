@@ -1,5 +1,7 @@
 #include <humanpt/report/report.hpp>
 
+#include <humanpt/atomic_file.hpp>
+
 #include <humanpt/errors.hpp>
 #include <humanpt/report/paper_tables.hpp>
 
@@ -133,11 +135,7 @@ void write_metrics_json(const std::string& path, const std::string& experiment, 
     const bool integral = std::isfinite(v) && v == std::floor(v) && std::abs(v) < 9.0e15;
     j["extra"][key] = integral ? json(static_cast<long long>(v)) : json(v);
   }
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot open for writing");
-  out << j.dump(2) << '\n';
-  out.close();
-  if (!out) throw InputError(path + ": write failed");
+  write_file_atomic(path, j.dump(2) + "\n");
 }
 
 }  // namespace humanpt::report

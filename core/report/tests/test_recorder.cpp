@@ -187,7 +187,31 @@ TEST_F(ReadRecords, MissingColumnNamesPathLineAndColumn) {
 
 TEST_F(ReadRecords, NonNumericValueNamesLineColumnAndText) {
   write_text(file("f.csv"), "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,2,3,4,5,6\n0,1,2,abc,4,5,6\n");
-  EXPECT_EQ(read_error(file("f.csv")), file("f.csv") + ":3: column 'z_mm': not a number: 'abc'");
+  EXPECT_EQ(read_error(file("f.csv")), file("f.csv") + ":3: column 'z_mm': expected a number in [-1000000, 1000000], got 'abc'");
+}
+
+// NaN, infinity, an overflow and a finite but absurd 1e308 (whose square is inf: the path maths turned
+// it into -nan segments) are refused at their line, with the column and what was expected.
+TEST_F(ReadRecords, NonFiniteOrOutOfRangeValuesAreRefusedAtTheirLine) {
+  const std::string head = "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,2,3,4,5,6\n";
+  const struct { const char* row; const char* message; } cases[] = {
+      {"1,nan,2,3,4,5,6", ":3: column 'x_mm': expected a number in [-1000000, 1000000], got 'nan'"},
+      {"1,1,-inf,3,4,5,6", ":3: column 'y_mm': expected a number in [-1000000, 1000000], got '-inf'"},
+      {"1,1,2,1e308,4,5,6", ":3: column 'z_mm': expected a number in [-1000000, 1000000], got '1e308'"},
+      {"1,1,2,3,1e400,5,6", ":3: column 'yaw_deg': expected a number in [-10000, 10000], got '1e400'"},
+      {"1,1,2,3,4,5,20000", ":3: column 'roll_deg': expected a number in [-10000, 10000], got '20000'"},
+      {"inf,1,2,3,4,5,6", ":3: column 't_s': expected a finite number, got 'inf'"},
+  };
+  for (const auto& c : cases) {
+    write_text(file("f.csv"), head + c.row + "\n");
+    EXPECT_EQ(read_error(file("f.csv")), file("f.csv") + c.message) << c.row;
+  }
+  // The limits themselves and a tiny value that underflows to 0 are fine.
+  write_text(file("f.csv"), head + "1,1e6,-1e6,1e-320,1e4,-1e4,0\n");
+  const auto rows = read_records(file("f.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rows[1].X_WG->x_mm, 1e6);
+  EXPECT_DOUBLE_EQ(rows[1].X_WG->pitch_deg, -1e4);
 }
 
 TEST_F(ReadRecords, WrongFieldCountNamesTheLine) {

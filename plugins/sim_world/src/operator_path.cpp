@@ -2,6 +2,7 @@
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/numbers.hpp>
 #include <humanpt/tob_layout.hpp>
 
 #include <algorithm>
@@ -104,14 +105,16 @@ std::vector<std::vector<double>> read_csv_states(const std::string& file) {
     std::stringstream ss(line);
     std::string cell;
     std::vector<double> row;
+    // Finite and in range at the line: the operator path drives the simulated TOB and, through the
+    // servo loop, the arm.
+    static const char* const kColumns[] = {"t_s", "x_mm", "y_mm", "z_mm", "yaw_deg", "pitch_deg", "roll_deg"};
     while (std::getline(ss, cell, ',')) {
-      try {
-        std::size_t used = 0;
-        row.push_back(std::stod(cell, &used));
-        if (used != cell.size() && cell.find_first_not_of(" \t\r", used) != std::string::npos) throw std::invalid_argument("");
-      } catch (const std::exception&) {
-        throw InputError(file + ":" + std::to_string(n) + ": \"" + cell + "\" is not a number");
-      }
+      const std::size_t k = row.size();
+      const NumberRange range = k == 0  ? NumberRange::finite()
+                                : k < 4 ? NumberRange::closed(-kMaxCoordinate_mm, kMaxCoordinate_mm)
+                                        : NumberRange::closed(-kMaxAngle_deg, kMaxAngle_deg);
+      const std::string column = k < 7 ? kColumns[k] : "column " + std::to_string(k + 1);
+      row.push_back(parse_number(cell, range, file + ":" + std::to_string(n) + ": " + column));
     }
     if (row.size() != 7)
       throw InputError(file + ":" + std::to_string(n) + ": expected 7 values t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg, got " +

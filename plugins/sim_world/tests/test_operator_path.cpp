@@ -93,7 +93,19 @@ TEST(OperatorPath, CsvPathInterpolatesAndReportsBadLines) {
   std::ofstream(dir / "bad.csv") << "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,0,1000,400,0,0,-90\n1,abc,1000,400,0,0,-90\n";
   const std::string e = error_of("world: {path: csv, csv: " + (dir / "bad.csv").string() + "}\n");
   EXPECT_NE(e.find("bad.csv:3"), std::string::npos) << e;
-  EXPECT_NE(e.find("\"abc\""), std::string::npos) << e;
+  EXPECT_NE(e.find("x_mm: expected a number in [-1000000, 1000000], got 'abc'"), std::string::npos) << e;
+  // NaN, inf and a finite but absurd value are refused at their line and column, like a typo.
+  const struct { const char* row; const char* message; } cases[] = {
+      {"1,nan,1000,400,0,0,-90", "bad.csv:3: x_mm: expected a number in [-1000000, 1000000], got 'nan'"},
+      {"1,0,1000,inf,0,0,-90", "bad.csv:3: z_mm: expected a number in [-1000000, 1000000], got 'inf'"},
+      {"1,0,1000,400,1e308,0,-90", "bad.csv:3: yaw_deg: expected a number in [-10000, 10000], got '1e308'"},
+      {"nan,0,1000,400,0,0,-90", "bad.csv:3: t_s: expected a finite number, got 'nan'"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(dir / "bad.csv") << "t_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,0,1000,400,0,0,-90\n" << c.row << "\n";
+    const std::string m = error_of("world: {path: csv, csv: " + (dir / "bad.csv").string() + "}\n");
+    EXPECT_NE(m.find(c.message), std::string::npos) << c.row << ": " << m;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -17,7 +17,8 @@ struct PathSample {
 /// recorded run's tip columns) or x_mm..roll_deg. Lines starting with '#' and blank lines are skipped;
 /// rows whose six tip columns are all empty (TOB lost) are skipped.
 /// @throws InputError "<path>: ..." for an unreadable file or a missing column (named), and
-/// "<path>:<line>: ..." for a wrong field count or a non-numeric value (column and text named).
+/// "<path>:<line>: ..." for a wrong field count or a non-numeric, non-finite or out-of-range value
+/// (column, text and the expected range named; positions +-kMaxCoordinate_mm, angles +-kMaxAngle_deg).
 std::vector<PathSample> read_path_csv(const std::string& path);
 
 }  // namespace humanpt::calibration

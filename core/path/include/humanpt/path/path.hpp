@@ -3,6 +3,7 @@
 // resampling, quaternion smoothing, and segmentation into lines and circular arcs (docs/path.md).
 // Frames in W, lengths in mm, angles in degrees at the boundary (PSVS_MODEL.md).
 #include <humanpt/geometry.hpp>
+#include <humanpt/numbers.hpp>
 
 #include <string>
 #include <vector>
@@ -27,6 +28,22 @@ struct CleanOptions {
   double orientation_half_width_mm = 10.0;  ///< window of the quaternion average
   double tolerance_mm = 0.5;        ///< max fit error of a line or arc segment
 };
+
+/// The allowed range of each option, declared once: clean_path checks them and the CLI validates its
+/// options against the same ranges (a negative or NaN smoothing width made the program hold -nan).
+struct CleanLimits {
+  static NumberRange outlier_mm() { return NumberRange::positive(1e4); }
+  static NumberRange corner_angle_deg() { return {0, 180, true}; }
+  static NumberRange corner_window_mm() { return NumberRange::positive(1e4); }
+  static NumberRange smooth_half_width_mm() { return NumberRange::non_negative(1e4); }
+  static NumberRange spacing_mm() { return NumberRange::positive(1e4); }
+  static NumberRange orientation_half_width_mm() { return NumberRange::non_negative(1e4); }
+  static NumberRange tolerance_mm() { return NumberRange::positive(1e3); }
+};
+
+/// @throws std::invalid_argument "clean_path: <field>: expected <range>, got <value>" for the first
+/// option outside its CleanLimits range (outlier_half_window: 1 to 1000).
+void check_options(const CleanOptions& options);
 
 enum class SegmentKind { kLine, kArc };
 const char* to_string(SegmentKind kind);
@@ -80,7 +97,7 @@ std::vector<Segment> segment_path(std::vector<PathSample>& path, double toleranc
                                   const std::vector<int>& breaks = {});
 
 /// The whole clean-up. @throws std::invalid_argument for fewer than 5 points, a non-finite value,
-/// mismatched sizes or a non-positive spacing / tolerance.
+/// mismatched sizes or an option outside its range (check_options).
 CleanResult clean_path(const RawPath& raw, const CleanOptions& options = {});
 
 }  // namespace humanpt::path

@@ -23,6 +23,16 @@ struct ProgramOptions {
   double max_arc_piece_deg = 90;      ///< URScript: arcs are split into movec pieces of at most this
 };
 
+/// Allowed ranges of the program options and of every number written into a program (the writers'
+/// last guard: a robot program never holds a non-finite or absurd value).
+struct ProgramLimits {
+  static NumberRange speed_mm_s() { return NumberRange::closed(0.1, 2000); }  // VAL II prints 0.1 mm/s steps
+  static NumberRange accel_mm_s2() { return NumberRange::positive(1e5); }
+  static NumberRange max_arc_piece_deg() { return {0, 180, true}; }
+  static NumberRange position_mm() { return NumberRange::closed(-kMaxCoordinate_mm, kMaxCoordinate_mm); }
+  static NumberRange angle_deg() { return NumberRange::closed(-360, 360); }
+};
+
 /// One motion of a program: straight to `target`, or circular through `via` to `target`
 /// (indices into the path).
 struct Move {
@@ -42,6 +52,10 @@ struct ProgramPose {
 };
 
 /// VAL II program text: .PROGRAM, SPEED, MOVES per move, .END, then .LOCATIONS "name X Y Z O A T".
+/// Both writers check every option and every number they write against ProgramLimits.
+/// @throws std::invalid_argument "write_val2: location p00003 Y: expected ..., got nan" (the value and
+/// where it would have gone) for a non-finite or out-of-range value, or a name that is not
+/// [A-Za-z][A-Za-z0-9_]* of at most 64 characters.
 std::string write_val2(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
                        const ProgramOptions& options = {});
 /// URScript text: def name(): ... movel(p[x,y,z,rx,ry,rz], a=, v=) / movec(p[..], p[..], a=, v=) ... end

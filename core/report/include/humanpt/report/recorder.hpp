@@ -68,9 +68,11 @@ std::vector<std::string> record_columns(bool with_tip);
 /// x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg in any order (unknown columns are ignored; lines
 /// starting with '#' and blank lines are skipped; no quoting). A group of six state columns that are
 /// all empty gives an absent value. Missing optional columns: cycle = row index, n_sources = -1,
-/// flags = "". @throws InputError "<path>: ..." if the file cannot be read or has no header, and
-/// "<path>:<line>: ..." for a missing required column (named), a non-numeric or partly empty value
-/// (column and text named) or a wrong field count.
+/// flags = "". Every number must be finite; positions within +-kMaxCoordinate_mm, angles within
+/// +-kMaxAngle_deg (numbers.hpp). @throws InputError "<path>: ..." if the file cannot be read or has no
+/// header, and "<path>:<line>: ..." for a missing required column (named), a non-numeric, non-finite,
+/// out-of-range or partly empty value ("column 'x_mm': expected a number in [...], got '1e308'") or a
+/// wrong field count.
 std::vector<RecordRow> read_records(const std::string& path);
 
 }  // namespace humanpt::report
