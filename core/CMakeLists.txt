@@ -2,6 +2,7 @@ add_library(humanpt_core SHARED
   src/atomic_file.cpp
   src/config.cpp
   src/geometry.cpp
+  src/image_files.cpp
   src/names.cpp
   src/numbers.cpp
   src/plugin_loader.cpp

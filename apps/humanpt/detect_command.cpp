@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include <humanpt/config.hpp>
+#include <humanpt/image_files.hpp>
 #include <humanpt/pipeline.hpp>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +24,24 @@ struct DetectOptions {
 
 nlohmann::json vec(const Vec2& v) { return {v.x(), v.y()}; }
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The command line's images: a folder stands for its images (sorted, not recursive), anything else is
+// one file, taken literally (the shell has expanded patterns already: "scan[1].png" is a file name).
+// @throws InputError for a folder without images.
+std::vector<std::string> expand_images(const std::vector<std::string>& given) {
+  std::vector<std::string> out;
+  for (const auto& g : given) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(g, ec)) {
+      out.push_back(g);
+      continue;
+    }
+    const std::vector<std::string> names = image_files_in(g);
+    if (names.empty()) throw InputError(g + ": folder contains no image files (" + image_extensions_text() + ")");
+    for (const auto& n : names) out.push_back((std::filesystem::path(g) / n).string());
+  }
+  return out;
+}
 
 // The same config, with the image source reading exactly the files given on the command line.
 Config files_config(const Config& base, const std::vector<std::string>& images) {
@@ -89,26 +108,52 @@ void print_row(const nlohmann::json& j) {
 int run_detect(const DetectOptions& o) {
   const Config config = Config::load(o.config);
   const PluginSet plugins(config);
+  std::vector<std::string> images;
+  try {
+    images = expand_images(o.images);
+  } catch (const InputError& e) {
+    std::cerr << "humanpt detect: " << e.what() << "\n";
+    return 1;
+  }
   auto detector = plugins.feature_detector();
   auto estimator = plugins.pose_estimator();
-  auto source = plugins.image_source(files_config(config, o.images));
+  // A missing file is reported here, in its place: handed to the source, a name with glob characters
+  // would be tried as a pattern and blamed on the config.
+  std::vector<bool> present(images.size());
+  std::vector<std::string> readable;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    std::error_code ec;
+    present[i] = std::filesystem::exists(images[i], ec);
+    if (present[i]) readable.push_back(images[i]);
+  }
+  Owned<ImageSource> source;
+  if (!readable.empty()) source = plugins.image_source(files_config(config, readable));
   if (!o.json) std::printf("%-40s %-3s %s\n", "image", "ok", "sources");
   int failed_inputs = 0;
-  for (std::size_t i = 0; i < o.images.size(); ++i) {
+  for (std::size_t i = 0; i < images.size(); ++i) {
     Frame frame;
     nlohmann::json j;
-    const GrabStatus st = source->grab(frame);
-    if (st != GrabStatus::Ok) {
+    // Each image on its own: whatever goes wrong with one is reported with its name, the batch goes on.
+    std::string why;
+    try {
+      if (!present[i]) throw InputError("cannot read image (missing or not an image)");
+      const GrabStatus st = source->grab(frame);
+      if (st != GrabStatus::Ok) {
+        why = st == GrabStatus::Error ? source->last_error() : images[i] + ": image source ended early";
+      } else {
+        if (!o.track) detector->reset_tracking();
+        const Detection det = detector->detect(frame.image);
+        const PoseResult pose = estimator->estimate(det);
+        const std::string err = pose.ok ? "" : (det.error.empty() ? pose.error : det.error);
+        j = result_json(images[i], &det, &pose, err);
+      }
+    } catch (const std::exception& e) {
+      why = images[i] + ": " + e.what();
+    }
+    if (!why.empty()) {
       ++failed_inputs;
-      const std::string why = st == GrabStatus::Error ? source->last_error() : "image source ended early";
-      j = result_json(o.images[i], nullptr, nullptr, why);
+      j = result_json(images[i], nullptr, nullptr, why);
       std::cerr << "humanpt detect: " << why << "\n";
-    } else {
-      if (!o.track) detector->reset_tracking();
-      const Detection det = detector->detect(frame.image);
-      const PoseResult pose = estimator->estimate(det);
-      const std::string err = pose.ok ? "" : (det.error.empty() ? pose.error : det.error);
-      j = result_json(o.images[i], &det, &pose, err);
     }
     if (o.json) std::cout << j.dump() << "\n" << std::flush;
     else print_row(j);
@@ -124,7 +169,7 @@ void add_detect_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--config", opts->config, "YAML config (psvs, tob, detector, pose, plugins)")->required();
   cmd->add_flag("--json", opts->json, "one JSON object per line instead of a table");
   cmd->add_flag("--track", opts->track, "treat the images as a sequence (tracking mode between frames)");
-  cmd->add_option("images", opts->images, "complex image files (8-bit grey; colour is converted)")->required();
+  cmd->add_option("images", opts->images, "complex image files or folders of them (8-bit grey; colour is converted)")->required();
   cmd->callback([opts, &exit_code] { exit_code = run_detect(*opts); });
 }
 

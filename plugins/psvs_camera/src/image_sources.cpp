@@ -4,12 +4,19 @@
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/image_files.hpp>
 
 #include <opencv2/core/check.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <glob.h>
+
+#include <array>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
 
 #include <algorithm>
 #include <cctype>
@@ -40,14 +47,129 @@ int read_bit_shift(const ConfigNode& section) {
 /// The image size every source must deliver (the psvs section is required).
 PsvsParams image_params(const Config& config) { return PsvsParams::from_config(config.section("psvs")); }
 
-const char* const kImageExtensions[] = {".png",  ".jpg", ".jpeg", ".bmp", ".tif",
-                                        ".tiff", ".pgm", ".ppm",  ".pnm"};
 
-bool is_image_file(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return std::find(std::begin(kImageExtensions), std::end(kImageExtensions), ext) !=
-         std::end(kImageExtensions);
+// ---- image size from the file header, before any decoding ----
+// OpenCV 4.6 has no header-only read (cv::ImageCollection came later), and imread refuses only images
+// above 2^30 pixels, by throwing: a 20000x20000 PNG is decoded in full (471 MB) before its size is seen.
+// The formats of the image-file list are read here: their size fields sit in the first bytes.
+
+struct HeaderSize {
+  std::string error;  ///< "" when width/height are known
+  long long width = 0, height = 0;
+};
+
+std::uint32_t be(const unsigned char* p, int n) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < n; ++i) v = (v << 8) | p[i];
+  return v;
+}
+std::uint32_t le(const unsigned char* p, int n) {
+  std::uint32_t v = 0;
+  for (int i = n - 1; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+
+HeaderSize png_size(const std::string& b) {
+  // signature, then the IHDR chunk: length, "IHDR", width, height (big-endian)
+  if (b.size() < 24 || b.compare(12, 4, "IHDR") != 0) return {"truncated or malformed PNG header"};
+  const auto* u = reinterpret_cast<const unsigned char*>(b.data());
+  return {"", be(u + 16, 4), be(u + 20, 4)};
+}
+
+HeaderSize jpeg_size(std::ifstream& in) {
+  // Segments from SOI: FF <marker> <length> ...; the frame header (SOFn) holds height, width.
+  in.seekg(2);
+  for (int segments = 0; segments < 10000; ++segments) {
+    int c = in.get();
+    if (c != 0xFF) return {"malformed JPEG (no frame header found)"};
+    while (c == 0xFF) c = in.get();  // fill bytes
+    if (c == EOF) break;
+    if (c == 0xD8 || c == 0x01 || (c >= 0xD0 && c <= 0xD7)) continue;  // no length
+    if (c == 0xD9 || c == 0xDA) return {"JPEG without a frame header before its scan"};
+    unsigned char len[2];
+    if (!in.read(reinterpret_cast<char*>(len), 2)) break;
+    const std::uint32_t n = be(len, 2);
+    if (n < 2) return {"malformed JPEG segment length"};
+    const bool sof = c >= 0xC0 && c <= 0xCF && c != 0xC4 && c != 0xC8 && c != 0xCC;
+    if (sof) {
+      unsigned char f[5];
+      if (!in.read(reinterpret_cast<char*>(f), 5)) break;
+      return {"", be(f + 3, 2), be(f + 1, 2)};
+    }
+    in.seekg(n - 2, std::ios::cur);
+  }
+  return {"truncated JPEG (no frame header found)"};
+}
+
+HeaderSize bmp_size(const std::string& b) {
+  if (b.size() < 26) return {"truncated BMP header"};
+  const auto* u = reinterpret_cast<const unsigned char*>(b.data());
+  const std::uint32_t dib = le(u + 14, 4);
+  if (dib == 12) return {"", le(u + 18, 2), le(u + 20, 2)};  // OS/2 BITMAPCOREHEADER
+  const auto w = static_cast<std::int32_t>(le(u + 18, 4)), h = static_cast<std::int32_t>(le(u + 22, 4));
+  return {"", std::llabs(w), std::llabs(h)};  // negative height: top-down rows
+}
+
+HeaderSize pnm_size(const std::string& b) {
+  // "P5 <width> <height> ..." with blanks and '#' comments between the fields.
+  std::size_t i = 2;
+  long long v[2] = {0, 0};
+  for (long long& x : v) {
+    for (;;) {
+      while (i < b.size() && std::isspace(static_cast<unsigned char>(b[i]))) ++i;
+      if (i < b.size() && b[i] == '#') {
+        while (i < b.size() && b[i] != '\n') ++i;
+        continue;
+      }
+      break;
+    }
+    if (i >= b.size() || !std::isdigit(static_cast<unsigned char>(b[i]))) return {"truncated or malformed PNM header"};
+    for (int digits = 0; i < b.size() && std::isdigit(static_cast<unsigned char>(b[i])); ++i)
+      if (++digits <= 12) x = x * 10 + (b[i] - '0');
+  }
+  return {"", v[0], v[1]};
+}
+
+HeaderSize tiff_size(std::ifstream& in, bool big_endian) {
+  auto read = [&](std::uint64_t at, int n) -> std::optional<std::uint32_t> {
+    unsigned char buf[4];
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(reinterpret_cast<char*>(buf), n)) return std::nullopt;
+    return big_endian ? be(buf, n) : le(buf, n);
+  };
+  const auto ifd = read(4, 4);
+  const auto count = ifd ? read(*ifd, 2) : std::nullopt;
+  if (!count) return {"truncated TIFF header"};
+  long long w = -1, h = -1;
+  for (std::uint32_t k = 0; k < *count && k < 4096; ++k) {
+    const std::uint64_t e = *ifd + 2 + 12ull * k;
+    const auto tag = read(e, 2), type = read(e + 2, 2);
+    if (!tag || !type) return {"truncated TIFF directory"};
+    if (*tag != 256 && *tag != 257) continue;
+    const auto value = read(e + 8, *type == 3 ? 2 : 4);  // SHORT or LONG, left-justified in the field
+    if (!value) return {"truncated TIFF directory"};
+    (*tag == 256 ? w : h) = *value;
+  }
+  if (w < 0 || h < 0) return {"TIFF without ImageWidth/ImageLength"};
+  return {"", w, h};
+}
+
+/// Width and height of a PNG, JPEG, BMP, PNM or TIFF file from its header; an error for anything else.
+HeaderSize header_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {"cannot open"};
+  std::string b(64, '\0');
+  in.read(b.data(), static_cast<std::streamsize>(b.size()));
+  b.resize(static_cast<std::size_t>(in.gcount()));
+  in.clear();
+  if (b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) return png_size(b);
+  if (b.size() >= 3 && b.compare(0, 3, "\xFF\xD8\xFF") == 0) return jpeg_size(in);
+  if (b.compare(0, 2, "BM") == 0) return bmp_size(b);
+  if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return pnm_size(b);
+  if (b.compare(0, 4, std::string("II*\0", 4)) == 0) return tiff_size(in, false);
+  if (b.compare(0, 4, std::string("MM\0*", 4)) == 0) return tiff_size(in, true);
+  return {"not a PNG, JPEG, BMP, PNM or TIFF image"};
 }
 
 bool is_pattern(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
@@ -118,21 +240,19 @@ FileImageSource::FileImageSource(const Config& config) {
        detail::list_items(list, "a file, folder or glob pattern, or a list of them")) {
     const std::string given = item.as<std::string>();
     const std::string resolved = config.resolve_path(given);
-    if (is_pattern(given)) {
+    // A name that exists is taken literally before it is tried as a pattern ("scan[1].png").
+    const bool exists = fs::exists(resolved);
+    if (exists && fs::is_directory(resolved)) {
+      const std::vector<std::string> names = image_files_in(resolved);
+      if (names.empty()) item.fail("folder \"" + given + "\" contains no image files (" + image_extensions_text() + ")");
+      for (const auto& n : names)
+        files_.push_back({(fs::path(resolved) / n).string(), (fs::path(given) / n).string()});
+    } else if (!exists && is_pattern(given)) {
       const auto matches = glob_files(resolved);
-      if (matches.empty()) item.fail("pattern \"" + given + "\" matches no file");
+      if (matches.empty()) item.fail("no file \"" + given + "\", and as a pattern it matches no file");
       const bool relative = !fs::path(given).is_absolute() && !dir.empty();
       for (const auto& m : matches)
         files_.push_back({m, relative ? fs::path(m).lexically_relative(dir).string() : m});
-    } else if (fs::is_directory(resolved)) {
-      std::vector<std::string> names;
-      for (const auto& e : fs::directory_iterator(resolved))
-        if (e.is_regular_file() && is_image_file(e.path())) names.push_back(e.path().filename().string());
-      if (names.empty())
-        item.fail("folder \"" + given + "\" contains no image files (png jpg jpeg bmp tif tiff pgm ppm pnm)");
-      std::sort(names.begin(), names.end());
-      for (const auto& n : names)
-        files_.push_back({(fs::path(resolved) / n).string(), (fs::path(given) / n).string()});
     } else {
       files_.push_back({resolved, given});  // checked when read, so one bad file does not stop a run
     }
@@ -149,9 +269,31 @@ GrabStatus FileImageSource::grab(Frame& frame) {
   const Entry& e = files_[next_++];
   const std::uint64_t index = index_++;
   // Checked first: imread would also print a warning on stderr for a missing file.
-  const cv::Mat raw = fs::is_regular_file(e.path) ? cv::imread(e.path, cv::IMREAD_UNCHANGED) : cv::Mat();
-  if (raw.empty()) {
+  if (!fs::is_regular_file(e.path)) {
     error_ = e.name + ": cannot read image (missing or not an image)";
+    return GrabStatus::Error;
+  }
+  // The size from the header, before decoding: an image bomb is refused without allocating it.
+  const HeaderSize hs = header_size(e.path);
+  if (!hs.error.empty()) {
+    error_ = e.name + ": cannot read image (" + hs.error + ")";
+    return GrabStatus::Error;
+  }
+  if (hs.width != width_px_ || hs.height != height_px_) {
+    error_ = e.name + ": image is " + std::to_string(hs.width) + "x" + std::to_string(hs.height) +
+             " px (its header; not decoded), expected psvs.image_width x image_height = " +
+             size_text(width_px_, height_px_) + " px";
+    return GrabStatus::Error;
+  }
+  cv::Mat raw;
+  try {
+    raw = cv::imread(e.path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& x) {  // a corrupt file: this image fails, the batch goes on
+    error_ = e.name + ": cannot decode image: " + x.err;
+    return GrabStatus::Error;
+  }
+  if (raw.empty()) {
+    error_ = e.name + ": cannot read image (corrupt or truncated data)";
     return GrabStatus::Error;
   }
   cv::Mat image;
