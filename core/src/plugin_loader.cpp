@@ -3,8 +3,13 @@
 #include <humanpt/errors.hpp>
 
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -33,6 +38,89 @@ std::vector<std::string> split_colon(const char* s) {
 
 [[noreturn]] void refuse(const std::string& path, const std::string& why) {
   throw PluginError("plugin " + path + ": " + why);
+}
+
+// ---- the ELF check before dlopen ----
+// dlopen maps the file's segments; one that lies past the end of a truncated file faults with SIGBUS
+// when touched, which kills the host. So the headers are read with plain reads first: the ELF magic,
+// class, byte order, type and machine of this process, and every header table and loadable segment
+// inside the file.
+
+// Reads exactly `n` bytes at `offset`; false at end of file or on error.
+bool read_at(int fd, void* buf, std::size_t n, off_t offset) {
+  auto* p = static_cast<char*>(buf);
+  while (n > 0) {
+    const ssize_t r = ::pread(fd, p, n, offset);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return false;
+    p += r;
+    n -= static_cast<std::size_t>(r);
+    offset += r;
+  }
+  return true;
+}
+
+// The machine this process runs as (from its own executable), 0 if unknown.
+Elf64_Half host_machine() {
+  const int fd = ::open("/proc/self/exe", O_RDONLY | O_CLOEXEC);
+  Elf64_Ehdr eh{};
+  const bool ok = fd >= 0 && read_at(fd, &eh, sizeof eh, 0);
+  if (fd >= 0) ::close(fd);
+  return ok && std::memcmp(eh.e_ident, ELFMAG, SELFMAG) == 0 ? eh.e_machine : 0;
+}
+
+/// @throws PluginError "plugin <path>: not a loadable shared library: <reason>" for a file that dlopen
+/// could not map safely: not ELF, another class, byte order or machine, not a shared object, or a header
+/// table or segment beyond the end of the file (truncated).
+void check_elf_file(const std::string& path) {
+  const std::string prefix = "not a loadable shared library: ";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) refuse(path, "cannot open: " + std::string(std::strerror(errno)));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st{};
+  if (::fstat(fd, &st) != 0) refuse(path, "cannot stat: " + std::string(std::strerror(errno)));
+  if (!S_ISREG(st.st_mode)) refuse(path, prefix + "not a regular file");
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  Elf64_Ehdr eh{};
+  if (size < EI_NIDENT || !read_at(fd, eh.e_ident, EI_NIDENT, 0) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0)
+    refuse(path, prefix + "not an ELF file (no ELF magic in its first bytes)");
+  if (eh.e_ident[EI_CLASS] != ELFCLASS64 || sizeof(void*) != 8)
+    refuse(path, prefix + "not a 64-bit ELF file (EI_CLASS " + std::to_string(eh.e_ident[EI_CLASS]) + ")");
+  const unsigned char host_data = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ ? ELFDATA2LSB : ELFDATA2MSB;
+  if (eh.e_ident[EI_DATA] != host_data) refuse(path, prefix + "ELF file of the other byte order");
+  if (size < sizeof eh || !read_at(fd, &eh, sizeof eh, 0))
+    refuse(path, prefix + "truncated: the file (" + std::to_string(size) + " bytes) ends inside the ELF header");
+  if (eh.e_type != ET_DYN) refuse(path, prefix + "ELF file is not a shared object (e_type " + std::to_string(eh.e_type) + ")");
+  const Elf64_Half machine = host_machine();
+  if (machine != 0 && eh.e_machine != machine)
+    refuse(path, prefix + "built for another machine (e_machine " + std::to_string(eh.e_machine) + ", this host " +
+                     std::to_string(machine) + ")");
+  auto table_inside = [&](const char* what, std::uint64_t off, std::uint64_t count, std::uint64_t entry,
+                          std::uint64_t expected_entry) {
+    if (count == 0) return;
+    if (entry != expected_entry)
+      refuse(path, prefix + what + " entry size " + std::to_string(entry) + ", expected " + std::to_string(expected_entry));
+    const std::uint64_t end = off + count * entry;  // no overflow: count, entry < 2^16
+    if (off > size || end > size)
+      refuse(path, prefix + "truncated: its " + what + " ends at byte " + std::to_string(end) + ", the file has " +
+                       std::to_string(size) + " bytes");
+  };
+  if (eh.e_phnum == 0) refuse(path, prefix + "ELF file without program headers");
+  table_inside("program header table", eh.e_phoff, eh.e_phnum, eh.e_phentsize, sizeof(Elf64_Phdr));
+  table_inside("section header table", eh.e_shoff, eh.e_shnum, eh.e_shentsize, sizeof(Elf64_Shdr));
+  for (Elf64_Half i = 0; i < eh.e_phnum; ++i) {
+    Elf64_Phdr ph{};
+    if (!read_at(fd, &ph, sizeof ph, static_cast<off_t>(eh.e_phoff + std::uint64_t(i) * sizeof ph)))
+      refuse(path, prefix + "cannot read program header " + std::to_string(i));
+    if (ph.p_type != PT_LOAD && ph.p_type != PT_DYNAMIC) continue;
+    if (ph.p_offset > size || ph.p_filesz > size - ph.p_offset)
+      refuse(path, prefix + "truncated: its " + (ph.p_type == PT_LOAD ? "loadable segment" : "dynamic section") +
+                       " (program header " + std::to_string(i) + ") ends at byte " +
+                       std::to_string(ph.p_offset + ph.p_filesz) + ", the file has " + std::to_string(size) + " bytes");
+  }
 }
 
 }  // namespace
@@ -71,6 +159,7 @@ std::shared_ptr<const LoadedPlugin> PluginLoader::load(const std::string& name) 
     }
   }
 
+  check_elf_file(path);  // before dlopen: a truncated file would fault (SIGBUS) inside it
   dlerror();
   void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!raw) {

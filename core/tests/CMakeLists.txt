@@ -14,6 +14,14 @@ foreach(kind 1 2 3 4 5)
   target_link_libraries(test_plugin_${bname} PRIVATE humanpt_core)
   list(APPEND broken_targets test_plugin_${bname})
 endforeach()
+# Truncated copies of the real mock plugin (half of it, and only its first 200 bytes: the ELF header and
+# part of the program headers), made after every build of the mock.
+add_custom_command(TARGET test_plugin_mock POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -DIN=$<TARGET_FILE:test_plugin_mock> -DOUT=${TEST_PLUGIN_DIR}/humanpt_truncated_half.so
+          -DKEEP=half -P ${CMAKE_CURRENT_SOURCE_DIR}/truncate_plugin.cmake
+  COMMAND ${CMAKE_COMMAND} -DIN=$<TARGET_FILE:test_plugin_mock> -DOUT=${TEST_PLUGIN_DIR}/humanpt_truncated_head.so
+          -DKEEP=200 -P ${CMAKE_CURRENT_SOURCE_DIR}/truncate_plugin.cmake
+  VERBATIM)
 # A file that is not a library at all.
 file(WRITE ${TEST_PLUGIN_DIR}/humanpt_not_a_library.so "this is text, not an ELF file\n")
 

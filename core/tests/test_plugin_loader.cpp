@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iterator>
 
 using namespace humanpt;
 
@@ -114,4 +117,55 @@ TEST(PluginLoader, EnvironmentVariableExtendsTheSearchPath) {
   const PluginLoader loader;
   unsetenv("HUMANPT_PLUGIN_PATH");
   EXPECT_EQ(loader.load("mock")->name(), "mock");
+}
+
+// ---- the ELF check before dlopen: truncated or foreign files are refused without a signal ----
+namespace {
+
+// A copy of the real mock plugin with `patch` applied to its bytes, in the test's temporary folder.
+std::string patched_mock(const std::string& name, const std::function<void(std::string&)>& patch) {
+  std::ifstream in(kDir + "/humanpt_mock.so", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  patch(bytes);
+  const std::string path = ::testing::TempDir() + "/humanpt_" + name + ".so";
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+std::string load_path_error(const std::string& path) {
+  try {
+    PluginLoader(std::vector<std::string>{}).load(path);
+  } catch (const PluginError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// Before the check, dlopen mapped the segments of the half file past its end and the host died of
+// SIGBUS (exit 135). Now: a PluginError with the path and the reason; this process survives to say so.
+TEST(PluginLoader, RefusesATruncatedPluginWithoutASignal) {
+  const std::string half = load_error("truncated_half");
+  EXPECT_TRUE(contains(half, "humanpt_truncated_half.so")) << half;
+  EXPECT_TRUE(contains(half, "not a loadable shared library: truncated")) << half;
+  EXPECT_TRUE(contains(half, "bytes")) << half;
+  const std::string head = load_error("truncated_head");
+  EXPECT_TRUE(contains(head, "humanpt_truncated_head.so")) << head;
+  EXPECT_TRUE(contains(head, "truncated: its program header table ends at byte")) << head;
+  EXPECT_TRUE(contains(head, "the file has 200 bytes")) << head;
+}
+
+TEST(PluginLoader, RefusesAnElfFileOfAnotherClassOrMachine) {
+  const std::string bits32 = load_path_error(patched_mock("class32", [](std::string& b) { b[4] = 1; }));  // EI_CLASS
+  EXPECT_TRUE(contains(bits32, "not a 64-bit ELF file")) << bits32;
+  const std::string arm = load_path_error(patched_mock("machine", [](std::string& b) {
+    b[18] = static_cast<char>(b[18] == 62 ? 183 : 62);  // e_machine: x86-64 <-> AArch64
+    b[19] = 0;
+  }));
+  EXPECT_TRUE(contains(arm, "built for another machine")) << arm;
+  const std::string exec = load_path_error(patched_mock("exec", [](std::string& b) { b[16] = 2; }));  // ET_EXEC
+  EXPECT_TRUE(contains(exec, "not a shared object")) << exec;
+  // Unchanged bytes in a new file load: the check does not refuse a good library.
+  EXPECT_NO_THROW(PluginLoader(std::vector<std::string>{}).load(patched_mock("copy", [](std::string&) {})));
 }
