@@ -1,11 +1,14 @@
 #include <humanpt/config.hpp>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace humanpt {
@@ -21,6 +24,66 @@ std::string describe(const YAML::Node& n) {
   if (n.IsSequence()) return "a list of " + std::to_string(n.size());
   return "a map";
 }
+
+// yaml-cpp 0.7 keeps one value of a key given twice in a map, silently. This pass over the parser's
+// events finds the second one: each open map remembers its scalar keys and where each was first given.
+class DuplicateKeyFinder : public YAML::EventHandler {
+ public:
+  explicit DuplicateKeyFinder(std::string file) : file_(std::move(file)) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { value(); }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { value(); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& text) override {
+    if (!stack_.empty() && stack_.back().is_map && stack_.back().expect_key) {
+      Open& m = stack_.back();
+      const auto [it, fresh] = m.keys.emplace(text, mark.line + 1);
+      if (!fresh)
+        throw ConfigError(file_ + ":" + std::to_string(mark.line + 1) + ": " + join_path(m.path, text) +
+                          ": key given twice in one map (first at line " + std::to_string(it->second) +
+                          "); remove one");
+      m.expect_key = false;
+      m.last_key = text;
+      return;
+    }
+    value();
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Open {
+    bool is_map = false;
+    bool expect_key = true;
+    std::string path, last_key;
+    std::map<std::string, int> keys;  // key -> line first given
+  };
+  // A value (or a non-scalar key, which the config never uses) completes a key: value pair.
+  void value() {
+    if (!stack_.empty() && stack_.back().is_map) stack_.back().expect_key = !stack_.back().expect_key;
+  }
+  void open(bool is_map) {
+    std::string path;
+    if (!stack_.empty()) {
+      const Open& parent = stack_.back();
+      path = parent.is_map ? join_path(parent.path, parent.last_key) : parent.path + "[]";
+    }
+    stack_.push_back({is_map, true, path, "", {}});
+  }
+  void close() {
+    stack_.pop_back();
+    value();  // the closed node was a value (or a key) of its parent
+  }
+  std::string file_;
+  std::vector<Open> stack_;
+};
 
 }  // namespace
 
@@ -175,6 +238,11 @@ Config Config::from_string(const std::string& text, const std::string& name) {
   c.file_ = name;
   try {
     c.root_ = YAML::Load(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DuplicateKeyFinder finder(name);
+    while (parser.HandleNextDocument(finder)) {
+    }
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }

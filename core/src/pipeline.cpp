@@ -1,6 +1,7 @@
 #include <humanpt/pipeline.hpp>
 
 #include <algorithm>
+#include <filesystem>
 
 namespace humanpt {
 
@@ -20,7 +21,13 @@ PluginsConfig PluginsConfig::from_config(const Config& config) {
   for (const auto& d : s.get<std::vector<std::string>>("search_path", {}))
     p.search_path.push_back(config.resolve_path(d));
   auto choice = [&](const char* key, std::optional<PluginChoice>& out) {
-    if (s.has(key)) out = PluginChoice::parse(s.child(key));
+    if (!s.has(key)) return;
+    out = PluginChoice::parse(s.child(key));
+    // A plugin given as a file ("../x/humanpt_y.so:comp") is relative to the config file, like every
+    // path in it; made absolute so that dlopen never searches the system folders for a bare name.
+    const std::string& plugin = out->plugin;
+    if (plugin.find('/') != std::string::npos || std::filesystem::path(plugin).extension() == ".so")
+      out->plugin = std::filesystem::absolute(config.resolve_path(plugin)).lexically_normal().string();
   };
   choice("image_source", p.image_source);
   choice("feature_detector", p.feature_detector);

@@ -114,3 +114,35 @@ TEST(PluginSet, RoleWithoutAChoiceNamesTheKey) {
   const std::string e = error_of([&] { s.feature_detector(); });
   EXPECT_TRUE(contains(e, "plugins.feature_detector")) << e;
 }
+
+// yaml-cpp keeps one value of a key given twice, silently; the config refuses it with both lines.
+TEST(Config, KeyGivenTwiceInOneMapIsAnError) {
+  const std::string e = error_of([] {
+    Config::from_string("run:\n  period_s: 0.028\n  gain: 1\n  period_s: 0.5\n", "twice.yaml");
+  });
+  EXPECT_EQ(e, "twice.yaml:4: run.period_s: key given twice in one map (first at line 2); remove one");
+  const std::string top = error_of([] { Config::from_string("psvs: {au: 1}\ntob: {}\npsvs: {au: 2}\n", "t.yaml"); });
+  EXPECT_EQ(top, "t.yaml:3: psvs: key given twice in one map (first at line 1); remove one");
+  const std::string flow = error_of([] { Config::from_string("world:\n  occlusions:\n    - {from_s: 1, from_s: 2}\n", "f.yaml"); });
+  EXPECT_EQ(flow, "f.yaml:3: world.occlusions[].from_s: key given twice in one map (first at line 3); remove one");
+  // The same key in different maps, in a list of maps, and as a value is fine.
+  EXPECT_EQ(error_of([] {
+              Config::from_string("a: {x: 1, y: {x: 2}}\nb: {x: x}\nl: [{k: 1}, {k: 2}]\nm:\n  k:\n  j: k\n", "ok.yaml");
+            }),
+            "");
+}
+
+TEST(PluginsConfig, PluginFileIsRelativeToTheConfigFolder) {
+  const auto dir = std::filesystem::temp_directory_path() / "humanpt_cfg_plugins" / "configs";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "c.yaml";
+  std::ofstream(file) << "plugins:\n  robot: ../x/humanpt_y.so:comp\n  pose_estimator: tob_pose:rigid_fit\n"
+                         "  feature_detector: humanpt_d.so:seed_cross\n";
+  const auto p = PluginsConfig::from_config(Config::load(file.string()));
+  ASSERT_TRUE(p.robot && p.pose_estimator && p.feature_detector);
+  EXPECT_EQ(p.robot->plugin, (dir.parent_path() / "x" / "humanpt_y.so").string());
+  EXPECT_EQ(p.robot->component, "comp");
+  EXPECT_EQ(p.feature_detector->plugin, (dir / "humanpt_d.so").string());
+  EXPECT_EQ(p.pose_estimator->plugin, "tob_pose");  // a name is searched for, not resolved
+  std::filesystem::remove_all(dir.parent_path());
+}
