@@ -1,6 +1,12 @@
 #include <humanpt/calibration/tip_calibration.hpp>
 
+#include <humanpt/errors.hpp>
+#include <humanpt/test/small_tmpfs.hpp>
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
 
 #include <random>
 
@@ -107,4 +113,28 @@ TEST(TipPaper, Eq12_13FromWorldPosesIsExactWithoutNoise) {
   EXPECT_LT(r.residual_rms_mm, 1e-9);
   EXPECT_EQ(r.n_poses, 10u);
   EXPECT_THROW(tip_paper_eq12_13(std::vector<Pose>{}, kPivot), std::invalid_argument);
+}
+
+// calibrate-tip printed "wrote tob_tip.yaml" for a file of 0 bytes on a full disk. The writer now fails
+// with the path and the reason and leaves no file (the command prints "wrote" only after it returns).
+TEST(TipYaml, FullDiskFailsWithThePathAndLeavesNoFile) {
+  humanpt::test::SmallTmpfs fs("64k");
+  HUMANPT_REQUIRE_TMPFS(fs);
+  fs.fill();
+  const std::string path = fs.file("tob_tip.yaml");
+  try {
+    write_tip_yaml(path, tip_pivot(pivot_poses(30, 20, 1)));
+    FAIL() << "written on a full disk";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot write: No space left on device");
+  }
+  EXPECT_EQ(fs.files(), std::vector<std::string>{"filler"});
+}
+
+TEST(TipYaml, NonFiniteTipIsNotWritten) {
+  TipResult r = tip_geometric(60);
+  r.gTp_mm.x() = std::nan("");
+  const std::string path = ::testing::TempDir() + "/nan_tip.yaml";
+  EXPECT_THROW(write_tip_yaml(path, r), InputError);
+  EXPECT_FALSE(std::filesystem::exists(path));
 }

@@ -72,9 +72,11 @@ StateRecorder::StateRecorder(const std::string& path, bool with_tip, const std::
   for (std::size_t i = 0; i < cols.size(); ++i) head += (i ? "," : "") + cols[i];
   head += '\n';
   if (std::fputs(head.c_str(), file_) < 0 || std::fflush(file_) != 0) {
+    const int err = errno;
     std::fclose(file_);
     file_ = nullptr;
-    throw InputError(path + ": cannot write: " + std::strerror(errno));
+    std::remove(path.c_str());  // not even the header: leave no empty recording behind
+    throw InputError(path + ": cannot write: " + std::strerror(err));
   }
 }
 

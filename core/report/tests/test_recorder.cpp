@@ -2,12 +2,16 @@
 
 #include "temp_dir.hpp"
 
+#include <humanpt/test/small_tmpfs.hpp>
+
 #include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 
 using namespace humanpt;
 using namespace humanpt::report;
@@ -227,4 +231,36 @@ TEST_F(ReadRecords, PartlyEmptyStateIsAnError) {
 
 TEST_F(ReadRecords, MissingFileNamesThePath) {
   EXPECT_NE(read_error(file("none.csv")).find(file("none.csv") + ": cannot open"), std::string::npos);
+}
+
+// The recorder keeps its flush-per-line design; on a full disk the failed line is an InputError with the
+// path and the OS reason (the lines before it are in the file), never a silent loss.
+TEST(StateRecorderFullDisk, FailedWriteNamesThePathAndTheReason) {
+  humanpt::test::SmallTmpfs fs("64k");
+  HUMANPT_REQUIRE_TMPFS(fs);
+  const std::string path = fs.file("states.csv");
+  StateRecorder rec(path, false, "full disk test");
+  RecordRow row;
+  row.flags = "ok";
+  row.X_WG = StateVector{1, 2, 3, 4, 5, 6};
+  rec.append(row);
+  fs.fill();
+  try {
+    for (int i = 0; i < 1000; ++i) rec.append(row);  // the page cache may take a line or two
+    FAIL() << "no write failed on a full disk";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": write failed: No space left on device");
+  }
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\n0.000000,0,0,ok,1.000000,2.000000,3.000000"), std::string::npos) << "the first row is kept";
+  // A recording that cannot even get its header out is refused and leaves no empty file.
+  const std::string other = fs.file("other.csv");
+  try {
+    StateRecorder second(other, false, "");
+    FAIL() << "header written on a full disk";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), other + ": cannot write: No space left on device");
+  }
+  EXPECT_FALSE(std::filesystem::exists(other));
 }
