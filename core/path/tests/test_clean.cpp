@@ -88,6 +88,31 @@ TEST(CleanPath, TooFewOrNonFinitePointsAreRejected) {
   EXPECT_THROW(clean_path(nan), std::invalid_argument);
 }
 
+// A negative or NaN option made the moving average divide by zero: -nan in every later file.
+TEST(CleanPath, OptionsOutsideTheirRangeAreRejectedByName) {
+  const RawPath raw = sample_polyline({{0, 0, 0}, {40, 0, 0}}, 2.0, 0.0, 1);
+  auto message = [&](const CleanOptions& o) {
+    try {
+      clean_path(raw, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CleanOptions o;
+  o.smooth_half_width_mm = -1;
+  EXPECT_EQ(message(o), "clean_path: smooth_half_width_mm: expected a number in [0, 10000], got -1");
+  o = {};
+  o.corner_angle_deg = std::nan("");
+  EXPECT_EQ(message(o), "clean_path: corner_angle_deg: expected a number in (0, 180], got nan");
+  o = {};
+  o.outlier_half_window = 0;
+  EXPECT_EQ(message(o), "clean_path: outlier_half_window: expected a number in [1, 1000], got 0");
+  o = {};
+  o.smooth_half_width_mm = 0;  // no smoothing is allowed
+  EXPECT_EQ(message(o), "");
+}
+
 TEST(Orientation, SmoothingConstantOrientationReducesSpreadAndKeepsMean) {
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, deg2rad(0.5));
