@@ -500,3 +500,35 @@ TEST_F(Plugin, CreatesWorkingSourcesAndPassesErrorsThrough) {
 
 }  // namespace
 }  // namespace humanpt
+
+namespace humanpt {
+namespace {
+
+// The size is read from each format's header before decoding: files written by OpenCV in every format
+// of the list, at the right size (read) and at a wrong one (refused with the header's size, not decoded).
+TEST_F(FileSource, HeaderSizeOfEveryFormatIsReadBeforeDecoding) {
+  for (const char* ext : {"png", "jpg", "bmp", "tif", "pgm", "ppm"}) {
+    const bool colour = std::string(ext) == "ppm";
+    const std::string good = write(std::string("good.") + ext, pattern(kW, kH, 1, colour ? CV_8UC3 : CV_8UC1));
+    const std::string bad = write(std::string("bad.") + ext, pattern(kW + 3, kH - 5, 1, colour ? CV_8UC3 : CV_8UC1));
+    FileImageSource source(config_with("{files: [" + quoted(good) + ", " + quoted(bad) + "]}"));
+    Frame f;
+    EXPECT_EQ(source.grab(f), GrabStatus::Ok) << ext << ": " << source.last_error();
+    ASSERT_EQ(source.grab(f), GrabStatus::Error) << ext;
+    EXPECT_EQ(source.last_error(), bad + ": image is 67x43 px (its header; not decoded), expected "
+                                         "psvs.image_width x image_height = 64x48 px");
+  }
+}
+
+// A name that exists is a file, even with glob characters; a missing one is tried as a pattern.
+TEST_F(FileSource, ExistingNameWithGlobCharactersIsTakenLiterally) {
+  const std::string odd = write("scan[1].png", pattern(kW, kH, 0));
+  write("scan1.png", pattern(kW, kH, 5));  // what the pattern "scan[1].png" would match
+  FileImageSource source(config_with("{files: [" + quoted(odd) + "]}"));
+  EXPECT_EQ(grab_names(source), std::vector<std::string>{odd});
+  FileImageSource as_pattern(config_with("{files: [" + quoted(path("scan[12].png")) + "]}"));
+  EXPECT_EQ(grab_names(as_pattern), std::vector<std::string>{path("scan1.png")});
+}
+
+}  // namespace
+}  // namespace humanpt
