@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, leak detection
+# ON), then ThreadSanitizer on the tests that use threads (build-tsan/, the robot server and client:
+# build targets matching TSAN_TARGETS_REGEX, ctest names matching TSAN_TESTS_REGEX, both "[Rr]emote" by
+# default: test_remote_* and the Remote* suites). Benchmarks are not built. Uses ccache when installed.
+#
+#   ./scripts/test_sanitizers.sh          # both
+#   ./scripts/test_sanitizers.sh asan     # only ASan+UBSan
+#   ./scripts/test_sanitizers.sh tsan     # only TSan
+#   SAN_TARGETS="test_core test_path" SAN_TESTS="^(Config|Path)" ./scripts/test_sanitizers.sh asan
+#                                         # a part: build these targets, run the ctest names matching
+#
+# Leaks that belong to a library, not to HumanPT, are suppressed in scripts/sanitizer/lsan.supp (each
+# entry says why). Every other leak, any ASan error and any UBSan report fails the run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+jobs=${JOBS:-2}
+what=${1:-all}
+launcher=()
+command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+
+configure() {  # <dir> <sanitizer flags>
+  local dir=$1 flags=$2
+  cmake -S . -B "$dir" -G Ninja "${launcher[@]}" \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -fno-omit-frame-pointer $flags" \
+    -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DCMAKE_MODULE_LINKER_FLAGS="$flags" \
+    -DHUMANPT_BUILD_BENCH=OFF >/dev/null
+}
+
+seconds() { date +%s; }
+
+if [ "$what" = all ] || [ "$what" = asan ]; then
+  t0=$(seconds)
+  configure build-asan "-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+  # shellcheck disable=SC2086  # SAN_TARGETS is a list of target names
+  cmake --build build-asan -j "$jobs" ${SAN_TARGETS:+--target $SAN_TARGETS}
+  t1=$(seconds)
+  # detect_leaks=1 is ASan's default on Linux, stated here so that nobody turns it off by accident.
+  export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0:strict_init_order=1"
+  export LSAN_OPTIONS="suppressions=$root/scripts/sanitizer/lsan.supp:print_suppressions=0"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
+  t2=$(seconds)
+  echo "sanitizers: ASan+UBSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
+fi
+
+if [ "$what" = all ] || [ "$what" = tsan ]; then
+  t0=$(seconds)
+  configure build-tsan "-fsanitize=thread"
+  # Only what the threaded tests need: the matching targets (they depend on humanpt and the plugins).
+  target_re=${TSAN_TARGETS_REGEX:-[Rr]emote}
+  mapfile -t targets < <(cmake --build build-tsan --target help | sed -n 's/^\([^ :/]*\):.*/\1/p' |
+                         grep -E "$target_re" | grep -v -E '\.(o|i|s|so|a)$' | sort -u)
+  if [ ${#targets[@]} -eq 0 ]; then
+    echo "sanitizers: no build target matches '$target_re'" >&2
+    exit 1
+  fi
+  cmake --build build-tsan -j "$jobs" --target "${targets[@]}"
+  t1=$(seconds)
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+  ctest --test-dir build-tsan --output-on-failure -j "$jobs" --timeout 1200 -R "${TSAN_TESTS_REGEX:-[Rr]emote}"
+  t2=$(seconds)
+  echo "sanitizers: TSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
+fi
