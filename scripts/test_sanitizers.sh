@@ -10,8 +10,11 @@
 #   SAN_TARGETS="test_core test_path" SAN_TESTS="^(Config|Path)" ./scripts/test_sanitizers.sh asan
 #                                         # a part: build these targets, run the ctest names matching
 #
-# Leaks that belong to a library, not to HumanPT, are suppressed in scripts/sanitizer/lsan.supp (each
-# entry says why). Every other leak, any ASan error and any UBSan report fails the run.
+# Leaks that belong to a library, not to HumanPT, are suppressed in scripts/sanitizer/lsan.supp, and races
+# inside uninstrumented libraries (libzmq, libsodium) in scripts/sanitizer/tsan.supp (each entry says
+# why). Every other leak, any ASan error, any UBSan report and any other race fails the run.
+# Plugins: leaks are attributable only while the plugin is still mapped at exit (the loader keeps them
+# loaded, RTLD_NODELETE); a leak from an unloaded plugin shows as <unknown module>.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -59,7 +62,7 @@ if [ "$what" = all ] || [ "$what" = tsan ]; then
   fi
   cmake --build build-tsan -j "$jobs" --target "${targets[@]}"
   t1=$(seconds)
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/scripts/sanitizer/tsan.supp"
   ctest --test-dir build-tsan --output-on-failure -j "$jobs" --timeout 1200 -R "${TSAN_TESTS_REGEX:-[Rr]emote}"
   t2=$(seconds)
   echo "sanitizers: TSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
