@@ -41,7 +41,9 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
   cmake --build build-asan -j "$jobs" ${SAN_TARGETS:+--target $SAN_TARGETS}
   t1=$(seconds)
   # detect_leaks=1 is ASan's default on Linux, stated here so that nobody turns it off by accident.
-  export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0:strict_init_order=1"
+  # fast_unwind_on_malloc=0: leak stacks go on through libraries built without frame pointers, so that
+  # a leak can be attributed (and a library's leak suppressed by its real caller).
+  export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:fast_unwind_on_malloc=0:strict_init_order=1"
   export LSAN_OPTIONS="suppressions=$root/scripts/sanitizer/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
