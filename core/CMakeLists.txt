@@ -1,8 +1,11 @@
 add_library(humanpt_core SHARED
+  src/atomic_file.cpp
   src/config.cpp
   src/errors.cpp
   src/geometry.cpp
+  src/image_files.cpp
   src/names.cpp
+  src/numbers.cpp
   src/plugin_loader.cpp
   src/pipeline.cpp
   src/tob_layout.cpp)

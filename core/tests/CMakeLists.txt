@@ -14,12 +14,22 @@ foreach(kind 1 2 3 4 5)
   target_link_libraries(test_plugin_${bname} PRIVATE humanpt_core)
   list(APPEND broken_targets test_plugin_${bname})
 endforeach()
+# Truncated copies of the real mock plugin (half of it, and only its first 200 bytes: the ELF header and
+# part of the program headers), made after every build of the mock.
+add_custom_command(TARGET test_plugin_mock POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -DIN=$<TARGET_FILE:test_plugin_mock> -DOUT=${TEST_PLUGIN_DIR}/humanpt_truncated_half.so
+          -DKEEP=half -P ${CMAKE_CURRENT_SOURCE_DIR}/truncate_plugin.cmake
+  COMMAND ${CMAKE_COMMAND} -DIN=$<TARGET_FILE:test_plugin_mock> -DOUT=${TEST_PLUGIN_DIR}/humanpt_truncated_head.so
+          -DKEEP=200 -P ${CMAKE_CURRENT_SOURCE_DIR}/truncate_plugin.cmake
+  VERBATIM)
 # A file that is not a library at all.
 file(WRITE ${TEST_PLUGIN_DIR}/humanpt_not_a_library.so "this is text, not an ELF file\n")
 
-add_executable(test_core test_config.cpp test_geometry.cpp test_plugin_loader.cpp test_tob_layout.cpp)
+add_executable(test_core test_config.cpp test_geometry.cpp test_plugin_loader.cpp test_tob_layout.cpp
+  test_numbers.cpp test_atomic_file.cpp)
 target_link_libraries(test_core PRIVATE humanpt_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}")
+target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_dependencies(test_core test_plugin_mock ${broken_targets})
 gtest_discover_tests(test_core)
 
