@@ -26,3 +26,8 @@ install(TARGETS humanpt_psvs_model humanpt_psvs_render humanpt_scenes LIBRARY DE
 if(HUMANPT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# Rendered calibration boards with ground truth (camera calibration tests and benchmarks).
+add_library(humanpt_board_render SHARED src/board_render.cpp)
+target_link_libraries(humanpt_board_render PUBLIC humanpt_psvs_model PRIVATE opencv_imgproc)
+install(TARGETS humanpt_board_render LIBRARY DESTINATION lib)

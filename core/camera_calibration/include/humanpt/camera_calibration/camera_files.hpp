@@ -1,0 +1,43 @@
+#pragma once
+// Camera files and the calibration report. Every writer writes to a temporary name in the same folder,
+// checks the write and the close, then renames onto `path`; on failure it throws std::runtime_error naming
+// the file and nothing is left under `path`.
+#include <humanpt/camera_calibration/board.hpp>
+#include <humanpt/camera_calibration/zhang.hpp>
+
+#include <string>
+
+namespace humanpt::calib {
+
+/// Writes `text` to `path` atomically (temporary + rename). @throws std::runtime_error naming the file.
+void write_file_atomic(const std::string& path, const std::string& text);
+
+/// OpenCV's calibration sample layout (cv::FileStorage YAML): calibration_time, nr_of_frames, image_width,
+/// image_height, board_width, board_height, square_size, flags, camera_matrix, distortion_coefficients
+/// (1 x 5), avg_reprojection_error, per_view_reprojection_errors, extrinsic_parameters (rvec, tvec per used
+/// view). @throws std::runtime_error naming the file.
+void write_opencv_camera(const std::string& path, const CalibrationResult& r, const BoardSpec& board);
+/// Reads camera_matrix, distortion_coefficients, image_width, image_height back.
+/// @throws std::runtime_error naming the file and the missing or malformed key.
+CameraModel read_opencv_camera(const std::string& path);
+
+/// ViSP's two models of this camera. ViSP's perspectiveProjWithDistortion has one radial coefficient each
+/// way (kud: undistorted -> distorted, kdu: back), so it approximates the five-coefficient model; the fits
+/// are least squares over the image and their largest errors are reported.
+struct VispModels {
+  double px = 0, py = 0, u0 = 0, v0 = 0;              ///< perspectiveProjWithoutDistortion (best pinhole)
+  double max_error_without_px = 0;
+  double pxd = 0, pyd = 0, u0d = 0, v0d = 0, kud = 0, kdu = 0;  ///< perspectiveProjWithDistortion
+  double max_error_kud_px = 0, max_error_kdu_px = 0;
+};
+VispModels fit_visp_models(const CameraModel& c);
+/// vpXmlParserCamera's format: camera `name`, image size, both models. @throws std::runtime_error.
+void write_visp_camera(const std::string& path, const CameraModel& c, const VispModels& m,
+                       const std::string& name = "Camera");
+
+/// The human-readable report: every image (used / rejected and why), per-view RMS, every parameter with its
+/// standard deviation, the worst corners, the cross-validation, the ViSP fit errors.
+std::string calibration_report(const CalibrationResult& r, const CrossValidation& xv, const VispModels& visp,
+                               const BoardSpec& board, const std::vector<std::string>& unread);
+
+}  // namespace humanpt::calib

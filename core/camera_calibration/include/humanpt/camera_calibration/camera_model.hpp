@@ -1,0 +1,26 @@
+#pragma once
+// The project's camera model: a pinhole (fx, fy, cx, cy in px, no skew) with OpenCV's lens distortion
+// (k1 k2 p1 p2 k3, in OpenCV's order). Pixel centres at integer coordinates.
+#include <opencv2/core/types.hpp>
+
+#include <array>
+
+namespace humanpt::calib {
+
+struct CameraModel {
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::array<double, 5> dist{0, 0, 0, 0, 0};  ///< k1 k2 p1 p2 k3
+
+  /// Measured (distorted) pixel of a normalised ray (x / z, y / z).
+  cv::Point2d project_normalised(double x, double y) const;
+  /// Normalised ray of a measured pixel (iterative inverse of the lens, to 1e-12).
+  cv::Point2d unproject(const cv::Point2d& px) const;
+};
+
+/// Largest distance, px, between where `a` and `b` put the same ray, over a grid of pixels of a's image
+/// (every `step_px`): each pixel unprojected with `a`, projected with `b`. Also the median via `median_px`.
+double max_projection_difference_px(const CameraModel& a, const CameraModel& b, double step_px = 8.0,
+                                    double* median_px = nullptr);
+
+}  // namespace humanpt::calib

@@ -1,0 +1,18 @@
+#pragma once
+// The calibration report's PNG plots, drawn with OpenCV. Each writes to a temporary name and renames;
+// @throws std::runtime_error naming the file when the PNG cannot be written.
+#include <humanpt/camera_calibration/zhang.hpp>
+
+#include <string>
+
+namespace humanpt::calib {
+
+/// Bars of every view's RMS (px): used views blue, rejected red, the overall RMS as a line.
+void plot_view_rms(const std::string& path, const CalibrationResult& r);
+/// Every used point's residual as an arrow over the image, magnified (the factor is written on the plot).
+void plot_residuals(const std::string& path, const CalibrationResult& r);
+/// The lens's distortion field: arrows from where the pinhole puts a ray to where the lens puts it, and the
+/// displacement's magnitude as contours (px).
+void plot_distortion(const std::string& path, const CameraModel& c);
+
+}  // namespace humanpt::calib

@@ -1,0 +1,85 @@
+#pragma once
+// Camera calibration from views of a planar board: Zhang's closed-form initialisation (OpenCV's
+// calibrateCamera), then a Ceres bundle refinement of the intrinsics, the five distortion coefficients
+// and every view's pose, with the parameters' standard deviations from the solver's covariance.
+#include <humanpt/camera_calibration/camera_model.hpp>
+
+#include <opencv2/core/types.hpp>
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace humanpt::calib {
+
+/// One image's detected board: its feature points in the board frame (mm) and in the image (px).
+struct ViewObservation {
+  std::string name;
+  std::vector<cv::Point3f> object_mm;
+  std::vector<cv::Point2f> image_px;
+};
+
+struct CalibrationOptions {
+  int min_views = 4;               ///< fewer usable views: TooFewViews
+  double reject_rms_factor = 3.0;  ///< a view is rejected when its RMS exceeds factor x the median ...
+  double reject_rms_min_px = 0.5;  ///< ... and this floor
+};
+
+/// Names of the refined parameters, in CalibrationResult::sd order.
+inline const std::array<const char*, 9> kParameterNames{"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+
+struct ViewResult {
+  std::string name;
+  bool used = false;
+  std::string reason;        ///< why rejected
+  double rms_px = 0;         ///< with the final model (also for rejected views, when they have a pose)
+  cv::Vec3d rvec, tvec_mm;   ///< board pose cTb (Rodrigues, mm)
+};
+
+struct CornerResidual {
+  int view = 0, point = 0;
+  cv::Point2f observed_px;
+  cv::Point2f residual_px;  ///< observed - projected
+};
+
+struct CalibrationResult {
+  CameraModel camera;
+  std::array<double, 9> sd{};          ///< standard deviation of fx fy cx cy k1 k2 p1 p2 k3 (px, unitless)
+  double rms_px = 0;                   ///< over the used views' points
+  double sigma_px = 0;                 ///< residual standard deviation per coordinate (dof-corrected)
+  std::vector<ViewResult> views;       ///< in input order
+  std::vector<CornerResidual> residuals;  ///< every used point's residual
+  int used_views() const;
+};
+
+/// Too few usable views: what() says how many and which poses would help.
+class TooFewViews : public std::runtime_error {
+ public:
+  TooFewViews(const std::string& what, int usable) : std::runtime_error(what), usable(usable) {}
+  int usable;
+};
+
+/// Calibrates from the views (views with fewer than 4 points are rejected with the reason). Views whose RMS
+/// is an outlier are rejected and the calibration redone without them.
+/// @throws TooFewViews when fewer than options.min_views remain; std::invalid_argument for mismatched sizes.
+CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv::Size image_size,
+                                   const CalibrationOptions& options = {});
+
+/// Two calibrations from disjoint halves of the used views (alternate views) and how far apart they put the
+/// image: max / median projection difference over the image, px.
+struct CrossValidation {
+  bool done = false;
+  std::string reason;  ///< why not done
+  CameraModel a, b;
+  int views_a = 0, views_b = 0;
+  double max_difference_px = 0, median_difference_px = 0;
+};
+CrossValidation cross_validate(const std::vector<ViewObservation>& views, const CalibrationResult& full,
+                               cv::Size image_size, const CalibrationOptions& options = {});
+
+/// What to capture next, from the used views' coverage of the image and their tilts (for TooFewViews and
+/// the report).
+std::string pose_advice(const std::vector<ViewObservation>& views, cv::Size image_size);
+
+}  // namespace humanpt::calib

@@ -1,0 +1,137 @@
+// Board geometry and the detection dispatch (OpenCV's detectors for chessboards and circle grids).
+#include <humanpt/camera_calibration/board.hpp>
+#include <humanpt/camera_calibration/square_grid.hpp>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace humanpt::calib {
+
+BoardKind parse_board_kind(const std::string& word) {
+  if (word == "chessboard") return BoardKind::chessboard;
+  if (word == "circles") return BoardKind::circles;
+  if (word == "squares") return BoardKind::squares;
+  throw std::invalid_argument("--board: expected chessboard, circles or squares, got '" + word + "'");
+}
+
+const char* to_string(BoardKind kind) {
+  switch (kind) {
+    case BoardKind::chessboard: return "chessboard";
+    case BoardKind::circles: return "circles";
+    case BoardKind::squares: return "squares";
+  }
+  return "?";
+}
+
+void BoardSpec::validate() const {
+  const int min_count = kind == BoardKind::squares ? 1 : 2;
+  if (cols < min_count || rows < min_count || cols > 200 || rows > 200)
+    throw std::invalid_argument("--cols/--rows: expected " + std::to_string(min_count) + " to 200, got " +
+                                std::to_string(cols) + " x " + std::to_string(rows));
+  if (kind == BoardKind::squares && cols * rows < 2)
+    throw std::invalid_argument("--cols/--rows: a square grid needs at least two squares");
+  if (!(std::isfinite(square_mm) && square_mm > 0))
+    throw std::invalid_argument("--square-mm: expected a positive length in mm");
+  if (kind == BoardKind::squares && !(std::isfinite(pitch_mm) && pitch_mm > square_mm))
+    throw std::invalid_argument("--pitch-mm: the square grid needs a centre pitch larger than --square-mm");
+}
+
+int BoardSpec::point_count() const { return kind == BoardKind::squares ? 4 * cols * rows : cols * rows; }
+
+std::vector<cv::Point3f> BoardSpec::object_points() const {
+  std::vector<cv::Point3f> pts;
+  pts.reserve(size_t(point_count()));
+  if (kind != BoardKind::squares) {
+    for (int j = 0; j < rows; ++j)
+      for (int i = 0; i < cols; ++i) pts.emplace_back(float(i * square_mm), float(j * square_mm), 0.f);
+    return pts;
+  }
+  const double s = square_mm;
+  const double off[4][2] = {{0, 0}, {s, 0}, {s, s}, {0, s}};
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      for (const auto& o : off)
+        pts.emplace_back(float(i * pitch_mm + o[0]), float(j * pitch_mm + o[1]), 0.f);
+  return pts;
+}
+
+namespace {
+
+BoardDetection detect_chessboard(const cv::Mat& grey, const BoardSpec& spec) {
+  BoardDetection d;
+  const cv::Size size(spec.cols, spec.rows);
+  std::vector<cv::Point2f> corners;
+  if (cv::findChessboardCornersSB(grey, size, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE |
+                                                           cv::CALIB_CB_ACCURACY)) {
+    d.found = true;
+  } else if (cv::findChessboardCorners(grey, size, corners,
+                                       cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 50, 0.001));
+    d.found = true;
+  }
+  if (!d.found) {
+    d.reason = "no " + std::to_string(spec.cols) + " x " + std::to_string(spec.rows) + " chessboard found";
+    return d;
+  }
+  d.image_px = std::move(corners);
+  return d;
+}
+
+BoardDetection detect_circles(const cv::Mat& grey, const BoardSpec& spec) {
+  BoardDetection d;
+  const cv::Size size(spec.cols, spec.rows);
+  cv::SimpleBlobDetector::Params p;
+  p.minArea = 10;
+  p.maxArea = float(grey.total()) / (2.0f * float(spec.cols * spec.rows));
+  p.minDistBetweenBlobs = 3;
+  p.filterByConvexity = false;
+  p.filterByInertia = true;
+  p.minInertiaRatio = 0.2f;  // discs seen at up to ~75 deg
+  const auto blobs = cv::SimpleBlobDetector::create(p);
+  std::vector<cv::Point2f> centres;
+  // Dark discs on a light board first; light discs (on a dark board) on the inverted image.
+  bool found = cv::findCirclesGrid(grey, size, centres, cv::CALIB_CB_SYMMETRIC_GRID, blobs);
+  if (!found) {
+    cv::Mat inverted = 255 - grey;
+    found = cv::findCirclesGrid(inverted, size, centres, cv::CALIB_CB_SYMMETRIC_GRID, blobs);
+  }
+  if (!found) {
+    d.reason = "no " + std::to_string(spec.cols) + " x " + std::to_string(spec.rows) + " circle grid found";
+    return d;
+  }
+  d.found = true;
+  d.image_px = std::move(centres);
+  return d;
+}
+
+}  // namespace
+
+BoardDetection detect_board(const cv::Mat& grey, const BoardSpec& spec) {
+  if (grey.empty() || grey.type() != CV_8UC1) {
+    BoardDetection d;
+    d.reason = "not a grey 8-bit image";
+    return d;
+  }
+  switch (spec.kind) {
+    case BoardKind::chessboard: return detect_chessboard(grey, spec);
+    case BoardKind::circles: return detect_circles(grey, spec);
+    case BoardKind::squares: {
+      SquareGridOptions o;
+      o.cols = spec.cols, o.rows = spec.rows, o.pitch_over_side = spec.pitch_mm / spec.square_mm;
+      const SquareGridResult r = detect_square_grid(grey, o);
+      BoardDetection d;
+      d.found = r.found;
+      d.reason = r.reason;
+      d.image_px = r.corners_px;
+      return d;
+    }
+  }
+  return {};
+}
+
+}  // namespace humanpt::calib

@@ -1,0 +1,223 @@
+// Camera files (OpenCV YAML, ViSP XML) and the text report.
+#include <humanpt/camera_calibration/camera_files.hpp>
+
+#include <Eigen/Dense>
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace humanpt::calib {
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp + ": cannot create (" + std::strerror(errno) + ")");
+    out << text;
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(tmp + ": write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename the finished file into place (" + why + ")");
+  }
+}
+
+void write_opencv_camera(const std::string& path, const CalibrationResult& r, const BoardSpec& board) {
+  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  char when[64];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(when, sizeof when, "%c", std::gmtime(&now));
+  fs << "calibration_time" << when;
+  fs << "nr_of_frames" << r.used_views();
+  fs << "image_width" << r.camera.width << "image_height" << r.camera.height;
+  fs << "board_type" << to_string(board.kind);
+  fs << "board_width" << board.cols << "board_height" << board.rows << "square_size" << board.square_mm;
+  if (board.kind == BoardKind::squares) fs << "pitch" << board.pitch_mm;
+  fs << "flags" << 0;
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << r.camera.fx, 0, r.camera.cx, 0, r.camera.fy, r.camera.cy, 0, 0, 1);
+  cv::Mat D(1, 5, CV_64F);
+  for (int k = 0; k < 5; ++k) D.at<double>(k) = r.camera.dist[size_t(k)];
+  fs << "camera_matrix" << K << "distortion_coefficients" << D;
+  cv::Mat sd(1, 9, CV_64F);
+  for (int k = 0; k < 9; ++k) sd.at<double>(k) = r.sd[size_t(k)];
+  fs << "std_dev_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3" << sd;
+  fs << "avg_reprojection_error" << r.rms_px;
+  cv::Mat per_view(r.used_views(), 1, CV_64F), ext(r.used_views(), 6, CV_64F);
+  int row = 0;
+  for (const auto& v : r.views) {
+    if (!v.used) continue;
+    per_view.at<double>(row) = v.rms_px;
+    for (int k = 0; k < 3; ++k) ext.at<double>(row, k) = v.rvec[k], ext.at<double>(row, 3 + k) = v.tvec_mm[k];
+    ++row;
+  }
+  fs << "per_view_reprojection_errors" << per_view;
+  fs.writeComment("a set of 6-tuples (rotation vector + translation vector, mm) for each used view");
+  fs << "extrinsic_parameters" << ext;
+  fs << "view_names" << "[";
+  for (const auto& v : r.views)
+    if (v.used) fs << v.name;
+  fs << "]";
+  write_file_atomic(path, fs.releaseAndGetString());
+}
+
+CameraModel read_opencv_camera(const std::string& path) {
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(path, cv::FileStorage::READ)) throw std::runtime_error(path + ": cannot open");
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": not an OpenCV YAML/XML file: " + e.what());
+  }
+  CameraModel c;
+  cv::Mat K, D;
+  fs["camera_matrix"] >> K;
+  fs["distortion_coefficients"] >> D;
+  fs["image_width"] >> c.width;
+  fs["image_height"] >> c.height;
+  if (K.rows != 3 || K.cols != 3) throw std::runtime_error(path + ": camera_matrix: expected a 3x3 matrix");
+  if (D.total() != 4 && D.total() != 5)
+    throw std::runtime_error(path + ": distortion_coefficients: expected 4 or 5 coefficients (k1 k2 p1 p2 [k3])");
+  if (c.width <= 0 || c.height <= 0) throw std::runtime_error(path + ": image_width, image_height: expected positive sizes");
+  K.convertTo(K, CV_64F);
+  D.convertTo(D, CV_64F);
+  c.fx = K.at<double>(0, 0), c.fy = K.at<double>(1, 1), c.cx = K.at<double>(0, 2), c.cy = K.at<double>(1, 2);
+  for (size_t k = 0; k < D.total(); ++k) c.dist[k] = D.at<double>(int(k));
+  return c;
+}
+
+VispModels fit_visp_models(const CameraModel& c) {
+  // Samples: pixels over the image and their rays under the five-coefficient model.
+  std::vector<cv::Point2d> px, ray;
+  const double step = std::max(4.0, std::min(c.width, c.height) / 40.0);
+  for (double v = 0; v <= c.height - 1; v += step)
+    for (double u = 0; u <= c.width - 1; u += step) px.emplace_back(u, v), ray.push_back(c.unproject({u, v}));
+  VispModels m;
+  // Best pinhole: u = u0 + px x, v = v0 + py y (two independent linear fits).
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::MatrixXd A(px.size(), 2);
+    Eigen::VectorXd b(px.size());
+    for (size_t i = 0; i < px.size(); ++i) {
+      A(Eigen::Index(i), 0) = 1, A(Eigen::Index(i), 1) = axis ? ray[i].y : ray[i].x;
+      b(Eigen::Index(i)) = axis ? px[i].y : px[i].x;
+    }
+    const Eigen::Vector2d s = A.colPivHouseholderQr().solve(b);
+    (axis ? m.v0 : m.u0) = s(0);
+    (axis ? m.py : m.px) = s(1);
+  }
+  // With distortion: ViSP's px, py, u0, v0 taken as ours, kud and kdu by linear least squares.
+  m.pxd = c.fx, m.pyd = c.fy, m.u0d = c.cx, m.v0d = c.cy;
+  double num = 0, den = 0, num2 = 0, den2 = 0;
+  for (size_t i = 0; i < px.size(); ++i) {
+    const double x = ray[i].x, y = ray[i].y, r2 = x * x + y * y;
+    // kud: u - u0 = px x (1 + kud r2)
+    const double ax = c.fx * x * r2, ay = c.fy * y * r2;
+    num += ax * (px[i].x - c.cx - c.fx * x) + ay * (px[i].y - c.cy - c.fy * y);
+    den += ax * ax + ay * ay;
+    // kdu: x = (u - u0) / px (1 + kdu r'2), r'2 from the distorted normalised point
+    const double xd = (px[i].x - c.cx) / c.fx, yd = (px[i].y - c.cy) / c.fy, rd2 = xd * xd + yd * yd;
+    num2 += xd * rd2 * (x - xd) + yd * rd2 * (y - yd);
+    den2 += xd * rd2 * xd * rd2 + yd * rd2 * yd * rd2;
+  }
+  m.kud = den > 0 ? num / den : 0;
+  m.kdu = den2 > 0 ? num2 / den2 : 0;
+  for (size_t i = 0; i < px.size(); ++i) {
+    const double x = ray[i].x, y = ray[i].y, r2 = x * x + y * y;
+    m.max_error_without_px = std::max(m.max_error_without_px, std::hypot(m.u0 + m.px * x - px[i].x, m.v0 + m.py * y - px[i].y));
+    m.max_error_kud_px = std::max(m.max_error_kud_px, std::hypot(c.cx + c.fx * x * (1 + m.kud * r2) - px[i].x,
+                                                                 c.cy + c.fy * y * (1 + m.kud * r2) - px[i].y));
+    const double xd = (px[i].x - c.cx) / c.fx, yd = (px[i].y - c.cy) / c.fy, rd2 = xd * xd + yd * yd;
+    // The kdu error in px: the back-mapped ray against ours, scaled by the focal lengths.
+    m.max_error_kdu_px = std::max(m.max_error_kdu_px, std::hypot(c.fx * (xd * (1 + m.kdu * rd2) - x), c.fy * (yd * (1 + m.kdu * rd2) - y)));
+  }
+  return m;
+}
+
+void write_visp_camera(const std::string& path, const CameraModel& c, const VispModels& m, const std::string& name) {
+  std::ostringstream os;
+  os << std::setprecision(12);
+  os << "<?xml version=\"1.0\"?>\n<root>\n"
+     << "  <!--Intrinsic camera parameters for ViSP's vpCameraParameters; read with vpXmlParserCamera::parse.-->\n"
+     << "  <!--Written by humanpt calibrate-camera; the distortion model approximates k1 k2 p1 p2 k3 ("
+     << "largest error kud " << std::setprecision(3) << m.max_error_kud_px << " px, kdu " << m.max_error_kdu_px
+     << " px).-->\n"
+     << std::setprecision(12) << "  <camera>\n    <name>" << name << "</name>\n"
+     << "    <image_width>" << c.width << "</image_width>\n    <image_height>" << c.height << "</image_height>\n"
+     << "    <model>\n      <type>perspectiveProjWithoutDistortion</type>\n"
+     << "      <px>" << m.px << "</px>\n      <py>" << m.py << "</py>\n"
+     << "      <u0>" << m.u0 << "</u0>\n      <v0>" << m.v0 << "</v0>\n    </model>\n"
+     << "    <model>\n      <type>perspectiveProjWithDistortion</type>\n"
+     << "      <px>" << m.pxd << "</px>\n      <py>" << m.pyd << "</py>\n"
+     << "      <u0>" << m.u0d << "</u0>\n      <v0>" << m.v0d << "</v0>\n"
+     << "      <kud>" << m.kud << "</kud>\n      <kdu>" << m.kdu << "</kdu>\n    </model>\n"
+     << "  </camera>\n</root>\n";
+  write_file_atomic(path, os.str());
+}
+
+std::string calibration_report(const CalibrationResult& r, const CrossValidation& xv, const VispModels& visp,
+                               const BoardSpec& board, const std::vector<std::string>& unread) {
+  std::ostringstream os;
+  os << std::fixed;
+  os << "HumanPT camera calibration\n==========================\n";
+  os << "board: " << to_string(board.kind) << " " << board.cols << " x " << board.rows << ", " << std::setprecision(2)
+     << board.square_mm << " mm";
+  if (board.kind == BoardKind::squares) os << ", pitch " << board.pitch_mm << " mm";
+  os << "\nimage: " << r.camera.width << " x " << r.camera.height << " px\n";
+  os << "views: " << r.used_views() << " used of " << r.views.size() + unread.size() << "\n\n";
+  os << "Images\n------\n";
+  for (const auto& u : unread) os << "  REJECTED  " << u << "\n";
+  for (const auto& v : r.views) {
+    os << "  " << (v.used ? "used     " : "REJECTED ") << " " << v.name;
+    if (v.used || v.rms_px > 0) os << "  rms " << std::setprecision(3) << v.rms_px << " px";
+    if (!v.used) os << "  (" << v.reason << ")";
+    os << "\n";
+  }
+  os << "\nParameters (1 SD from the solver's covariance, residual sigma " << std::setprecision(3) << r.sigma_px
+     << " px)\n----------\n";
+  const double val[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0],
+                         r.camera.dist[1], r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
+  for (int k = 0; k < 9; ++k)
+    os << "  " << std::setw(3) << kParameterNames[size_t(k)] << " = " << std::setw(14) << std::setprecision(k < 4 ? 3 : 6)
+       << val[k] << "  +- " << std::setprecision(k < 4 ? 3 : 6) << r.sd[size_t(k)] << (k < 4 ? " px" : "") << "\n";
+  os << "  overall RMS " << std::setprecision(4) << r.rms_px << " px\n";
+  os << "\nWorst corners\n-------------\n";
+  std::vector<CornerResidual> worst = r.residuals;
+  std::sort(worst.begin(), worst.end(), [](const CornerResidual& a, const CornerResidual& b) {
+    return std::hypot(a.residual_px.x, a.residual_px.y) > std::hypot(b.residual_px.x, b.residual_px.y);
+  });
+  for (size_t i = 0; i < std::min<size_t>(10, worst.size()); ++i) {
+    const auto& w = worst[i];
+    os << "  " << r.views[size_t(w.view)].name << " point " << w.point << " at (" << std::setprecision(1)
+       << w.observed_px.x << ", " << w.observed_px.y << ") residual " << std::setprecision(3)
+       << std::hypot(w.residual_px.x, w.residual_px.y) << " px\n";
+  }
+  os << "\nCross-validation (two calibrations from alternate halves of the used views)\n"
+     << "----------------\n";
+  if (xv.done) {
+    os << "  halves of " << xv.views_a << " and " << xv.views_b << " views: largest projection difference over the image "
+       << std::setprecision(3) << xv.max_difference_px << " px, median " << xv.median_difference_px << " px\n"
+       << "  (a difference well above the RMS says the views do not pin the model down: add tilted views, board in the corners)\n";
+  } else {
+    os << "  not done: " << xv.reason << "\n";
+  }
+  os << "\nViSP models in camera.xml\n-------------------------\n"
+     << "  without distortion: px " << std::setprecision(3) << visp.px << " py " << visp.py << " u0 " << visp.u0 << " v0 "
+     << visp.v0 << ", largest error " << visp.max_error_without_px << " px\n"
+     << "  with distortion: kud " << std::setprecision(6) << visp.kud << " kdu " << visp.kdu << ", largest error "
+     << std::setprecision(3) << visp.max_error_kud_px << " px (projection), " << visp.max_error_kdu_px << " px (back)\n";
+  return os.str();
+}
+
+}  // namespace humanpt::calib

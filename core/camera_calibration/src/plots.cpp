@@ -1,0 +1,151 @@
+// PNG plots of the calibration (plots.hpp).
+#include <humanpt/camera_calibration/plots.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace humanpt::calib {
+namespace {
+
+void save_png(const std::string& path, const cv::Mat& img) {
+  const std::string tmp = path + ".tmp.png";
+  bool ok = false;
+  try {
+    ok = cv::imwrite(tmp, img);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write the PNG");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename the finished PNG into place");
+  }
+}
+
+void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.5, cv::Scalar colour = {0, 0, 0}) {
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
+}
+
+std::string fmt(double v, int prec) {
+  std::ostringstream os;
+  os.precision(prec);
+  os << std::fixed << v;
+  return os.str();
+}
+
+void arrow(cv::Mat& img, cv::Point2d from, cv::Point2d to, cv::Scalar colour) {
+  cv::arrowedLine(img, from, to, colour, 1, cv::LINE_AA, 0, 0.25);
+}
+
+}  // namespace
+
+void plot_view_rms(const std::string& path, const CalibrationResult& r) {
+  const int n = std::max<int>(1, int(r.views.size()));
+  const int W = std::max(640, 80 + 22 * n), H = 420, x0 = 60, y0 = 360, top = 50;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  double vmax = 1e-3;
+  for (const auto& v : r.views) vmax = std::max(vmax, v.rms_px);
+  vmax *= 1.15;
+  text(img, "Per-view RMS reprojection error (px); blue used, red rejected", {10, 25}, 0.6);
+  cv::line(img, {x0, y0}, {W - 10, y0}, {0, 0, 0});
+  cv::line(img, {x0, y0}, {x0, top}, {0, 0, 0});
+  for (int k = 0; k <= 4; ++k) {
+    const int y = y0 - int((y0 - top) * k / 4.0);
+    cv::line(img, {x0 - 4, y}, {x0, y}, {0, 0, 0});
+    text(img, fmt(vmax * k / 4, 2), {5, y + 4}, 0.4);
+  }
+  const double bw = double(W - x0 - 20) / n;
+  for (size_t i = 0; i < r.views.size(); ++i) {
+    const auto& v = r.views[i];
+    const int xa = x0 + 4 + int(i * bw), xb = x0 + int((i + 1) * bw) - 2;
+    const int h = int((y0 - top) * v.rms_px / vmax);
+    cv::rectangle(img, {xa, y0 - h}, {xb, y0 - 1}, v.used ? cv::Scalar(200, 120, 40) : cv::Scalar(40, 40, 220), cv::FILLED);
+    if (n <= 40 || i % 2 == 0) text(img, std::to_string(i), {xa, y0 + 15}, 0.35);
+  }
+  const int yr = y0 - int((y0 - top) * r.rms_px / vmax);
+  cv::line(img, {x0, yr}, {W - 10, yr}, {0, 150, 0}, 1, cv::LINE_AA);
+  text(img, "overall " + fmt(r.rms_px, 3) + " px", {W - 170, yr - 5}, 0.45, {0, 120, 0});
+  text(img, "view index (report lists the names)", {x0, H - 15}, 0.45);
+  save_png(path, img);
+}
+
+void plot_residuals(const std::string& path, const CalibrationResult& r) {
+  const CameraModel& c = r.camera;
+  const double scale_img = std::min(1.0, 1000.0 / std::max(c.width, c.height));
+  const int W = int(c.width * scale_img), H = int(c.height * scale_img) + 40;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<double> mags;
+  for (const auto& p : r.residuals) mags.push_back(std::hypot(p.residual_px.x, p.residual_px.y));
+  double med = 1e-3;
+  if (!mags.empty()) {
+    std::nth_element(mags.begin(), mags.begin() + long(mags.size() / 2), mags.end());
+    med = std::max(1e-3, mags[mags.size() / 2]);
+  }
+  const double gain = 12.0 / med;  // the median residual drawn 12 px long (before the image scale)
+  cv::rectangle(img, {0, 40}, {W - 1, H - 1}, {0, 0, 0});
+  for (const auto& p : r.residuals) {
+    const cv::Point2d a(p.observed_px.x * scale_img, p.observed_px.y * scale_img + 40);
+    const cv::Point2d b = a + cv::Point2d(p.residual_px.x, p.residual_px.y) * (gain * scale_img);
+    cv::circle(img, a, 1, {120, 120, 120}, cv::FILLED);
+    arrow(img, a, b, {180, 60, 20});
+  }
+  text(img, "Residuals (observed - projected) over the image, arrows x" + fmt(gain, 0) + ", median " + fmt(med, 3) + " px",
+       {8, 25}, 0.5);
+  save_png(path, img);
+}
+
+void plot_distortion(const std::string& path, const CameraModel& c) {
+  const double s = std::min(1.0, 1000.0 / std::max(c.width, c.height));
+  const int W = int(c.width * s), H = int(c.height * s) + 40;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Displacement magnitude per pixel of the plot: where the lens moves the pinhole image of a ray.
+  cv::Mat1f mag(H - 40, W);
+  double mmax = 0;
+  for (int j = 0; j < mag.rows; ++j)
+    for (int i = 0; i < mag.cols; ++i) {
+      const double u = i / s, v = j / s;
+      const cv::Point2d ray = c.unproject({u, v});
+      const double pu = c.cx + c.fx * ray.x, pv = c.cy + c.fy * ray.y;
+      mag(j, i) = float(std::hypot(u - pu, v - pv));
+      mmax = std::max(mmax, double(mag(j, i)));
+    }
+  // Contour levels at "nice" steps.
+  const double raw = std::max(mmax / 8, 1e-3), p10 = std::pow(10, std::floor(std::log10(raw)));
+  const double step = raw / p10 < 2 ? 2 * p10 : raw / p10 < 5 ? 5 * p10 : 10 * p10;
+  cv::Mat shade;
+  cv::Mat1b m8;
+  mag.convertTo(m8, CV_8U, mmax > 0 ? 200.0 / mmax : 0);
+  cv::applyColorMap(255 - m8, shade, cv::COLORMAP_BONE);
+  shade.copyTo(img(cv::Rect(0, 40, W, H - 40)));
+  for (double level = step; level < mmax; level += step) {
+    cv::Mat1b above = mag > level;
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 40});
+    cv::drawContours(img, contours, -1, {0, 100, 200}, 1, cv::LINE_AA);
+    for (const auto& ct : contours)
+      if (ct.size() > 20) text(img, fmt(level, level < 1 ? 2 : 0), ct[ct.size() / 2], 0.35, {0, 60, 160});
+  }
+  const double gain = mmax > 0 ? 0.06 * std::max(W, H) / mmax : 1.0;
+  for (int j = 0; j <= 8; ++j)
+    for (int i = 0; i <= 10; ++i) {
+      const double u = i * (c.width - 1) / 10.0, v = j * (c.height - 1) / 8.0;
+      const cv::Point2d ray = c.unproject({u, v});
+      const cv::Point2d pin(c.cx + c.fx * ray.x, c.cy + c.fy * ray.y);
+      const cv::Point2d a(pin.x * s, pin.y * s + 40);
+      const cv::Point2d b = a + (cv::Point2d(u, v) - pin) * (gain * s);
+      arrow(img, a, b, {30, 30, 200});
+    }
+  text(img, "Lens distortion: pinhole -> measured, arrows x" + fmt(gain * s, 1) + ", contours in px (max " + fmt(mmax, 1) + ")",
+       {8, 25}, 0.5);
+  save_png(path, img);
+}
+
+}  // namespace humanpt::calib

@@ -1,0 +1,116 @@
+#pragma once
+// Rendered board views with their truth, shared by the camera calibration tests (and bench_calibration).
+#include <humanpt/camera_calibration/board.hpp>
+#include <humanpt/psvs/board_render.hpp>
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace humanpt::calib::testing {
+
+/// The test camera: 800 x 600, a wide-angle lens with visible barrel distortion.
+inline BoardCamera test_camera() {
+  BoardCamera c;
+  c.width = 800, c.height = 600;
+  c.fx = 820, c.fy = 815, c.cx = 403.2, c.cy = 296.7;
+  c.distortion = {-0.28, 0.11, 0.0012, -0.0009, -0.02};
+  return c;
+}
+
+inline BoardPattern::Kind pattern_kind(BoardKind k) {
+  return k == BoardKind::chessboard ? BoardPattern::Kind::chessboard
+         : k == BoardKind::circles  ? BoardPattern::Kind::circles
+                                    : BoardPattern::Kind::squares;
+}
+
+inline BoardPattern pattern_of(const BoardSpec& s) {
+  BoardPattern p;
+  p.kind = pattern_kind(s.kind);
+  p.cols = s.cols, p.rows = s.rows, p.square_mm = s.square_mm, p.pitch_mm = s.pitch_mm;
+  return p;
+}
+
+/// Board pose: the board centre at `centre_c` (mm, C), tilted by `tilt_deg` about an in-plane axis at
+/// `axis_deg`, rolled by `roll_deg` about the optical axis.
+inline Pose board_pose(const BoardPattern& p, const Vec3& centre_c, double tilt_deg, double axis_deg, double roll_deg) {
+  const auto e = p.extent_mm();
+  const Vec3 mid(0.5 * (e[0] + e[1]), 0.5 * (e[2] + e[3]), 0);
+  const Vec3 axis(std::cos(deg2rad(axis_deg)), std::sin(deg2rad(axis_deg)), 0);
+  const Mat3 R = rotation_from_vector(deg2rad(roll_deg) * Vec3::UnitZ()) * rotation_from_vector(deg2rad(tilt_deg) * axis);
+  Pose cTb = Pose::Identity();
+  cTb.linear() = R;
+  cTb.translation() = centre_c - R * mid;
+  return cTb;
+}
+
+/// A calibration set: `n` views spread over the image, tilted 15-50 deg in varied directions, all features
+/// inside the image. Deterministic for a seed.
+struct RenderedView {
+  BoardView view;
+  Pose cTb;
+};
+inline std::vector<RenderedView> calibration_views(const BoardSpec& spec, const BoardCamera& cam, int n,
+                                                   const BoardRenderOptions& opt, unsigned seed, double z_mm = 650) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const BoardPattern pat = pattern_of(spec);
+  std::vector<RenderedView> out;
+  int attempts = 0;
+  while (int(out.size()) < n && attempts++ < 50 * n) {
+    const double z = z_mm * (1 + 0.25 * U(rng));
+    const Vec3 c(0.33 * z * U(rng), 0.25 * z * U(rng), z);
+    const double tilt = 15 + 35 * (0.5 + 0.5 * U(rng));
+    Pose cTb = board_pose(pat, c, tilt, 180 * U(rng), 20 * U(rng));
+    BoardRenderOptions o = opt;
+    o.seed = opt.seed * 1000003u + seed * 7919u + unsigned(out.size());
+    BoardView v = render_board(pat, cam, cTb, o);
+    if (!v.all_inside) continue;
+    out.push_back({std::move(v), cTb});
+  }
+  return out;
+}
+
+/// Index map of the board's 180 deg turn (a symmetry of every pattern; detectors may report either).
+inline std::vector<int> half_turn(const BoardSpec& s) {
+  std::vector<int> m;
+  for (int j = 0; j < s.rows; ++j)
+    for (int i = 0; i < s.cols; ++i) {
+      const int o = (s.rows - 1 - j) * s.cols + (s.cols - 1 - i);
+      if (s.kind == BoardKind::squares)
+        for (int c = 0; c < 4; ++c) m.push_back(4 * o + (c + 2) % 4);
+      else
+        m.push_back(o);
+    }
+  return m;
+}
+
+/// Errors of detected points against truth, px, under the identity or the half turn, whichever fits.
+inline std::vector<double> corner_errors(const BoardSpec& s, const std::vector<cv::Point2f>& found,
+                                         const std::vector<Vec2>& truth) {
+  std::vector<double> best;
+  double best_sum = 1e300;
+  std::vector<int> id(truth.size());
+  for (size_t k = 0; k < id.size(); ++k) id[k] = int(k);
+  for (const auto& m : {id, half_turn(s)}) {
+    std::vector<double> e;
+    double sum = 0;
+    for (size_t k = 0; k < found.size() && k < m.size(); ++k) {
+      const Vec2& t = truth[size_t(m[k])];
+      e.push_back(std::hypot(found[k].x - t.x(), found[k].y - t.y()));
+      sum += e.back();
+    }
+    if (sum < best_sum) best_sum = sum, best = e;
+  }
+  return best;
+}
+
+inline double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace humanpt::calib::testing

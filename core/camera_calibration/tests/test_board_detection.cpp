@@ -1,0 +1,122 @@
+// Board detection on rendered boards against the renderer's truth.
+#include "board_scenes.hpp"
+
+#include <humanpt/camera_calibration/square_grid.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace humanpt::calib {
+namespace {
+
+using namespace testing;
+
+BoardRenderOptions nuisances(double blur, double noise, unsigned seed) {
+  BoardRenderOptions o;
+  o.blur_sigma_px = blur, o.noise_sigma = noise, o.seed = seed;
+  return o;
+}
+
+TEST(BoardSpec, ObjectPointsMatchTheRenderersFeaturePoints) {
+  for (BoardKind k : {BoardKind::chessboard, BoardKind::circles, BoardKind::squares}) {
+    BoardSpec s;
+    s.kind = k, s.cols = 4, s.rows = 3, s.square_mm = 20, s.pitch_mm = 32;
+    const auto obj = s.object_points();
+    const auto truth = pattern_of(s).feature_points_mm();
+    ASSERT_EQ(obj.size(), truth.size());
+    ASSERT_EQ(int(obj.size()), s.point_count());
+    for (size_t i = 0; i < obj.size(); ++i) {
+      EXPECT_NEAR(obj[i].x, truth[i].x(), 1e-4);
+      EXPECT_NEAR(obj[i].y, truth[i].y(), 1e-4);
+    }
+  }
+}
+
+TEST(BoardSpec, RejectsBadGeometryNamingTheOption) {
+  BoardSpec s;
+  s.kind = BoardKind::squares, s.cols = 7, s.rows = 5, s.square_mm = 20, s.pitch_mm = 15;
+  try {
+    s.validate();
+    FAIL() << "pitch below the square side accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--pitch-mm"), std::string::npos);
+  }
+  EXPECT_THROW(parse_board_kind("checker"), std::invalid_argument);
+}
+
+// The paper's detector: every corner of every square, ordered, at tilts to 60 deg with distortion, blur and
+// noise sigma 2; the median corner error at most 0.05 px.
+TEST(SquareGrid, FindsAndOrdersEveryCornerToSixtyDegrees) {
+  BoardSpec s;
+  s.kind = BoardKind::squares, s.cols = 7, s.rows = 5, s.square_mm = 20, s.pitch_mm = 30;
+  const BoardCamera cam = test_camera();
+  const BoardPattern pat = pattern_of(s);
+  std::vector<double> all;
+  int views = 0;
+  for (double tilt : {0.0, 20.0, 40.0, 60.0}) {
+    for (double axis : {0.0, 60.0, 135.0}) {
+      const Pose cTb = board_pose(pat, Vec3(15, -10, 600), tilt, axis, 12);
+      const BoardView v = render_board(pat, cam, cTb, nuisances(1.0, 2.0, unsigned(tilt + axis)));
+      ASSERT_TRUE(v.all_inside);
+      const BoardDetection d = detect_board(v.image, s);
+      ASSERT_TRUE(d.found) << "tilt " << tilt << " axis " << axis << ": " << d.reason;
+      ASSERT_EQ(int(d.image_px.size()), s.point_count());
+      const auto e = corner_errors(s, d.image_px, v.feature_px);
+      EXPECT_LT(*std::max_element(e.begin(), e.end()), 0.5) << "tilt " << tilt << " axis " << axis;
+      for (size_t k = 0; k < e.size(); ++k)
+        if (e[k] > 0.5) std::printf("  tilt %g axis %g: corner %zu at (%.1f, %.1f) off by %.2f px\n", tilt, axis, k,
+                                    d.image_px[k].x, d.image_px[k].y, e[k]);
+      all.insert(all.end(), e.begin(), e.end());
+      ++views;
+    }
+  }
+  const double med = median(all);
+  std::printf("square grid: %d views, %zu corners, median error %.4f px\n", views, all.size(), med);
+  EXPECT_LE(med, 0.05);
+}
+
+TEST(SquareGrid, ReportsAWrongSquareCount) {
+  BoardSpec s;
+  s.kind = BoardKind::squares, s.cols = 7, s.rows = 5, s.square_mm = 20, s.pitch_mm = 30;
+  const BoardPattern pat = pattern_of(s);
+  const BoardView v = render_board(pat, test_camera(), board_pose(pat, Vec3(0, 0, 600), 10, 0, 0), nuisances(0.8, 1, 1));
+  BoardSpec wrong = s;
+  wrong.cols = 6;
+  const BoardDetection d = detect_board(v.image, wrong);
+  EXPECT_FALSE(d.found);
+  EXPECT_NE(d.reason.find("expected 6 x 5"), std::string::npos) << d.reason;
+  const BoardDetection blank = detect_board(cv::Mat(600, 800, CV_8UC1, cv::Scalar(200)), s);
+  EXPECT_FALSE(blank.found);
+  EXPECT_FALSE(blank.reason.empty());
+}
+
+TEST(Chessboard, CornersWithinATenthOfAPixel) {
+  BoardSpec s;
+  s.kind = BoardKind::chessboard, s.cols = 9, s.rows = 6, s.square_mm = 25;
+  const BoardPattern pat = pattern_of(s);
+  for (double tilt : {0.0, 35.0}) {
+    const BoardView v = render_board(pat, test_camera(), board_pose(pat, Vec3(0, 0, 650), tilt, 30, 5), nuisances(1.0, 2.0, 3));
+    const BoardDetection d = detect_board(v.image, s);
+    ASSERT_TRUE(d.found) << d.reason;
+    const auto e = corner_errors(s, d.image_px, v.feature_px);
+    EXPECT_LT(median(e), 0.1) << "tilt " << tilt;
+  }
+}
+
+TEST(CircleGrid, DarkAndLightDiscs) {
+  BoardSpec s;
+  s.kind = BoardKind::circles, s.cols = 6, s.rows = 6, s.square_mm = 34;
+  for (bool light : {false, true}) {
+    BoardPattern pat = pattern_of(s);
+    pat.light_discs = light;
+    const BoardView v = render_board(pat, test_camera(), board_pose(pat, Vec3(0, 0, 700), 25, 100, 0), nuisances(1.0, 2.0, 4));
+    const BoardDetection d = detect_board(v.image, s);
+    ASSERT_TRUE(d.found) << (light ? "light: " : "dark: ") << d.reason;
+    // Blob centroids are the ellipse centres, not the projected disc centres: a known perspective bias.
+    EXPECT_LT(median(corner_errors(s, d.image_px, v.feature_px)), 0.3);
+  }
+}
+
+}  // namespace
+}  // namespace humanpt::calib

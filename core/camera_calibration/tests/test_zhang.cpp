@@ -1,0 +1,127 @@
+// Zhang + Ceres calibration against rendered truth (board_render), and its outlier handling.
+#include "board_scenes.hpp"
+
+#include <humanpt/camera_calibration/zhang.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace humanpt::calib {
+namespace {
+
+using namespace testing;
+
+CameraModel truth_model(const BoardCamera& c) {
+  CameraModel m;
+  m.width = c.width, m.height = c.height;
+  m.fx = c.fx, m.fy = c.fy, m.cx = c.cx, m.cy = c.cy;
+  for (size_t k = 0; k < 5; ++k) m.dist[k] = c.distortion[k];
+  return m;
+}
+
+std::vector<ViewObservation> detect_all(const BoardSpec& spec, const std::vector<RenderedView>& views) {
+  std::vector<ViewObservation> obs;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BoardDetection d = detect_board(views[i].view.image, spec);
+    EXPECT_TRUE(d.found) << "view " << i << ": " << d.reason;
+    if (!d.found) continue;
+    obs.push_back({"view" + std::to_string(i), spec.object_points(), d.image_px});
+  }
+  return obs;
+}
+
+struct Case {
+  BoardSpec spec;
+  const char* name;
+};
+
+class RenderedCalibration : public ::testing::TestWithParam<int> {};
+
+// The target: 20 views, noise sigma 2: fx, fy within 0.1 %, cx, cy within 0.3 px, the largest
+// projection error of the recovered model over the image below 0.1 px; every parameter within 4 reported SD.
+TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
+  BoardSpec spec;
+  if (GetParam() == 0) spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  else spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = 11;
+  const auto views = calibration_views(spec, cam, 20, ro, 5);
+  ASSERT_EQ(views.size(), 20u);
+  const auto obs = detect_all(spec, views);
+  ASSERT_EQ(obs.size(), 20u);
+  const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  const CameraModel t = truth_model(cam);
+  EXPECT_EQ(r.used_views(), 20);
+  EXPECT_NEAR(r.camera.fx / t.fx, 1.0, 1e-3);
+  EXPECT_NEAR(r.camera.fy / t.fy, 1.0, 1e-3);
+  EXPECT_NEAR(r.camera.cx, t.cx, 0.3);
+  EXPECT_NEAR(r.camera.cy, t.cy, 0.3);
+  const double max_err = max_projection_difference_px(t, r.camera, 8.0);
+  EXPECT_LT(max_err, 0.1);
+  const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
+                         r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
+  const double tru[9] = {t.fx, t.fy, t.cx, t.cy, t.dist[0], t.dist[1], t.dist[2], t.dist[3], t.dist[4]};
+  for (int k = 0; k < 9; ++k) {
+    EXPECT_GT(r.sd[size_t(k)], 0) << kParameterNames[size_t(k)];
+    EXPECT_LT(std::abs(est[k] - tru[k]), 4 * r.sd[size_t(k)]) << kParameterNames[size_t(k)];
+  }
+  std::printf("%s: rms %.3f px, fx %+.3f%% fy %+.3f%% cx %+.3f cy %+.3f px, max projection error %.4f px\n",
+              to_string(spec.kind), r.rms_px, 100 * (r.camera.fx / t.fx - 1), 100 * (r.camera.fy / t.fy - 1),
+              r.camera.cx - t.cx, r.camera.cy - t.cy, max_err);
+  const CrossValidation xv = cross_validate(obs, r, cv::Size(cam.width, cam.height));
+  ASSERT_TRUE(xv.done) << xv.reason;
+  EXPECT_EQ(xv.views_a, 10);
+  EXPECT_LT(xv.max_difference_px, 0.5);
+}
+INSTANTIATE_TEST_SUITE_P(Boards, RenderedCalibration, ::testing::Values(0, 1));
+
+TEST(Calibration, RejectsAViewWithMisdetectedPointsAndSaysWhy) {
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
+  auto obs = detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+  ASSERT_EQ(obs.size(), 10u);
+  for (size_t j = 0; j < obs[3].image_px.size(); j += 3) obs[3].image_px[j].x += 4.0f;  // a bad detection
+  const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  EXPECT_FALSE(r.views[3].used);
+  EXPECT_NE(r.views[3].reason.find("RMS"), std::string::npos) << r.views[3].reason;
+  EXPECT_GT(r.views[3].rms_px, 1.0);
+  EXPECT_EQ(r.used_views(), 9);
+  EXPECT_NEAR(r.camera.fx / cam.fx, 1.0, 3e-3);
+}
+
+TEST(Calibration, TooFewViewsSaysHowManyAndWhatToCapture) {
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  const BoardCamera cam = test_camera();
+  const auto obs = detect_all(spec, calibration_views(spec, cam, 3, BoardRenderOptions{}, 2));
+  try {
+    calibrate_camera(obs, cv::Size(cam.width, cam.height));
+    FAIL() << "calibrated from 3 views";
+  } catch (const TooFewViews& e) {
+    EXPECT_EQ(e.usable, 3);
+    EXPECT_NE(std::string(e.what()).find("3 usable views, at least 4 needed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("capture"), std::string::npos);
+  }
+}
+
+TEST(CameraModel, UnprojectInvertsProject) {
+  const CameraModel m = truth_model(test_camera());
+  for (double u : {0.0, 200.0, 799.0})
+    for (double v : {0.0, 300.0, 599.0}) {
+      const cv::Point2d ray = m.unproject({u, v});
+      const cv::Point2d q = m.project_normalised(ray.x, ray.y);
+      EXPECT_NEAR(q.x, u, 1e-9);
+      EXPECT_NEAR(q.y, v, 1e-9);
+    }
+  CameraModel shifted = m;
+  shifted.cx += 0.5;
+  EXPECT_NEAR(max_projection_difference_px(m, shifted), 0.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace humanpt::calib
