@@ -53,19 +53,37 @@ struct RenderedView {
   Pose cTb;
 };
 inline std::vector<RenderedView> calibration_views(const BoardSpec& spec, const BoardCamera& cam, int n,
-                                                   const BoardRenderOptions& opt, unsigned seed, double z_mm = 650) {
+                                                   const BoardRenderOptions& opt, unsigned seed, double z_mm = 520) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-1, 1);
   const BoardPattern pat = pattern_of(spec);
   std::vector<RenderedView> out;
   int attempts = 0;
   while (int(out.size()) < n && attempts++ < 50 * n) {
-    const double z = z_mm * (1 + 0.25 * U(rng));
-    const Vec3 c(0.33 * z * U(rng), 0.25 * z * U(rng), z);
-    const double tilt = 15 + 35 * (0.5 + 0.5 * U(rng));
-    Pose cTb = board_pose(pat, c, tilt, 180 * U(rng), 20 * U(rng));
+    // Board centres on a jittered 5 x 4 grid over the image (the corners of the image covered), tilted
+    // 25-50 deg about axes that turn from view to view.
+    const int k = int(out.size());
+    const double gu = 0.2 + 0.6 * ((k % 5) + 0.5 + 0.3 * U(rng)) / 5.0;
+    const double gv = 0.2 + 0.6 * (((k / 5) % 4) + 0.5 + 0.3 * U(rng)) / 4.0;
+    const double z = z_mm * (1 + 0.15 * U(rng));
+    const Vec2 ideal = cam.undistort(Vec2(gu * cam.width, gv * cam.height));
+    const Vec3 c((ideal.x() - cam.cx) / cam.fx * z, (ideal.y() - cam.cy) / cam.fy * z, z);
+    const double tilt = 25 + 25 * (0.5 + 0.5 * U(rng));
+    Pose cTb = board_pose(pat, c, tilt, 67.5 * k + 20 * U(rng), 20 * U(rng));
     BoardRenderOptions o = opt;
     o.seed = opt.seed * 1000003u + seed * 7919u + unsigned(out.size());
+    // The whole board (its quiet zone too) inside the image: detectors need the outline.
+    bool inside = true;
+    auto e = pat.extent_mm();
+    const double quiet = 0.6 * (pat.kind == BoardPattern::Kind::squares ? pat.pitch_mm : pat.square_mm);
+    e[0] += quiet, e[1] -= quiet, e[2] += quiet, e[3] -= quiet;  // part of the margin may leave the image
+    for (double x : {e[0], e[1]})
+      for (double y : {e[2], e[3]}) {
+        const Vec3 p = cTb * Vec3(x, y, 0);
+        const Vec2 px = cam.distort(cam.project_ideal(p));
+        inside = inside && px.x() > 5 && px.y() > 5 && px.x() < cam.width - 6 && px.y() < cam.height - 6;
+      }
+    if (!inside) continue;
     BoardView v = render_board(pat, cam, cTb, o);
     if (!v.all_inside) continue;
     out.push_back({std::move(v), cTb});
