@@ -12,6 +12,8 @@ set_target_properties(humanpt PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
 # The host finds plugins in <bin>/../plugins; make sure they are built with it.
 add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot)
+target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/calibrate_psvs_command.cpp)
+target_link_libraries(humanpt PRIVATE humanpt_camera_calibration opencv_imgcodecs)
 install(TARGETS humanpt RUNTIME DESTINATION bin)
 
 # psvs_render: writes rendered complex images and their ground truth (for samples, tests, benchmarks).

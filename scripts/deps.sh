@@ -6,6 +6,8 @@ packages=(
   libeigen3-dev libopencv-dev libvisp-dev libceres-dev libode-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev cppzmq-dev libzmq3-dev
   libcli11-dev nlohmann-json3-dev
+  # real calibration photographs for the camera calibration tests (OpenCV samples, ViSP circle grids)
+  opencv-doc visp-images-data
 )
 missing=()
 for p in "${packages[@]}"; do

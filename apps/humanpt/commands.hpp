@@ -16,4 +16,9 @@ void add_path_command(CLI::App& app, int& exit_code);
 void add_calibrate_command(CLI::App& app, int& exit_code);
 /// Registers `humanpt replay` (the tool tip follows a path CSV).
 void add_replay_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt calibrate-camera` (Zhang calibration from board images).
+void add_calibrate_camera_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt calibrate-psvs` and `humanpt check-mirrors` (the two virtual cameras, the mirror check).
+void add_calibrate_psvs_command(CLI::App& app, int& exit_code);
+void add_check_mirrors_command(CLI::App& app, int& exit_code);
 }  // namespace humanpt::cli

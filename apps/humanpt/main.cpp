@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   humanpt::cli::add_path_command(app, exit_code);
   humanpt::cli::add_calibrate_command(app, exit_code);
   humanpt::cli::add_replay_command(app, exit_code);
+  humanpt::cli::add_calibrate_camera_command(app, exit_code);
+  humanpt::cli::add_calibrate_psvs_command(app, exit_code);
+  humanpt::cli::add_check_mirrors_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -40,6 +40,33 @@ void BoardSpec::validate() const {
     throw std::invalid_argument("--pitch-mm: the square grid needs a centre pitch larger than --square-mm");
 }
 
+double parse_option_number(const std::string& option, const std::string& text, bool integer) {
+  if (text.empty()) throw std::invalid_argument(option + ": required");
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = integer ? double(std::stoi(text, &used)) : std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(option + ": expected " + (integer ? "an integer" : "a number") + ", got '" + text + "'");
+  return v;
+}
+
+BoardSpec board_from_options(const std::string& board, const std::string& cols, const std::string& rows,
+                             const std::string& square_mm, const std::string& pitch_mm) {
+  BoardSpec s;
+  s.kind = parse_board_kind(board);
+  s.cols = int(parse_option_number("--cols", cols, true));
+  s.rows = int(parse_option_number("--rows", rows, true));
+  s.square_mm = parse_option_number("--square-mm", square_mm, false);
+  if (s.kind == BoardKind::squares) s.pitch_mm = parse_option_number("--pitch-mm", pitch_mm, false);
+  else if (!pitch_mm.empty()) throw std::invalid_argument("--pitch-mm: only for --board squares");
+  s.validate();
+  return s;
+}
+
 int BoardSpec::point_count() const { return kind == BoardKind::squares ? 4 * cols * rows : cols * rows; }
 
 std::vector<cv::Point3f> BoardSpec::object_points() const {

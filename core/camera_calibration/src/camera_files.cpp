@@ -83,10 +83,18 @@ CameraModel read_opencv_camera(const std::string& path) {
   }
   CameraModel c;
   cv::Mat K, D;
-  fs["camera_matrix"] >> K;
-  fs["distortion_coefficients"] >> D;
-  fs["image_width"] >> c.width;
-  fs["image_height"] >> c.height;
+  // OpenCV asserts on malformed nodes: each key read on its own, so that the error names the key.
+  auto read = [&](const char* key, auto& out) {
+    try {
+      fs[key] >> out;
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(path + ": " + key + ": cannot read (" + e.err + ")");
+    }
+  };
+  read("camera_matrix", K);
+  read("distortion_coefficients", D);
+  read("image_width", c.width);
+  read("image_height", c.height);
   if (K.rows != 3 || K.cols != 3) throw std::runtime_error(path + ": camera_matrix: expected a 3x3 matrix");
   if (D.total() != 4 && D.total() != 5)
     throw std::runtime_error(path + ": distortion_coefficients: expected 4 or 5 coefficients (k1 k2 p1 p2 [k3])");

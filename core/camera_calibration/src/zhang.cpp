@@ -5,7 +5,10 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include <humanpt/camera_calibration/board.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -126,6 +129,34 @@ double median_of(std::vector<double> v) {
 
 }  // namespace
 
+std::vector<ViewObservation> detect_in_images(const std::vector<std::string>& files, const BoardSpec& board,
+                                              cv::Size& size) {
+  std::vector<ViewObservation> out;
+  size = cv::Size();
+  for (const auto& file : files) {
+    ViewObservation v;
+    v.name = file;
+    cv::Mat grey;
+    try {
+      grey = cv::imread(file, cv::IMREAD_GRAYSCALE);
+    } catch (const cv::Exception&) {
+      grey.release();
+    }
+    if (grey.empty()) {
+      v.problem = "cannot read the image";
+    } else if (size.area() && grey.size() != size) {
+      v.problem = "size " + std::to_string(grey.cols) + " x " + std::to_string(grey.rows) + " differs from the first image's";
+    } else {
+      if (!size.area()) size = grey.size();
+      const BoardDetection d = detect_board(grey, board);
+      if (d.found) v.object_mm = board.object_points(), v.image_px = d.image_px;
+      else v.problem = "board not found: " + d.reason;
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 int CalibrationResult::used_views() const {
   return int(std::count_if(views.begin(), views.end(), [](const ViewResult& v) { return v.used; }));
 }
@@ -179,7 +210,8 @@ CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv
     res.views[i].name = views[i].name;
     if (views[i].object_mm.size() != views[i].image_px.size())
       throw std::invalid_argument("calibrate_camera: view " + views[i].name + ": object and image point counts differ");
-    if (views[i].object_mm.size() < 6) res.views[i].reason = "fewer than 6 board points";
+    if (!views[i].problem.empty()) res.views[i].reason = views[i].problem;
+    else if (views[i].object_mm.size() < 6) res.views[i].reason = "fewer than 6 board points";
     else usable.push_back(i);
   }
   std::vector<ViewObservation> used_obs;

@@ -37,6 +37,13 @@ struct BoardSpec {
   std::vector<cv::Point3f> object_points() const;
 };
 
+/// The board from command-line words (--board, --cols, --rows, --square-mm, --pitch-mm; pitch empty unless
+/// squares), strictly parsed and validated. @throws std::invalid_argument naming the option and what it expects.
+BoardSpec board_from_options(const std::string& board, const std::string& cols, const std::string& rows,
+                             const std::string& square_mm, const std::string& pitch_mm);
+/// Strict number of an option's text. @throws std::invalid_argument naming the option.
+double parse_option_number(const std::string& option, const std::string& text, bool integer);
+
 /// One image's detection. `found` false: `reason` says why (no pattern, wrong count, ...).
 struct BoardDetection {
   bool found = false;

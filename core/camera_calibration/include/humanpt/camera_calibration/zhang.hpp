@@ -2,6 +2,7 @@
 // Camera calibration from views of a planar board: Zhang's closed-form initialisation (OpenCV's
 // calibrateCamera), then a Ceres bundle refinement of the intrinsics, the five distortion coefficients
 // and every view's pose, with the parameters' standard deviations from the solver's covariance.
+#include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/camera_model.hpp>
 
 #include <opencv2/core/types.hpp>
@@ -18,7 +19,14 @@ struct ViewObservation {
   std::string name;
   std::vector<cv::Point3f> object_mm;
   std::vector<cv::Point2f> image_px;
+  std::string problem;  ///< why the image gave no points (unreadable, board not found); the rejection reason
 };
+
+/// Reads each image (grey) and finds the board: one observation per file, in order; an unreadable image, one
+/// of another size than the first readable one, or one without the board has no points and its `problem`.
+/// `size` is the first readable image's size (0 x 0 when none).
+std::vector<ViewObservation> detect_in_images(const std::vector<std::string>& files, const BoardSpec& board,
+                                              cv::Size& size);
 
 struct CalibrationOptions {
   int min_views = 4;               ///< fewer usable views: TooFewViews

@@ -1,0 +1,103 @@
+// humanpt calibrate-camera: Zhang's calibration of the real camera from board images (chessboard, circle
+// grid, or the paper's square grid), with the report, the OpenCV and ViSP camera files and the plots.
+//   humanpt calibrate-camera --board chessboard --cols 9 --rows 6 --square-mm 25 --out DIR IMAGES...
+// Exit 0 calibrated, 3 too few usable views, 2 bad arguments (InputError, caught in main).
+#include "commands.hpp"
+
+#include <humanpt/camera_calibration/board.hpp>
+#include <humanpt/camera_calibration/camera_files.hpp>
+#include <humanpt/camera_calibration/plots.hpp>
+#include <humanpt/camera_calibration/zhang.hpp>
+#include <humanpt/errors.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace humanpt::cli {
+namespace {
+
+struct CameraCalibrationArgs {
+  std::string board = "chessboard", cols, rows, square_mm, pitch_mm, out_dir;
+  std::vector<std::string> images;
+};
+
+calib::BoardSpec board_from(const CameraCalibrationArgs& a) {
+  try {
+    return calib::board_from_options(a.board, a.cols, a.rows, a.square_mm, a.pitch_mm);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("calibrate-camera: ") + e.what());
+  }
+}
+
+int run_calibrate_camera(const CameraCalibrationArgs& a) {
+  const calib::BoardSpec board = board_from(a);
+  if (a.out_dir.empty()) throw InputError("calibrate-camera: --out DIR is required");
+  if (a.images.empty()) throw InputError("calibrate-camera: no IMAGES given");
+
+  cv::Size size;
+  const std::vector<calib::ViewObservation> views = calib::detect_in_images(a.images, board, size);
+  int found = 0;
+  for (const auto& v : views) {
+    if (!v.problem.empty()) std::fprintf(stderr, "calibrate-camera: %s: %s (skipped)\n", v.name.c_str(), v.problem.c_str());
+    else ++found;
+  }
+  std::printf("calibrate-camera: board found in %d of %zu images\n", found, views.size());
+
+  calib::CalibrationResult r;
+  try {
+    r = calib::calibrate_camera(views, size.area() ? size : cv::Size(1, 1));
+  } catch (const calib::TooFewViews& e) {
+    std::fprintf(stderr, "calibrate-camera: too few usable views: %s\n", e.what());
+    return 3;
+  }
+  const calib::CrossValidation xv = calib::cross_validate(views, r, size);
+  const calib::VispModels visp = calib::fit_visp_models(r.camera);
+  const std::string report = calib::calibration_report(r, xv, visp, board, {});
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) throw std::runtime_error(a.out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  const std::string dir = a.out_dir + "/";
+  auto wrote = [](const std::string& f) { std::printf("wrote %s\n", f.c_str()); };
+  calib::write_opencv_camera(dir + "camera.yaml", r, board), wrote(dir + "camera.yaml");
+  calib::write_visp_camera(dir + "camera.xml", r.camera, visp), wrote(dir + "camera.xml");
+  calib::write_file_atomic(dir + "report.txt", report), wrote(dir + "report.txt");
+  calib::plot_view_rms(dir + "view_rms.png", r), wrote(dir + "view_rms.png");
+  calib::plot_residuals(dir + "residuals.png", r), wrote(dir + "residuals.png");
+  calib::plot_distortion(dir + "distortion.png", r.camera), wrote(dir + "distortion.png");
+
+  std::printf("calibrated from %d views: fx %.3f +- %.3f  fy %.3f +- %.3f  cx %.3f +- %.3f  cy %.3f +- %.3f px\n",
+              r.used_views(), r.camera.fx, r.sd[0], r.camera.fy, r.sd[1], r.camera.cx, r.sd[2], r.camera.cy, r.sd[3]);
+  std::printf("  distortion k1 k2 p1 p2 k3: %.6f %.6f %.6f %.6f %.6f\n", r.camera.dist[0], r.camera.dist[1],
+              r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]);
+  std::printf("  RMS %.4f px", r.rms_px);
+  if (xv.done) std::printf("; cross-validation: halves differ by at most %.3f px over the image", xv.max_difference_px);
+  else std::printf("; cross-validation not done: %s", xv.reason.c_str());
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace
+
+void add_calibrate_camera_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<CameraCalibrationArgs>();
+  CLI::App* sub = app.add_subcommand("calibrate-camera", "Calibrate the camera (Zhang) from board images");
+  sub->add_option("--board", args->board, "chessboard | circles | squares (the paper's square grid)");
+  sub->add_option("--cols", args->cols, "inner corners per row (chessboard), discs or squares per row");
+  sub->add_option("--rows", args->rows, "inner corners per column, discs or squares per column");
+  sub->add_option("--square-mm", args->square_mm, "square side (chessboard, squares) or disc spacing (circles), mm");
+  sub->add_option("--pitch-mm", args->pitch_mm, "squares: centre-to-centre pitch of the squares, mm");
+  sub->add_option("--out", args->out_dir, "output folder: camera.yaml, camera.xml, report.txt, PNG plots");
+  sub->add_option("images", args->images, "board images (any format OpenCV reads)");
+  sub->allow_extras();  // unknown options become exit 2 with their name, below
+  sub->callback([args, sub, &exit_code] {
+    const auto extra = sub->remaining();
+    if (!extra.empty()) throw InputError("calibrate-camera: unknown argument '" + extra.front() + "'");
+    exit_code = run_calibrate_camera(*args);
+  });
+}
+
+}  // namespace humanpt::cli

@@ -1,0 +1,165 @@
+// humanpt calibrate-psvs: the PSVS's two virtual cameras from board views taken with one light path covered,
+// then the other (the complex image of a board is unusable), and humanpt check-mirrors: the paper's mirror
+// alignment check from such a calibration.
+//   humanpt calibrate-psvs --board ... --right IMAGES... --left IMAGES... --out DIR
+//   humanpt check-mirrors --from DIR [--distance-mm 600] [--row-tolerance-px 2.5]
+// calibrate-psvs exits 0 / 3 (too few usable views or pairs) / 2 (bad arguments); check-mirrors exits 0 when
+// the parallel model holds, 1 when it does not, 2 for bad arguments or unreadable files.
+#include "commands.hpp"
+
+#include <humanpt/camera_calibration/camera_files.hpp>
+#include <humanpt/camera_calibration/psvs_files.hpp>
+#include <humanpt/camera_calibration/stereo.hpp>
+#include <humanpt/errors.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace humanpt::cli {
+namespace {
+
+struct PsvsArgs {
+  std::string board = "chessboard", cols, rows, square_mm, pitch_mm, out_dir;
+  std::vector<std::string> right, left;
+  double thickness_mm = 1.0, refraction_index = 1.5, omega1_deg = 45.0;
+  double distance_mm = 600, row_tolerance_px = 2.5;
+};
+
+void print_check(const calib::MirrorCheck& m) {
+  std::printf("mirrors: rotation between the virtual cameras %.4f %.4f %.4f deg (about x y z)\n", m.rx_deg, m.ry_deg,
+              m.rz_deg);
+  std::printf("  vertical disparity at %.0f mm: %.3f px (tolerance %.2f px): parallel-camera model (eq. 2-6) %s\n",
+              m.working_distance_mm, m.vertical_disparity_px, m.tolerance_px,
+              m.parallel_model_holds ? "holds" : "does NOT hold: align the mirrors");
+}
+
+void check_positive(const char* option, double v) {
+  if (!(std::isfinite(v) && v > 0)) throw InputError(std::string(option) + ": expected a positive number");
+}
+
+int run_calibrate_psvs(const PsvsArgs& a) {
+  calib::BoardSpec board;
+  try {
+    board = calib::board_from_options(a.board, a.cols, a.rows, a.square_mm, a.pitch_mm);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("calibrate-psvs: ") + e.what());
+  }
+  if (a.out_dir.empty()) throw InputError("calibrate-psvs: --out DIR is required");
+  if (a.right.empty() || a.left.empty()) throw InputError("calibrate-psvs: --right IMAGES... and --left IMAGES... are required");
+  if (a.right.size() != a.left.size())
+    throw InputError("calibrate-psvs: " + std::to_string(a.right.size()) + " --right images but " +
+                     std::to_string(a.left.size()) + " --left images (the n-th of each shows the same board pose)");
+  check_positive("--thickness-mm", a.thickness_mm);
+  check_positive("--distance-mm", a.distance_mm);
+  check_positive("--row-tolerance-px", a.row_tolerance_px);
+  if (!(a.refraction_index >= 1.0)) throw InputError("--refraction-index: expected >= 1");
+  if (!(a.omega1_deg > 0 && a.omega1_deg < 90)) throw InputError("--omega1-deg: expected 0 to 90 deg");
+
+  cv::Size size_r, size_l;
+  const auto right = calib::detect_in_images(a.right, board, size_r);
+  const auto left = calib::detect_in_images(a.left, board, size_l);
+  for (const auto* set : {&right, &left})
+    for (const auto& v : *set)
+      if (!v.problem.empty()) std::fprintf(stderr, "calibrate-psvs: %s: %s (skipped)\n", v.name.c_str(), v.problem.c_str());
+  if (size_r.area() && size_l.area() && size_r != size_l)
+    throw InputError("calibrate-psvs: the right and left images differ in size (one camera takes both)");
+  calib::StereoResult s;
+  try {
+    s = calib::calibrate_stereo(right, left, size_r.area() ? size_r : cv::Size(1, 1));
+  } catch (const calib::TooFewViews& e) {
+    std::fprintf(stderr, "calibrate-psvs: too few usable views: %s\n", e.what());
+    return 3;
+  }
+  const calib::MirrorCheck check =
+      calib::check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, a.distance_mm, a.row_tolerance_px);
+  calib::SplitterSpec sp;
+  sp.thickness_mm = a.thickness_mm, sp.refraction_index = a.refraction_index, sp.omega1_deg = a.omega1_deg;
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) throw std::runtime_error(a.out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  const std::string dir = a.out_dir + "/";
+  auto wrote = [](const std::string& f) { std::printf("wrote %s\n", f.c_str()); };
+  calib::write_file_atomic(dir + "psvs.yaml", calib::psvs_yaml(s, sp, check)), wrote(dir + "psvs.yaml");
+  calib::write_opencv_stereo(dir + "intrinsics.yml", dir + "extrinsics.yml", s);
+  wrote(dir + "intrinsics.yml"), wrote(dir + "extrinsics.yml");
+  const calib::CrossValidation none{false, "not run for the PSVS views"};
+  std::string report = "RIGHT virtual camera (virtual camera 1)\n\n" +
+                       calib::calibration_report(s.right, none, calib::fit_visp_models(s.right.camera), board, {}) +
+                       "\n\nLEFT virtual camera (virtual camera 2)\n\n" +
+                       calib::calibration_report(s.left, none, calib::fit_visp_models(s.left.camera), board, {});
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "\n\nRelative pose (X_left = R X_right + T) from %d pairs, RMS %.4f px\n  T = (%.4f, %.4f, %.4f) mm, SD "
+                "(%.4f, %.4f, %.4f)\n  rotation %.4f %.4f %.4f deg about x y z, SD (%.4f, %.4f, %.4f)\n",
+                s.pairs, s.rms_px, s.T_mm[0], s.T_mm[1], s.T_mm[2], s.sd[3], s.sd[4], s.sd[5], check.rx_deg,
+                check.ry_deg, check.rz_deg, s.sd[0], s.sd[1], s.sd[2]);
+  report += buf;
+  calib::write_file_atomic(dir + "report.txt", report), wrote(dir + "report.txt");
+  std::printf("PSVS from %d pairs: au %.3f av %.3f (left %.3f %.3f), u0R %.3f v0R %.3f u0L %.3f v0L %.3f px\n", s.pairs,
+              s.right.camera.fx, s.right.camera.fy, s.left.camera.fx, s.left.camera.fy, s.right.camera.cx,
+              s.right.camera.cy, s.left.camera.cx, s.left.camera.cy);
+  std::printf("  T = (%.4f, %.4f, %.4f) mm: b + m = %.4f mm, l = %.4f mm\n", s.T_mm[0], s.T_mm[1], s.T_mm[2], s.T_mm[0],
+              -s.T_mm[2]);
+  print_check(check);
+  return 0;
+}
+
+int run_check_mirrors(const std::string& from, double distance_mm, double tol_px) {
+  if (from.empty()) throw InputError("check-mirrors: --from DIR (a calibrate-psvs output folder) is required");
+  check_positive("--distance-mm", distance_mm);
+  check_positive("--row-tolerance-px", tol_px);
+  calib::StereoResult s;
+  try {
+    s = calib::read_opencv_stereo(from + "/intrinsics.yml", from + "/extrinsics.yml");
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("check-mirrors: ") + e.what());
+  }
+  const calib::MirrorCheck m = calib::check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, distance_mm, tol_px);
+  print_check(m);
+  return m.parallel_model_holds ? 0 : 1;
+}
+
+}  // namespace
+
+void add_calibrate_psvs_command(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<PsvsArgs>();
+  CLI::App* sub = app.add_subcommand("calibrate-psvs", "Calibrate the PSVS's two virtual cameras from board images");
+  sub->add_option("--board", a->board, "chessboard | circles | squares");
+  sub->add_option("--cols", a->cols, "inner corners / discs / squares per row");
+  sub->add_option("--rows", a->rows, "inner corners / discs / squares per column");
+  sub->add_option("--square-mm", a->square_mm, "square side or disc spacing, mm");
+  sub->add_option("--pitch-mm", a->pitch_mm, "squares: centre pitch, mm");
+  sub->add_option("--right", a->right, "images through the right path (left path covered)");
+  sub->add_option("--left", a->left, "images through the left path, the n-th with the board where the n-th right had it");
+  sub->add_option("--thickness-mm", a->thickness_mm, "beam splitter thickness d (eq. 5-6), mm");
+  sub->add_option("--refraction-index", a->refraction_index, "beam splitter glass n");
+  sub->add_option("--omega1-deg", a->omega1_deg, "angle of the optical axis with the mirror plane, deg");
+  sub->add_option("--distance-mm", a->distance_mm, "working distance of the mirror check, mm");
+  sub->add_option("--row-tolerance-px", a->row_tolerance_px, "detector.row_tolerance_px for the mirror check");
+  sub->add_option("--out", a->out_dir, "output folder: psvs.yaml, intrinsics.yml, extrinsics.yml, report.txt");
+  sub->allow_extras();
+  sub->callback([a, sub, &exit_code] {
+    if (!sub->remaining().empty()) throw InputError("calibrate-psvs: unknown argument '" + sub->remaining().front() + "'");
+    exit_code = run_calibrate_psvs(*a);
+  });
+}
+
+void add_check_mirrors_command(CLI::App& app, int& exit_code) {
+  auto from = std::make_shared<std::string>();
+  auto distance = std::make_shared<double>(600.0);
+  auto tol = std::make_shared<double>(2.5);
+  CLI::App* sub = app.add_subcommand("check-mirrors", "The mirror alignment check from a calibrate-psvs folder");
+  sub->add_option("--from", *from, "calibrate-psvs output folder (intrinsics.yml, extrinsics.yml)");
+  sub->add_option("--distance-mm", *distance, "working distance, mm");
+  sub->add_option("--row-tolerance-px", *tol, "detector.row_tolerance_px");
+  sub->allow_extras();
+  sub->callback([from, distance, tol, sub, &exit_code] {
+    if (!sub->remaining().empty()) throw InputError("check-mirrors: unknown argument '" + sub->remaining().front() + "'");
+    exit_code = run_check_mirrors(*from, *distance, *tol);
+  });
+}
+
+}  // namespace humanpt::cli

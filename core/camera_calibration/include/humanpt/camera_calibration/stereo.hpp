@@ -1,0 +1,41 @@
+#pragma once
+// The two virtual cameras of a PSVS from board views taken with one light path covered, then the other (the
+// n-th right and left views show the board in the same place): each camera calibrated on its own (zhang.hpp),
+// then their relative pose, initialised from the per-view board poses and refined with Ceres over both
+// images' points, with its standard deviations. And the paper's mirror alignment check from that pose.
+//
+// Convention (OpenCV's stereo sample, camera 1 = right virtual camera, camera 2 = left): X_left = R X_right + T,
+// mm. For the PSVS model of PSVS_MODEL.md (parallel axes) R = I and T = O1 - O2 = (b + m, 0, -l).
+#include <humanpt/camera_calibration/zhang.hpp>
+
+#include <opencv2/core/matx.hpp>
+
+namespace humanpt::calib {
+
+struct StereoResult {
+  CalibrationResult right, left;
+  cv::Matx33d R = cv::Matx33d::eye();
+  cv::Vec3d T_mm;
+  std::array<double, 6> sd{};  ///< SD of the rotation vector (deg, about x y z) and of T (mm)
+  double rms_px = 0;           ///< over both images of the pairs used
+  int pairs = 0;               ///< pairs with the board found and used in both views
+};
+
+/// @throws TooFewViews when either camera has too few usable views or fewer than 3 pairs remain;
+///         std::invalid_argument when the lists differ in length.
+StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const std::vector<ViewObservation>& left,
+                              cv::Size image_size, const CalibrationOptions& options = {});
+
+/// The mirror alignment check: the rotation between the virtual cameras, and the vertical disparity it (and
+/// T's y component) causes for points at the working distance over the right image.
+struct MirrorCheck {
+  double rx_deg = 0, ry_deg = 0, rz_deg = 0;  ///< rotation vector of R, deg
+  double vertical_disparity_px = 0;           ///< largest |(vL - v0L) - (vR - v0R)| at the working distance
+  double working_distance_mm = 0;
+  double tolerance_px = 0;
+  bool parallel_model_holds = false;          ///< vertical disparity within the tolerance
+};
+MirrorCheck check_mirrors(const CameraModel& right, const CameraModel& left, const cv::Matx33d& R,
+                          const cv::Vec3d& T_mm, double working_distance_mm, double row_tolerance_px);
+
+}  // namespace humanpt::calib

@@ -1,0 +1,114 @@
+// `humanpt calibrate-camera` as a process on rendered board images: the files it writes, its exit codes.
+#include "board_scenes.hpp"
+
+#include <humanpt/camera_calibration/camera_files.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace humanpt::calib {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing;
+
+const std::string kBin = HUMANPT_BIN_DIR "/humanpt";
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+Result run(const std::string& args) {
+  Result r;
+  FILE* p = popen((kBin + " " + args + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = p ? pclose(p) : -1;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+fs::path temp(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("calibrate_camera_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Rendered square-grid views written as PNG files; returns the file list.
+std::string write_views(const fs::path& dir, int n) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  const auto views = calibration_views(spec, test_camera(), n, ro, 3);
+  std::string list;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const fs::path f = dir / ("view" + std::to_string(i) + ".png");
+    EXPECT_TRUE(cv::imwrite(f.string(), views[i].view.image));
+    list += " " + f.string();
+  }
+  return list;
+}
+
+TEST(CalibrateCameraCommand, WritesTheCameraFilesReportAndPlots) {
+  const fs::path d = temp("ok");
+  const std::string images = write_views(d, 12);
+  std::ofstream(d / "broken.png") << "not an image";
+  const fs::path out = d / "out";
+  const Result r = run("calibrate-camera --board squares --cols 7 --rows 5 --square-mm 20 --pitch-mm 30 --out " +
+                       out.string() + images + " " + (d / "broken.png").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"camera.yaml", "camera.xml", "report.txt", "view_rms.png", "residuals.png", "distortion.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_NE(r.out.find("broken.png: cannot read the image"), std::string::npos) << r.out;
+  const CameraModel c = read_opencv_camera((out / "camera.yaml").string());
+  const BoardCamera t = test_camera();
+  EXPECT_NEAR(c.fx / t.fx, 1.0, 3e-3);
+  EXPECT_NEAR(c.cx, t.cx, 1.5);
+  std::ifstream rep(out / "report.txt");
+  const std::string text((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("REJECTED  " + (d / "broken.png").string()), std::string::npos);
+  EXPECT_NE(text.find("Cross-validation"), std::string::npos);
+  EXPECT_NE(text.find("fx ="), std::string::npos);
+}
+
+TEST(CalibrateCameraCommand, TooFewViewsIsExitThreeWithAdvice) {
+  const fs::path d = temp("few");
+  const std::string images = write_views(d, 2);
+  const Result r = run("calibrate-camera --board squares --cols 7 --rows 5 --square-mm 20 --pitch-mm 30 --out " +
+                       (d / "out").string() + images);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("2 usable views, at least 4 needed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tilted"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out" / "camera.yaml"));
+}
+
+TEST(CalibrateCameraCommand, BadArgumentsAreExitTwoNamingTheOption) {
+  const fs::path d = temp("bad");
+  struct Case {
+    std::string args, expect;
+  } cases[] = {
+      {"--board chess --cols 9 --rows 6 --square-mm 25 --out X a.png", "--board"},
+      {"--board chessboard --cols nine --rows 6 --square-mm 25 --out X a.png", "--cols"},
+      {"--board chessboard --cols 9 --rows 6 --square-mm -1 --out X a.png", "--square-mm"},
+      {"--board squares --cols 7 --rows 5 --square-mm 20 --out X a.png", "--pitch-mm"},
+      {"--board chessboard --cols 9 --rows 6 --square-mm 25 a.png", "--out"},
+      {"--board chessboard --cols 9 --rows 6 --square-mm 25 --out X", "IMAGES"},
+      {"--board chessboard --cols 9 --rows 6 --square-mm 25 --bogus 1 --out X a.png", "--bogus"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run("calibrate-camera " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace humanpt::calib

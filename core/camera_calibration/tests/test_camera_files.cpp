@@ -1,0 +1,137 @@
+// Camera files: the OpenCV YAML round trip and its keys, the ViSP XML read by ViSP's own parser, the ViSP
+// model fit against an analytic case, atomic writes, and the plots.
+#include <humanpt/camera_calibration/camera_files.hpp>
+#include <humanpt/camera_calibration/plots.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpXmlParserCamera.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace humanpt::calib {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("humanpt_camfiles_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+CalibrationResult sample_result() {
+  CalibrationResult r;
+  r.camera.width = 800, r.camera.height = 600;
+  r.camera.fx = 821.5, r.camera.fy = 816.25, r.camera.cx = 402.75, r.camera.cy = 297.5;
+  r.camera.dist = {-0.28, 0.11, 0.0012, -0.0009, -0.02};
+  r.sd = {0.1, 0.1, 0.2, 0.2, 1e-3, 1e-3, 1e-5, 1e-5, 1e-3};
+  r.rms_px = 0.123;
+  for (int i = 0; i < 3; ++i) {
+    ViewResult v;
+    v.name = "img" + std::to_string(i) + ".png";
+    v.used = i != 1;
+    v.reason = v.used ? "" : "RMS too large";
+    v.rms_px = 0.1 + 0.01 * i;
+    v.rvec = {0.1, 0.2, 0.3}, v.tvec_mm = {1, 2, 600};
+    r.views.push_back(v);
+  }
+  r.residuals.push_back({0, 3, {100, 200}, {0.1f, -0.2f}});
+  return r;
+}
+
+TEST(CameraFiles, OpenCvYamlHasTheSampleKeysAndReadsBack) {
+  const fs::path d = temp_dir("yaml");
+  const CalibrationResult r = sample_result();
+  BoardSpec b;
+  write_opencv_camera((d / "camera.yaml").string(), r, b);
+  cv::FileStorage f((d / "camera.yaml").string(), cv::FileStorage::READ);
+  ASSERT_TRUE(f.isOpened());
+  EXPECT_EQ(int(f["image_width"]), 800);
+  EXPECT_EQ(int(f["image_height"]), 600);
+  cv::Mat K, D, per_view;
+  f["camera_matrix"] >> K;
+  f["distortion_coefficients"] >> D;
+  f["per_view_reprojection_errors"] >> per_view;
+  EXPECT_EQ(K.size(), cv::Size(3, 3));
+  EXPECT_EQ(D.size(), cv::Size(5, 1));
+  EXPECT_EQ(per_view.total(), 2u);  // used views only
+  EXPECT_NEAR(double(f["avg_reprojection_error"]), 0.123, 1e-12);
+  const CameraModel c = read_opencv_camera((d / "camera.yaml").string());
+  EXPECT_DOUBLE_EQ(c.fx, 821.5);
+  EXPECT_DOUBLE_EQ(c.cy, 297.5);
+  EXPECT_DOUBLE_EQ(c.dist[4], -0.02);
+  EXPECT_FALSE(fs::exists(d / "camera.yaml.tmp"));
+}
+
+TEST(CameraFiles, ReadingABadFileNamesTheFileAndKey) {
+  const fs::path d = temp_dir("bad");
+  std::ofstream(d / "c.yaml") << "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: 3\n";
+  try {
+    read_opencv_camera((d / "c.yaml").string());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CameraFiles, ViSPParsesBothModels) {
+  const fs::path d = temp_dir("visp");
+  const CalibrationResult r = sample_result();
+  const VispModels m = fit_visp_models(r.camera);
+  write_visp_camera((d / "camera.xml").string(), r.camera, m);
+  vpXmlParserCamera parser;
+  vpCameraParameters without, with;
+  ASSERT_EQ(parser.parse(without, (d / "camera.xml").string(), "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, 800, 600),
+            vpXmlParserCamera::SEQUENCE_OK);
+  ASSERT_EQ(parser.parse(with, (d / "camera.xml").string(), "Camera", vpCameraParameters::perspectiveProjWithDistortion, 800, 600),
+            vpXmlParserCamera::SEQUENCE_OK);
+  EXPECT_NEAR(without.get_px(), m.px, 1e-6);
+  EXPECT_NEAR(without.get_v0(), m.v0, 1e-6);
+  EXPECT_NEAR(with.get_px(), 821.5, 1e-9);
+  EXPECT_NEAR(with.get_kud(), m.kud, 1e-9);
+  EXPECT_NEAR(with.get_kdu(), m.kdu, 1e-9);
+}
+
+TEST(CameraFiles, ViSPFitIsExactForAPureK1Lens) {
+  CameraModel c;
+  c.width = 640, c.height = 480, c.fx = 700, c.fy = 690, c.cx = 320, c.cy = 240;
+  c.dist = {-0.12, 0, 0, 0, 0};
+  const VispModels m = fit_visp_models(c);
+  EXPECT_NEAR(m.kud, -0.12, 1e-9);  // ViSP's kud model is OpenCV's k1 alone
+  EXPECT_LT(m.max_error_kud_px, 1e-6);
+  EXPECT_GT(m.max_error_without_px, 1.0);  // a pinhole cannot follow this lens
+  EXPECT_LT(m.max_error_kdu_px, 2.0);      // kdu is an approximation of the inverse
+}
+
+TEST(CameraFiles, AtomicWriteFailsNamingTheFileAndLeavesNothing) {
+  const std::string path = "/nonexistent_dir_humanpt/x.txt";
+  try {
+    write_file_atomic(path, "x");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.txt"), std::string::npos);
+  }
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(Plots, WritesThreeReadablePngs) {
+  const fs::path d = temp_dir("plots");
+  const CalibrationResult r = sample_result();
+  plot_view_rms((d / "rms.png").string(), r);
+  plot_residuals((d / "res.png").string(), r);
+  plot_distortion((d / "dist.png").string(), r.camera);
+  for (const char* f : {"rms.png", "res.png", "dist.png"}) {
+    const cv::Mat img = cv::imread((d / f).string());
+    EXPECT_FALSE(img.empty()) << f;
+  }
+  EXPECT_THROW(plot_view_rms("/nonexistent_dir_humanpt/rms.png", r), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace humanpt::calib
