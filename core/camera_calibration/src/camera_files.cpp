@@ -11,6 +11,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -76,6 +77,7 @@ void write_opencv_camera(const std::string& path, const CalibrationResult& r, co
 
 CameraModel read_opencv_camera(const std::string& path) {
   cv::FileStorage fs;
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   try {
     if (!fs.open(path, cv::FileStorage::READ)) throw std::runtime_error(path + ": cannot open");
   } catch (const cv::Exception& e) {

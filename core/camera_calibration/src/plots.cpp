@@ -97,8 +97,8 @@ void plot_residuals(const std::string& path, const CalibrationResult& r) {
     cv::circle(img, a, 1, {120, 120, 120}, cv::FILLED);
     arrow(img, a, b, {180, 60, 20});
   }
-  text(img, "Residuals (observed - projected) over the image, arrows x" + fmt(gain, 0) + ", median " + fmt(med, 3) + " px",
-       {8, 25}, 0.5);
+  text(img, "Residuals (observed - projected) over the image", {8, 17}, 0.5);
+  text(img, "arrows x" + fmt(gain, 0) + ", median residual " + fmt(med, 3) + " px", {8, 35}, 0.45);
   save_png(path, img);
 }
 
@@ -133,18 +133,20 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
     for (const auto& ct : contours)
       if (ct.size() > 20) text(img, fmt(level, level < 1 ? 2 : 0), ct[ct.size() / 2], 0.35, {0, 60, 160});
   }
-  const double gain = mmax > 0 ? 0.06 * std::max(W, H) / mmax : 1.0;
+  const double gain = mmax > 0 ? 0.05 * std::max(W, H) / mmax : 1.0;
   for (int j = 0; j <= 8; ++j)
     for (int i = 0; i <= 10; ++i) {
       const double u = i * (c.width - 1) / 10.0, v = j * (c.height - 1) / 8.0;
       const cv::Point2d ray = c.unproject({u, v});
       const cv::Point2d pin(c.cx + c.fx * ray.x, c.cy + c.fy * ray.y);
-      const cv::Point2d a(pin.x * s, pin.y * s + 40);
+      // At the measured pixel, along the lens's displacement (pinhole -> measured): stays inside the image.
+      const cv::Point2d a(u * s, v * s + 40);
       const cv::Point2d b = a + (cv::Point2d(u, v) - pin) * (gain * s);
       arrow(img, a, b, {30, 30, 200});
     }
-  text(img, "Lens distortion: pinhole -> measured, arrows x" + fmt(gain * s, 1) + ", contours in px (max " + fmt(mmax, 1) + ")",
-       {8, 25}, 0.5);
+  text(img, "Lens distortion field (pinhole -> measured)", {8, 17}, 0.5);
+  text(img, "arrows x" + fmt(gain * s, 1) + " at the measured pixel; contours: displacement in px (max " + fmt(mmax, 1) + ")",
+       {8, 35}, 0.45);
   save_png(path, img);
 }
 

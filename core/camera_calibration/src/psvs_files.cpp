@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -74,6 +75,7 @@ void write_opencv_stereo(const std::string& ipath, const std::string& epath, con
 StereoResult read_opencv_stereo(const std::string& ipath, const std::string& epath) {
   auto open = [](const std::string& p) {
     cv::FileStorage fs;
+    if (!std::filesystem::exists(p)) throw std::runtime_error(p + ": no such file");
     try {
       if (!fs.open(p, cv::FileStorage::READ)) throw std::runtime_error(p + ": cannot open");
     } catch (const cv::Exception& e) {

@@ -15,48 +15,55 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-// One board point seen in the left view: board -> right camera (per-pair pose) -> left camera (relative pose).
-struct LeftResidual {
-  LeftResidual(const CameraModel& c, const cv::Point3f& X, const cv::Point2f& x) : c_(c), X_{X.x, X.y, X.z}, u_(x.x), v_(x.y) {}
+template <typename T>
+void project_with(const T* in, const T* p, T* r, double u, double v) {
+  const T x = p[0] / p[2], y = p[1] / p[2], r2 = x * x + y * y;
+  const T radial = T(1) + in[4] * r2 + in[5] * r2 * r2 + in[8] * r2 * r2 * r2;
+  const T xd = x * radial + T(2) * in[6] * x * y + in[7] * (r2 + T(2) * x * x);
+  const T yd = y * radial + in[6] * (r2 + T(2) * y * y) + T(2) * in[7] * x * y;
+  r[0] = T(u) - (in[0] * xd + in[2]);
+  r[1] = T(v) - (in[1] * yd + in[3]);
+}
+
+// A board point in the right view: intrinsics, board pose in the right camera.
+struct RightResidual {
+  RightResidual(const cv::Point3f& X, const cv::Point2f& x) : X_{X.x, X.y, X.z}, u_(x.x), v_(x.y) {}
   template <typename T>
-  bool operator()(const T* board, const T* rel, T* r) const {
+  bool operator()(const T* in, const T* board, T* r) const {
+    const T Xb[3] = {T(X_[0]), T(X_[1]), T(X_[2])};
+    T p[3];
+    ceres::AngleAxisRotatePoint(board, Xb, p);
+    for (int k = 0; k < 3; ++k) p[k] += board[3 + k];
+    project_with(in, p, r, u_, v_);
+    return true;
+  }
+  double X_[3], u_, v_;
+};
+
+// The same in the left view: board -> right camera -> left camera (the relative pose).
+struct LeftResidual {
+  LeftResidual(const cv::Point3f& X, const cv::Point2f& x) : X_{X.x, X.y, X.z}, u_(x.x), v_(x.y) {}
+  template <typename T>
+  bool operator()(const T* in, const T* board, const T* rel, T* r) const {
     const T Xb[3] = {T(X_[0]), T(X_[1]), T(X_[2])};
     T pr[3], pl[3];
     ceres::AngleAxisRotatePoint(board, Xb, pr);
     for (int k = 0; k < 3; ++k) pr[k] += board[3 + k];
     ceres::AngleAxisRotatePoint(rel, pr, pl);
     for (int k = 0; k < 3; ++k) pl[k] += rel[3 + k];
-    project(pl, r);
+    project_with(in, pl, r, u_, v_);
     return true;
   }
-  template <typename T>
-  void project(const T* p, T* r) const {
-    const T x = p[0] / p[2], y = p[1] / p[2], r2 = x * x + y * y;
-    const auto& k = c_.dist;
-    const T radial = T(1) + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2;
-    const T xd = x * radial + T(2 * k[2]) * x * y + k[3] * (r2 + T(2) * x * x);
-    const T yd = y * radial + k[2] * (r2 + T(2) * y * y) + T(2 * k[3]) * x * y;
-    r[0] = T(u_) - (c_.fx * xd + c_.cx);
-    r[1] = T(v_) - (c_.fy * yd + c_.cy);
-  }
-  CameraModel c_;
   double X_[3], u_, v_;
 };
 
-// The same point in the right view (the per-pair pose only).
-struct RightResidual {
-  RightResidual(const CameraModel& c, const cv::Point3f& X, const cv::Point2f& x) : l_(c, X, x) {}
-  template <typename T>
-  bool operator()(const T* board, T* r) const {
-    const T Xb[3] = {T(l_.X_[0]), T(l_.X_[1]), T(l_.X_[2])};
-    T p[3];
-    ceres::AngleAxisRotatePoint(board, Xb, p);
-    for (int k = 0; k < 3; ++k) p[k] += board[3 + k];
-    l_.project(p, r);
-    return true;
-  }
-  LeftResidual l_;
-};
+std::array<double, 9> params_of(const CameraModel& c) {
+  return {c.fx, c.fy, c.cx, c.cy, c.dist[0], c.dist[1], c.dist[2], c.dist[3], c.dist[4]};
+}
+void set_params(CameraModel& c, const std::array<double, 9>& p) {
+  c.fx = p[0], c.fy = p[1], c.cx = p[2], c.cy = p[3];
+  for (int k = 0; k < 5; ++k) c.dist[size_t(k)] = p[size_t(4 + k)];
+}
 
 Eigen::Matrix3d to_eigen(const cv::Vec3d& rvec) {
   cv::Matx33d R;
@@ -84,12 +91,36 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
     throw TooFewViews(std::to_string(pairs.size()) + " pairs with the board used in both views, at least 3 needed; capture "
                       "the board in the same place with the right, then the left light path covered",
                       int(pairs.size()));
-  // Initial relative pose: mean of R_L R_R^T (quaternion mean) and of t_L - R t_R over the pairs.
+  // A board's detection order is only defined up to its half turn (x, y) -> (W - x, H - y), and the two
+  // views of a pair may disagree. The relative rotation of the true correspondence is the smaller one (the
+  // two virtual cameras are nearly parallel; a stereo rig's are within tens of degrees), so where the half
+  // turn gives the smaller rotation the left view's points are matched to the turned board points.
+  std::vector<std::vector<cv::Point3f>> left_obj(pairs.size());
   Eigen::Vector4d qsum = Eigen::Vector4d::Zero();
+  std::vector<Eigen::Vector3d> t_left(pairs.size());
   std::vector<Eigen::Matrix3d> Rr, Rl;
-  for (size_t i : pairs) {
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const size_t i = pairs[k];
+    const auto& obj = left[i].object_mm;
+    float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f;
+    for (const auto& X : obj) x0 = std::min(x0, X.x), x1 = std::max(x1, X.x), y0 = std::min(y0, X.y), y1 = std::max(y1, X.y);
+    const Eigen::Matrix3d Rz = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d c(x0 + x1, y0 + y1, 0);
     Rr.push_back(to_eigen(s.right.views[i].rvec));
-    Rl.push_back(to_eigen(s.left.views[i].rvec));
+    const Eigen::Matrix3d RL = to_eigen(s.left.views[i].rvec);
+    const Eigen::Vector3d tL(s.left.views[i].tvec_mm[0], s.left.views[i].tvec_mm[1], s.left.views[i].tvec_mm[2]);
+    // Left points k seen as board points turn(X_k): its pose of the right board frame is pose o turn^-1.
+    // turn(X) = Rz X + c, so X = Rz (X' - c): R' = RL Rz, t' = tL - RL Rz c.
+    const Eigen::Matrix3d RLt = RL * Rz;
+    const Eigen::Vector3d tLt = tL - RL * Rz * c;
+    const double a_as_is = Eigen::AngleAxisd(RL * Rr.back().transpose()).angle();
+    const double a_turned = Eigen::AngleAxisd(RLt * Rr.back().transpose()).angle();
+    const bool turned = a_turned < a_as_is;
+    Rl.push_back(turned ? RLt : RL);
+    t_left[k] = turned ? tLt : tL;
+    left_obj[k] = obj;
+    if (turned)
+      for (auto& X : left_obj[k]) X = cv::Point3f(x0 + x1 - X.x, y0 + y1 - X.y, X.z);
     Eigen::Quaterniond q(Rl.back() * Rr.back().transpose());
     if (q.w() < 0) q.coeffs() *= -1;
     qsum += q.coeffs();
@@ -100,13 +131,15 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
   Eigen::Vector3d t0 = Eigen::Vector3d::Zero();
   for (size_t k = 0; k < pairs.size(); ++k) {
     const auto& tr = s.right.views[pairs[k]].tvec_mm;
-    const auto& tl = s.left.views[pairs[k]].tvec_mm;
-    t0 += Eigen::Vector3d(tl[0], tl[1], tl[2]) - R0 * Eigen::Vector3d(tr[0], tr[1], tr[2]);
+    t0 += t_left[k] - R0 * Eigen::Vector3d(tr[0], tr[1], tr[2]);
   }
   t0 /= double(pairs.size());
   const Eigen::AngleAxisd aa(R0);
   double rel[6] = {aa.angle() * aa.axis().x(), aa.angle() * aa.axis().y(), aa.angle() * aa.axis().z(), t0.x(), t0.y(), t0.z()};
 
+  // Joint refinement (as stereoCalibrate without fixed intrinsics): both cameras' intrinsics, the board
+  // poses and the relative pose; the intrinsics start from the separate calibrations.
+  std::array<double, 9> in_r = params_of(s.right.camera), in_l = params_of(s.left.camera);
   std::vector<std::array<double, 6>> board(pairs.size());
   ceres::Problem problem;
   int n = 0;
@@ -116,13 +149,13 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
     const ViewObservation& R = right[pairs[k]];
     const ViewObservation& L = left[pairs[k]];
     for (size_t j = 0; j < R.object_mm.size(); ++j, ++n)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RightResidual, 2, 6>(
-                                   new RightResidual(s.right.camera, R.object_mm[j], R.image_px[j])),
-                               nullptr, board[k].data());
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RightResidual, 2, 9, 6>(
+                                   new RightResidual(R.object_mm[j], R.image_px[j])),
+                               nullptr, in_r.data(), board[k].data());
     for (size_t j = 0; j < L.object_mm.size(); ++j, ++n)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LeftResidual, 2, 6, 6>(
-                                   new LeftResidual(s.left.camera, L.object_mm[j], L.image_px[j])),
-                               nullptr, board[k].data(), rel);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LeftResidual, 2, 9, 6, 6>(
+                                   new LeftResidual(left_obj[k][j], L.image_px[j])),
+                               nullptr, in_l.data(), board[k].data(), rel);
   }
   ceres::Solver::Options opt;
   opt.linear_solver_type = ceres::DENSE_SCHUR;
@@ -130,7 +163,7 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
   opt.function_tolerance = opt.parameter_tolerance = opt.gradient_tolerance = 1e-12;
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);
-  const int dof = 2 * n - 6 * int(pairs.size()) - 6;
+  const int dof = 2 * n - 6 * int(pairs.size()) - 6 - 18;
   const double sigma = dof > 0 ? std::sqrt(2 * summary.final_cost / dof) : 0;
   s.rms_px = std::sqrt(2 * summary.final_cost / std::max(1, n));
   ceres::Covariance::Options copt;
@@ -144,6 +177,8 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
   }
   cv::Rodrigues(cv::Vec3d(rel[0], rel[1], rel[2]), s.R);
   s.T_mm = cv::Vec3d(rel[3], rel[4], rel[5]);
+  set_params(s.right.camera, in_r);
+  set_params(s.left.camera, in_l);
   s.pairs = int(pairs.size());
   return s;
 }

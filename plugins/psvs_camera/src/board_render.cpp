@@ -63,7 +63,7 @@ bool BoardPattern::dark_at(double x, double y) const {
 }
 
 Vec2 BoardCamera::project_ideal(const Vec3& p) const {
-  const Vec3 q = p - centre_mm;
+  const Vec3 q = axes.transpose() * (p - centre_mm);
   return Vec2(cx + fx * q.x() / q.z(), cy + fy * q.y() / q.z());
 }
 
@@ -134,12 +134,13 @@ BoardView render_board(const BoardPattern& pattern, const BoardCamera& cam, cons
   const auto ext = pattern.extent_mm();
   for (double x : {ext[0], ext[1]})
     for (double y : {ext[2], ext[3]})
-      if ((cTb * Vec3(x, y, 0) - cam.centre_mm).z() <= 1.0)
+      if ((cam.axes.transpose() * (cTb * Vec3(x, y, 0) - cam.centre_mm)).z() <= 1.0)
         throw std::invalid_argument("render_board: the board is not wholly in front of the camera");
 
   // Board plane (x, y, 1) -> ideal homogeneous pixel, and back.
-  const Mat3 R = cTb.linear();
-  const Vec3 t = cTb.translation() - cam.centre_mm;
+  // The board in the camera's own frame (its centre and axes).
+  const Mat3 R = cam.axes.transpose() * cTb.linear();
+  const Vec3 t = cam.axes.transpose() * (cTb.translation() - cam.centre_mm);
   Mat3 K;
   K << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1;
   Mat3 G;

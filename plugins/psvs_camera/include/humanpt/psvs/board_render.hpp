@@ -44,7 +44,8 @@ struct BoardCamera {
   std::vector<double> distortion;  ///< k1 k2 p1 p2 [k3], empty = none
   // Distortion normalisation (defaults: fx fy cx cy). Distorted = centre + f * D((ideal - centre) / f).
   double dist_fx = 0, dist_fy = 0, dist_cx = -1, dist_cy = -1;
-  Vec3 centre_mm{0, 0, 0};         ///< optical centre in C (the axes stay C's)
+  Vec3 centre_mm{0, 0, 0};         ///< optical centre in C
+  Mat3 axes = Mat3::Identity();    ///< the camera's axes in C (columns); not identity: a misaligned mirror
 
   /// Ideal (undistorted) image point of a point of C. Requires z > centre.z.
   Vec2 project_ideal(const Vec3& p_c) const;

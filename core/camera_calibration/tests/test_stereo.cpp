@@ -1,0 +1,160 @@
+// The PSVS's two virtual cameras: rendered pairs through PsvsModel's virtual cameras (truth: O1 - O2, a
+// rotated left camera), psvs.yaml read back by PsvsParams::from_config, and OpenCV's stereo sample photographs
+// against cv::stereoCalibrate on the same corners.
+#include "board_scenes.hpp"
+
+#include <humanpt/camera_calibration/psvs_files.hpp>
+#include <humanpt/camera_calibration/stereo.hpp>
+#include <humanpt/config.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+namespace humanpt::calib {
+namespace {
+
+using namespace testing;
+
+struct Pairs {
+  std::vector<ViewObservation> right, left;
+};
+
+Pairs render_pairs(const PsvsModel& model, const Mat3& left_axes, int n) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera right_cam = BoardCamera::psvs_view(model, false);
+  BoardCamera left_cam = BoardCamera::psvs_view(model, true);
+  left_cam.axes = left_axes;
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  // Placed for the right camera at 750 mm: the square grid then fills about a third of the 1280 px image.
+  const auto views = calibration_views(spec, right_cam, n, ro, 21, 750);
+  Pairs p;
+  const BoardPattern pat = pattern_of(spec);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BoardView lv = render_board(pat, left_cam, views[i].cTb, ro);
+    if (!lv.all_inside) continue;
+    const BoardDetection dr = detect_board(views[i].view.image, spec), dl = detect_board(lv.image, spec);
+    EXPECT_TRUE(dr.found && dl.found) << i << ": " << dr.reason << " / " << dl.reason;
+    if (!dr.found || !dl.found) continue;
+    p.right.push_back({"r" + std::to_string(i), spec.object_points(), dr.image_px, ""});
+    p.left.push_back({"l" + std::to_string(i), spec.object_points(), dl.image_px, ""});
+  }
+  return p;
+}
+
+PsvsParams rig() {
+  PsvsParams p;  // the defaults: 1280 x 1024, au 1400, b 100 mm, d 1 mm, n 1.5, omega1 45 deg; no distortion
+  return p;
+}
+
+TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
+  const PsvsModel model(rig());
+  const Pairs p = render_pairs(model, Mat3::Identity(), 16);
+  ASSERT_GE(p.right.size(), 14u);
+  const StereoResult s = calibrate_stereo(p.right, p.left, cv::Size(1280, 1024));
+  const Vec3 T_true = model.right_centre() - model.left_centre();  // (b + m, 0, -l)
+  std::printf("T = (%.4f, %.4f, %.4f) mm, truth (%.4f, %.4f, %.4f), SD (%.4f, %.4f, %.4f); rms %.3f px\n", s.T_mm[0],
+              s.T_mm[1], s.T_mm[2], T_true.x(), T_true.y(), T_true.z(), s.sd[3], s.sd[4], s.sd[5], s.rms_px);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.T_mm[k], T_true[k], std::max(4 * s.sd[size_t(3 + k)], 0.05)) << k;
+  cv::Vec3d rvec;
+  cv::Rodrigues(s.R, rvec);
+  EXPECT_LT(cv::norm(rvec) * 180 / M_PI, 0.02);
+  EXPECT_NEAR(s.right.camera.fx, 1400, 1.4);
+  EXPECT_NEAR(s.left.camera.cx, rig().u0L, 0.5);
+  const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
+  EXPECT_TRUE(m.parallel_model_holds) << m.vertical_disparity_px;
+
+  // psvs.yaml is a psvs section that the model reads as it is.
+  const std::string text = psvs_yaml(s, SplitterSpec{}, m);
+  const Config cfg = Config::from_string(text, "psvs.yaml");
+  const PsvsParams q = PsvsParams::from_config(cfg.section("psvs"));
+  q.validate();
+  EXPECT_NEAR(q.b_mm, 100.0, std::max(4 * s.sd[3], 0.05));
+  EXPECT_NEAR(q.u0R, rig().u0R, 0.5);
+  const PsvsModel back(q);
+  const auto proj = back.project(Vec3(10, -20, 600));
+  const auto truth = model.project(Vec3(10, -20, 600));
+  ASSERT_TRUE(proj && truth);
+  EXPECT_LT((proj->left - truth->left).norm(), 0.5);
+  EXPECT_LT((proj->right - truth->right).norm(), 0.5);
+}
+
+TEST(PsvsCalibration, MeasuresAMisalignedMirror) {
+  const PsvsModel model(rig());
+  const double tilt_deg = 0.2;
+  const Mat3 axes = rotation_from_vector(Vec3(deg2rad(tilt_deg), 0, 0));
+  const Pairs p = render_pairs(model, axes, 16);
+  ASSERT_GE(p.right.size(), 14u);
+  const StereoResult s = calibrate_stereo(p.right, p.left, cv::Size(1280, 1024));
+  const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
+  // X_left = R X_right + T with the left axes turned by +0.2 deg about x: R = axes^T, a -0.2 deg turn.
+  std::printf("mirror: measured %.4f %.4f %.4f deg (truth %.4f 0 0), SD %.4f; vertical disparity %.3f px\n", m.rx_deg,
+              m.ry_deg, m.rz_deg, -tilt_deg, s.sd[0], m.vertical_disparity_px);
+  EXPECT_NEAR(m.rx_deg, -tilt_deg, 0.02);
+  EXPECT_NEAR(m.ry_deg, 0, 0.02);
+  EXPECT_NEAR(m.rz_deg, 0, 0.02);
+  EXPECT_NEAR(m.vertical_disparity_px, 1400 * std::tan(deg2rad(tilt_deg)), 1.0);
+  EXPECT_FALSE(m.parallel_model_holds);  // 4.9 px against 2.5 px
+}
+
+TEST(PsvsCalibration, OpenCvStereoPhotographsMatchStereoCalibrate) {
+  const std::string dir = "/usr/share/doc/opencv-doc/examples/data";
+  std::vector<std::string> rf, lf;
+  for (int i = 1; i <= 14; ++i) {
+    char r[32], l[32];
+    std::snprintf(r, sizeof r, "/right%02d.jpg", i);
+    std::snprintf(l, sizeof l, "/left%02d.jpg", i);
+    if (std::filesystem::exists(dir + r) && std::filesystem::exists(dir + l)) rf.push_back(dir + r), lf.push_back(dir + l);
+  }
+  if (rf.size() < 10) GTEST_SKIP() << "SKIPPED: OpenCV's stereo sample images (package opencv-doc) not in " << dir;
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  // The corners as OpenCV's stereo sample finds them (findChessboardCorners + cornerSubPix), for both.
+  cv::Size size;
+  std::vector<ViewObservation> right, left;
+  auto corners = [&](const std::string& f, std::vector<cv::Point2f>& pts) {
+    const cv::Mat g = cv::imread(f, cv::IMREAD_GRAYSCALE);
+    size = g.size();
+    if (!cv::findChessboardCorners(g, {9, 6}, pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) return false;
+    cv::cornerSubPix(g, pts, {11, 11}, {-1, -1}, {cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01});
+    return true;
+  };
+  std::vector<std::vector<cv::Point3f>> obj;
+  std::vector<std::vector<cv::Point2f>> ir, il;
+  for (size_t i = 0; i < rf.size(); ++i) {
+    std::vector<cv::Point2f> pr, pl;
+    if (!corners(rf[i], pr) || !corners(lf[i], pl)) continue;
+    right.push_back({rf[i], spec.object_points(), pr, ""});
+    left.push_back({lf[i], spec.object_points(), pl, ""});
+    obj.push_back(spec.object_points()), ir.push_back(pr), il.push_back(pl);
+  }
+  ASSERT_GE(right.size(), 8u);
+  CalibrationOptions opt;
+  opt.reject_rms_factor = 1e9;
+  const StereoResult s = calibrate_stereo(right, left, size, opt);
+  // OpenCV: each camera's calibrateCamera, then stereoCalibrate refining everything (the same cost as ours).
+  cv::Mat K1, D1, K2, D2, R, T, E, F;
+  std::vector<cv::Mat> rv, tv;
+  cv::calibrateCamera(obj, ir, size, K1, D1, rv, tv);
+  cv::calibrateCamera(obj, il, size, K2, D2, rv, tv);
+  const double rms = cv::stereoCalibrate(obj, ir, il, K1, D1, K2, D2, size, R, T, E, F, cv::CALIB_USE_INTRINSIC_GUESS,
+                                         {cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 300, 1e-12});
+  const cv::Matx33d Rd(R.ptr<double>());
+  const cv::Vec3d Td(T.at<double>(0), T.at<double>(1), T.at<double>(2));
+  cv::Vec3d dr;
+  cv::Rodrigues(cv::Matx33d(s.R.t() * Rd), dr);
+  const double baseline = cv::norm(s.T_mm), baseline_cv = cv::norm(Td);
+  std::printf("stereo photographs, %d pairs: baseline ours %.3f mm, stereoCalibrate %.3f mm; rotation difference %.4f deg;"
+              " rms ours %.4f px, OpenCV %.4f px\n", s.pairs, baseline, baseline_cv, cv::norm(dr) * 180 / M_PI, s.rms_px, rms);
+  EXPECT_NEAR(baseline / baseline_cv, 1.0, 0.01);
+  EXPECT_LT(cv::norm(dr) * 180 / M_PI, 0.1);
+}
+
+}  // namespace
+}  // namespace humanpt::calib
