@@ -13,3 +13,8 @@ add_executable(bench_simulation simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE humanpt_run humanpt_report humanpt_psvs_render humanpt_detector humanpt_pose CLI11::CLI11)
 add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
+
+# Camera calibration figures (docs/calibration.md): accuracy and SDs over seeds, detector speed.
+add_executable(bench_calibration calibration.cpp)
+target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_board_render opencv_calib3d
+  opencv_imgproc CLI11::CLI11)

@@ -3,9 +3,11 @@
 // against cv::stereoCalibrate on the same corners.
 #include "board_scenes.hpp"
 
+#include <humanpt/camera_calibration/camera_files.hpp>
 #include <humanpt/camera_calibration/psvs_files.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
 #include <humanpt/config.hpp>
+#include <humanpt/errors.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -14,6 +16,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <unistd.h>
 
 namespace humanpt::calib {
 namespace {
@@ -77,6 +80,25 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
   q.validate();
   EXPECT_NEAR(q.b_mm, 100.0, std::max(4 * s.sd[3], 0.05));
   EXPECT_NEAR(q.u0R, rig().u0R, 0.5);
+  // And through a run config's `psvs: {from: psvs.yaml}` (relative to the config's folder).
+  const auto dir = std::filesystem::temp_directory_path() / ("humanpt_psvs_from_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "cal");
+  write_file_atomic((dir / "cal" / "psvs.yaml").string(), text);
+  write_file_atomic((dir / "run.yaml").string(), "psvs:\n  from: cal/psvs.yaml\n");
+  const PsvsParams via = PsvsParams::from_config(Config::load((dir / "run.yaml").string()).section("psvs"));
+  EXPECT_DOUBLE_EQ(via.au, q.au);
+  EXPECT_DOUBLE_EQ(via.b_mm, q.b_mm);
+  EXPECT_EQ(via.distortion.size(), 5u);
+  write_file_atomic((dir / "bad.yaml").string(), "psvs:\n  from: cal/psvs.yaml\n  au: 3\n");
+  EXPECT_THROW(PsvsParams::from_config(Config::load((dir / "bad.yaml").string()).section("psvs")), ConfigError);
+  write_file_atomic((dir / "missing.yaml").string(), "psvs:\n  from: cal/nothing.yaml\n");
+  try {
+    PsvsParams::from_config(Config::load((dir / "missing.yaml").string()).section("psvs"));
+    FAIL() << "a missing psvs.from file accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing.yaml"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
   const PsvsModel back(q);
   const auto proj = back.project(Vec3(10, -20, 600));
   const auto truth = model.project(Vec3(10, -20, 600));

@@ -1,0 +1,121 @@
+// bench_calibration: the camera calibration's figures on rendered truth (docs/calibration.md).
+//  1. Over --seeds calibrations of --views rendered square-grid views (blur 0.8 px, noise sigma 2): the errors
+//     of fx fy cx cy against truth, the largest projection error over the image, and the ratio of the actual
+//     errors' RMS to the reported SDs per parameter (1 when the SDs are right).
+//  2. Speed: the paper's square-grid detector against findChessboardCornersSB on a chessboard with the same
+//     corner count (140) in the same 800 x 600 camera at the same pose, and against findChessboardCorners.
+#include "../core/camera_calibration/tests/board_scenes.hpp"
+
+#include <humanpt/camera_calibration/square_grid.hpp>
+#include <humanpt/camera_calibration/zhang.hpp>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <functional>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+using namespace humanpt;
+using namespace humanpt::calib;
+using namespace humanpt::calib::testing;
+
+namespace {
+
+double time_us(const std::function<void()>& f, int reps) {
+  f();  // warm up
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < reps; ++i) f();
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_calibration: camera calibration accuracy, SD calibration and detector speed"};
+  int seeds = 20, n_views = 20, reps = 20;
+  app.add_option("--seeds", seeds, "calibrations (each from new views)");
+  app.add_option("--views", n_views, "views per calibration");
+  app.add_option("--reps", reps, "repetitions of each timed detection");
+  CLI11_PARSE(app, argc, argv);
+
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera cam = test_camera();
+  const double truth[9] = {cam.fx, cam.fy, cam.cx, cam.cy, cam.distortion[0], cam.distortion[1], cam.distortion[2],
+                           cam.distortion[3], cam.distortion[4]};
+  CameraModel t;
+  t.width = cam.width, t.height = cam.height, t.fx = cam.fx, t.fy = cam.fy, t.cx = cam.cx, t.cy = cam.cy;
+  for (size_t k = 0; k < 5; ++k) t.dist[k] = cam.distortion[k];
+
+  std::printf("1. %d calibrations, %d square-grid views each (7 x 5 squares, 800 x 600, blur 0.8 px, noise sigma 2)\n",
+              seeds, n_views);
+  std::printf("%5s %6s %9s %9s %8s %8s %9s\n", "seed", "views", "fx_%", "fy_%", "cx_px", "cy_px", "maxproj");
+  double sum_z2[9] = {};
+  std::vector<double> maxproj;
+  int done = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    BoardRenderOptions ro;
+    ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = unsigned(seed);
+    const auto views = calibration_views(spec, cam, n_views, ro, unsigned(100 + seed));
+    std::vector<ViewObservation> obs;
+    for (size_t i = 0; i < views.size(); ++i) {
+      const BoardDetection d = detect_board(views[i].view.image, spec);
+      if (d.found) obs.push_back({"v" + std::to_string(i), spec.object_points(), d.image_px, ""});
+    }
+    CalibrationResult r;
+    try {
+      r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+    } catch (const std::exception& e) {
+      std::printf("%5d calibration failed: %s\n", seed, e.what());
+      continue;
+    }
+    const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
+                           r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
+    for (int k = 0; k < 9; ++k) sum_z2[k] += std::pow((est[k] - truth[k]) / r.sd[size_t(k)], 2);
+    maxproj.push_back(max_projection_difference_px(t, r.camera));
+    ++done;
+    std::printf("%5d %6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f\n", seed, r.used_views(), 100 * (est[0] / truth[0] - 1),
+                100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3], maxproj.back());
+  }
+  if (done) {
+    std::sort(maxproj.begin(), maxproj.end());
+    std::printf("largest projection error over the image: median %.4f px, worst %.4f px\n", maxproj[maxproj.size() / 2],
+                maxproj.back());
+    std::printf("RMS(actual error / reported SD) over %d calibrations (1 = SDs right; target 0.5-2):\n", done);
+    for (int k = 0; k < 9; ++k) std::printf("  %s %.2f", kParameterNames[size_t(k)], std::sqrt(sum_z2[k] / done));
+    std::printf("\n");
+  }
+
+  std::printf("\n2. detection speed, 800 x 600, board tilted 35 deg, 140 corners, blur 0.8, noise 2 (%d reps)\n", reps);
+  BoardSpec chess;
+  chess.kind = BoardKind::chessboard, chess.cols = 14, chess.rows = 10, chess.square_mm = 15;
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  const BoardPattern sp = pattern_of(spec), cp = pattern_of(chess);
+  const cv::Mat sq_img = render_board(sp, cam, board_pose(sp, Vec3(0, 0, 520), 35, 30, 5), ro).image;
+  const cv::Mat cb_img = render_board(cp, cam, board_pose(cp, Vec3(0, 0, 520), 35, 30, 5), ro).image;
+  SquareGridOptions so;
+  so.cols = 7, so.rows = 5, so.pitch_over_side = 1.5;
+  bool ok_sq = false, ok_sb = false, ok_cl = false;
+  const double t_sq = time_us([&] { ok_sq = detect_square_grid(sq_img, so).found; }, reps);
+  std::vector<cv::Point2f> pts;
+  const double t_sb = time_us([&] { ok_sb = cv::findChessboardCornersSB(cb_img, {14, 10}, pts, 0); }, reps);
+  const double t_sb_acc = time_us([&] {
+    ok_sb = cv::findChessboardCornersSB(cb_img, {14, 10}, pts, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE |
+                                                                  cv::CALIB_CB_ACCURACY);
+  }, reps);
+  const double t_cl = time_us([&] {
+    ok_cl = cv::findChessboardCorners(cb_img, {14, 10}, pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+    if (ok_cl) cv::cornerSubPix(cb_img, pts, {5, 5}, {-1, -1}, {cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001});
+  }, reps);
+  std::printf("  square grid (paper)                         %9.0f us  found %d\n", t_sq, ok_sq);
+  std::printf("  findChessboardCornersSB (default flags)     %9.0f us  found %d  (%.1fx the square grid)\n", t_sb, ok_sb, t_sb / t_sq);
+  std::printf("  findChessboardCornersSB (as detect_board)   %9.0f us  (%.1fx)\n", t_sb_acc, t_sb_acc / t_sq);
+  std::printf("  findChessboardCorners + cornerSubPix        %9.0f us  found %d  (%.1fx)\n", t_cl, ok_cl, t_cl / t_sq);
+  return 0;
+}
