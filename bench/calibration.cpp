@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "calibrations (each from new views)");
   app.add_option("--views", n_views, "views per calibration");
   app.add_option("--reps", reps, "repetitions of each timed detection");
+  double background = 110;
+  app.add_option("--background", background, "grey beyond the board in the speed test");
   CLI11_PARSE(app, argc, argv);
 
   BoardSpec spec;
@@ -91,11 +93,12 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
 
-  std::printf("\n2. detection speed, 800 x 600, board tilted 35 deg, 140 corners, blur 0.8, noise 2 (%d reps)\n", reps);
+  std::printf("\n2. detection speed, 800 x 600, board tilted 35 deg, 140 corners, blur 0.8, noise 2, background grey %.0f"
+              " (%d reps)\n", background, reps);
   BoardSpec chess;
   chess.kind = BoardKind::chessboard, chess.cols = 14, chess.rows = 10, chess.square_mm = 15;
   BoardRenderOptions ro;
-  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.background_grey = background;
   const BoardPattern sp = pattern_of(spec), cp = pattern_of(chess);
   const cv::Mat sq_img = render_board(sp, cam, board_pose(sp, Vec3(0, 0, 520), 35, 30, 5), ro).image;
   const cv::Mat cb_img = render_board(cp, cam, board_pose(cp, Vec3(0, 0, 520), 35, 30, 5), ro).image;

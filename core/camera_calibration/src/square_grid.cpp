@@ -34,6 +34,8 @@ struct Square {
   P2 ey(double k) const { return 0.5 * k * ((corner[3] + corner[2]) - (corner[0] + corner[1])); }
 };
 
+double quad_area(const std::array<P2, 4>& c);
+
 class Detector {
  public:
   Detector(const cv::Mat& grey, const SquareGridOptions& opt, int cross) : grey_(grey), opt_(opt) {
@@ -178,8 +180,17 @@ bool Detector::outline_corners(const Blob& blob, std::array<P2, 4>& c) const {
   return true;
 }
 
+double quad_area(const std::array<P2, 4>& c) {
+  double a = 0;
+  for (int k = 0; k < 4; ++k) a += c[k].x * c[(k + 1) % 4].y - c[(k + 1) % 4].x * c[k].y;
+  return 0.5 * std::abs(a);
+}
+
 bool Detector::square_from_blob(const Blob& blob, Square& sq) {
   sq.from_templates = template_corners(blob, sq.corner);
+  // A strongly sheared square can put two of its corners under one template orientation: the clusters then
+  // do not span the square. Their quadrilateral's area says so; the outline takes over.
+  if (sq.from_templates && std::abs(quad_area(sq.corner) / blob.area - 1.0) > 0.25) sq.from_templates = false;
   if (!sq.from_templates && !outline_corners(blob, sq.corner)) return false;
   if (opt_.refine) refine(sq);
   return true;
@@ -293,25 +304,28 @@ SquareGridResult Detector::run() {
   const double k = opt_.pitch_over_side;
   P2 start = opt_.start_px.x < 0 ? P2(0.5 * (grey_.cols - 1), 0.5 * (grey_.rows - 1))
                                  : P2(opt_.start_px.x, opt_.start_px.y);
-  std::vector<cv::Point> all;
-  cv::findNonZero(seeds_, all);
-  if (all.empty()) {
-    res.reason = "no seed: no dark region holds the cross template";
-    return res;
-  }
-  // First square: the seed nearest the start point whose region grows into a square-like blob.
+  // First square: the seed nearest the start point whose region grows into a square-like blob; the search
+  // window doubles until it holds a seed (no scan of the whole image when the board is near the start).
   std::vector<Square> squares;
-  std::sort(all.begin(), all.end(), [&](const cv::Point& a, const cv::Point& b) {
-    return norm2(P2(a) - start) < norm2(P2(b) - start);
-  });
-  for (size_t i = 0, tries = 0; i < all.size() && tries < 20 && squares.empty(); ++i) {
-    if (labels_(all[i])) continue;
+  const double diag = std::hypot(grey_.cols, grey_.rows);
+  int tries = 0;
+  for (double radius = 16; squares.empty() && tries < 20;) {
+    cv::Point seed;
+    if (!find_seed(start, radius, seed)) {
+      if (radius > diag) break;
+      radius *= 2;
+      continue;
+    }
     ++tries;
     Blob blob;
-    const int half = std::max(grey_.cols, grey_.rows) / 4;
-    const cv::Rect win = cv::Rect(all[i].x - half, all[i].y - half, 2 * half, 2 * half) & img;
+    const int half = std::max(grey_.cols, grey_.rows) / 6;
+    const cv::Rect win = cv::Rect(seed.x - half, seed.y - half, 2 * half, 2 * half) & img;
     Square sq;
-    if (grow(all[i], win, blob) && square_from_blob(blob, sq)) squares.push_back(sq);
+    if (grow(seed, win, blob) && square_from_blob(blob, sq)) squares.push_back(sq);
+  }
+  if (tries == 0) {
+    res.reason = "no seed: no dark region holds the cross template";
+    return res;
   }
   if (squares.empty()) {
     res.reason = "no square grows from the seeds near the start point";
@@ -348,7 +362,9 @@ SquareGridResult Detector::run() {
       for (int r = 0; r < 4; ++r) {
         Square t = sq;
         for (int c = 0; c < 4; ++c) t.corner[c] = sq.corner[(c + r) % 4];
-        const double dot = t.ex(1).dot(ex);
+        // Both axes, as unit vectors: with strong shear one axis alone can favour the wrong shift.
+        const P2 a = t.ex(1), b = t.ey(1);
+        const double dot = a.dot(ex) / std::sqrt(norm2(a) * norm2(ex)) + b.dot(ey) / std::sqrt(norm2(b) * norm2(ey));
         if (dot > best_dot) best_dot = dot, best = r;
       }
       Square t = sq;

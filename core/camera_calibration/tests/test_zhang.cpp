@@ -57,7 +57,7 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
   const CameraModel t = truth_model(cam);
   const bool squares = spec.kind == BoardKind::squares;
-  EXPECT_GE(r.used_views(), 19);
+  EXPECT_GE(r.used_views(), squares ? 20 : 19);
   for (size_t i = 0; i < r.views.size(); ++i) {
     const auto e = corner_errors(spec, obs[i].image_px, views[i].view.feature_px);
     if (!r.views[i].used || *std::max_element(e.begin(), e.end()) > 0.5)
