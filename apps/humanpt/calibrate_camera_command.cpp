@@ -74,7 +74,9 @@ int run_calibrate_camera(const CameraCalibrationArgs& a) {
   std::printf("  distortion k1 k2 p1 p2 k3: %.6f %.6f %.6f %.6f %.6f\n", r.camera.dist[0], r.camera.dist[1],
               r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]);
   std::printf("  RMS %.4f px", r.rms_px);
-  if (xv.done) std::printf("; cross-validation: halves differ by at most %.3f px over the image", xv.max_difference_px);
+  if (xv.done)
+    std::printf("; cross-validation: halves differ by at most %.3f px over the image (%.3f px after the best rotation)",
+                xv.max_difference_px, xv.max_difference_rotated_px);
   else std::printf("; cross-validation not done: %s", xv.reason.c_str());
   std::printf("\n");
   return 0;

@@ -218,6 +218,8 @@ std::string calibration_report(const CalibrationResult& r, const CrossValidation
   if (xv.done) {
     os << "  halves of " << xv.views_a << " and " << xv.views_b << " views: largest projection difference over the image "
        << std::setprecision(3) << xv.max_difference_px << " px, median " << xv.median_difference_px << " px\n"
+       << "  after the best rotation between the two camera frames (the intrinsics alone): largest "
+       << xv.max_difference_rotated_px << " px, median " << xv.median_difference_rotated_px << " px\n"
        << "  (a difference well above the RMS says the views do not pin the model down: add tilted views, board in the corners)\n";
   } else {
     os << "  not done: " << xv.reason << "\n";

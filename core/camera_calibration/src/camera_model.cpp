@@ -37,15 +37,48 @@ cv::Point2d CameraModel::unproject(const cv::Point2d& px) const {
   return {x.x(), x.y()};
 }
 
-double max_projection_difference_px(const CameraModel& a, const CameraModel& b, double step_px, double* median_px) {
-  std::vector<double> d;
+double max_projection_difference_px(const CameraModel& a, const CameraModel& b, double step_px, double* median_px,
+                                    bool fit_rotation) {
+  std::vector<Eigen::Vector3d> rays;
+  std::vector<Eigen::Vector2d> px;
   for (double v = 0; v <= a.height - 1 + 1e-9; v += step_px)
     for (double u = 0; u <= a.width - 1 + 1e-9; u += step_px) {
-      const cv::Point2d ray = a.unproject({u, v});
-      const cv::Point2d q = b.project_normalised(ray.x, ray.y);
-      d.push_back(std::hypot(q.x - u, q.y - v));
+      const cv::Point2d r = a.unproject({u, v});
+      rays.emplace_back(r.x, r.y, 1.0);
+      px.emplace_back(u, v);
     }
-  if (d.empty()) return 0;
+  if (rays.empty()) return 0;
+  auto residuals = [&](const Eigen::Vector3d& w, Eigen::VectorXd& r) {
+    const Eigen::Matrix3d R = w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()
+                                           : Eigen::Matrix3d::Identity();
+    r.resize(Eigen::Index(2 * rays.size()));
+    for (size_t i = 0; i < rays.size(); ++i) {
+      const Eigen::Vector3d q = R * rays[i];
+      const cv::Point2d p = b.project_normalised(q.x() / q.z(), q.y() / q.z());
+      r(Eigen::Index(2 * i)) = p.x - px[i].x();
+      r(Eigen::Index(2 * i + 1)) = p.y - px[i].y();
+    }
+  };
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  Eigen::VectorXd r;
+  residuals(w, r);
+  // Gauss-Newton on the three rotation parameters, numeric Jacobian (the rotation is tiny).
+  for (int it = 0; fit_rotation && it < 10; ++it) {
+    Eigen::MatrixXd J(r.size(), 3);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d[k] = 1e-7;
+      Eigen::VectorXd rp;
+      residuals(w + d, rp);
+      J.col(k) = (rp - r) / 1e-7;
+    }
+    const Eigen::Vector3d step = -(J.transpose() * J).ldlt().solve(J.transpose() * r);
+    w += step;
+    residuals(w, r);
+    if (step.norm() < 1e-12) break;
+  }
+  std::vector<double> d(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i) d[i] = std::hypot(r(Eigen::Index(2 * i)), r(Eigen::Index(2 * i + 1)));
   if (median_px) {
     std::vector<double> c = d;
     std::nth_element(c.begin(), c.begin() + long(c.size() / 2), c.end());

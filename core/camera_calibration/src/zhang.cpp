@@ -299,6 +299,7 @@ CrossValidation cross_validate(const std::vector<ViewObservation>& views, const 
     return cv;
   }
   cv.max_difference_px = max_projection_difference_px(cv.a, cv.b, 8.0, &cv.median_difference_px);
+  cv.max_difference_rotated_px = max_projection_difference_px(cv.a, cv.b, 8.0, &cv.median_difference_rotated_px, true);
   cv.done = true;
   return cv;
 }

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <random>
 #include <filesystem>
 #include <unistd.h>
 
@@ -100,6 +101,27 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
   }
   std::filesystem::remove_all(dir);
   const PsvsModel back(q);
+  // The recovered model triangulates TOB points at 600 mm nearly as well as the true one: blob centres from the
+  // true model with 0.05 px noise, triangulated (ML) by both; the recovered model first undistorts with its lens.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<double> e_true, e_rec;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 X(60 * U(rng), 50 * U(rng), 600 + 20 * U(rng));
+    const auto sp = model.project(X);
+    ASSERT_TRUE(sp);
+    StereoPoint meas{sp->right + Vec2(noise(rng), noise(rng)), sp->left + Vec2(noise(rng), noise(rng))};
+    const auto a = model.triangulate_ml(meas);
+    const auto b = back.triangulate_ml(StereoPoint{back.undistort(meas.right), back.undistort(meas.left)});
+    ASSERT_TRUE(a && b);
+    e_true.push_back((*a - X).norm());
+    e_rec.push_back((*b - X).norm());
+  }
+  const double med_true = median(e_true), med_rec = median(e_rec);
+  std::printf("TOB points at 600 mm, 0.05 px noise: median error true model %.4f mm, recovered %.4f mm (%.2fx)\n",
+              med_true, med_rec, med_rec / med_true);
+  EXPECT_LE(med_rec, 1.2 * med_true);
   const auto proj = back.project(Vec3(10, -20, 600));
   const auto truth = model.project(Vec3(10, -20, 600));
   ASSERT_TRUE(proj && truth);

@@ -134,6 +134,10 @@ TEST(CameraModel, UnprojectInvertsProject) {
   CameraModel shifted = m;
   shifted.cx += 0.5;
   EXPECT_NEAR(max_projection_difference_px(m, shifted), 0.5, 1e-9);
+  // A principal point shift is nearly a rotation of the camera frame: the fitted rotation takes most of it.
+  EXPECT_LT(max_projection_difference_px(m, shifted, 8.0, nullptr, true), 0.25);
+  CameraModel same = m;
+  EXPECT_LT(max_projection_difference_px(m, same, 8.0, nullptr, true), 1e-9);
 }
 
 }  // namespace

@@ -20,7 +20,10 @@ struct CameraModel {
 
 /// Largest distance, px, between where `a` and `b` put the same ray, over a grid of pixels of a's image
 /// (every `step_px`): each pixel unprojected with `a`, projected with `b`. Also the median via `median_px`.
+/// With `fit_rotation`, the rays are first turned by the small rotation that best aligns b's projections with
+/// a's (least squares over the grid, as mrcal does): what is left is the disagreement of the intrinsics alone,
+/// not the arbitrary orientation of each calibration's camera frame.
 double max_projection_difference_px(const CameraModel& a, const CameraModel& b, double step_px = 8.0,
-                                    double* median_px = nullptr);
+                                    double* median_px = nullptr, bool fit_rotation = false);
 
 }  // namespace humanpt::calib

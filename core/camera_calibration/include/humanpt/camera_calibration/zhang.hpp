@@ -82,6 +82,8 @@ struct CrossValidation {
   CameraModel a, b;
   int views_a = 0, views_b = 0;
   double max_difference_px = 0, median_difference_px = 0;
+  /// The same after the best-fitting rotation between the two camera frames (mrcal's comparison).
+  double max_difference_rotated_px = 0, median_difference_rotated_px = 0;
 };
 CrossValidation cross_validate(const std::vector<ViewObservation>& views, const CalibrationResult& full,
                                cv::Size image_size, const CalibrationOptions& options = {});
