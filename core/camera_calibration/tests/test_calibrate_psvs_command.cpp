@@ -1,0 +1,99 @@
+// `humanpt calibrate-psvs` and `humanpt check-mirrors` as processes on rendered pairs through the PSVS's two
+// virtual cameras: the files, psvs.yaml read by the model, the mirror check's exit codes.
+#include "board_scenes.hpp"
+
+#include <humanpt/config.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <sys/wait.h>
+
+namespace humanpt::calib {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing;
+
+const std::string kBin = HUMANPT_BIN_DIR "/humanpt";
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+Result run(const std::string& args) {
+  Result r;
+  FILE* p = popen((kBin + " " + args + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = p ? pclose(p) : -1;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+// Writes n pairs (right_i.png, left_i.png) of a square grid; the left camera's axes turned by tilt_deg about x.
+std::pair<std::string, std::string> write_pairs(const fs::path& dir, int n, double tilt_deg) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const PsvsModel model{PsvsParams{}};
+  const BoardCamera rc = BoardCamera::psvs_view(model, false);
+  BoardCamera lc = BoardCamera::psvs_view(model, true);
+  lc.axes = rotation_from_vector(Vec3(deg2rad(tilt_deg), 0, 0));
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  const auto views = calibration_views(spec, rc, n, ro, 31, 750);
+  std::string r, l;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BoardView lv = render_board(pattern_of(spec), lc, views[i].cTb, ro);
+    const fs::path rf = dir / ("right_" + std::to_string(i) + ".png"), lf = dir / ("left_" + std::to_string(i) + ".png");
+    EXPECT_TRUE(cv::imwrite(rf.string(), views[i].view.image) && cv::imwrite(lf.string(), lv.image));
+    r += " " + rf.string(), l += " " + lf.string();
+  }
+  return {r, l};
+}
+
+const char* kBoard = "--board squares --cols 7 --rows 5 --square-mm 20 --pitch-mm 30";
+
+TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
+  const fs::path d = fs::path(::testing::TempDir()) / "calibrate_psvs_ok";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const auto [r, l] = write_pairs(d, 12, 0.0);
+  const Result res = run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string());
+  ASSERT_EQ(res.code, 0) << res.out;
+  for (const char* f : {"psvs.yaml", "intrinsics.yml", "extrinsics.yml", "report.txt"}) EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  const PsvsParams p = PsvsParams::from_config(Config::load((d / "out" / "psvs.yaml").string()).section("psvs"));
+  const PsvsParams truth;
+  EXPECT_NEAR(p.au, truth.au, 2.0);
+  EXPECT_NEAR(p.u0L, truth.u0L, 1.0);
+  EXPECT_NEAR(p.b_mm, truth.b_mm, 0.2);
+  const Result chk = run("check-mirrors --from " + (d / "out").string());
+  EXPECT_EQ(chk.code, 0) << chk.out;
+  EXPECT_NE(chk.out.find("holds"), std::string::npos) << chk.out;
+}
+
+TEST(CalibratePsvsCommand, AMisalignedMirrorFailsTheCheck) {
+  const fs::path d = fs::path(::testing::TempDir()) / "calibrate_psvs_tilted";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const auto [r, l] = write_pairs(d, 12, 0.3);
+  const Result res = run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string());
+  ASSERT_EQ(res.code, 0) << res.out;
+  const Result chk = run("check-mirrors --from " + (d / "out").string());
+  EXPECT_EQ(chk.code, 1) << chk.out;
+  EXPECT_NE(chk.out.find("does NOT hold"), std::string::npos) << chk.out;
+}
+
+TEST(CalibratePsvsCommand, BadArgumentsAreExitTwo) {
+  EXPECT_EQ(run(std::string("calibrate-psvs ") + kBoard + " --right a.png b.png --left a.png --out X").code, 2);
+  EXPECT_EQ(run(std::string("calibrate-psvs ") + kBoard + " --right a.png --left a.png").code, 2);
+  const Result r = run("check-mirrors --from /nonexistent_humanpt_dir");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("intrinsics.yml"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace humanpt::calib
