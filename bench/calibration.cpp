@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "calibrations (each from new views)");
   app.add_option("--views", n_views, "views per calibration");
   app.add_option("--reps", reps, "repetitions of each timed detection");
-  double background = 110;
+  double background = 110, spread = 0.8;
+  app.add_option("--spread", spread, "board centres over this middle fraction of the image");
   app.add_option("--background", background, "grey beyond the board in the speed test");
   CLI11_PARSE(app, argc, argv);
 
@@ -54,8 +55,8 @@ int main(int argc, char** argv) {
   t.width = cam.width, t.height = cam.height, t.fx = cam.fx, t.fy = cam.fy, t.cx = cam.cx, t.cy = cam.cy;
   for (size_t k = 0; k < 5; ++k) t.dist[k] = cam.distortion[k];
 
-  std::printf("1. %d calibrations, %d square-grid views each (7 x 5 squares, 800 x 600, blur 0.8 px, noise sigma 2)\n",
-              seeds, n_views);
+  std::printf("1. %d calibrations, %d square-grid views each (7 x 5 squares, 800 x 600, blur 0.8 px, noise sigma 2,"
+              " board centres over the middle %.0f %% of the image)\n", seeds, n_views, 100 * spread);
   std::printf("%5s %6s %9s %9s %8s %8s %9s\n", "seed", "views", "fx_%", "fy_%", "cx_px", "cy_px", "maxproj");
   double sum_z2[9] = {};
   std::vector<double> maxproj;
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
   for (int seed = 1; seed <= seeds; ++seed) {
     BoardRenderOptions ro;
     ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = unsigned(seed);
-    const auto views = calibration_views(spec, cam, n_views, ro, unsigned(100 + seed));
+    const auto views = calibration_views(spec, cam, n_views, ro, unsigned(100 + seed), 520, spread);
     std::vector<ViewObservation> obs;
     for (size_t i = 0; i < views.size(); ++i) {
       const BoardDetection d = detect_board(views[i].view.image, spec);

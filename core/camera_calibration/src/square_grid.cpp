@@ -263,9 +263,10 @@ void Detector::refine(Square& sq) const {
 
 bool Detector::refine_once(Square& sq) const {
   std::array<P2, 4> pt, dir;
-  double shortest = 1e300;
-  for (int k = 0; k < 4; ++k) shortest = std::min(shortest, norm2(sq.corner[(k + 1) % 4] - sq.corner[k]));
-  const double limit = std::max(9.0, 0.25 * shortest);  // (half the shortest edge)^2
+  double longest = 0;
+  for (int k = 0; k < 4; ++k) longest = std::max(longest, norm2(sq.corner[(k + 1) % 4] - sq.corner[k]));
+  // (0.3 x the longest edge)^2: thin, slanted squares have rough corners several px off along their long edges.
+  const double limit = std::max(9.0, 0.09 * longest);
   // Keep the profiles off the corners: at a corner of angle theta a profile of half-length h meets the other
   // edge within h / tan(theta) of the corner (acute corners of slanted squares), plus the blurred tip.
   std::array<double, 4> margin;

@@ -46,14 +46,15 @@ inline Pose board_pose(const BoardPattern& p, const Vec3& centre_c, double tilt_
   return cTb;
 }
 
-/// A calibration set: `n` views spread over the image, tilted 15-50 deg in varied directions, all features
+/// A calibration set: `n` views spread over the image (board centres over the middle `spread` of it), tilted 15-50 deg in varied directions, all features
 /// inside the image. Deterministic for a seed.
 struct RenderedView {
   BoardView view;
   Pose cTb;
 };
 inline std::vector<RenderedView> calibration_views(const BoardSpec& spec, const BoardCamera& cam, int n,
-                                                   const BoardRenderOptions& opt, unsigned seed, double z_mm = 520) {
+                                                   const BoardRenderOptions& opt, unsigned seed, double z_mm = 520,
+                                                   double spread = 0.6) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-1, 1);
   const BoardPattern pat = pattern_of(spec);
@@ -63,8 +64,9 @@ inline std::vector<RenderedView> calibration_views(const BoardSpec& spec, const 
     // Board centres on a jittered 5 x 4 grid over the image (the corners of the image covered), tilted
     // 25-50 deg about axes that turn from view to view.
     const int k = int(out.size());
-    const double gu = 0.2 + 0.6 * ((k % 5) + 0.5 + 0.3 * U(rng)) / 5.0;
-    const double gv = 0.2 + 0.6 * (((k / 5) % 4) + 0.5 + 0.3 * U(rng)) / 4.0;
+    const double lo = 0.5 - 0.5 * spread;
+    const double gu = lo + spread * ((k % 5) + 0.5 + 0.3 * U(rng)) / 5.0;
+    const double gv = lo + spread * (((k / 5) % 4) + 0.5 + 0.3 * U(rng)) / 4.0;
     const double z = z_mm * (1 + 0.15 * U(rng));
     const Vec2 ideal = cam.undistort(Vec2(gu * cam.width, gv * cam.height));
     const Vec3 c((ideal.x() - cam.cx) / cam.fx * z, (ideal.y() - cam.cy) / cam.fy * z, z);

@@ -41,7 +41,7 @@ class RenderedCalibration : public ::testing::TestWithParam<int> {};
 
 // The targets, 20 views, noise sigma 2: fx, fy within 0.1 %, cx, cy within 0.3 px (asserted for the
 // paper's square grid); the largest projection error of the recovered model over the image below 0.1 px is
-// NOT reached (about 0.3 px, at the image corners, where no board point lies): asserted below 0.5 px, printed.
+// NOT reached (about 0.15 px, at the image corners): asserted below 0.3 px, printed.
 // Chessboards (findChessboardCornersSB, RMS 2.5x the square grid's) get 0.5 %. Every parameter within 4 SD.
 TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   BoardSpec spec;
@@ -50,7 +50,9 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   const BoardCamera cam = test_camera();
   BoardRenderOptions ro;
   ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = 11;
-  const auto views = calibration_views(spec, cam, 20, ro, 5);
+  // Square grids: board centres over 10-90 % of the image (the small board reaches the corners); the larger
+  // chessboard's quiet zone only fits over 20-80 %.
+  const auto views = calibration_views(spec, cam, 20, ro, 5, 520, GetParam() == 0 ? 0.8 : 0.6);
   ASSERT_EQ(views.size(), 20u);
   const auto obs = detect_all(spec, views);
   ASSERT_EQ(obs.size(), 20u);
@@ -69,7 +71,7 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   EXPECT_NEAR(r.camera.cx, t.cx, squares ? 0.3 : 3.0);
   EXPECT_NEAR(r.camera.cy, t.cy, squares ? 0.3 : 3.0);
   const double max_err = max_projection_difference_px(t, r.camera, 8.0);
-  EXPECT_LT(max_err, squares ? 0.5 : 5.0);
+  EXPECT_LT(max_err, squares ? 0.3 : 5.0);
   const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
                          r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
   const double tru[9] = {t.fx, t.fy, t.cx, t.cy, t.dist[0], t.dist[1], t.dist[2], t.dist[3], t.dist[4]};
