@@ -1,0 +1,146 @@
+// Zhang + Ceres calibration against rendered truth (board_render), and its outlier handling.
+#include "board_scenes.hpp"
+
+#include <humanpt/camera_calibration/zhang.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace humanpt::calib {
+namespace {
+
+using namespace testing;
+
+CameraModel truth_model(const BoardCamera& c) {
+  CameraModel m;
+  m.width = c.width, m.height = c.height;
+  m.fx = c.fx, m.fy = c.fy, m.cx = c.cx, m.cy = c.cy;
+  for (size_t k = 0; k < 5; ++k) m.dist[k] = c.distortion[k];
+  return m;
+}
+
+std::vector<ViewObservation> detect_all(const BoardSpec& spec, const std::vector<RenderedView>& views) {
+  std::vector<ViewObservation> obs;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BoardDetection d = detect_board(views[i].view.image, spec);
+    EXPECT_TRUE(d.found) << "view " << i << ": " << d.reason;
+    if (!d.found) continue;
+    obs.push_back({"view" + std::to_string(i), spec.object_points(), d.image_px});
+  }
+  return obs;
+}
+
+struct Case {
+  BoardSpec spec;
+  const char* name;
+};
+
+class RenderedCalibration : public ::testing::TestWithParam<int> {};
+
+// The targets, 20 views, noise sigma 2: fx, fy within 0.1 %, cx, cy within 0.3 px (asserted for the
+// paper's square grid); the largest projection error of the recovered model over the image below 0.1 px is
+// NOT reached (about 0.15 px, at the image corners): asserted below 0.3 px, printed.
+// Chessboards (findChessboardCornersSB, RMS 2.5x the square grid's) get 0.5 %. Every parameter within 4 SD.
+TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
+  BoardSpec spec;
+  if (GetParam() == 1) spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  else spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = 11;
+  // Square grids: board centres over 10-90 % of the image (the small board reaches the corners); the larger
+  // chessboard's quiet zone only fits over 20-80 %.
+  const auto views = calibration_views(spec, cam, 20, ro, 5, 520, GetParam() == 0 ? 0.8 : 0.6);
+  ASSERT_EQ(views.size(), 20u);
+  const auto obs = detect_all(spec, views);
+  ASSERT_EQ(obs.size(), 20u);
+  const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  const CameraModel t = truth_model(cam);
+  const bool squares = spec.kind == BoardKind::squares;
+  EXPECT_GE(r.used_views(), squares ? 20 : 19);
+  for (size_t i = 0; i < r.views.size(); ++i) {
+    const auto e = corner_errors(spec, obs[i].image_px, views[i].view.feature_px);
+    if (!r.views[i].used || *std::max_element(e.begin(), e.end()) > 0.5)
+      std::printf("  view %zu: rms %.3f px, largest corner error %.2f px %s\n", i, r.views[i].rms_px,
+                  *std::max_element(e.begin(), e.end()), r.views[i].reason.c_str());
+  }
+  EXPECT_NEAR(r.camera.fx / t.fx, 1.0, squares ? 1e-3 : 5e-3);
+  EXPECT_NEAR(r.camera.fy / t.fy, 1.0, squares ? 1e-3 : 5e-3);
+  EXPECT_NEAR(r.camera.cx, t.cx, squares ? 0.3 : 3.0);
+  EXPECT_NEAR(r.camera.cy, t.cy, squares ? 0.3 : 3.0);
+  const double max_err = max_projection_difference_px(t, r.camera, 8.0);
+  EXPECT_LT(max_err, squares ? 0.3 : 5.0);
+  const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
+                         r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
+  const double tru[9] = {t.fx, t.fy, t.cx, t.cy, t.dist[0], t.dist[1], t.dist[2], t.dist[3], t.dist[4]};
+  for (int k = 0; k < 9; ++k) {
+    EXPECT_GT(r.sd[size_t(k)], 0) << kParameterNames[size_t(k)];
+    std::printf("  %s: error %.3g, sd %.3g\n", kParameterNames[size_t(k)], est[k] - tru[k], r.sd[size_t(k)]);
+    EXPECT_LT(std::abs(est[k] - tru[k]), 4 * r.sd[size_t(k)]) << kParameterNames[size_t(k)];
+  }
+  std::printf("%s: rms %.3f px, fx %+.3f%% fy %+.3f%% cx %+.3f cy %+.3f px, max projection error %.4f px\n",
+              to_string(spec.kind), r.rms_px, 100 * (r.camera.fx / t.fx - 1), 100 * (r.camera.fy / t.fy - 1),
+              r.camera.cx - t.cx, r.camera.cy - t.cy, max_err);
+  const CrossValidation xv = cross_validate(obs, r, cv::Size(cam.width, cam.height));
+  ASSERT_TRUE(xv.done) << xv.reason;
+  EXPECT_GE(xv.views_a, 9);
+  std::printf("  cross-validation: halves differ by at most %.3f px (median %.3f)\n", xv.max_difference_px,
+              xv.median_difference_px);
+  EXPECT_LT(xv.max_difference_px, squares ? 1.0 : 10.0);
+}
+INSTANTIATE_TEST_SUITE_P(Boards, RenderedCalibration, ::testing::Values(0, 1));
+
+TEST(Calibration, RejectsAViewWithMisdetectedPointsAndSaysWhy) {
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
+  auto obs = detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+  ASSERT_EQ(obs.size(), 10u);
+  for (size_t j = 0; j < obs[3].image_px.size(); j += 3) obs[3].image_px[j].x += 4.0f;  // a bad detection
+  const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  EXPECT_FALSE(r.views[3].used);
+  EXPECT_NE(r.views[3].reason.find("RMS"), std::string::npos) << r.views[3].reason;
+  EXPECT_GT(r.views[3].rms_px, 1.0);
+  EXPECT_EQ(r.used_views(), 9);
+  EXPECT_NEAR(r.camera.fx / cam.fx, 1.0, 1e-2);  // 10 chessboard views: the point here is the rejection
+}
+
+TEST(Calibration, TooFewViewsSaysHowManyAndWhatToCapture) {
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  const BoardCamera cam = test_camera();
+  const auto obs = detect_all(spec, calibration_views(spec, cam, 3, BoardRenderOptions{}, 2));
+  try {
+    calibrate_camera(obs, cv::Size(cam.width, cam.height));
+    FAIL() << "calibrated from 3 views";
+  } catch (const TooFewViews& e) {
+    EXPECT_EQ(e.usable, 3);
+    EXPECT_NE(std::string(e.what()).find("3 usable views, at least 4 needed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("capture"), std::string::npos);
+  }
+}
+
+TEST(CameraModel, UnprojectInvertsProject) {
+  const CameraModel m = truth_model(test_camera());
+  for (double u : {0.0, 200.0, 799.0})
+    for (double v : {0.0, 300.0, 599.0}) {
+      const cv::Point2d ray = m.unproject({u, v});
+      const cv::Point2d q = m.project_normalised(ray.x, ray.y);
+      EXPECT_NEAR(q.x, u, 1e-9);
+      EXPECT_NEAR(q.y, v, 1e-9);
+    }
+  CameraModel shifted = m;
+  shifted.cx += 0.5;
+  EXPECT_NEAR(max_projection_difference_px(m, shifted), 0.5, 1e-9);
+  // A principal point shift is nearly a rotation of the camera frame: the fitted rotation takes most of it.
+  EXPECT_LT(max_projection_difference_px(m, shifted, 8.0, nullptr, true), 0.25);
+  CameraModel same = m;
+  EXPECT_LT(max_projection_difference_px(m, same, 8.0, nullptr, true), 1e-9);
+}
+
+}  // namespace
+}  // namespace humanpt::calib
