@@ -27,5 +27,6 @@ endif()
 
 # Rendered calibration boards with ground truth (camera calibration tests and benchmarks).
 add_library(humanpt_board_render SHARED src/board_render.cpp)
+target_include_directories(humanpt_board_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_board_render PUBLIC humanpt_psvs_model PRIVATE opencv_imgproc)
 install(TARGETS humanpt_board_render LIBRARY DESTINATION lib)

@@ -86,7 +86,8 @@ struct RobotServer::Impl {
           char z85[41] = {};
           if (f.size() >= 7 && f[6].size() == 32) zmq_z85_encode(z85, f[6].data<std::uint8_t>(), 32);
           const std::string who = well_formed ? f[3].to_string() : "?";
-          refused_log.event("refused client " + who + " on " + endpoint + ": " +
+          // p.bind, not endpoint: endpoint is written by the serving thread (after bind, on a rebind).
+          refused_log.event("refused client " + who + " on " + p.bind + ": " +
                             (!well_formed ? std::string("malformed ZAP request")
                              : mechanism != "CURVE" ? "mechanism " + mechanism + ", expected CURVE"
                                                     : std::string("public key ") + z85 + " is not in server.allowed_clients"));
