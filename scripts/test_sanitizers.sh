@@ -46,7 +46,15 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
   export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:fast_unwind_on_malloc=0:strict_init_order=1"
   export LSAN_OPTIONS="suppressions=$root/scripts/sanitizer/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
+  if [ -n "${SAN_TARGETS:-}" ] && [ -z "${SAN_TESTS:-}" ]; then
+    # Only these targets were built: run each test binary itself (ctest would list the others as missing).
+    for t in $SAN_TARGETS; do
+      echo "sanitizers: $t"
+      "build-asan/bin/$t" --gtest_brief=1
+    done
+  else
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
+  fi
   t2=$(seconds)
   echo "sanitizers: ASan+UBSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
 fi
