@@ -70,39 +70,61 @@ void interrupt_and_check(const std::vector<std::string>& args, const fs::path& d
 
 }  // namespace
 
-TEST(Signals, SigtermDuringASimulatedRun) {
-  const fs::path dir = fresh_dir("sim_term");
-  interrupt_and_check({"run", "--quiet", "--config", variant(dir, "sim_static.yaml", {{"  samples: 106\n", ""}})}, dir,
-                      "states.csv", SIGTERM, 5);
-  EXPECT_TRUE(fs::exists(dir / "out" / "metrics.json"));  // the table of what was recorded
+namespace {
+
+enum class Job { SimRun, AlterRun, TipCalibration, Replay };
+struct SignalCase {
+  const char* name;
+  Job job;
+  int sig;
+};
+
+// Starts the job in `dir` and interrupts it once it has recorded some rows.
+void interrupt_job(const SignalCase& c, const fs::path& dir) {
+  switch (c.job) {
+    case Job::SimRun:
+      interrupt_and_check({"run", "--quiet", "--config", variant(dir, "sim_static.yaml", {{"  samples: 106\n", ""}})},
+                          dir, "states.csv", c.sig, 5);
+      EXPECT_TRUE(fs::exists(dir / "out" / "metrics.json"));  // the table of what was recorded
+      break;
+    case Job::AlterRun:
+      interrupt_and_check({"run", "--quiet", "--config", variant(dir, "alter_emulated_circle.yaml", {})}, dir,
+                          "states.csv", c.sig, 3);
+      break;
+    case Job::TipCalibration:
+      interrupt_and_check({"calibrate-tip", "--quiet", "--config", variant(dir, "sim_calibrate_tip.yaml", {})}, dir,
+                          "states.csv", c.sig, 3);
+      EXPECT_TRUE(fs::exists(dir / "out" / "poses.csv"));  // what was measured is kept
+      break;
+    case Job::Replay: {
+      // A 210 mm line in the trapezium's plane, 15 s at 15 mm/s.
+      std::ofstream path(dir / "path.csv");
+      path << "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+      for (int i = 0; i <= 30; ++i) path << i * 7 << "," << 60 + 7 * i << ",1378,448,0,0,-90\n";
+      path.close();
+      interrupt_and_check({"replay", "--quiet", "--config", variant(dir, "sim_replay.yaml", {}),
+                           (dir / "path.csv").string()},
+                          dir, "replay.csv", c.sig, 40);
+      break;
+    }
+  }
 }
 
-TEST(Signals, SigintDuringASimulatedRun) {
-  const fs::path dir = fresh_dir("sim_int");
-  interrupt_and_check({"run", "--quiet", "--config", variant(dir, "sim_static.yaml", {{"  samples: 106\n", ""}})}, dir,
-                      "states.csv", SIGINT, 5);
+const SignalCase kCases[] = {
+    {"SimRunSigterm", Job::SimRun, SIGTERM},         {"SimRunSigint", Job::SimRun, SIGINT},
+    {"SimRunSighup", Job::SimRun, SIGHUP},           {"AlterRunSigterm", Job::AlterRun, SIGTERM},
+    {"AlterRunSigint", Job::AlterRun, SIGINT},       {"TipCalibrationSigterm", Job::TipCalibration, SIGTERM},
+    {"TipCalibrationSigint", Job::TipCalibration, SIGINT}, {"ReplaySigterm", Job::Replay, SIGTERM},
+    {"ReplaySigint", Job::Replay, SIGINT},
+};
+
+class Signals : public ::testing::TestWithParam<SignalCase> {};
+
+}  // namespace
+
+TEST_P(Signals, StopTheRobotOnceKeepTheRowsAndSayWhy) {
+  interrupt_job(GetParam(), fresh_dir(GetParam().name));
 }
 
-TEST(Signals, SighupDuringARunThroughTheAlterEmulator) {
-  const fs::path dir = fresh_dir("alter_hup");
-  interrupt_and_check({"run", "--quiet", "--config", variant(dir, "alter_emulated_circle.yaml", {})}, dir,
-                      "states.csv", SIGHUP, 3);
-}
-
-TEST(Signals, SigtermDuringATipCalibration) {
-  const fs::path dir = fresh_dir("tip_term");
-  interrupt_and_check({"calibrate-tip", "--quiet", "--config", variant(dir, "sim_calibrate_tip.yaml", {})}, dir,
-                      "states.csv", SIGTERM, 3);
-  EXPECT_TRUE(fs::exists(dir / "out" / "poses.csv"));  // what was measured is kept
-}
-
-TEST(Signals, SigintDuringAReplay) {
-  const fs::path dir = fresh_dir("replay_int");
-  // A 210 mm line in the trapezium's plane, 15 s at 15 mm/s.
-  std::ofstream path(dir / "path.csv");
-  path << "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
-  for (int i = 0; i <= 30; ++i) path << i * 7 << "," << 60 + 7 * i << ",1378,448,0,0,-90\n";
-  path.close();
-  interrupt_and_check({"replay", "--quiet", "--config", variant(dir, "sim_replay.yaml", {}), (dir / "path.csv").string()},
-                      dir, "replay.csv", SIGINT, 40);
-}
+INSTANTIATE_TEST_SUITE_P(EveryJob, Signals, ::testing::ValuesIn(kCases),
+                         [](const auto& info) { return std::string(info.param.name); });

@@ -15,7 +15,7 @@ if(HUMANPT_BUILD_TESTS)
     tests/test_path_file.cpp
     tests/test_replay_path.cpp)
   target_link_libraries(test_calibration PRIVATE humanpt_calibration GTest::gtest_main)
-  target_include_directories(test_calibration PRIVATE ${PROJECT_SOURCE_DIR}/core/tests/support)
+  target_link_libraries(test_calibration PRIVATE humanpt_test_support)
   gtest_discover_tests(test_calibration)
 endif()
 

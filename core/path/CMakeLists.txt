@@ -32,7 +32,7 @@ if(HUMANPT_BUILD_TESTS)
   # `humanpt path` with bad options, a bad states.csv and a full disk (a small tmpfs).
   add_executable(test_path_cli tests/test_path_cli.cpp)
   target_link_libraries(test_path_cli PRIVATE humanpt_path humanpt_report GTest::gtest_main)
-  target_include_directories(test_path_cli PRIVATE ${PROJECT_SOURCE_DIR}/core/tests/support)
+  target_link_libraries(test_path_cli PRIVATE humanpt_test_support)
   target_compile_definitions(test_path_cli PRIVATE HUMANPT_BIN="$<TARGET_FILE:humanpt>")
   add_dependencies(test_path_cli humanpt)
   gtest_discover_tests(test_path_cli)

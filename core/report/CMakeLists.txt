@@ -21,6 +21,6 @@ if(HUMANPT_BUILD_TESTS)
     tests/test_plot.cpp)
   target_link_libraries(test_report PRIVATE humanpt_report opencv_imgcodecs nlohmann_json::nlohmann_json
     GTest::gtest_main)
-  target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/core/tests/support)
+  target_link_libraries(test_report PRIVATE humanpt_test_support)
   gtest_discover_tests(test_report)
 endif()

@@ -1,5 +1,7 @@
 #include <humanpt/report/recorder.hpp>
 
+#include <unistd.h>
+
 #include <humanpt/numbers.hpp>
 
 #include <array>
@@ -63,6 +65,9 @@ StateRecorder::StateRecorder(const std::string& path, bool with_tip, const std::
     : path_(path), with_tip_(with_tip) {
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw InputError(path + ": cannot open for writing: " + std::strerror(errno));
+  // Unbuffered: each line is handed to the kernel by its own fwrite, and nothing is left in a buffer
+  // that a later fclose could write after the file was cut back (see append).
+  std::setvbuf(file_, nullptr, _IONBF, 0);
   std::string head =
       "# units: t_s in s; positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frames in W\n";
   std::istringstream meta(metadata);
@@ -78,6 +83,7 @@ StateRecorder::StateRecorder(const std::string& path, bool with_tip, const std::
     std::remove(path.c_str());  // not even the header: leave no empty recording behind
     throw InputError(path + ": cannot write: " + std::strerror(err));
   }
+  committed_bytes_ = static_cast<long>(head.size());
 }
 
 StateRecorder::~StateRecorder() {
@@ -97,9 +103,19 @@ void StateRecorder::append(const RecordRow& row) {
   append_state(line, row.true_X_WG);
   if (with_tip_) append_state(line, row.true_X_WP);
   line += '\n';
+  if (failed_) throw InputError(path_ + ": an earlier write failed; nothing more is recorded");
   // One fwrite of the whole line, then flush: a kill can only cut the line being written.
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
-    throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0) {
+    const int err = errno;
+    // A full disk may have taken part of the line: cut the file back to the last whole row, so that
+    // what was recorded stays readable, and record nothing more.
+    failed_ = true;
+    const bool cut = ::ftruncate(fileno(file_), committed_bytes_) == 0;
+    throw InputError(path_ + ": write failed: " + std::strerror(err) +
+                     (cut ? "; the file keeps the " + std::to_string(rows_written_) + " rows written before"
+                          : "; the last line may be cut"));
+  }
+  committed_bytes_ += static_cast<long>(line.size());
   ++rows_written_;
 }
 

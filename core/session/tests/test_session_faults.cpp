@@ -2,6 +2,7 @@
 // shared library): the run ends with the documented exit code, reason and message, stop() is called
 // exactly once (the mock robot's own log says so), the CSV has no torn line, summary.json says why.
 #include <humanpt/test/process.hpp>
+#include <humanpt/test/small_tmpfs.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -133,3 +134,33 @@ TEST_P(SessionFaults, EndsWithTheDocumentedCodeAndStopsTheRobotOnce) {
 
 INSTANTIATE_TEST_SUITE_P(EveryPluginCall, SessionFaults, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// A full disk while recording: the run ends with recording_failed, the robot is stopped once, and the
+// record file keeps every whole row written before (no torn line).
+TEST(SessionFullDisk, RecordingFailsCleanlyAndKeepsTheRows) {
+  humanpt::test::SmallTmpfs disk("24k");
+  if (!disk.mounted()) GTEST_SKIP() << disk.why_not();
+  const fs::path dir = fs::temp_directory_path() / "humanpt_faults_full_disk";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path cfg = dir / "config.yaml";
+  std::ofstream(cfg) << "plugins:\n  search_path: [" << FAULT_MOCK_DIR << "]\n"
+                     << "  image_source: fault_mock:source\n  feature_detector: fault_mock:detector\n"
+                     << "  pose_estimator: fault_mock:estimator\n  robot: fault_mock:robot\n"
+                     << "run: {samples: 100000, record_every: 1}\nrobot: {log: robot.log}\n";
+  const Ended e = run_process({std::string(HUMANPT_BIN_DIR) + "/humanpt", "run", "--quiet", "--config", cfg.string(),
+                               "--out", disk.dir()},
+                              dir, 60);
+  ASSERT_FALSE(e.timed_out);
+  EXPECT_EQ(e.term_signal, 0) << e.err;
+  EXPECT_EQ(e.exit_code, 3) << e.out << e.err;
+  EXPECT_NE(e.err.find("recording_failed"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("No space left on device"), std::string::npos) << e.err;
+  EXPECT_EQ(count_lines(dir / "robot.log", "stop"), 1);
+  const auto csv = check_csv(fs::path(disk.dir()) / "states.csv");
+  EXPECT_GT(csv.rows, 50);  // 24 kB hold some 150 rows
+  EXPECT_EQ(csv.torn, 0);
+  // The summary could not be written either: it is reported, not claimed.
+  EXPECT_NE(e.err.find("not written"), std::string::npos) << e.err;
+  EXPECT_EQ(e.out.find("summary.json"), std::string::npos) << e.out;
+}

@@ -42,7 +42,8 @@ class StateRecorder {
 
   /// Writes one line and flushes it. Tip values are ignored when the file has no tip columns.
   /// @throws std::invalid_argument if row.flags contains ',', '"' or a newline;
-  /// @throws InputError if the write fails (disk full); std::logic_error after close().
+  /// @throws InputError if the write fails (disk full): the file is cut back to its last whole row and
+  /// every later append() throws too; std::logic_error after close().
   void append(const RecordRow& row);
   /// Closes the file (idempotent). @throws InputError if the final flush/close fails.
   void close();
@@ -56,6 +57,8 @@ class StateRecorder {
   bool with_tip_;
   std::FILE* file_ = nullptr;
   std::uint64_t rows_written_ = 0;
+  long committed_bytes_ = 0;  // the header and the whole rows
+  bool failed_ = false;
 };
 
 /// Metadata line for a recording: "experiment: <e>; config: <file>; date: <UTC ISO 8601>".
