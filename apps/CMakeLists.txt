@@ -5,6 +5,13 @@ add_executable(humanpt humanpt/main.cpp humanpt/detect_command.cpp humanpt/run_c
   humanpt/calibrate_command.cpp humanpt/replay_command.cpp humanpt/session_print.cpp)
 target_link_libraries(humanpt PRIVATE humanpt_session humanpt_path humanpt_calibration humanpt_remote_server cppzmq CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(humanpt PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
+# --version: the project version and the git revision the build was configured from.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE HUMANPT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_rc)
+if(NOT git_rc EQUAL 0 OR HUMANPT_GIT_REVISION STREQUAL "")
+  set(HUMANPT_GIT_REVISION "unknown")
+endif()
+target_compile_definitions(humanpt PRIVATE HUMANPT_VERSION="${PROJECT_VERSION}" HUMANPT_GIT_REVISION="${HUMANPT_GIT_REVISION}")
 # The host finds plugins in <bin>/../plugins; make sure they are built with it.
 add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot)

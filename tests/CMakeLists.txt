@@ -47,3 +47,10 @@ target_compile_definitions(test_hardware_errors PRIVATE HUMANPT_BIN_DIR="${CMAKE
   HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_hardware_errors humanpt humanpt_plugin_puma_alter)
 gtest_discover_tests(test_hardware_errors PROPERTIES TIMEOUT 60)
+
+# The command line: --version, did-you-mean, usage exit codes, keygen --force.
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE humanpt_test_support GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_cli humanpt)
+gtest_discover_tests(test_cli PROPERTIES TIMEOUT 60)

@@ -11,6 +11,7 @@
 
 #include <humanpt/calibration/station_collector.hpp>
 #include <humanpt/calibration/tip_calibration.hpp>
+#include <humanpt/atomic_file.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/session/session.hpp>
@@ -74,17 +75,16 @@ void print_result(const char* name, const calibration::TipResult& r, const std::
 }
 
 void write_stations_csv(const std::string& file, const std::vector<Pose>& stations, const std::vector<int>& cycles) {
-  std::ofstream out(file);
-  out << "# humanpt calibrate-tip: the calibration poses, ^W T_G (mean of each pause)\n"
-         "station,cycles,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+  std::string text = "# humanpt calibrate-tip: the calibration poses, ^W T_G (mean of each pause)\n"
+                     "station,cycles,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
   char buf[256];
   for (std::size_t i = 0; i < stations.size(); ++i) {
     const StateVector s = to_state(stations[i]);
     std::snprintf(buf, sizeof buf, "%zu,%d,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f\n", i, cycles[i], s.x_mm, s.y_mm, s.z_mm,
                   s.yaw_deg, s.pitch_deg, s.roll_deg);
-    out << buf;
+    text += buf;
   }
-  if (!out) throw InputError(file + ": cannot write the calibration poses");
+  write_file_atomic(file, text);  // complete or absent; throws with the path and the reason
 }
 
 int calibrate(const CalibrateOptions& o) {
@@ -183,7 +183,7 @@ int calibrate(const CalibrateOptions& o) {
   const std::string yaml = out_dir + "/tob_tip.yaml";
   calibration::write_tip_yaml(yaml, chosen);
   if (true_tip) {
-    std::ofstream(out_dir + "/calibration_error.txt") << (chosen.gTp_mm - *true_tip).norm() << "\n";
+    write_file_atomic(out_dir + "/calibration_error.txt", std::to_string((chosen.gTp_mm - *true_tip).norm()) + "\n");
     std::printf("simulated truth [%.4f, %.4f, %.4f] mm\n", true_tip->x(), true_tip->y(), true_tip->z());
   }
   std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s\n", yaml.c_str(),

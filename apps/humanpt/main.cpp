@@ -3,11 +3,50 @@
 
 #include <humanpt/errors.hpp>
 
+#include <algorithm>
+#include <cstring>
 #include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+// Edit distance (insertions, deletions, substitutions, adjacent swaps), for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// A first word that is no subcommand: name it, suggest the nearest, list them all. False if it is one.
+bool refuse_unknown_command(const CLI::App& app, const std::string& word) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  if (std::find(names.begin(), names.end(), word) != names.end()) return false;
+  std::string best;
+  std::size_t best_d = 4;  // farther than 3 edits is no suggestion
+  for (const auto& n : names)
+    if (const std::size_t d = edit_distance(word, n); d < best_d) best_d = d, best = n;
+  std::cerr << "humanpt: unknown command '" << word << "'";
+  if (!best.empty()) std::cerr << " (did you mean '" << best << "'?)";
+  std::cerr << "\ncommands:";
+  for (const auto& n : names) std::cerr << " " << n;
+  std::cerr << "\n(humanpt --help for what each does)\n";
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"HumanPT: robot paths taught by demonstration with a pseudo stereovision system"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("humanpt ") + HUMANPT_VERSION + " (git " + HUMANPT_GIT_REVISION + ")");
   int exit_code = 0;
   humanpt::cli::add_detect_command(app, exit_code);
   humanpt::cli::add_run_command(app, exit_code);
@@ -19,10 +58,13 @@ int main(int argc, char** argv) {
   humanpt::cli::add_calibrate_camera_command(app, exit_code);
   humanpt::cli::add_calibrate_psvs_command(app, exit_code);
   humanpt::cli::add_check_mirrors_command(app, exit_code);
+  if (argc > 1 && argv[1][0] != '-' && refuse_unknown_command(app, argv[1])) return 2;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end here with 0; every usage error is exit 2 (CLI11's own codes are not used).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   } catch (const humanpt::ConfigError& e) {
     std::cerr << "humanpt: config error: " << e.what() << "\n";
     return 2;

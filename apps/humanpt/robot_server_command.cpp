@@ -1,9 +1,10 @@
 // humanpt robot-server: hosts the config's robot plugin and serves it over ZeroMQ (docs/remote.md)
-// until SIGINT or SIGTERM; the robot is stopped on the way out.
+// until SIGINT, SIGTERM or SIGHUP; the robot is stopped once on the way out, whatever ends the serving.
 #include "commands.hpp"
 
 #include <humanpt/config.hpp>
 #include <humanpt/pipeline.hpp>
+#include <humanpt/session/safety.hpp>
 
 #include <robot_server.hpp>
 
@@ -16,7 +17,8 @@ namespace humanpt::cli {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop = true; }
+// Internal linkage: an extern "C" name could be interposed across libraries (see core/session/src/safety.cpp).
+void server_stop_signal(int) { g_stop = true; }
 
 int serve(const std::string& config_file) {
   const Config config = Config::load(config_file);
@@ -29,15 +31,10 @@ int serve(const std::string& config_file) {
             << params.max_linear_mm_s << " mm/s " << params.max_angular_deg_s << " deg/s, watchdog "
             << params.watchdog_cycles << " cycles of " << robot->period_s() * 1000 << " ms)" << std::endl;
   g_stop = false;
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  try {
-    server.run(g_stop);  // throws only when its socket cannot be bound again after an error
-  } catch (...) {
-    robot->stop();
-    throw;
-  }
-  robot->stop();
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, server_stop_signal);
+  RobotStopGuard guard(*robot);  // stop() once, also when run() throws (its socket cannot be bound again)
+  server.run(g_stop);
+  if (!guard.stop().empty()) std::cerr << "robot-server: " << guard.error() << std::endl;
   const auto s = server.stats();
   std::cerr << "robot-server: stopped after " << s.requests << " requests (" << s.commands << " commands, "
             << s.clamped << " clamped, " << s.bad_requests << " refused, " << s.watchdog_stops

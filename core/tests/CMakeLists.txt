@@ -29,7 +29,7 @@ add_executable(test_core test_config.cpp test_geometry.cpp test_plugin_loader.cp
   test_numbers.cpp test_atomic_file.cpp)
 target_link_libraries(test_core PRIVATE humanpt_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}")
-target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(test_core PRIVATE humanpt_test_support)
 add_dependencies(test_core test_plugin_mock ${broken_targets})
 gtest_discover_tests(test_core)
 

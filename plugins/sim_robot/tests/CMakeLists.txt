@@ -11,5 +11,5 @@ gtest_discover_tests(test_sim_robot)
 
 # The replay's dry run through the PUMA's ArmKinematics.
 add_executable(test_puma_arm test_puma_arm.cpp)
-target_link_libraries(test_puma_arm PRIVATE humanpt_puma_kinematics humanpt_calibration GTest::gtest_main)
+target_link_libraries(test_puma_arm PRIVATE humanpt_test_support humanpt_puma_kinematics humanpt_calibration GTest::gtest_main)
 gtest_discover_tests(test_puma_arm)

@@ -3,21 +3,14 @@
 #include <humanpt/calibration/replay_path.hpp>
 #include <humanpt/sim_robot/puma_arm.hpp>
 
+#include <humanpt/test/line_path.hpp>
+
 #include <gtest/gtest.h>
 
 using namespace humanpt;
 using namespace humanpt::calibration;
 
-namespace {
-std::vector<PathSample> line_path(const Vec3& from, const Vec3& to, int n) {
-  std::vector<PathSample> out;
-  for (int i = 0; i <= n; ++i) {
-    const Vec3 p = from + (to - from) * (double(i) / n);
-    out.push_back({double(i), {p.x(), p.y(), p.z(), 0, 90, 0}});  // torch pointing down (x_T along -z_W)
-  }
-  return out;
-}
-}  // namespace
+using humanpt::test::line_path;
 
 TEST(PumaArm, ForwardIsTheBaseTimesTheKinematics) {
   Pose wTb = Pose::Identity();
