@@ -249,11 +249,14 @@ TEST(StateRecorderFullDisk, FailedWriteNamesThePathAndTheReason) {
     for (int i = 0; i < 1000; ++i) rec.append(row);  // the page cache may take a line or two
     FAIL() << "no write failed on a full disk";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": write failed: No space left on device");
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": write failed: No space left on device; the file keeps the ", 0), 0u)
+        << e.what();
   }
+  EXPECT_THROW(rec.append(row), InputError);  // nothing more is recorded after a failed write
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\n0.000000,0,0,ok,1.000000,2.000000,3.000000"), std::string::npos) << "the first row is kept";
+  EXPECT_EQ(text.back(), '\n') << "the file was cut back to its last whole row";
   // A recording that cannot even get its header out is refused and leaves no empty file.
   const std::string other = fs.file("other.csv");
   try {
