@@ -1,0 +1,35 @@
+#!/bin/sh
+# Fuzzes the inputs for a bounded time with libFuzzer (ASan + UBSan), one target after the other:
+#   fuzz_config    the strict YAML config loader through every section reader
+#   fuzz_csv       the states.csv and path.csv readers
+#   fuzz_image     the `files` image source on arbitrary bytes (header checks, decoder errors)
+#   fuzz_detector  the detector on arbitrary pixels (full frame and tracking)
+# Usage: scripts/fuzz_inputs.sh [seconds per target (default 60)] [target ...]
+# Builds with clang in build-fuzz-inputs/, every library instrumented for coverage. Each run prints its
+# final stats (stat::number_of_executed_units); a finding leaves crash-* in build-fuzz-inputs/ and exits 1.
+set -eu
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+[ $# -gt 0 ] && shift
+targets=${*:-"fuzz_config fuzz_csv fuzz_image fuzz_detector"}
+command -v clang++ >/dev/null || { echo "fuzz_inputs: clang++ not found (apt-get install -y clang)" >&2; exit 2; }
+CC=clang CXX=clang++ cmake -S . -B build-fuzz-inputs -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHUMANPT_BUILD_FUZZ=ON \
+  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" \
+  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DHUMANPT_BUILD_TESTS=OFF -DHUMANPT_BUILD_BENCH=OFF >/dev/null
+# shellcheck disable=SC2086
+ninja -C build-fuzz-inputs -j2 $targets
+mkdir -p build-fuzz-inputs/corpus
+for t in $targets; do
+  corpus=build-fuzz-inputs/corpus/$t
+  mkdir -p "$corpus"
+  case $t in  # seeds: real inputs of each kind
+    fuzz_config) cp configs/*.yaml "$corpus/" ;;
+    fuzz_csv) printf 's_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n0,1,2,3,4,5,6\n1,2,3,4,5,6,7\n' > "$corpus/path.csv" ;;
+    fuzz_image) [ -d /usr/share/visp-images-data ] && find /usr/share/visp-images-data -name '*.p?m' | head -5 |
+                  while read -r f; do cp "$f" "$corpus/"; done || true ;;
+    fuzz_detector) ;;
+  esac
+  echo "fuzz_inputs: $t for $seconds s"
+  (cd build-fuzz-inputs && "./bin/$t" -max_total_time="$seconds" -rss_limit_mb=2048 -print_final_stats=1 "corpus/$t")
+done
