@@ -1,5 +1,5 @@
 // humanpt calibrate-tip: live calibration of the TOB driver tip ^G t_P, on the simulator or a real
-// robot. The ordinary servo loop (run_loop) runs while the operator
+// robot. The ordinary teach session (core/session, the same as `humanpt run`) runs while the operator
 //   1. (optional) shows the point P' alone — a small light mark where the tip will go — and the PSVS
 //      measures it from the robot poses the servo passes through (eq. 10-11);
 //   2. puts the tip on P' and tilts the TOB, pausing at each tilt. Each pause becomes one calibration
