@@ -28,9 +28,13 @@ int run_experiment(const RunOptions& o) {
               s.experiment.c_str(), static_cast<unsigned long long>(s.cycles), s.simulated_s, s.wall_s,
               s.wall_s > 0 ? s.simulated_s / s.wall_s : 0.0, static_cast<unsigned long long>(s.samples));
   print_end(s);
-  if (s.joint_limit_cycles || s.singular_cycles)
-    std::printf("warning: a joint near its limit for %llu cycles, near a singularity for %llu cycles\n",
-                static_cast<unsigned long long>(s.joint_limit_cycles), static_cast<unsigned long long>(s.singular_cycles));
+  if (s.joint_limit_cycles)
+    std::printf("warning: a joint was within its margin of a limit for %llu cycles (the arm slowed that joint)\n",
+                static_cast<unsigned long long>(s.joint_limit_cycles));
+  if (s.singular_cycles)
+    std::printf("note: near a singularity for %llu cycles: the arm's manipulability was below its threshold, so its "
+                "damped least squares damped the joint rates there (motion slower than commanded)\n",
+                static_cast<unsigned long long>(s.singular_cycles));
   std::printf("TOB lost %llu cycles (%llu times), position-only %llu cycles; max commanded %.1f mm/s %.1f deg/s, "
               "max flange %.1f mm/s %.1f deg/s, limit violations %llu\n",
               static_cast<unsigned long long>(s.tracking.lost_cycles),
