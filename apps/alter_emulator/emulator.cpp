@@ -1,8 +1,8 @@
 // The emulator's cycle: report -> wait for the answer (deadline) -> move the arm by it (or by zero).
 #include "emulator.hpp"
 
-#include "alter_protocol.hpp"
-#include "sim_robot.hpp"
+#include <humanpt/alter/alter_protocol.hpp>
+#include <humanpt/sim_robot/sim_robot.hpp>
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>

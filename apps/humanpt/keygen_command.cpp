@@ -1,7 +1,7 @@
 // humanpt keygen: a CURVE key pair for robot-server or a remote_robot client (docs/remote.md).
 #include "commands.hpp"
 
-#include <curve_keys.hpp>
+#include <humanpt/remote/curve_keys.hpp>
 
 #include <humanpt/errors.hpp>
 

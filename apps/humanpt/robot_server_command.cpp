@@ -5,7 +5,7 @@
 #include <humanpt/config.hpp>
 #include <humanpt/pipeline.hpp>
 
-#include <robot_server.hpp>
+#include <humanpt/remote/robot_server.hpp>
 
 #include <atomic>
 #include <csignal>

@@ -1,6 +1,6 @@
 // Fuzzes the ALTER decoder: decode_frame on the raw input, the payload readers on what it accepts, and
 // the streaming FrameReader fed in uneven chunks. Checks invariants, not just "does not crash".
-#include "alter_protocol.hpp"
+#include <humanpt/alter/alter_protocol.hpp>
 
 #include <cstdlib>
 

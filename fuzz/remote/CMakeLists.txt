@@ -1,7 +1,7 @@
 # fuzz_remote_decode: the robot server's request decoder (and the client's reply decoder) on
 # arbitrary bytes, with ASan and UBSan. Compiles schema.cpp itself so that only this needs clang.
 add_executable(fuzz_remote_decode fuzz_remote_decode.cpp ${PROJECT_SOURCE_DIR}/plugins/remote_robot/src/schema.cpp)
-target_include_directories(fuzz_remote_decode PRIVATE ${PROJECT_SOURCE_DIR}/plugins/remote_robot/src
+target_include_directories(fuzz_remote_decode PRIVATE ${PROJECT_SOURCE_DIR}/plugins/remote_robot/include
   ${PROJECT_SOURCE_DIR}/core/include)
 target_include_directories(fuzz_remote_decode SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(fuzz_remote_decode PRIVATE Eigen3::Eigen)
@@ -16,7 +16,7 @@ target_link_options(fuzz_remote_decode PRIVATE -fsanitize=fuzzer,address,undefin
 set(remote_src ${PROJECT_SOURCE_DIR}/plugins/remote_robot/src)
 add_executable(fuzz_remote_server fuzz_remote_server.cpp ${remote_src}/robot_server.cpp ${remote_src}/server_params.cpp
   ${remote_src}/rate_limited_log.cpp ${remote_src}/schema.cpp ${remote_src}/curve_keys.cpp)
-target_include_directories(fuzz_remote_server PRIVATE ${remote_src})
+target_include_directories(fuzz_remote_server PRIVATE ${PROJECT_SOURCE_DIR}/plugins/remote_robot/include)
 target_link_libraries(fuzz_remote_server PRIVATE humanpt_servo humanpt_core cppzmq)
 target_compile_options(fuzz_remote_server PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
   -fno-sanitize-recover=undefined)

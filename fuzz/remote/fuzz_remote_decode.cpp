@@ -1,6 +1,6 @@
 // Any bytes into decode_request / decode_reply: no crash, no read past the input, no UB; whatever
 // decodes must re-encode to the same bytes (the schema has exactly one encoding per message).
-#include <schema.hpp>
+#include <humanpt/remote/schema.hpp>
 
 #include <cstdint>
 #include <cstdlib>

@@ -8,7 +8,7 @@
 //
 // Input: messages, each = frame count byte (n % 8 frames; 0xFF: 300 frames), then per frame a 16-bit
 // little-endian length (mod 2100) and that many bytes (fewer at the end of the input).
-#include <robot_server.hpp>
+#include <humanpt/remote/robot_server.hpp>
 
 #include <cmath>
 #include <cstdint>

@@ -3,7 +3,9 @@
 add_library(humanpt_alter_protocol STATIC src/alter_protocol.cpp src/serial_port.cpp)
 set_target_properties(humanpt_alter_protocol PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(humanpt_alter_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Public: the codec (include/humanpt/alter/alter_protocol.hpp); the serial line stays private to the plugin.
+target_include_directories(humanpt_alter_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(humanpt_alter_protocol PUBLIC humanpt_core)
 
 add_library(humanpt_alter_robot_lib STATIC src/alter_robot.cpp src/alter_config.cpp)

@@ -4,7 +4,10 @@
 add_library(humanpt_remote_proto STATIC src/schema.cpp src/curve_keys.cpp src/remote_robot.cpp)
 set_target_properties(humanpt_remote_proto PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(humanpt_remote_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Public (include/humanpt/remote): the schema, the server, its log and the key files, for the host, the
+# fuzzers and the tests; the client (remote_robot.hpp) stays private.
+target_include_directories(humanpt_remote_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(humanpt_remote_proto PUBLIC humanpt_core cppzmq)
 
 # The server saturates with the core's saturate() (humanpt_servo).

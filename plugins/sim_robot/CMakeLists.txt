@@ -9,7 +9,9 @@ install(TARGETS humanpt_puma_kinematics LIBRARY DESTINATION lib)
 add_library(humanpt_sim_robot_lib STATIC src/ode_arm.cpp src/sim_robot.cpp src/sim_robot_config.cpp)
 set_target_properties(humanpt_sim_robot_lib PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(humanpt_sim_robot_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Its public header (SimRobot, used by the ALTER emulator) is in include/humanpt/sim_robot; ode_arm.hpp stays private.
+target_include_directories(humanpt_sim_robot_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(humanpt_sim_robot_lib PUBLIC humanpt_puma_kinematics PkgConfig::ODE)
 
 humanpt_add_plugin(sim_robot SOURCES src/plugin.cpp LIBS humanpt_sim_robot_lib)
@@ -21,5 +23,6 @@ endif()
 if(HUMANPT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(bench_sim_robot bench/bench_sim_robot.cpp)
+  target_include_directories(bench_sim_robot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(bench_sim_robot PRIVATE humanpt_sim_robot_lib benchmark::benchmark)
 endif()

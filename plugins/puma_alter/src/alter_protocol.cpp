@@ -1,5 +1,5 @@
 // The ALTER frame codec (layout in alter_protocol.hpp, assumptions in docs/alter.md).
-#include "alter_protocol.hpp"
+#include <humanpt/alter/alter_protocol.hpp>
 
 #include <cmath>
 #include <cstring>

@@ -2,7 +2,7 @@
 // The PUMA 762 behind its ALTER port: RobotInterface over a serial line (alter_protocol.hpp).
 // Each 28 ms cycle the controller reports ^W T_F; command() answers with a clamped per-cycle path
 // correction and waits (poll deadline) for the next report. A dead link is a Fault: no more motion.
-#include "alter_protocol.hpp"
+#include <humanpt/alter/alter_protocol.hpp>
 #include "serial_port.hpp"
 
 #include <humanpt/interfaces.hpp>

@@ -1,9 +1,11 @@
 add_executable(test_alter_protocol test_alter_protocol.cpp)
+target_include_directories(test_alter_protocol PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # alter_robot.hpp
 target_link_libraries(test_alter_protocol PRIVATE humanpt_alter_robot_lib GTest::gtest_main)
 gtest_discover_tests(test_alter_protocol)
 
 # The link against the emulator on a pty, and the circle experiment through it.
 add_executable(test_alter_link test_alter_link.cpp)
+target_include_directories(test_alter_link PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # alter_robot.hpp
 target_link_libraries(test_alter_link PRIVATE humanpt_test_support humanpt_alter_robot_lib GTest::gtest_main yaml-cpp)
 target_compile_definitions(test_alter_link PRIVATE
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}"

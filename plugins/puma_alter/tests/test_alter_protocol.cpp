@@ -1,5 +1,5 @@
 // The ALTER codec: round trips, every decode error path, resync, and the per-cycle clamp.
-#include "alter_protocol.hpp"
+#include <humanpt/alter/alter_protocol.hpp>
 #include "alter_robot.hpp"
 
 #include <humanpt/config.hpp>

@@ -1,4 +1,4 @@
-#include "curve_keys.hpp"
+#include <humanpt/remote/curve_keys.hpp>
 
 #include <humanpt/errors.hpp>
 

@@ -1,4 +1,4 @@
-#include "rate_limited_log.hpp"
+#include <humanpt/remote/rate_limited_log.hpp>
 
 #include <cstdio>
 #include <iostream>

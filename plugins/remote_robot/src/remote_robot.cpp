@@ -1,6 +1,6 @@
 #include "remote_robot.hpp"
 
-#include "curve_keys.hpp"
+#include <humanpt/remote/curve_keys.hpp>
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>

@@ -2,7 +2,7 @@
 // The client side: a RobotInterface whose robot runs in `humanpt robot-server`, over ZeroMQ REQ. Every
 // call waits at most its timeout; on a timeout the REQ socket is closed and recreated (a REQ socket
 // that lost its reply is stuck otherwise), the call returns Fault, and the next call tries again.
-#include "schema.hpp"
+#include <humanpt/remote/schema.hpp>
 
 #include <humanpt/interfaces.hpp>
 

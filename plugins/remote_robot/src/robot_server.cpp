@@ -1,6 +1,6 @@
-#include "robot_server.hpp"
+#include <humanpt/remote/robot_server.hpp>
 
-#include "curve_keys.hpp"
+#include <humanpt/remote/curve_keys.hpp>
 
 #include <humanpt/errors.hpp>
 #include <humanpt/servo.hpp>

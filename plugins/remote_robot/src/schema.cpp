@@ -1,4 +1,4 @@
-#include "schema.hpp"
+#include <humanpt/remote/schema.hpp>
 
 #include <cmath>
 #include <cstring>

@@ -1,6 +1,6 @@
 // The `server` section, strictly: an unsafe combination is refused before anything is bound.
-#include "curve_keys.hpp"
-#include "robot_server.hpp"
+#include <humanpt/remote/curve_keys.hpp>
+#include <humanpt/remote/robot_server.hpp>
 
 #include <humanpt/config.hpp>
 

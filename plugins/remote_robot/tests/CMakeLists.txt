@@ -1,5 +1,6 @@
 # The remote robot (ZeroMQ): schema, server guarantees and hostile input, CURVE, killed peers.
-# test_remote_mock.hpp (MockRobot, ServerThread) is shared with tests/test_remote_closed_loop.cpp.
+# test_remote_mock.hpp (MockRobot, ServerThread) is shared with tests/test_remote_closed_loop.cpp, so it
+# includes only the public headers; test_remote_client.hpp (the client, src/) is for this folder only.
 add_library(humanpt_remote_test_support INTERFACE)
 target_include_directories(humanpt_remote_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(humanpt_remote_test_support INTERFACE humanpt_remote_server)
@@ -10,12 +11,15 @@ gtest_discover_tests(test_remote_schema)
 
 add_executable(test_remote_server test_remote_server.cpp test_remote_hostile.cpp test_remote_curve.cpp
   test_remote_stale.cpp)
+target_include_directories(test_remote_server PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # remote_robot.hpp
 target_link_libraries(test_remote_server PRIVATE humanpt_remote_test_support GTest::gtest_main)
 gtest_discover_tests(test_remote_server PROPERTIES TIMEOUT 60)
 
 add_executable(test_remote_client_helper test_remote_client_helper.cpp)
+target_include_directories(test_remote_client_helper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # remote_robot.hpp
 target_link_libraries(test_remote_client_helper PRIVATE humanpt_remote_proto)
 add_executable(test_remote_process test_remote_process.cpp)
+target_include_directories(test_remote_process PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # remote_robot.hpp
 target_link_libraries(test_remote_process PRIVATE humanpt_remote_test_support GTest::gtest_main)
 target_compile_definitions(test_remote_process PRIVATE
   HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")

@@ -1,9 +1,10 @@
 // CURVE authentication on a server bound to 127.0.0.1 with server.require_auth: a client without keys
 // and a client with a key not in allowed_clients get no reply (Fault after the timeout); a client
 // with an allowed key is served.
+#include "test_remote_client.hpp"
 #include "test_remote_mock.hpp"
 
-#include <curve_keys.hpp>
+#include <humanpt/remote/curve_keys.hpp>
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>

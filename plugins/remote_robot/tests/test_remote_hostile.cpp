@@ -1,6 +1,7 @@
 // Whatever a socket can deliver to the server, through real sockets: multipart, empty, oversized,
 // malformed envelopes, raw TCP bytes and floods. Each is answered or dropped; the server goes on
 // serving the real client, no garbage moves the robot, and the refusals are logged at a bounded rate.
+#include "test_remote_client.hpp"
 #include "test_remote_mock.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
 #pragma once
 // Helpers of the remote tests: a robot that records what reaches it, and a server run on a thread.
-#include <remote_robot.hpp>
-#include <robot_server.hpp>
+// Only the plugin's public API (tests/test_remote_closed_loop.cpp uses it too); the client's helpers,
+// which need the private remote_robot.hpp, are in test_remote_client.hpp.
+#include <humanpt/remote/robot_server.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -108,14 +109,6 @@ inline remote::ServerParams loopback_params(int watchdog_cycles = 10) {
   remote::ServerParams p;
   p.bind = "tcp://127.0.0.1:*";  // the system picks a free port
   p.watchdog_cycles = watchdog_cycles;
-  return p;
-}
-
-inline remote::RemoteParams client_params(const std::string& endpoint, int timeout_ms = 1000) {
-  remote::RemoteParams p;
-  p.endpoint = endpoint;
-  p.timeout_ms = timeout_ms;
-  p.slow_timeout_ms = timeout_ms;
   return p;
 }
 

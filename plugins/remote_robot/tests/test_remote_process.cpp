@@ -1,6 +1,7 @@
 // Peers that die: a killed client leaves the robot stopped by the server's watchdog; a killed server
 // makes the client's calls return Fault (no crash, no hang beyond the timeout), and the client
 // reconnects by itself when a new server comes up on the same endpoint.
+#include "test_remote_client.hpp"
 #include "test_remote_mock.hpp"
 
 #include <gtest/gtest.h>

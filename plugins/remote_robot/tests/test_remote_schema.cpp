@@ -1,6 +1,6 @@
 // The remote wire schema: every message type round-trips bit-exactly, and every malformed input is
 // refused with its own error and a message saying what was expected.
-#include <schema.hpp>
+#include <humanpt/remote/schema.hpp>
 
 #include <gtest/gtest.h>
 

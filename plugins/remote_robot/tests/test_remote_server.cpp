@@ -1,5 +1,6 @@
 // The server's own guarantees, whatever the client does: speed limits, the watchdog, refused
 // requests, and the SimulatedRobot capability forwarded only for a simulated robot.
+#include "test_remote_client.hpp"
 #include "test_remote_mock.hpp"
 
 #include <humanpt/config.hpp>

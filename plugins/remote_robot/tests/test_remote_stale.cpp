@@ -1,5 +1,6 @@
 // Every read through remote_robot says when its state is stale (kStaleState): the served robot's flag
 // passed on, a round trip longer than one period, and no reply at all (the last state, flagged).
+#include "test_remote_client.hpp"
 #include "test_remote_mock.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Speed of the simulated PUMA 762: kinematics, one ODE step, one command() period.
 #include "ode_arm.hpp"
-#include "sim_robot.hpp"
+#include <humanpt/sim_robot/sim_robot.hpp>
 
 #include <benchmark/benchmark.h>
 

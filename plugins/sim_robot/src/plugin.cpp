@@ -1,5 +1,5 @@
 // sim_robot plugin: the ODE-simulated PUMA 762 ("puma762").
-#include "sim_robot.hpp"
+#include <humanpt/sim_robot/sim_robot.hpp>
 
 #include <humanpt/plugin_api.hpp>
 

@@ -1,4 +1,4 @@
-#include "sim_robot.hpp"
+#include <humanpt/sim_robot/sim_robot.hpp>
 
 #include "ode_arm.hpp"
 

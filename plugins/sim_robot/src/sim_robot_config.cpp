@@ -1,5 +1,5 @@
 // SimRobotParams::from_config: the strict `robot:` section.
-#include "sim_robot.hpp"
+#include <humanpt/sim_robot/sim_robot.hpp>
 
 #include <humanpt/config.hpp>
 

@@ -1,6 +1,6 @@
 // SimRobot: the ODE arm behind RobotInterface, and the plugin module.
 #include "ode_arm.hpp"
-#include "sim_robot.hpp"
+#include <humanpt/sim_robot/sim_robot.hpp>
 
 #include <humanpt/config.hpp>
 #include <humanpt/plugin_loader.hpp>

@@ -1,5 +1,5 @@
 // The strict `robot:` config section of SimRobot.
-#include "sim_robot.hpp"
+#include <humanpt/sim_robot/sim_robot.hpp>
 
 #include <humanpt/config.hpp>
 #include <humanpt/plugin_api.hpp>

@@ -1,6 +1,7 @@
 #pragma once
 // ZeroMQ CURVE key files: one Z85 line (40 characters) per file, '#' lines are comments. A secret key
 // file "NAME.key" (mode 0600) and its public key "NAME.pub" are written by `humanpt keygen`.
+// Public API of remote_robot: `humanpt keygen` (apps/humanpt) writes key files with it.
 #include <string>
 
 namespace humanpt::remote {

@@ -5,6 +5,7 @@
 // Frame: [0xA5 start][type u8][seq u8][len u8][payload: len bytes][fletcher16 hi][fletcher16 lo]
 // The checksum covers type, seq, len and the payload. All integers are little endian, signed int32.
 // Every decode function accepts any bytes and returns a status; none reads out of bounds or throws.
+// Public API of puma_alter: the codec shared by the plugin, the ALTER emulator and the fuzzer.
 #include <humanpt/geometry.hpp>
 
 #include <array>

@@ -2,6 +2,7 @@
 // The wire schema between remote_robot (client) and `humanpt robot-server`. Binary, little-endian,
 // documented in docs/remote.md. decode() never throws and never reads past its input: every failure
 // comes back as a DecodeError with a message saying what was expected.
+// Public API of remote_robot: used by the host's robot server and the fuzzers.
 #include <humanpt/interfaces.hpp>
 
 #include <cstdint>

@@ -2,6 +2,7 @@
 // A log line per event that cannot flood: the first `burst` events of an incident are logged in full,
 // later ones are counted and summarised at most once per `interval_s`; a quiet interval ends the
 // incident (the next event is logged in full again). Not thread-safe: one instance per thread.
+// Public API of remote_robot only because robot_server.hpp includes it (its LogSink).
 #include <chrono>
 #include <cstdint>
 #include <functional>

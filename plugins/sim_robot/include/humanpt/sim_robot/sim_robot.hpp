@@ -2,6 +2,7 @@
 // A simulated PUMA 762 behind RobotInterface: one flange twist per ALTER period, resolved to joint rates
 // by damped least squares, held on ODE velocity motors for the period. The joint angles ODE reports
 // are the truth: ^W T_F = ^W T_B * forward(q_ode).
+// Public API of sim_robot: the ALTER emulator (apps/alter_emulator) drives this arm directly.
 #include <humanpt/interfaces.hpp>
 #include <humanpt/sim_robot/puma_arm.hpp>
 #include <humanpt/sim_robot/puma_kinematics.hpp>

@@ -4,8 +4,9 @@
 // command arrives for watchdog_cycles periods the robot is stopped until a client commands again.
 // Whatever a socket delivers (multipart, empty, oversized, malformed, floods) is answered or dropped;
 // nothing but a decoded, saturated command reaches the robot, and nothing ends the serve loop but `stop`.
-#include "rate_limited_log.hpp"
-#include "schema.hpp"
+// Public API of remote_robot: `humanpt robot-server` (apps/humanpt), the tests and the fuzzer serve with it.
+#include <humanpt/remote/rate_limited_log.hpp>
+#include <humanpt/remote/schema.hpp>
 
 #include <humanpt/interfaces.hpp>
 
