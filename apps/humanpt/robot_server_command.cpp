@@ -6,7 +6,7 @@
 #include <humanpt/pipeline.hpp>
 #include <humanpt/session/safety.hpp>
 
-#include <robot_server.hpp>
+#include <humanpt/remote/robot_server.hpp>
 
 #include <atomic>
 #include <csignal>
