@@ -25,3 +25,13 @@ target_compile_definitions(test_remote_process PRIVATE
   HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_remote_process humanpt test_remote_client_helper)
 gtest_discover_tests(test_remote_process PROPERTIES TIMEOUT 60)
+
+# The closed loop through the remote robot: the session on the simulator, directly and through the server.
+add_executable(test_remote_closed_loop test_remote_closed_loop.cpp)
+target_link_libraries(test_remote_closed_loop PRIVATE humanpt_test_support humanpt_session humanpt_remote_test_support GTest::gtest_main yaml-cpp)
+target_compile_definitions(test_remote_closed_loop PRIVATE
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
+add_dependencies(test_remote_closed_loop humanpt_plugin_psvs_camera humanpt_plugin_tob_detector
+  humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot
+  humanpt_plugin_puma_alter alter_emulator)
+gtest_discover_tests(test_remote_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
