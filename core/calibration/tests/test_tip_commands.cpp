@@ -3,6 +3,8 @@
 #include <humanpt/report/paper_tables.hpp>
 #include <humanpt/report/recorder.hpp>
 
+#include <humanpt/test/process.hpp>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,19 +18,8 @@ namespace {
 const std::string kBin = HUMANPT_BIN_DIR "/humanpt";
 const std::string kSrc = HUMANPT_SOURCE_DIR;
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
-Result run(const std::string& args) {
-  Result r;
-  FILE* p = popen((kBin + " " + args + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = p ? pclose(p) : -1;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Result = humanpt::test::Shell;
+Result run(const std::string& args) { return humanpt::test::run_shell(kBin + " " + args); }
 std::string temp(const std::string& name) {
   const std::string d = ::testing::TempDir() + "/tip_commands_" + name;
   std::filesystem::remove_all(d);

@@ -11,14 +11,14 @@ gtest_discover_tests(test_camera_files)
 
 # The command as a process (needs the humanpt binary).
 add_executable(test_calibrate_camera_command test_calibrate_camera_command.cpp)
-target_link_libraries(test_calibrate_camera_command PRIVATE humanpt_camera_calibration humanpt_board_render
+target_link_libraries(test_calibrate_camera_command PRIVATE humanpt_test_support humanpt_camera_calibration humanpt_board_render
   opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(test_calibrate_camera_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_calibrate_camera_command humanpt)
 gtest_discover_tests(test_calibrate_camera_command PROPERTIES TIMEOUT 180)
 
 add_executable(test_calibrate_psvs_command test_calibrate_psvs_command.cpp)
-target_link_libraries(test_calibrate_psvs_command PRIVATE humanpt_camera_calibration humanpt_board_render
+target_link_libraries(test_calibrate_psvs_command PRIVATE humanpt_test_support humanpt_camera_calibration humanpt_board_render
   opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(test_calibrate_psvs_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_calibrate_psvs_command humanpt)

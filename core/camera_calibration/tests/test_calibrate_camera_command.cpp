@@ -3,6 +3,8 @@
 
 #include <humanpt/camera_calibration/camera_files.hpp>
 
+#include <humanpt/test/process.hpp>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -20,19 +22,8 @@ using namespace testing;
 
 const std::string kBin = HUMANPT_BIN_DIR "/humanpt";
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
-Result run(const std::string& args) {
-  Result r;
-  FILE* p = popen((kBin + " " + args + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = p ? pclose(p) : -1;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Result = humanpt::test::Shell;
+Result run(const std::string& args) { return humanpt::test::run_shell(kBin + " " + args); }
 
 fs::path temp(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("calibrate_camera_" + name);

@@ -4,6 +4,8 @@
 
 #include <humanpt/config.hpp>
 
+#include <humanpt/test/process.hpp>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -20,19 +22,8 @@ using namespace testing;
 
 const std::string kBin = HUMANPT_BIN_DIR "/humanpt";
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
-Result run(const std::string& args) {
-  Result r;
-  FILE* p = popen((kBin + " " + args + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = p ? pclose(p) : -1;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Result = humanpt::test::Shell;
+Result run(const std::string& args) { return humanpt::test::run_shell(kBin + " " + args); }
 
 // Writes n pairs (right_i.png, left_i.png) of a square grid; the left camera's axes turned by tilt_deg about x.
 std::pair<std::string, std::string> write_pairs(const fs::path& dir, int n, double tilt_deg) {

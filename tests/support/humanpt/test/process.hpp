@@ -99,6 +99,22 @@ inline Ended run_process(const std::vector<std::string>& argv, const std::filesy
   return p.wait(timeout_s);
 }
 
+/// What a shell command line printed (stdout and stderr together) and its exit code (-1 for a signal).
+struct Shell {
+  int code = -1;
+  std::string out;
+};
+/// Runs `command_line` through the shell with stderr merged into stdout.
+inline Shell run_shell(const std::string& command_line) {
+  Shell r;
+  FILE* p = popen((command_line + " 2>&1").c_str(), "r");
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int st = p ? pclose(p) : -1;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
 /// Data lines of a recorded CSV (after the '#' comments and the header), and how many of them do
 /// not have the header's field count (torn lines).
 struct CsvCheck {
