@@ -66,6 +66,8 @@ void interrupt_and_check(const std::vector<std::string>& args, const fs::path& d
   EXPECT_TRUE(j["robot_stopped"].get<bool>());
   EXPECT_EQ(j["samples"].get<int>(), csv.rows);  // every row counted is in the file
   EXPECT_NE(e.out.find("interrupted by"), std::string::npos) << e.out;
+  if (fs::exists(out / "metrics.json"))  // the metrics say why the run ended, too
+    EXPECT_EQ(nlohmann::json::parse(read_text(out / "metrics.json"))["run"]["end_reason"], "signal");
 }
 
 }  // namespace

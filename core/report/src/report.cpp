@@ -105,7 +105,8 @@ std::string format_error_table(const std::string& experiment, const ErrorTable& 
 }
 
 void write_metrics_json(const std::string& path, const std::string& experiment, const ErrorTable& ours,
-                        const std::optional<DistanceSummary>& path_deviation, const MetricsExtra& extra) {
+                        const std::optional<DistanceSummary>& path_deviation, const MetricsExtra& extra,
+                        const MetricsText& text) {
   using nlohmann::json;
   json j;
   j["experiment"] = experiment;
@@ -135,6 +136,7 @@ void write_metrics_json(const std::string& path, const std::string& experiment, 
     const bool integral = std::isfinite(v) && v == std::floor(v) && std::abs(v) < 9.0e15;
     j["extra"][key] = integral ? json(static_cast<long long>(v)) : json(v);
   }
+  for (const auto& [key, v] : text) j["run"][key] = v;
   write_file_atomic(path, j.dump(2) + "\n");
 }
 

@@ -183,7 +183,8 @@ SessionSummary Session::finish(Loop& L) {
                                {"cpu_s", sum.cpu_s}};
     if (!attempt(sum.metrics_path, [&] {
           report::write_metrics_json(sum.metrics_path, L.mode == Loop::Mode::Teach ? run_.experiment : "replay",
-                                     *sum.score.table, sum.score.deviation, extra);
+                                     *sum.score.table, sum.score.deviation, extra,
+                                     {{"end_reason", to_string(sum.end)}, {"end_detail", sum.end_detail}});
         }))
       sum.metrics_path.clear();
   }

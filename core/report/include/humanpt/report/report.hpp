@@ -24,6 +24,8 @@ std::string format_error_table(const std::string& experiment, const ErrorTable& 
 /// Free numeric fields for the "extra" object (e.g. "losses", "mean_speed_mm_s"); integral values are
 /// written as JSON integers.
 using MetricsExtra = std::map<std::string, double>;
+/// Free text fields for the "run" object (e.g. "end_reason": "signal").
+using MetricsText = std::map<std::string, std::string>;
 
 /// Writes a JSON object with keys:
 ///   "experiment", "state" ("X_WG" or "X_WP"), "samples", "units" ({"position": "mm", "angle": "deg"}),
@@ -32,10 +34,11 @@ using MetricsExtra = std::map<std::string, double>;
 ///   "paper": same shape, only the rows the paper gives, plus "table_number" (absent for an unknown experiment),
 ///   "improvement": {"MAE"|"MaxE": {axis: paper/ours, null when not finite}} (with "paper"),
 ///   "path_deviation": {"mean_mm", "max_mm", "rms_mm", "count"} (when given),
-///   "extra": {key: number}.
+///   "extra": {key: number},
+///   "run": {key: text} (when given: how the run ended).
 /// @throws InputError naming the path if it cannot be written.
 void write_metrics_json(const std::string& path, const std::string& experiment, const ErrorTable& ours,
                         const std::optional<DistanceSummary>& path_deviation = std::nullopt,
-                        const MetricsExtra& extra = {});
+                        const MetricsExtra& extra = {}, const MetricsText& text = {});
 
 }  // namespace humanpt::report
