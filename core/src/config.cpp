@@ -241,8 +241,13 @@ Config Config::from_string(const std::string& text, const std::string& name) {
     std::istringstream in(text);
     YAML::Parser parser(in);
     DuplicateKeyFinder finder(name);
-    while (parser.HandleNextDocument(finder)) {
-    }
+    // One document only, as YAML::Load reads. Not a loop: on some malformed input (a ',' before the
+    // first key) yaml-cpp 0.7 reports a new document on every call without consuming anything
+    // (found by fuzz/inputs/fuzz_config: `humanpt run` hung on a 2-byte change of a shipped config).
+    parser.HandleNextDocument(finder);
+    if (parser.HandleNextDocument(finder))
+      throw ConfigError(name + ": more than one YAML document (a second one after '---', or a stray ',' or "
+                               "']' at the top level): a config is one map of sections");
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }

@@ -146,3 +146,17 @@ TEST(PluginsConfig, PluginFileIsRelativeToTheConfigFolder) {
   EXPECT_EQ(p.pose_estimator->plugin, "tob_pose");  // a name is searched for, not resolved
   std::filesystem::remove_all(dir.parent_path());
 }
+
+// fuzz/inputs/fuzz_config found a config on which the loader never returned: a ',' before the first
+// key makes yaml-cpp 0.7 report a new document on every call. Now it is refused, as is a second document.
+TEST(Config, AStrayCommaOrASecondDocumentIsRefused) {
+  for (const char* text : {",\nrun: {samples: 1}\n", ",# a comment\nrun: {}\n", "run: {}\n---\nrun: {samples: 2}\n"}) {
+    try {
+      Config::from_string(text, "x.yaml");
+      FAIL() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("x.yaml: more than one YAML document"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(Config::from_string("run: {samples: 1}\n", "x.yaml"));
+}
