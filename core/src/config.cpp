@@ -123,7 +123,11 @@ void ConfigNode::check_keys(const std::vector<std::string>& allowed) const {
   if (!defined()) return;
   if (!node_.IsMap()) fail("expected a map of keys, got " + describe(node_));
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    // A key written as a list or a map ("[a, b]: 1", "? {x: 1}") is valid YAML but names nothing here
+    // (found by fuzz_config: as<std::string>() threw YAML's own exception past every catch).
+    if (!kv.first.IsScalar())
+      ConfigNode(kv.first, file_, path_).fail("expected a key name, got " + describe(kv.first) + " as a key");
+    const std::string key = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

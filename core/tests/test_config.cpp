@@ -160,3 +160,18 @@ TEST(Config, AStrayCommaOrASecondDocumentIsRefused) {
   }
   EXPECT_NO_THROW(Config::from_string("run: {samples: 1}\n", "x.yaml"));
 }
+
+// fuzz_config: a key that is a list or a map threw yaml-cpp's own exception out of check_keys.
+TEST(Config, AKeyThatIsNotANameIsAConfigError) {
+  for (const char* text : {"[run, servo]: 1\n", "run: {[a]: 1}\n", "? {x: 1}\n: 2\n"}) {
+    const Config c = Config::from_string(text, "k.yaml");
+    try {
+      check_sections(c);
+      c.section("run").check_keys({"samples"});
+      FAIL() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("expected a key name"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("k.yaml:", 0), 0u) << e.what();
+    }
+  }
+}
