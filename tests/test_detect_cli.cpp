@@ -1,5 +1,7 @@
 // `humanpt detect` as a user runs it: on images rendered by psvs_render (seeds not used elsewhere), the
 // JSON shape, the accuracy against the renderer's ground truth, and the exit codes.
+#include <humanpt/test/process.hpp>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -181,14 +183,8 @@ void write_png_header(const fs::path& path, std::uint32_t width, std::uint32_t h
 }
 
 CmdResult run_all(const std::string& cmd) {  // stdout and stderr together
-  CmdResult r{-1, ""};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const humanpt::test::Shell r = humanpt::test::run_shell(cmd);
+  return {r.code, r.out};
 }
 
 }  // namespace
