@@ -57,9 +57,10 @@ int main(int argc, char** argv) {
 
   std::printf("1. %d calibrations, %d square-grid views each (7 x 5 squares, 800 x 600, blur 0.8 px, noise sigma 2,"
               " board centres over the middle %.0f %% of the image)\n", seeds, n_views, 100 * spread);
-  std::printf("%5s %6s %9s %9s %8s %8s %9s\n", "seed", "views", "fx_%", "fy_%", "cx_px", "cy_px", "maxproj");
+  std::printf("%5s %6s %9s %9s %8s %8s %9s %9s\n", "seed", "views", "fx_%", "fy_%", "cx_px", "cy_px", "maxproj",
+              "maxproj_r");
   double sum_z2[9] = {};
-  std::vector<double> maxproj;
+  std::vector<double> maxproj, maxproj_rot;
   int done = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
     BoardRenderOptions ro;
@@ -81,14 +82,20 @@ int main(int argc, char** argv) {
                            r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
     for (int k = 0; k < 9; ++k) sum_z2[k] += std::pow((est[k] - truth[k]) / r.sd[size_t(k)], 2);
     maxproj.push_back(max_projection_difference_px(t, r.camera));
+    // mrcal's comparison: after the small rotation that best aligns the two camera frames (a cx, cy error is
+    // mostly such a rotation, absorbed downstream by the extrinsics / hand-eye).
+    maxproj_rot.push_back(max_projection_difference_px(t, r.camera, 8.0, nullptr, true));
     ++done;
-    std::printf("%5d %6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f\n", seed, r.used_views(), 100 * (est[0] / truth[0] - 1),
-                100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3], maxproj.back());
+    std::printf("%5d %6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f %9.4f\n", seed, r.used_views(), 100 * (est[0] / truth[0] - 1),
+                100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3], maxproj.back(), maxproj_rot.back());
   }
   if (done) {
     std::sort(maxproj.begin(), maxproj.end());
-    std::printf("largest projection error over the image: median %.4f px, worst %.4f px\n", maxproj[maxproj.size() / 2],
-                maxproj.back());
+    std::sort(maxproj_rot.begin(), maxproj_rot.end());
+    std::printf("largest projection error over the image: median %.4f px, worst %.4f px (target 0.1)\n",
+                maxproj[maxproj.size() / 2], maxproj.back());
+    std::printf("  after the best-fitting rotation of the camera frame (mrcal's projection difference): median %.4f px,"
+                " worst %.4f px\n", maxproj_rot[maxproj_rot.size() / 2], maxproj_rot.back());
     std::printf("RMS(actual error / reported SD) over %d calibrations (1 = SDs right; target 0.5-2):\n", done);
     for (int k = 0; k < 9; ++k) std::printf("  %s %.2f", kParameterNames[size_t(k)], std::sqrt(sum_z2[k] / done));
     std::printf("\n");
