@@ -33,6 +33,9 @@ void print_check(const calib::MirrorCheck& m) {
   std::printf("  vertical disparity at %.0f mm: %.3f px (tolerance %.2f px): parallel-camera model (eq. 2-6) %s\n",
               m.working_distance_mm, m.vertical_disparity_px, m.tolerance_px,
               m.parallel_model_holds ? "holds" : "does NOT hold: align the mirrors");
+  if (!m.parallel_model_holds)
+    std::printf("  until then: psvs.yaml's left_rotation_deg makes the detector and the pose use the measured rotation\n"
+                "  (a general two-view model), at %.4f %.4f %.4f deg\n", -m.rx_deg, -m.ry_deg, -m.rz_deg);
 }
 
 void check_positive(const char* option, double v) {

@@ -26,7 +26,7 @@ PsvsParams PsvsParams::from_config(const ConfigNode& s) {
     return from_config(inner);
   }
   s.check_keys({"image_width", "image_height", "au", "av", "u0R", "v0R", "u0L", "v0L", "b", "mirror_thickness",
-                "refraction_index", "omega1_deg", "au_left", "av_left", "distortion", "u0", "v0"});
+                "refraction_index", "omega1_deg", "au_left", "av_left", "distortion", "u0", "v0", "left_rotation_deg"});
   p.image_width = s.require<int>("image_width");
   p.image_height = s.require<int>("image_height");
   p.au = s.require<double>("au");
@@ -44,6 +44,7 @@ PsvsParams PsvsParams::from_config(const ConfigNode& s) {
   if (s.has("distortion")) p.distortion = s.require<std::vector<double>>("distortion");
   if (s.has("u0")) p.u0 = s.require<double>("u0");
   if (s.has("v0")) p.v0 = s.require<double>("v0");
+  if (s.has("left_rotation_deg")) p.left_rotation_deg = s.require<Vec3>("left_rotation_deg");
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {
@@ -67,6 +68,10 @@ void PsvsParams::validate() const {
   need(omega1_deg > 0 && omega1_deg < 90, "omega1_deg must be in (0, 90) deg");
   need(distortion.empty() || distortion.size() == 4 || distortion.size() == 5,
        "distortion must list 4 or 5 coefficients (k1 k2 p1 p2 [k3])");
+  // Beyond a few degrees the mirrors are not misaligned but broken, and the eq. 4 start of the ML
+  // triangulation (on rectified pixels) would no longer be the parallel model's.
+  need(!left_rotation_deg || (left_rotation_deg->allFinite() && left_rotation_deg->norm() <= 5.0),
+       "left_rotation_deg must be 3 finite angles (deg, a rotation vector) of at most 5 deg in all");
 }
 
 RefractionShift refraction_shift(double d_mm, double n, double omega1_deg) {
@@ -88,6 +93,27 @@ PsvsModel::PsvsModel(const PsvsParams& params)
       u0_(params.u0.value_or(0.5 * (params.u0R + params.u0L))),
       v0_(params.v0.value_or(0.5 * (params.v0R + params.v0L))) {
   p_.validate();
+  if (p_.left_rotation_deg) {
+    const Vec3 r = *p_.left_rotation_deg;
+    if (r.norm() > 0) left_axes_ = Eigen::AngleAxisd(deg2rad(r.norm()), r.normalized()).toRotationMatrix();
+    Mat3 K;
+    K << auL_, 0, p_.u0L, 0, avL_, p_.v0L, 0, 0, 1;
+    // A left pixel's ray in the left camera, turned into C and seen by the parallel camera: K R K^-1.
+    rectify_ = K * left_axes_ * K.inverse();
+    unrectify_ = rectify_.inverse();
+  }
+}
+
+namespace {
+Vec2 apply_homography(const Mat3& H, const Vec2& px) {
+  const Vec3 q = H * Vec3(px.x(), px.y(), 1.0);
+  return Vec2(q.x() / q.z(), q.y() / q.z());
+}
+}  // namespace
+
+Vec2 PsvsModel::rectify_left(const Vec2& px) const { return left_rotated() ? apply_homography(rectify_, px) : px; }
+Vec2 PsvsModel::unrectify_left(const Vec2& px) const {
+  return left_rotated() ? apply_homography(unrectify_, px) : px;
 }
 
 Vec3 PsvsModel::right_centre() const { return Vec3(p_.b_mm / 2, 0, -p_.b_mm / 2); }
@@ -102,18 +128,20 @@ Vec2 PsvsModel::project_right(const Vec3& p) const {
 }
 
 Vec2 PsvsModel::project_left(const Vec3& p) const {
-  const Vec3 o = left_centre();
-  const double zl = p.z() - o.z();
-  return Vec2(p_.u0L + auL_ * (p.x() - o.x()) / zl, p_.v0L + avL_ * (p.y() - o.y()) / zl);
+  const Vec3 q = left_axes_.transpose() * (p - left_centre());  // in the left camera's own axes
+  return Vec2(p_.u0L + auL_ * q.x() / q.z(), p_.v0L + avL_ * q.y() / q.z());
 }
 
 std::optional<StereoPoint> PsvsModel::project(const Vec3& p) const {
-  if (p.z() - right_centre().z() <= 1e-6 || p.z() - left_centre().z() <= 1e-6) return std::nullopt;
+  if (p.z() - right_centre().z() <= 1e-6 || (left_axes_.transpose() * (p - left_centre())).z() <= 1e-6)
+    return std::nullopt;
   return StereoPoint{project_right(p), project_left(p)};
 }
 
-std::optional<Vec3> PsvsModel::triangulate_eq4(const StereoPoint& s) const {
-  // General form (eq. 2); with equal intrinsics it is exactly eq. 4.
+std::optional<Vec3> PsvsModel::triangulate_eq4(const StereoPoint& measured) const {
+  // General form (eq. 2); with equal intrinsics it is exactly eq. 4. A rotated left camera: on the
+  // rectified left pixel, where the parallel camera of the equations would see the same ray.
+  const StereoPoint s{measured.right, rectify_left(measured.left)};
   const Vec3 oR = right_centre(), oL = left_centre();
   const double dR = s.right.x() - p_.u0R, dL = s.left.x() - p_.u0L;
   const double den = auL_ * dR - p_.au * dL;
@@ -125,11 +153,14 @@ std::optional<Vec3> PsvsModel::triangulate_eq4(const StereoPoint& s) const {
   return Vec3(x, y, z);
 }
 
-std::optional<Vec3> PsvsModel::triangulate_ml(const StereoPoint& s) const {
-  const auto start = triangulate_eq4(s);
+std::optional<Vec3> PsvsModel::triangulate_ml(const StereoPoint& measured) const {
+  const auto start = triangulate_eq4(measured);
   if (!start) return std::nullopt;
   // Gauss-Newton on the four image residuals; the start is within a fraction of a pixel, so a few
-  // iterations reach the minimum. The y of eq. 4 uses the right view only; this uses both.
+  // iterations reach the minimum. The y of eq. 4 uses the right view only; this uses both. With a
+  // rotated left camera the residuals are taken on the rectified left pixel: the homography of a turn of a
+  // few degrees scales image distances by 1 +- 1e-3, so the minimum is the same to well below the noise.
+  const StereoPoint s{measured.right, rectify_left(measured.left)};
   Vec3 p = *start;
   const Vec3 oR = right_centre(), oL = left_centre();
   for (int it = 0; it < 6; ++it) {
@@ -137,7 +168,8 @@ std::optional<Vec3> PsvsModel::triangulate_ml(const StereoPoint& s) const {
     Eigen::Vector4d r;
     const double zr = p.z() - oR.z(), zl = p.z() - oL.z();
     if (zr <= 0 || zl <= 0) return start;
-    const Vec2 pr = project_right(p), pl = project_left(p);
+    const Vec2 pr = project_right(p);
+    const Vec2 pl(p_.u0L + auL_ * (p.x() - oL.x()) / zl, p_.v0L + avL_ * (p.y() - oL.y()) / zl);  // parallel
     r << pr.x() - s.right.x(), pr.y() - s.right.y(), pl.x() - s.left.x(), pl.y() - s.left.y();
     J << p_.au / zr, 0, -p_.au * (p.x() - oR.x()) / (zr * zr),  //
         0, p_.av / zr, -p_.av * (p.y() - oR.y()) / (zr * zr),   //
@@ -164,7 +196,7 @@ double PsvsModel::reprojection_error_px(const Vec3& p, const StereoPoint& s) con
 
 double PsvsModel::disparity_at_depth_px(double z_mm) const {
   const auto q = project(Vec3(0, 0, z_mm));
-  return q ? (q->left.x() - p_.u0L) - (q->right.x() - p_.u0R) : 0.0;
+  return q ? (rectify_left(q->left).x() - p_.u0L) - (q->right.x() - p_.u0R) : 0.0;
 }
 
 Vec2 PsvsModel::distort(const Vec2& ideal) const {

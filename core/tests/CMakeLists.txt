@@ -34,7 +34,7 @@ add_dependencies(test_core test_plugin_mock ${broken_targets})
 gtest_discover_tests(test_core)
 
 add_executable(test_psvs_model test_psvs_model.cpp)
-target_link_libraries(test_psvs_model PRIVATE humanpt_psvs_model GTest::gtest_main)
+target_link_libraries(test_psvs_model PRIVATE humanpt_psvs_model GTest::gtest_main opencv_calib3d)
 gtest_discover_tests(test_psvs_model)
 
 add_executable(test_servo test_servo.cpp)

@@ -2,7 +2,9 @@
 #include <humanpt/psvs/psvs_model.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 
+#include <cmath>
 #include <random>
 
 using namespace humanpt;
@@ -117,4 +119,90 @@ TEST(PsvsParams, ValidationNamesTheParameter) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("baseline"), std::string::npos) << e.what();
   }
+}
+
+// A misaligned mirror: the left virtual camera turned about its optical centre (psvs.left_rotation_deg).
+namespace {
+PsvsParams rotated(const Vec3& deg) {
+  PsvsParams p = example();
+  p.left_rotation_deg = deg;
+  return p;
+}
+}  // namespace
+
+TEST(PsvsModel, RotatedLeftCameraProjectsAsOpenCvDoes) {
+  // Independent: OpenCV's projectPoints with the left camera's pose, rvec = rotation of C into the camera
+  // (axes^T), tvec = -axes^T O2.
+  const Vec3 deg(0.7, -0.4, 1.1);
+  const PsvsModel m(rotated(deg));
+  const Mat3 axes = Eigen::AngleAxisd(deg2rad(deg.norm()), deg.normalized()).toRotationMatrix();
+  const Mat3 Rt = axes.transpose();
+  const Vec3 t = -Rt * m.left_centre();
+  cv::Matx33d R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R(i, j) = Rt(i, j);
+  cv::Vec3d rvec;
+  cv::Rodrigues(R, rvec);
+  const cv::Matx33d K(m.au_left(), 0, m.params().u0L, 0, m.av_left(), m.params().v0L, 0, 0, 1);
+  std::vector<cv::Point3d> X{{0, 0, 600}, {120, -80, 450}, {-150, 100, 1200}};
+  std::vector<cv::Point2d> uv;
+  cv::projectPoints(X, rvec, cv::Vec3d(t.x(), t.y(), t.z()), K, cv::noArray(), uv);
+  for (size_t i = 0; i < X.size(); ++i) {
+    const Vec2 ours = m.project_left(Vec3(X[i].x, X[i].y, X[i].z));
+    EXPECT_NEAR(ours.x(), uv[i].x, 1e-9);
+    EXPECT_NEAR(ours.y(), uv[i].y, 1e-9);
+  }
+  // The right view is untouched, and the rotation matters: a degree is ~24 px.
+  const PsvsModel parallel(example());
+  EXPECT_NEAR((m.project_right(Vec3(10, 20, 600)) - parallel.project_right(Vec3(10, 20, 600))).norm(), 0, 1e-12);
+  EXPECT_GT((m.project_left(Vec3(10, 20, 600)) - parallel.project_left(Vec3(10, 20, 600))).norm(), 10);
+}
+
+TEST(PsvsModel, RotatedLeftCameraRectifiesAndTriangulatesExactly) {
+  const PsvsModel m(rotated(Vec3(-0.9, 0.5, 0.6)));
+  const PsvsModel parallel(example());
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> xy(-150, 150), z(300, 1500);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 p(xy(rng), xy(rng), z(rng));
+    const auto s = m.project(p);
+    ASSERT_TRUE(s);
+    // The rectified left pixel is where the parallel camera sees the point; unrectify undoes it.
+    EXPECT_NEAR((m.rectify_left(s->left) - parallel.project_left(p)).norm(), 0, 1e-8);
+    EXPECT_NEAR((m.unrectify_left(m.rectify_left(s->left)) - s->left).norm(), 0, 1e-9);
+    const auto q4 = m.triangulate_eq4(*s), qml = m.triangulate_ml(*s);
+    ASSERT_TRUE(q4 && qml);
+    EXPECT_NEAR((*q4 - p).norm(), 0.0, 1e-7) << "at " << p.transpose();
+    EXPECT_NEAR((*qml - p).norm(), 0.0, 1e-7) << "at " << p.transpose();
+    EXPECT_LT(m.reprojection_error_px(*qml, *s), 1e-6);
+  }
+}
+
+TEST(PsvsModel, RotatedLeftCameraMlIsAsGoodAsOnAnAlignedRig) {
+  // Under the same pixel noise the general model's ML triangulation errs as much as the aligned rig's.
+  const PsvsModel m(rotated(Vec3(1.5, -1.0, 2.0))), aligned(example());
+  std::mt19937 rng(4);
+  std::normal_distribution<double> noise(0, 0.1);
+  std::uniform_real_distribution<double> xy(-100, 100), z(500, 800);
+  double se_rot = 0, se_par = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(xy(rng), xy(rng), z(rng));
+    const Vec2 n[2] = {Vec2(noise(rng), noise(rng)), Vec2(noise(rng), noise(rng))};
+    const auto a = m.project(p), b = aligned.project(p);
+    ASSERT_TRUE(a && b);
+    const auto qa = m.triangulate_ml({a->right + n[0], a->left + n[1]});
+    const auto qb = aligned.triangulate_ml({b->right + n[0], b->left + n[1]});
+    ASSERT_TRUE(qa && qb);
+    se_rot += (*qa - p).squaredNorm(), se_par += (*qb - p).squaredNorm();
+  }
+  EXPECT_NEAR(std::sqrt(se_rot / se_par), 1.0, 0.05);
+}
+
+TEST(PsvsParams, LeftRotationIsRangeChecked) {
+  PsvsParams p = rotated(Vec3(0, 6, 0));
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p.left_rotation_deg = Vec3(std::nan(""), 0, 0);
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p.left_rotation_deg = Vec3(0.3, -0.2, 4.0);
+  EXPECT_NO_THROW(p.validate());
 }

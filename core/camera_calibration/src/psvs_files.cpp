@@ -51,7 +51,10 @@ std::string psvs_yaml(const StereoResult& s, const SplitterSpec& sp, const Mirro
      << "  mirror_thickness: " << sp.thickness_mm << "\n  refraction_index: " << sp.refraction_index << "\n"
      << "  omega1_deg: " << sp.omega1_deg << "\n"
      << "  distortion: [" << r.dist[0] << ", " << r.dist[1] << ", " << r.dist[2] << ", " << r.dist[3] << ", " << r.dist[4] << "]\n"
-     << "  u0: " << r.cx << "\n  v0: " << r.cy << "\n";
+     << "  u0: " << r.cx << "\n  v0: " << r.cy << "\n"
+     // The measured rotation, always: with it the model is the general two-view one (psvs_model.hpp), so a rig
+     // whose mirrors are out of tolerance still pairs and triangulates right; aligned mirrors give ~0.
+     << "  left_rotation_deg: [" << -check.rx_deg << ", " << -check.ry_deg << ", " << -check.rz_deg << "]\n";
   return os.str();
 }
 

@@ -145,6 +145,39 @@ TEST(PsvsCalibration, MeasuresAMisalignedMirror) {
   EXPECT_NEAR(m.rz_deg, 0, 0.02);
   EXPECT_NEAR(m.vertical_disparity_px, 1400 * std::tan(deg2rad(tilt_deg)), 1.0);
   EXPECT_FALSE(m.parallel_model_holds);  // 4.9 px against 2.5 px
+
+  // psvs.yaml carries the measured rotation; the model read from it (the general two-view model) triangulates
+  // what the misaligned rig sees nearly as well as the true misaligned model, the parallel one does not.
+  const PsvsParams q =
+      PsvsParams::from_config(Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml").section("psvs"));
+  ASSERT_TRUE(q.left_rotation_deg);
+  EXPECT_NEAR(q.left_rotation_deg->x(), tilt_deg, 0.02);
+  EXPECT_NEAR(q.left_rotation_deg->y(), 0, 0.02);
+  EXPECT_NEAR(q.left_rotation_deg->z(), 0, 0.02);
+  PsvsParams truth_p = rig();
+  truth_p.left_rotation_deg = Vec3(tilt_deg, 0, 0);
+  PsvsParams parallel_p = q;
+  parallel_p.left_rotation_deg.reset();
+  const PsvsModel truth(truth_p), general(q), parallel(parallel_p);
+  std::mt19937 rng(6);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<double> e_true, e_gen, r_par;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 X(60 * U(rng), 50 * U(rng), 600 + 20 * U(rng));
+    const auto sp = truth.project(X);
+    ASSERT_TRUE(sp);
+    const StereoPoint meas{sp->right + Vec2(noise(rng), noise(rng)), sp->left + Vec2(noise(rng), noise(rng))};
+    const StereoPoint und{general.undistort(meas.right), general.undistort(meas.left)};
+    const auto a = truth.triangulate_ml(meas), b = general.triangulate_ml(und), c = parallel.triangulate_ml(und);
+    ASSERT_TRUE(a && b && c);
+    e_true.push_back((*a - X).norm()), e_gen.push_back((*b - X).norm());
+    r_par.push_back(parallel.reprojection_error_px(*c, und));
+  }
+  std::printf("misaligned rig, TOB points at 600 mm: median error true model %.4f mm, calibrated general model %.4f mm;"
+              " the parallel model's residual %.2f px (row tolerance 2.5)\n", median(e_true), median(e_gen), median(r_par));
+  EXPECT_LE(median(e_gen), 1.2 * median(e_true));
+  EXPECT_GT(median(r_par), 2.5);  // the pairing would refuse every source
 }
 
 TEST(PsvsCalibration, OpenCvStereoPhotographsMatchStereoCalibrate) {

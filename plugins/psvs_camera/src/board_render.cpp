@@ -117,6 +117,7 @@ BoardCamera BoardCamera::psvs_view(const PsvsModel& model, bool left) {
   c.cx = left ? p.u0L : p.u0R;
   c.cy = left ? p.v0L : p.v0R;
   c.centre_mm = left ? model.left_centre() : model.right_centre();
+  if (left) c.axes = model.left_axes();
   c.distortion = p.distortion;
   // The real camera's lens acts on the complex image about the real camera's centre (psvs_model.cpp).
   c.dist_fx = p.au, c.dist_fy = p.av;

@@ -47,7 +47,7 @@ double cell_coverage(const Vec3& q, const Eigen::Matrix<double, 2, 3>& gradient,
 std::array<ViewCamera, 2> views_of(const PsvsModel& model) {
   const PsvsParams& p = model.params();
   return {ViewCamera{model.right_centre(), p.au, p.av, p.u0R, p.v0R},
-          ViewCamera{model.left_centre(), model.au_left(), model.av_left(), p.u0L, p.v0L}};
+          ViewCamera{model.left_centre(), model.au_left(), model.av_left(), p.u0L, p.v0L, model.left_axes()}};
 }
 
 bool face_visible(const Disc& d, const Vec3& optical_centre_mm) {
@@ -68,16 +68,19 @@ std::optional<DiscView> disc_view(const Disc& d, const ViewCamera& cam) {
   const Vec3 n = d.normal.normalized();
   const Vec3 e1 = n.unitOrthogonal();
   const Vec3 e2 = n.cross(e1);
-  const Vec3 rel = d.centre_mm - cam.centre_mm;
+  // In the camera's own axes (a rotated left camera: a misaligned mirror).
+  const Mat3 At = cam.axes.transpose();
+  const Vec3 rel = At * (d.centre_mm - cam.centre_mm);
+  const Vec3 a1 = At * e1, a2 = At * e2;
   // The whole disc must be in front of the optical centre, or its image is not a bounded ellipse.
-  const double nearest_depth_mm = rel.z() - radius_mm * std::hypot(e1.z(), e2.z());
+  const double nearest_depth_mm = rel.z() - radius_mm * std::hypot(a1.z(), a2.z());
   if (nearest_depth_mm <= 1e-3) return std::nullopt;
 
   Mat3 K;
   K << cam.au, 0, cam.u0, 0, cam.av, cam.v0, 0, 0, 1;
   Mat3 M;
-  M.col(0) = radius_mm * e1;
-  M.col(1) = radius_mm * e2;
+  M.col(0) = radius_mm * a1;
+  M.col(1) = radius_mm * a2;
   M.col(2) = rel;
   DiscView v;
   v.H = K * M;

@@ -15,6 +15,7 @@ namespace humanpt::raster {
 struct ViewCamera {
   Vec3 centre_mm;
   double au, av, u0, v0;
+  Mat3 axes = Mat3::Identity();  ///< the camera's axes in C (columns): not identity for a misaligned mirror
 };
 
 /// The right and the left virtual camera of the model.

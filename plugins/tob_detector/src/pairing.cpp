@@ -25,9 +25,12 @@ bool Pairer::side_ok(double measured, double expected) const {
 std::optional<Pairer::Candidate> Pairer::test_pair(const std::vector<Blob>& blobs, int r, int l, const Vec2& ur,
                                                   const Vec2& ul) const {
   const auto& mp = model_.params();
-  const double disp = (ul.x() - mp.u0L) - (ur.x() - mp.u0R);
+  // The row and disparity tests of the parallel model hold on the rectified left pixel (a measured mirror
+  // misalignment, psvs.left_rotation_deg; identity without one).
+  const Vec2 ulp = model_.rectify_left(ul);
+  const double disp = (ulp.x() - mp.u0L) - (ur.x() - mp.u0R);
   if (disp < min_disp_px_ || disp > max_disp_px_) return std::nullopt;
-  if (std::abs((ul.y() - mp.v0L) - (ur.y() - mp.v0R)) > 4 * p_.row_tolerance_px + 2) return std::nullopt;
+  if (std::abs((ulp.y() - mp.v0L) - (ur.y() - mp.v0R)) > 4 * p_.row_tolerance_px + 2) return std::nullopt;
   const StereoPoint s{ur, ul};
   const auto ml = model_.triangulate_ml(s);
   if (!ml) return std::nullopt;

@@ -66,20 +66,24 @@ namespace {
 
 // One source seen in one view: residual of the projection of the model point under the pose.
 struct ViewResidual {
-  ViewResidual(const Vec3& model_g, const Vec3& centre, double au, double av, double u0, double v0,
+  ViewResidual(const Vec3& model_g, const Vec3& centre, const Mat3& axes, double au, double av, double u0, double v0,
                const Vec2* measured)
-      : g(model_g), o(centre), au(au), av(av), u0(u0), v0(v0), uv(measured) {}
+      : g(model_g), o(centre), At(axes.transpose()), au(au), av(av), u0(u0), v0(v0), uv(measured) {}
   template <class T>
   bool operator()(const T* aa, const T* t, T* res) const {
     const T pg[3] = {T(g.x()), T(g.y()), T(g.z())};
     T pc[3];
     ceres::AngleAxisRotatePoint(aa, pg, pc);
-    const T x = pc[0] + t[0] - T(o.x()), y = pc[1] + t[1] - T(o.y()), z = pc[2] + t[2] - T(o.z());
-    res[0] = T(u0) + T(au) * x / z - T(uv->x());
-    res[1] = T(v0) + T(av) * y / z - T(uv->y());
+    const T d[3] = {pc[0] + t[0] - T(o.x()), pc[1] + t[1] - T(o.y()), pc[2] + t[2] - T(o.z())};
+    // In the view camera's own axes (identity but for a misaligned left mirror, psvs.left_rotation_deg).
+    T q[3];
+    for (int i = 0; i < 3; ++i) q[i] = T(At(i, 0)) * d[0] + T(At(i, 1)) * d[1] + T(At(i, 2)) * d[2];
+    res[0] = T(u0) + T(au) * q[0] / q[2] - T(uv->x());
+    res[1] = T(v0) + T(av) * q[1] / q[2] - T(uv->y());
     return true;
   }
   Vec3 g, o;
+  Mat3 At;
   double au, av, u0, v0;
   const Vec2* uv;  ///< this source's target in this view, set before each solve
 };
@@ -94,9 +98,9 @@ struct RigidFitEstimator::Problem {
     for (std::size_t i = 0; i < 3; ++i) {
       using Cost = ceres::AutoDiffCostFunction<ViewResidual, 2, 3, 3>;
       problem.AddResidualBlock(
-          new Cost(new ViewResidual(model_g[i], model.right_centre(), mp.au, mp.av, mp.u0R, mp.v0R, &targets[i])),
+          new Cost(new ViewResidual(model_g[i], model.right_centre(), Mat3::Identity(), mp.au, mp.av, mp.u0R, mp.v0R, &targets[i])),
           nullptr, aa, t);
-      problem.AddResidualBlock(new Cost(new ViewResidual(model_g[i], model.left_centre(), model.au_left(),
+      problem.AddResidualBlock(new Cost(new ViewResidual(model_g[i], model.left_centre(), model.left_axes(), model.au_left(),
                                                          model.av_left(), mp.u0L, mp.v0L, &targets[i + 3])),
                                nullptr, aa, t);
     }
@@ -197,9 +201,10 @@ Vec2 disc_image_centre(const PsvsModel& model, const Vec3& centre_c, const Mat3&
   K(0, 2) = right ? p.u0R : p.u0L;
   K(1, 2) = right ? p.v0R : p.v0L;
   Mat3 M;
-  M.col(0) = cRg.col(0);
-  M.col(1) = cRg.col(1);
-  M.col(2) = centre_c - o;
+  const Mat3 At = right ? Mat3::Identity() : Mat3(model.left_axes().transpose());  // the view's own axes
+  M.col(0) = At * cRg.col(0);
+  M.col(1) = At * cRg.col(1);
+  M.col(2) = At * (centre_c - o);
   const Mat3 Hinv = (K * M).inverse();
   const Mat3 Ci = Hinv.transpose() * Eigen::Vector3d(1, 1, -radius_mm * radius_mm).asDiagonal() * Hinv;
   return Ci.topLeftCorner<2, 2>().ldlt().solve(-Ci.topRightCorner<2, 1>());

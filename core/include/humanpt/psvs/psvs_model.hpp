@@ -26,6 +26,10 @@ struct PsvsParams {
   // Optional lens distortion of the real camera (OpenCV order k1 k2 p1 p2 [k3]) about its own centre.
   std::vector<double> distortion;
   std::optional<double> u0, v0;  ///< real camera image centre; default: midpoint of the two views
+  // Optional: a misaligned mirror. The rotation vector, deg, of the left virtual camera's axes in C (its
+  // optical centre stays where eq. 5-6 put it). calibrate-psvs writes it: -(rotation of X_left = R X_right + T).
+  // Absent: the paper's parallel cameras.
+  std::optional<Vec3> left_rotation_deg;
 
   /// Reads and validates the `psvs` section. @throws ConfigError naming the key.
   static PsvsParams from_config(const ConfigNode& section);
@@ -57,13 +61,25 @@ class PsvsModel {
   Vec3 left_centre() const;
   double au_left() const { return auL_; }
   double av_left() const { return avL_; }
+  /// The left virtual camera's axes in C (columns): identity for the paper's parallel cameras.
+  const Mat3& left_axes() const { return left_axes_; }
+  bool left_rotated() const { return p_.left_rotation_deg.has_value(); }
+
+  /// A misaligned left camera turned about its own optical centre sees the parallel camera's image through a
+  /// homography, K R K^-1: `rectify_left` maps a left-view pixel (undistorted) to where the parallel left
+  /// camera would see the same ray, `unrectify_left` back. Identity without a rotation. This is how a measured
+  /// rotation (a general two-view model) is used instead of refusing to work: every pixel test of the parallel
+  /// model (rows, disparity) holds on rectified pixels.
+  Vec2 rectify_left(const Vec2& left_px) const;
+  Vec2 unrectify_left(const Vec2& parallel_left_px) const;
 
   /// Forward projection into both views (undistorted). nullopt when the point is not in front of both.
   std::optional<StereoPoint> project(const Vec3& p_c) const;
   Vec2 project_right(const Vec3& p_c) const;
   Vec2 project_left(const Vec3& p_c) const;
 
-  /// The paper's closed form (eq. 4, or eq. 2 when the intrinsics differ). nullopt for disparity <= 0.
+  /// The paper's closed form (eq. 4, or eq. 2 when the intrinsics differ), on the rectified left pixel.
+  /// nullopt for disparity <= 0.
   std::optional<Vec3> triangulate_eq4(const StereoPoint& s) const;
   /// Maximum-likelihood triangulation: minimises the reprojection error in both views (eq. 4 start,
   /// then Gauss-Newton). nullopt for disparity <= 0.
@@ -85,6 +101,8 @@ class PsvsModel {
   RefractionShift shift_;
   double auL_, avL_;
   double u0_, v0_;
+  Mat3 left_axes_ = Mat3::Identity();
+  Mat3 rectify_ = Mat3::Identity(), unrectify_ = Mat3::Identity();  // K R K^-1 and its inverse
 };
 
 }  // namespace humanpt
