@@ -45,3 +45,12 @@ target_link_libraries(test_cli PRIVATE humanpt_test_support GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_cli humanpt)
 gtest_discover_tests(test_cli PROPERTIES TIMEOUT 60)
+
+# humanpt check-mirrors --config: the live mirror check from the TOB, on images rendered through a turned camera.
+add_executable(test_check_mirrors_cli test_check_mirrors_cli.cpp)
+target_link_libraries(test_check_mirrors_cli PRIVATE humanpt_test_support GTest::gtest_main)
+target_compile_definitions(test_check_mirrors_cli PRIVATE
+  HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_check_mirrors_cli humanpt psvs_render)
+gtest_discover_tests(test_check_mirrors_cli)

@@ -3,8 +3,10 @@
 // alignment check from such a calibration.
 //   humanpt calibrate-psvs --board ... --right IMAGES... --left IMAGES... --out DIR
 //   humanpt check-mirrors --from DIR [--distance-mm 600] [--row-tolerance-px 2.5]
+//   humanpt check-mirrors --config F [--frames N] [IMAGES...]   (live, from the TOB: check_mirrors_live.cpp)
 // calibrate-psvs exits 0 / 3 (too few usable views or pairs) / 2 (bad arguments); check-mirrors exits 0 when
-// the parallel model holds, 1 when it does not, 2 for bad arguments or unreadable files.
+// the parallel model holds, 1 when it does not, 2 for bad arguments or unreadable files (3: live, no TOB seen).
+#include "check_mirrors_live.hpp"
 #include "commands.hpp"
 
 #include <humanpt/camera_calibration/camera_files.hpp>
@@ -34,8 +36,9 @@ void print_check(const calib::MirrorCheck& m) {
               m.working_distance_mm, m.vertical_disparity_px, m.tolerance_px,
               m.parallel_model_holds ? "holds" : "does NOT hold: align the mirrors");
   if (!m.parallel_model_holds)
-    std::printf("  until then: psvs.yaml's left_rotation_deg makes the detector and the pose use the measured rotation\n"
-                "  (a general two-view model), at %.4f %.4f %.4f deg\n", -m.rx_deg, -m.ry_deg, -m.rz_deg);
+    std::printf("  until then: psvs.left_rotation_deg: [%.4f, %.4f, %.4f] (calibrate-psvs writes it into psvs.yaml) makes\n"
+                "  the detector and the pose use the measured rotation (a general two-view model)\n", -m.rx_deg, -m.ry_deg,
+                -m.rz_deg);
 }
 
 void check_positive(const char* option, double v) {
@@ -111,7 +114,8 @@ int run_calibrate_psvs(const PsvsArgs& a) {
 }
 
 int run_check_mirrors(const std::string& from, double distance_mm, double tol_px) {
-  if (from.empty()) throw InputError("check-mirrors: --from DIR (a calibrate-psvs output folder) is required");
+  if (from.empty())
+    throw InputError("check-mirrors: --from DIR (a calibrate-psvs output folder) or --config F (live) is required");
   check_positive("--distance-mm", distance_mm);
   check_positive("--row-tolerance-px", tol_px);
   calib::StereoResult s;
@@ -152,15 +156,30 @@ void add_calibrate_psvs_command(CLI::App& app, int& exit_code) {
 
 void add_check_mirrors_command(CLI::App& app, int& exit_code) {
   auto from = std::make_shared<std::string>();
+  auto config = std::make_shared<std::string>();
+  auto frames = std::make_shared<int>(1000000);
   auto distance = std::make_shared<double>(600.0);
   auto tol = std::make_shared<double>(2.5);
-  CLI::App* sub = app.add_subcommand("check-mirrors", "The mirror alignment check from a calibrate-psvs folder");
+  CLI::App* sub = app.add_subcommand("check-mirrors", "The mirror alignment check, from a calibrate-psvs folder or "
+                                                      "live from the TOB in the camera's images");
   sub->add_option("--from", *from, "calibrate-psvs output folder (intrinsics.yml, extrinsics.yml)");
+  sub->add_option("--config", *config, "live: a run config (psvs, tob, image_source, feature_detector)");
+  sub->add_option("--frames", *frames, "live: stop after this many frames (default: until Ctrl-C or the end)");
+  auto images = std::make_shared<std::vector<std::string>>();
+  sub->add_option("images", *images, "live: complex image files or folders instead of the config's image source");
   sub->add_option("--distance-mm", *distance, "working distance, mm");
   sub->add_option("--row-tolerance-px", *tol, "detector.row_tolerance_px");
   sub->allow_extras();
-  sub->callback([from, distance, tol, sub, &exit_code] {
+  sub->callback([from, config, frames, images, distance, tol, sub, &exit_code] {
     if (!sub->remaining().empty()) throw InputError("check-mirrors: unknown argument '" + sub->remaining().front() + "'");
+    if (!from->empty() && !config->empty()) throw InputError("check-mirrors: give --from DIR or --config F, not both");
+    if (config->empty() && !images->empty()) throw InputError("check-mirrors: images need --config F (the live check)");
+    if (!config->empty()) {
+      check_positive("--distance-mm", *distance);
+      check_positive("--row-tolerance-px", *tol);
+      exit_code = run_check_mirrors_live(*config, *images, *frames, *distance, *tol, &print_check);
+      return;
+    }
     exit_code = run_check_mirrors(*from, *distance, *tol);
   });
 }

@@ -1,5 +1,6 @@
 // humanpt detect: complex image files -> blobs, pairs, 3D points and ^C T_G, one line per image.
 #include "commands.hpp"
+#include "image_args.hpp"
 
 #include <humanpt/config.hpp>
 #include <humanpt/image_files.hpp>
@@ -24,6 +25,8 @@ struct DetectOptions {
 
 nlohmann::json vec(const Vec2& v) { return {v.x(), v.y()}; }
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
 
 // The command line's images: a folder stands for its images (sorted, not recursive), anything else is
 // one file, taken literally (the shell has expanded patterns already: "scan[1].png" is a file name).
@@ -57,6 +60,8 @@ Config files_config(const Config& base, const std::vector<std::string>& images) 
   // Keep the file name so that errors and relative paths refer to the user's config.
   return Config::from_string(out.c_str(), base.file());
 }
+
+namespace {
 
 nlohmann::json result_json(const std::string& image, const Detection* det, const PoseResult* pose,
                            const std::string& error) {

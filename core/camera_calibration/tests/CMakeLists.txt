@@ -4,6 +4,12 @@ target_link_libraries(test_camera_calibration PRIVATE humanpt_camera_calibration
   opencv_imgcodecs opencv_imgproc opencv_calib3d GTest::gtest_main)
 gtest_discover_tests(test_camera_calibration PROPERTIES TIMEOUT 120)
 
+# The live mirror check from the TOB, against complex images rendered through a turned left camera.
+add_executable(test_tob_mirror_check test_tob_mirror_check.cpp)
+target_link_libraries(test_tob_mirror_check PRIVATE humanpt_camera_calibration humanpt_scenes opencv_imgproc
+  GTest::gtest_main)
+gtest_discover_tests(test_tob_mirror_check)
+
 # Camera files: ViSP's own parser reads camera.xml.
 add_executable(test_camera_files test_camera_files.cpp)
 target_link_libraries(test_camera_files PRIVATE humanpt_camera_calibration visp_core opencv_imgcodecs GTest::gtest_main)
