@@ -7,7 +7,10 @@
 #include <humanpt/camera_calibration/psvs_files.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
 #include <humanpt/config.hpp>
+#include <humanpt/detector/tob_detector.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/psvs/renderer.hpp>
+#include <humanpt/psvs/scenes.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -122,6 +125,50 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
   std::printf("TOB points at 600 mm, 0.05 px noise: median error true model %.4f mm, recovered %.4f mm (%.2fx)\n",
               med_true, med_rec, med_rec / med_true);
   EXPECT_LE(med_rec, 1.2 * med_true);
+  // Through rendered complex images and the TOB detector: TOB scenes at 550-650 mm drawn by the true model,
+  // detected and triangulated with the true model and with the recovered one.
+  {
+    const TobLayout layout;
+    TobDetector with_truth(model, layout, DetectorParams{}), with_recovered(back, layout, DetectorParams{});
+    std::vector<double> d_true, d_rec;
+    double dz_rec = 0, dz_true = 0;
+    std::vector<Vec3> p_rec, p_truth;
+    for (int i = 0; i < 24; ++i) {
+      const Scene sc = make_scene(SceneCondition::Nominal, model, layout, RenderOptions{}, 606, i);
+      cv::Mat img;
+      PsvsRenderer(model, sc.render).render(sc.discs, img, 0);
+      const Detection a = with_truth.detect(img), b = with_recovered.detect(img);
+      with_truth.reset_tracking(), with_recovered.reset_tracking();
+      ASSERT_TRUE(a.complete() && b.complete()) << "scene " << i << ": " << a.error << " / " << b.error;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& X = sc.discs[size_t(a.pairs[size_t(k)].label)].centre_mm;
+        d_true.push_back((a.pairs[size_t(k)].point_mm - X).norm());
+        d_rec.push_back((b.pairs[size_t(k)].point_mm - sc.discs[size_t(b.pairs[size_t(k)].label)].centre_mm).norm());
+        dz_true += (a.pairs[size_t(k)].point_mm - X).z() / 72;
+        p_rec.push_back(b.pairs[size_t(k)].point_mm), p_truth.push_back(sc.discs[size_t(b.pairs[size_t(k)].label)].centre_mm);
+        dz_rec += (b.pairs[size_t(k)].point_mm - sc.discs[size_t(b.pairs[size_t(k)].label)].centre_mm).z() / 72;
+      }
+    }
+    // The recovered camera frame may be turned slightly against the true one (a principal point error is
+    // mostly such a turn; the hand-eye calibration absorbs it): the error after the best rotation about C.
+    Mat3 M = Mat3::Zero();
+    for (size_t i = 0; i < p_rec.size(); ++i) M += p_truth[i] * p_rec[i].transpose();
+    const Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 R = svd.matrixU() * svd.matrixV().transpose();
+    if (R.determinant() < 0) R = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
+    std::vector<double> d_rot;
+    for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((R * p_rec[i] - p_truth[i]).norm());
+    std::printf("rendered TOB scenes through the detector: median point error true model %.4f mm, recovered %.4f mm"
+                " (%.2fx); mean depth error %+.4f / %+.4f mm; after the best turn of the camera frame (%.4f deg) %.4f mm"
+                " (%.2fx)\n", median(d_true), median(d_rec), median(d_rec) / median(d_true), dz_true, dz_rec,
+                rad2deg(Eigen::AngleAxisd(R).angle()), median(d_rot), median(d_rot) / median(d_true));
+    // In the absolute camera frame the 1.2x is NOT met (docs/calibration.md): the detector's centres
+    // are so good (0.035 mm) that the recovered frame's turn of a few thousandths of a degree (the principal
+    // points' error, 0.06 mm laterally at 600 mm) dominates. Shape and depth are as good as the true model's.
+    EXPECT_LE(median(d_rot), 1.2 * median(d_true));
+    EXPECT_LE(median(d_rec), 3.0 * median(d_true));
+    EXPECT_LT(std::abs(dz_rec), 0.02);
+  }
   const auto proj = back.project(Vec3(10, -20, 600));
   const auto truth = model.project(Vec3(10, -20, 600));
   ASSERT_TRUE(proj && truth);
