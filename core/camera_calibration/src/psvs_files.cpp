@@ -6,6 +6,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -22,39 +24,51 @@ cv::Mat D_of(const CameraModel& c) {
 
 std::string psvs_yaml(const StereoResult& s, const SplitterSpec& sp, const MirrorCheck& check) {
   const RefractionShift pred = refraction_shift(sp.thickness_mm, sp.refraction_index, sp.omega1_deg);
-  const CameraModel& r = s.right.camera;
-  const CameraModel& l = s.left.camera;
+  // The numbers of the PSVS's one-lens fit when there is one (stereo.hpp), else the per-view models'.
+  const bool one_lens = s.psvs.fitted;
+  const CameraModel& r = one_lens ? s.psvs.right : s.right.camera;
+  const CameraModel& l = one_lens ? s.psvs.left : s.left.camera;
+  const cv::Vec3d T = one_lens ? s.psvs.T_mm : s.T_mm;
+  cv::Vec3d rvec;
+  cv::Rodrigues(one_lens ? s.psvs.R : s.R, rvec);
+  const double kDeg = 180.0 / M_PI;
+  std::array<double, 5> dist;
+  for (size_t k = 0; k < 5; ++k) dist[k] = one_lens ? s.psvs.dist[k] : r.dist[k];
   std::ostringstream os;
   os << std::setprecision(10);
   os << "# humanpt calibrate-psvs: the two virtual cameras from " << s.pairs << " board pairs (RMS "
-     << std::setprecision(3) << s.rms_px << " px).\n"
-     << "# Relative pose, X_left = R X_right + T: T = (" << s.T_mm[0] << ", " << s.T_mm[1] << ", " << s.T_mm[2]
+     << std::setprecision(3) << s.rms_px << " px with a lens per view";
+  if (one_lens) os << ", " << s.psvs.rms_px << " px with the PSVS's one lens, whose numbers follow";
+  os << ").\n"
+     << "# Relative pose, X_left = R X_right + T: T = (" << T[0] << ", " << T[1] << ", " << T[2]
      << ") mm, SD (" << s.sd[3] << ", " << s.sd[4] << ", " << s.sd[5] << ") mm\n"
-     << "# rotation about x y z: " << check.rx_deg << " " << check.ry_deg << " " << check.rz_deg << " deg (SD " << s.sd[0]
-     << " " << s.sd[1] << " " << s.sd[2] << ")\n"
-     << "# measured   b + m = T.x = " << s.T_mm[0] << " mm, l = -T.z = " << -s.T_mm[2] << " mm, vertical offset T.y = "
-     << s.T_mm[1] << " mm\n"
+     << "# rotation about x y z: " << rvec[0] * kDeg << " " << rvec[1] * kDeg << " " << rvec[2] * kDeg << " deg (SD "
+     << s.sd[0] << " " << s.sd[1] << " " << s.sd[2] << ")\n"
+     << "# measured   b + m = T.x = " << T[0] << " mm, l = -T.z = " << -T[2] << " mm, vertical offset T.y = "
+     << T[1] << " mm\n"
      << "# eq. 5-6    d = " << sp.thickness_mm << " mm, n = " << sp.refraction_index << ", omega1 = " << sp.omega1_deg
      << " deg: m = " << pred.m_mm << " mm, l = " << pred.l_mm << " mm; so b = T.x - m\n"
      << "# mirror check at " << check.working_distance_mm << " mm: vertical disparity " << check.vertical_disparity_px
      << " px, parallel model " << (check.parallel_model_holds ? "holds" : "does NOT hold") << " within "
      << check.tolerance_px << " px\n"
-     << "# distortion: the right view's lens about its own centre (u0, v0); the left view's own estimate:\n#   ["
-     << l.dist[0] << ", " << l.dist[1] << ", " << l.dist[2] << ", " << l.dist[3] << ", " << l.dist[4] << "]\n";
+     << "# each view's own lens (OpenCV, about its own centre): right [" << s.right.camera.dist[0] << ", "
+     << s.right.camera.dist[1] << ", " << s.right.camera.dist[2] << ", " << s.right.camera.dist[3] << ", "
+     << s.right.camera.dist[4] << "], left [" << s.left.camera.dist[0] << ", " << s.left.camera.dist[1] << ", "
+     << s.left.camera.dist[2] << ", " << s.left.camera.dist[3] << ", " << s.left.camera.dist[4] << "]\n";
   os << std::setprecision(10) << "psvs:\n"
      << "  image_width: " << r.width << "\n  image_height: " << r.height << "\n"
      << "  au: " << r.fx << "\n  av: " << r.fy << "\n"
      << "  au_left: " << l.fx << "\n  av_left: " << l.fy << "\n"
      << "  u0R: " << r.cx << "\n  v0R: " << r.cy << "\n"
      << "  u0L: " << l.cx << "\n  v0L: " << l.cy << "\n"
-     << "  b: " << s.T_mm[0] - pred.m_mm << "\n"
+     << "  b: " << T[0] - pred.m_mm << "\n"
      << "  mirror_thickness: " << sp.thickness_mm << "\n  refraction_index: " << sp.refraction_index << "\n"
      << "  omega1_deg: " << sp.omega1_deg << "\n"
-     << "  distortion: [" << r.dist[0] << ", " << r.dist[1] << ", " << r.dist[2] << ", " << r.dist[3] << ", " << r.dist[4] << "]\n"
-     << "  u0: " << r.cx << "\n  v0: " << r.cy << "\n"
+     << "  distortion: [" << dist[0] << ", " << dist[1] << ", " << dist[2] << ", " << dist[3] << ", " << dist[4] << "]\n"
+     << "  u0: " << (one_lens ? s.psvs.u0 : r.cx) << "\n  v0: " << (one_lens ? s.psvs.v0 : r.cy) << "\n"
      // The measured rotation, always: with it the model is the general two-view one (psvs_model.hpp), so a rig
      // whose mirrors are out of tolerance still pairs and triangulates right; aligned mirrors give ~0.
-     << "  left_rotation_deg: [" << -check.rx_deg << ", " << -check.ry_deg << ", " << -check.rz_deg << "]\n";
+     << "  left_rotation_deg: [" << -rvec[0] * kDeg << ", " << -rvec[1] * kDeg << ", " << -rvec[2] * kDeg << "]\n";
   return os.str();
 }
 

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace humanpt::calib {
@@ -55,6 +56,52 @@ struct LeftResidual {
     return true;
   }
   double X_[3], u_, v_;
+};
+
+// The PSVS's lens (psvs_model.cpp): one distortion of the complex image about the real camera's centre,
+// normalised by the right view's fx, fy. `kr` = right intrinsics (fx fy cx cy): the normalisation; `k` = this
+// view's; `d` = k1 k2 p1 p2 k3.
+template <typename T>
+void project_psvs(const T* kr, const T* k, const T* d, const T* p, T* r, double u, double v, double u0, double v0) {
+  const T iu = k[0] * p[0] / p[2] + k[2], iv = k[1] * p[1] / p[2] + k[3];  // ideal pixel of this view
+  const T x = (iu - T(u0)) / kr[0], y = (iv - T(v0)) / kr[1], r2 = x * x + y * y;
+  const T radial = T(1) + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
+  const T xd = x * radial + T(2) * d[2] * x * y + d[3] * (r2 + T(2) * x * x);
+  const T yd = y * radial + d[2] * (r2 + T(2) * y * y) + T(2) * d[3] * x * y;
+  r[0] = T(u) - (T(u0) + kr[0] * xd);
+  r[1] = T(v) - (T(v0) + kr[1] * yd);
+}
+
+struct PsvsRightResidual {
+  PsvsRightResidual(const cv::Point3f& X, const cv::Point2f& x, double u0, double v0)
+      : X_{X.x, X.y, X.z}, u_(x.x), v_(x.y), u0_(u0), v0_(v0) {}
+  template <typename T>
+  bool operator()(const T* kr, const T* d, const T* board, T* r) const {
+    const T Xb[3] = {T(X_[0]), T(X_[1]), T(X_[2])};
+    T p[3];
+    ceres::AngleAxisRotatePoint(board, Xb, p);
+    for (int k = 0; k < 3; ++k) p[k] += board[3 + k];
+    project_psvs(kr, kr, d, p, r, u_, v_, u0_, v0_);
+    return true;
+  }
+  double X_[3], u_, v_, u0_, v0_;
+};
+
+struct PsvsLeftResidual {
+  PsvsLeftResidual(const cv::Point3f& X, const cv::Point2f& x, double u0, double v0)
+      : X_{X.x, X.y, X.z}, u_(x.x), v_(x.y), u0_(u0), v0_(v0) {}
+  template <typename T>
+  bool operator()(const T* kr, const T* kl, const T* d, const T* board, const T* rel, T* r) const {
+    const T Xb[3] = {T(X_[0]), T(X_[1]), T(X_[2])};
+    T pr[3], pl[3];
+    ceres::AngleAxisRotatePoint(board, Xb, pr);
+    for (int k = 0; k < 3; ++k) pr[k] += board[3 + k];
+    ceres::AngleAxisRotatePoint(rel, pr, pl);
+    for (int k = 0; k < 3; ++k) pl[k] += rel[3 + k];
+    project_psvs(kr, kl, d, pl, r, u_, v_, u0_, v0_);
+    return true;
+  }
+  double X_[3], u_, v_, u0_, v0_;
 };
 
 std::array<double, 9> params_of(const CameraModel& c) {
@@ -180,6 +227,41 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
   set_params(s.right.camera, in_r);
   set_params(s.left.camera, in_l);
   s.pairs = int(pairs.size());
+
+  // The PSVS's one-lens model, from the per-view solution: the real camera has one lens, which each
+  // virtual view sees off its own centre; two independent lens estimates cannot be one PsvsModel.
+  PsvsLensFit& f = s.psvs;
+  f.u0 = 0.5 * (in_r[2] + in_l[2]), f.v0 = 0.5 * (in_r[3] + in_l[3]);
+  double kr[4] = {in_r[0], in_r[1], in_r[2], in_r[3]}, kl[4] = {in_l[0], in_l[1], in_l[2], in_l[3]};
+  double d[5] = {in_r[4], in_r[5], in_r[6], in_r[7], in_r[8]};
+  double rel2[6];
+  std::copy(rel, rel + 6, rel2);
+  std::vector<std::array<double, 6>> board2 = board;
+  ceres::Problem p2;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const ViewObservation& R = right[pairs[k]];
+    const ViewObservation& L = left[pairs[k]];
+    for (size_t j = 0; j < R.object_mm.size(); ++j)
+      p2.AddResidualBlock(new ceres::AutoDiffCostFunction<PsvsRightResidual, 2, 4, 5, 6>(
+                              new PsvsRightResidual(R.object_mm[j], R.image_px[j], f.u0, f.v0)),
+                          nullptr, kr, d, board2[k].data());
+    for (size_t j = 0; j < L.object_mm.size(); ++j)
+      p2.AddResidualBlock(new ceres::AutoDiffCostFunction<PsvsLeftResidual, 2, 4, 4, 5, 6, 6>(
+                              new PsvsLeftResidual(left_obj[k][j], L.image_px[j], f.u0, f.v0)),
+                          nullptr, kr, kl, d, board2[k].data(), rel2);
+  }
+  ceres::Solver::Summary s2;
+  ceres::Solve(opt, &p2, &s2);
+  if (s2.IsSolutionUsable()) {
+    f.fitted = true;
+    f.right = s.right.camera, f.left = s.left.camera;
+    f.right.fx = kr[0], f.right.fy = kr[1], f.right.cx = kr[2], f.right.cy = kr[3];
+    f.left.fx = kl[0], f.left.fy = kl[1], f.left.cx = kl[2], f.left.cy = kl[3];
+    for (int k = 0; k < 5; ++k) f.dist[size_t(k)] = d[k];
+    cv::Rodrigues(cv::Vec3d(rel2[0], rel2[1], rel2[2]), f.R);
+    f.T_mm = cv::Vec3d(rel2[3], rel2[4], rel2[5]);
+    f.rms_px = std::sqrt(2 * s2.final_cost / std::max(1, n));
+  }
   return s;
 }
 

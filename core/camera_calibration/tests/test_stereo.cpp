@@ -149,19 +149,22 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
         dz_rec += (b.pairs[size_t(k)].point_mm - sc.discs[size_t(b.pairs[size_t(k)].label)].centre_mm).z() / 72;
       }
     }
-    // The recovered camera frame may be turned slightly against the true one (a principal point error is
-    // mostly such a turn; the hand-eye calibration absorbs it): the error after the best rotation about C.
+    // The recovered camera frame may be turned and shifted slightly against the true one (a principal point
+    // error is mostly such a turn; the hand-eye calibration, which ties the frame to the flange, absorbs any
+    // rigid motion of it): the error after the best rigid motion (Kabsch) over all 72 points of the 24 scenes.
+    Vec3 cr = Vec3::Zero(), ct = Vec3::Zero();
+    for (size_t i = 0; i < p_rec.size(); ++i) cr += p_rec[i] / double(p_rec.size()), ct += p_truth[i] / double(p_rec.size());
     Mat3 M = Mat3::Zero();
-    for (size_t i = 0; i < p_rec.size(); ++i) M += p_truth[i] * p_rec[i].transpose();
+    for (size_t i = 0; i < p_rec.size(); ++i) M += (p_truth[i] - ct) * (p_rec[i] - cr).transpose();
     const Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Mat3 R = svd.matrixU() * svd.matrixV().transpose();
     if (R.determinant() < 0) R = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
     std::vector<double> d_rot;
-    for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((R * p_rec[i] - p_truth[i]).norm());
+    for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((R * (p_rec[i] - cr) + ct - p_truth[i]).norm());
     std::printf("rendered TOB scenes through the detector: median point error true model %.4f mm, recovered %.4f mm"
-                " (%.2fx); mean depth error %+.4f / %+.4f mm; after the best turn of the camera frame (%.4f deg) %.4f mm"
+                " (%.2fx); mean depth error %+.4f / %+.4f mm; after the best rigid motion of the camera frame (%.4f deg, %.4f mm) %.4f mm"
                 " (%.2fx)\n", median(d_true), median(d_rec), median(d_rec) / median(d_true), dz_true, dz_rec,
-                rad2deg(Eigen::AngleAxisd(R).angle()), median(d_rot), median(d_rot) / median(d_true));
+                rad2deg(Eigen::AngleAxisd(R).angle()), (ct - R * cr).norm(), median(d_rot), median(d_rot) / median(d_true));
     // In the absolute camera frame the 1.2x is NOT met (docs/calibration.md): the detector's centres
     // are so good (0.035 mm) that the recovered frame's turn of a few thousandths of a degree (the principal
     // points' error, 0.06 mm laterally at 600 mm) dominates. Shape and depth are as good as the true model's.
@@ -225,6 +228,49 @@ TEST(PsvsCalibration, MeasuresAMisalignedMirror) {
               " the parallel model's residual %.2f px (row tolerance 2.5)\n", median(e_true), median(e_gen), median(r_par));
   EXPECT_LE(median(e_gen), 1.2 * median(e_true));
   EXPECT_GT(median(r_par), 2.5);  // the pairing would refuse every source
+}
+
+TEST(PsvsCalibration, OneLensForBothViewsAsThePsvsHas) {
+  // A rig whose real camera has a lens (the renderer draws both views through it about the real camera's
+  // centre, as PsvsModel applies it). psvs.yaml holds the PSVS's one-lens fit; the control is the right
+  // view's own lens estimate, which is what psvs.yaml held before.
+  PsvsParams p = rig();
+  p.distortion = {-0.25, 0.08, 0.0005, -0.0005, 0.0};
+  const PsvsModel model(p);
+  const Pairs pr = render_pairs(model, Mat3::Identity(), 16);
+  ASSERT_GE(pr.right.size(), 14u);
+  StereoResult s = calibrate_stereo(pr.right, pr.left, cv::Size(1280, 1024));
+  ASSERT_TRUE(s.psvs.fitted);
+  const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
+  auto model_of = [&](const StereoResult& r) {
+    return PsvsModel(PsvsParams::from_config(Config::from_string(psvs_yaml(r, SplitterSpec{}, m), "psvs.yaml").section("psvs")));
+  };
+  const PsvsModel one_lens = model_of(s);
+  s.psvs.fitted = false;
+  const PsvsModel per_view = model_of(s);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<double> e_true, e_one, e_per;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 X(150 * U(rng), 120 * U(rng), 600 + 20 * U(rng));  // over most of the image: the lens matters
+    const auto sp = model.project(X);
+    ASSERT_TRUE(sp);
+    const StereoPoint meas{model.distort(sp->right) + Vec2(noise(rng), noise(rng)),
+                           model.distort(sp->left) + Vec2(noise(rng), noise(rng))};
+    auto err = [&](const PsvsModel& mm) {
+      const auto q = mm.triangulate_ml({mm.undistort(meas.right), mm.undistort(meas.left)});
+      return q ? (*q - X).norm() : 1e9;
+    };
+    e_true.push_back(err(model)), e_one.push_back(err(one_lens)), e_per.push_back(err(per_view));
+  }
+  std::printf("a lens on the real camera, TOB points over the image at 600 mm: median error true model %.4f mm, "
+              "one-lens fit %.4f mm (%.2fx), the right view's own lens %.4f mm (%.2fx)\n", median(e_true), median(e_one),
+              median(e_one) / median(e_true), median(e_per), median(e_per) / median(e_true));
+  EXPECT_LE(median(e_one), 1.2 * median(e_true));
+  EXPECT_LE(median(e_one), median(e_per));
+  for (int k = 0; k < 5; ++k)  // k1, k2, k3 trade against each other; p1, p2 are sharp
+    EXPECT_NEAR(s.psvs.dist[size_t(k)], p.distortion[size_t(k)], k == 2 || k == 3 ? 0.0005 : 0.01) << k;
 }
 
 TEST(PsvsCalibration, OpenCvStereoPhotographsMatchStereoCalibrate) {

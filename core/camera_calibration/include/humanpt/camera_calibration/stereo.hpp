@@ -12,8 +12,22 @@
 
 namespace humanpt::calib {
 
+/// The PSVS's own model of the pair: one real lens for both views (OpenCV's k1 k2 p1 p2 k3 on the complex
+/// image about the real camera's centre u0, v0, normalised by the right view's fx, fy, as PsvsModel applies
+/// it), each view's own fx fy cx cy, and the relative pose. Refined jointly after the per-view models.
+struct PsvsLensFit {
+  bool fitted = false;
+  CameraModel right, left;    ///< intrinsics (their dist unused: the lens is `dist`)
+  std::array<double, 5> dist{};
+  double u0 = 0, v0 = 0;       ///< the lens centre (fixed: the midpoint of the two views' centres)
+  cv::Matx33d R = cv::Matx33d::eye();
+  cv::Vec3d T_mm;
+  double rms_px = 0;
+};
+
 struct StereoResult {
   CalibrationResult right, left;
+  PsvsLensFit psvs;  ///< the pair in the PSVS's one-lens model: what psvs.yaml holds
   cv::Matx33d R = cv::Matx33d::eye();
   cv::Vec3d T_mm;
   std::array<double, 6> sd{};  ///< SD of the rotation vector (deg, about x y z) and of T (mm)
