@@ -6,7 +6,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE humanpt_detector humanpt_pose humanpt_scenes benchmark::benchmark
-  opencv_imgproc ${VISP_LIBRARIES})
+  humanpt_camera_calibration humanpt_board_render opencv_calib3d opencv_imgproc ${VISP_LIBRARIES})
 target_include_directories(bench_speed SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 
 add_executable(bench_simulation simulation.cpp)

@@ -1,10 +1,14 @@
 // Speed of the detector against what a user could assemble from OpenCV and ViSP, on the same rendered
 // complex images, in one process (machines here are shared: compare within a run).
+#include "../core/camera_calibration/tests/board_scenes.hpp"  // rendered boards (test helpers)
+
+#include <humanpt/camera_calibration/square_grid.hpp>
 #include <humanpt/detector/tob_detector.hpp>
 #include <humanpt/pose/tob_pose.hpp>
 #include <humanpt/psvs/scenes.hpp>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <visp3/blob/vpDot2.h>
 #include <visp3/core/vpImageConvert.h>
@@ -234,7 +238,56 @@ void BM_OursChainTrackingPose(benchmark::State& st) {
   }
 }
 
+// Calibration boards (issue: the paper's square-grid detector at least 2x faster than findChessboardCornersSB
+// on a chessboard of the same size and corner count): 800 x 600, tilted 35 deg, 140 corners each (7 x 5
+// squares of four corners; a 14 x 10 inner-corner chessboard), blur 0.8 px, noise sigma 2. Each case checks
+// that the board was found, so a fast failure cannot pass for speed.
+struct Boards {
+  cv::Mat squares, chess;
+};
+const Boards& boards() {
+  static const Boards b = [] {
+    using namespace humanpt::calib;
+    using namespace humanpt::calib::testing;
+    BoardSpec sq, cb;
+    sq.kind = BoardKind::squares, sq.cols = 7, sq.rows = 5, sq.square_mm = 20, sq.pitch_mm = 30;
+    cb.kind = BoardKind::chessboard, cb.cols = 14, cb.rows = 10, cb.square_mm = 15;
+    BoardRenderOptions ro;
+    ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.background_grey = 110;
+    const BoardCamera cam = test_camera();
+    const BoardPattern sp = pattern_of(sq), cp = pattern_of(cb);
+    return Boards{render_board(sp, cam, board_pose(sp, Vec3(0, 0, 520), 35, 30, 5), ro).image,
+                  render_board(cp, cam, board_pose(cp, Vec3(0, 0, 520), 35, 30, 5), ro).image};
+  }();
+  return b;
+}
+
+void BM_BoardSquareGridPaper(benchmark::State& st) {
+  calib::SquareGridOptions so;
+  so.cols = 7, so.rows = 5, so.pitch_over_side = 1.5;
+  for (auto _ : st)
+    if (!calib::detect_square_grid(boards().squares, so).found) st.SkipWithError("square grid not found");
+}
+void BM_BoardFindChessboardCornersSB(benchmark::State& st) {
+  std::vector<cv::Point2f> pts;
+  for (auto _ : st)
+    if (!cv::findChessboardCornersSB(boards().chess, {14, 10}, pts, 0)) st.SkipWithError("chessboard not found");
+}
+void BM_BoardFindChessboardCornersSubPix(benchmark::State& st) {
+  std::vector<cv::Point2f> pts;
+  for (auto _ : st) {
+    if (!cv::findChessboardCorners(boards().chess, {14, 10}, pts,
+                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+      st.SkipWithError("chessboard not found");
+    cv::cornerSubPix(boards().chess, pts, {5, 5}, {-1, -1}, {cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001});
+  }
+}
+
 }  // namespace
+
+BENCHMARK(BM_BoardSquareGridPaper)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoardFindChessboardCornersSB)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoardFindChessboardCornersSubPix)->Unit(benchmark::kMillisecond);
 
 #define SIZES ->Arg(1280)->Arg(640)->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Memcpy) SIZES;
