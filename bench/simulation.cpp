@@ -9,6 +9,7 @@
 #include <humanpt/session/params.hpp>
 #include <humanpt/session/session.hpp>
 
+#include <humanpt/atomic_file.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/detector/detector_params.hpp>
 #include <humanpt/detector/tob_detector.hpp>
@@ -16,6 +17,7 @@
 #include <humanpt/psvs/pose_bound.hpp>
 #include <humanpt/psvs/psvs_model.hpp>
 #include <humanpt/psvs/renderer.hpp>
+#include <humanpt/report/csv_sidecar.hpp>
 #include <humanpt/report/paper_tables.hpp>
 #include <humanpt/report/plot.hpp>
 #include <humanpt/tob_layout.hpp>
@@ -341,7 +343,11 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     if (all && all_so_far) all_up_to = r.sigma;
     all_so_far = all_so_far && all;
   }
-  std::printf("\nevery column beaten at sigma <= %s\n\n", all_up_to >= 0 ? fixed(all_up_to, 2).c_str() : "no swept sigma");
+  if (all_up_to >= 0)
+    std::printf("\nevery column of Table 1 beaten at every swept sigma up to %s\n\n", fixed(all_up_to, 2).c_str());
+  else
+    std::printf("\nno swept sigma beats every column of Table 1 (the smallest, %s, does not; see the table)\n\n",
+                fixed(rows.front().sigma, 2).c_str());
 
   // The angles split into bias (ME) and spread (SD): the analytic floor predicts the SD only.
   const double mean_of_n = std::sqrt(static_cast<double>(geometry.record_every));
@@ -404,16 +410,37 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
   }
 
   // CSV and plot.
+  // CSV: units in every column name (pandas and numpy read it with default arguments), written
+  // atomically; the columns are described in its sidecar.
   const std::string csv = out_dir + "/noise_sweep.csv";
-  std::ofstream c(csv);
-  c << "sigma";
-  for (const char* n : report::kAxisNames) c << ",mae_" << n;
-  for (const char* n : report::kAxisNames) c << ",me_" << n;
-  for (const char* n : report::kAxisNames) c << ",sd_" << n;
-  for (const char* n : report::kAxisNames) c << ",analytic_mae_" << n;
-  for (const char* n : report::kAxisNames) c << ",bound_mae_" << n;
-  for (const char* n : report::kAxisNames) c << ",paper_mae_" << n;
-  c << ",centroid_px,depth_mm,samples,lost_cycles\n";
+  static const char* kUnit[6] = {"mm", "mm", "mm", "deg", "deg", "deg"};
+  report::CsvDescription d;
+  d.what = "the static experiment at each image noise sigma: recorded state vectors against the simulator's truth";
+  d.frame = "W (the cell's world frame); errors of the TOB frame G";
+  std::vector<std::string> names{"sigma_grey"};
+  d.columns.emplace_back("sigma_grey", "render.noise_sigma, standard deviation of the pixel noise, grey levels");
+  const std::pair<const char*, const char*> groups[] = {
+      {"mae_", "measured mean absolute error"}, {"me_", "measured mean error (bias)"},
+      {"sd_", "measured standard deviation"}, {"analytic_mae_", "analytic MAE of the grey-weighted mean (noise only)"},
+      {"bound_mae_", "Cramer-Rao bound of the MAE"}, {"paper_mae_", "the paper's Table 1 MAE"}};
+  for (const auto& [prefix, what] : groups)
+    for (int a = 0; a < 6; ++a) {
+      const std::string n = std::string(prefix) + report::kAxisNames[a] + "_" + kUnit[a];
+      names.push_back(n);
+      d.columns.emplace_back(n, std::string(what) + " of " + report::kAxisNames[a] + ", " + kUnit[a]);
+    }
+  for (const auto& [n, what] : std::vector<std::pair<std::string, std::string>>{
+           {"centroid_px", "analytic SD of a blob centre per cycle, px"},
+           {"depth_mm", "analytic SD of the depth per cycle, mm"},
+           {"samples", "recorded state vectors"},
+           {"lost_cycles", "cycles without a TOB pose"}}) {
+    names.push_back(n);
+    d.columns.emplace_back(n, what);
+  }
+  std::ostringstream c;
+  c.precision(9);
+  for (std::size_t i = 0; i < names.size(); ++i) c << (i ? "," : "") << names[i];
+  c << '\n';
   for (const Row& r : rows) {
     c << r.sigma;
     for (double v : r.mae) c << ',' << v;
@@ -424,6 +451,8 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     for (double v : paper.mae) c << ',' << v;
     c << ',' << r.floor.centroid_px << ',' << r.floor.depth_mm << ',' << r.samples << ',' << r.lost_cycles << '\n';
   }
+  report::write_csv_sidecar(csv, d);
+  write_file_atomic(csv, c.str());
   std::vector<report::LinePlot> panels;
   std::vector<double> x;
   for (const Row& r : rows) x.push_back(r.sigma);

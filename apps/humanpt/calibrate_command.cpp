@@ -14,6 +14,7 @@
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/report/csv_sidecar.hpp>
 #include <humanpt/session/session.hpp>
 
 #include <cstdio>
@@ -21,6 +22,8 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 
 namespace humanpt::cli {
 namespace {
@@ -74,17 +77,44 @@ void print_result(const char* name, const calibration::TipResult& r, const std::
   std::printf("\n");
 }
 
-void write_stations_csv(const std::string& file, const std::vector<Pose>& stations, const std::vector<int>& cycles) {
-  std::string text = "# humanpt calibrate-tip: the calibration poses, ^W T_G (mean of each pause)\n"
-                     "station,cycles,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+// poses.csv: one row per pause, with its distance from the calibrated pivot (the residual the tip
+// calibration leaves at that pose), and its sidecar. Written after the calibration.
+void write_stations_csv(const std::string& file, const std::vector<Pose>& stations, const std::vector<int>& cycles,
+                        const std::optional<calibration::TipResult>& tip) {
+  std::string text = "station,cycles,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,residual_mm\n";
   char buf[256];
   for (std::size_t i = 0; i < stations.size(); ++i) {
     const StateVector s = to_state(stations[i]);
-    std::snprintf(buf, sizeof buf, "%zu,%d,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f\n", i, cycles[i], s.x_mm, s.y_mm, s.z_mm,
+    std::snprintf(buf, sizeof buf, "%zu,%d,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,", i, cycles[i], s.x_mm, s.y_mm, s.z_mm,
                   s.yaw_deg, s.pitch_deg, s.roll_deg);
     text += buf;
+    if (tip) {
+      std::snprintf(buf, sizeof buf, "%.6f", (stations[i] * tip->gTp_mm - tip->wPivot_mm).norm());
+      text += buf;
+    }
+    text += '\n';
   }
+  report::CsvDescription d;
+  d.what = "the calibration poses of humanpt calibrate-tip: ^W T_G, the mean of each pause";
+  d.frame = "W (the cell's world frame, PSVS_MODEL.md); the pose is that of the TOB frame G";
+  d.columns = {{"station", "pause index"}, {"cycles", "servo cycles averaged in the pause"},
+               {"x_mm", "x of G in W, mm"}, {"y_mm", "y of G in W, mm"}, {"z_mm", "z of G in W, mm"},
+               {"yaw_deg", "yaw of G in W, deg"}, {"pitch_deg", "pitch of G in W, deg"}, {"roll_deg", "roll of G in W, deg"},
+               {"residual_mm", "|^W T_G ^G t_P - pivot|: the tip's distance from the calibrated pivot at this pose, mm "
+                               "(empty when no calibration was made)"}};
+  report::write_csv_sidecar(file, d);
   write_file_atomic(file, text);  // complete or absent; throws with the path and the reason
+}
+
+// calibration_error.json: the calibrated tip against the simulator's, named and with units.
+void write_error_json(const std::string& file, const calibration::TipResult& chosen, const Vec3& true_tip) {
+  const nlohmann::json j{
+      {"tip_error_mm", (chosen.gTp_mm - true_tip).norm()},
+      {"calibrated_gTp_mm", {chosen.gTp_mm.x(), chosen.gTp_mm.y(), chosen.gTp_mm.z()}},
+      {"true_gTp_mm", {true_tip.x(), true_tip.y(), true_tip.z()}},
+      {"method", chosen.method == calibration::TipMethod::Pivot ? "pivot" : "paper"},
+      {"what", "|calibrated ^G t_P - the simulator's world.tip_mm| in the TOB frame G, mm"}};
+  write_file_atomic(file, j.dump(2) + "\n");
 }
 
 int calibrate(const CalibrateOptions& o) {
@@ -146,8 +176,8 @@ int calibrate(const CalibrateOptions& o) {
   if (collector.interrupt() && !o.quiet) std::printf("  pose %2zu/%d at the end of the run\n", collector.stations().size(), p.poses);
   print_end(run);
   const auto& stations = collector.stations();
-  write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles());
   if (stations.size() < 3) {
+    write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles(), std::nullopt);
     std::fprintf(stderr, "humanpt: calibrate-tip: only %zu distinct pauses were found in %.1f s (%d needed, at least 3): "
                  "hold the TOB still for %d cycles at each tilt, %.1f deg or more apart (calibration.min_cycles, "
                  "min_separation_deg); measurements in %s\n", stations.size(), run.simulated_s, p.poses,
@@ -182,12 +212,15 @@ int calibrate(const CalibrateOptions& o) {
   for (const auto& w : chosen.warnings) std::printf("warning: %s\n", w.c_str());
   const std::string yaml = out_dir + "/tob_tip.yaml";
   calibration::write_tip_yaml(yaml, chosen);
+  write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles(), chosen);
+  std::string error_file;
   if (true_tip) {
-    write_file_atomic(out_dir + "/calibration_error.txt", std::to_string((chosen.gTp_mm - *true_tip).norm()) + "\n");
+    error_file = out_dir + "/calibration_error.json";
+    write_error_json(error_file, chosen, *true_tip);
     std::printf("simulated truth [%.4f, %.4f, %.4f] mm\n", true_tip->x(), true_tip->y(), true_tip->z());
   }
-  std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s\n", yaml.c_str(),
-              out_dir.c_str(), run.csv_path.c_str());
+  std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s%s%s\n", yaml.c_str(),
+              out_dir.c_str(), run.csv_path.c_str(), error_file.empty() ? "" : ", ", error_file.c_str());
   return run.exit_code;
 }
 

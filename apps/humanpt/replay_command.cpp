@@ -77,7 +77,7 @@ int replay(const ReplayOptions& o) {
   FollowOptions fo;
   fo.dry_run = p.dry_run;
   fo.reach = p.reach;
-  fo.metadata = "replay of " + o.path_csv + "; x_mm.. = tool tip, true_x_mm.. = path";
+  fo.metadata = "replay of " + o.path_csv + "; tool_x_mm.. = the tool tip, path_x_mm.. = the path";
   Session session(cfg, SessionParts::robot_only(cfg), so);
   const SessionSummary s = session.follow(follower, fo);
   if (!o.quiet && s.cycles) end_progress_line();

@@ -22,7 +22,7 @@ endif()
 # The two commands as processes on the simulator (needs the humanpt binary and its plugins).
 if(HUMANPT_BUILD_TESTS)
   add_executable(test_tip_commands tests/test_tip_commands.cpp)
-  target_link_libraries(test_tip_commands PRIVATE humanpt_test_support humanpt_report GTest::gtest_main)
+  target_link_libraries(test_tip_commands PRIVATE humanpt_test_support humanpt_report GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_tip_commands PRIVATE
     HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_tip_commands humanpt)

@@ -1,6 +1,7 @@
 # humanpt_report: recording, error statistics, comparison with the paper's tables, plots.
 add_library(humanpt_report SHARED
   src/recorder.cpp
+  src/csv_sidecar.cpp
   src/error_stats.cpp
   src/paper_tables.cpp
   src/report.cpp

@@ -4,10 +4,15 @@
 #include <humanpt/report/recorder.hpp>
 
 #include <humanpt/test/process.hpp>
+#include <humanpt/test/python_csv.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -67,9 +72,24 @@ Result calibrate(const std::string& config, const std::string& out) {
 
 // The tip error against the simulator's world.tip_mm, as the command wrote it.
 double calibration_error_mm(const std::string& out) {
-  double err_mm = 1e9;
-  std::ifstream(out + "/calibration_error.txt") >> err_mm;
-  return err_mm;
+  std::ifstream in(out + "/calibration_error.json");
+  if (!in) return 1e9;
+  return nlohmann::json::parse(in).at("tip_error_mm").get<double>();
+}
+
+// Every CSV the command wrote loads in pandas and numpy with their default arguments.
+void expect_loads_in_python(const std::string& csv, const std::string& first_columns, long rows) {
+  if (!humanpt::test::have_pandas()) {
+    std::printf("SKIPPED pandas check of %s: python3-pandas / python3-numpy not installed\n", csv.c_str());
+    return;
+  }
+  const humanpt::test::PythonCsv py = humanpt::test::load_with_pandas_and_numpy(csv);
+  ASSERT_TRUE(py.ok) << csv << ": " << py.error;
+  EXPECT_EQ(py.columns.rfind(first_columns, 0), 0u) << csv << ": " << py.columns;
+  if (rows >= 0) EXPECT_EQ(py.pandas_rows, rows) << csv;
+  EXPECT_EQ(py.numpy_rows, py.pandas_rows) << csv;
+  EXPECT_TRUE(py.same_names) << csv;
+  EXPECT_TRUE(std::filesystem::exists(csv + "-metadata.json")) << csv;
 }
 
 TEST(CalibrateTip, LivePivotWithin05mmFrom30Poses) {
@@ -84,10 +104,32 @@ TEST(CalibrateTip, LivePivotWithin05mmFrom30Poses) {
   // The mark on P' was measured (eq. 10-11) and the paper's eq. 12-13 ran on the same poses.
   EXPECT_NE(r.out.find("P' measured (eq. 10-11"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("paper, eq. 12-13       ^G t_P"), std::string::npos) << r.out;
-  // Every calibration pose is kept: 30 rows after the two header lines.
+  // Every calibration pose is kept: 30 rows after the header; the residual per pose has the RMS the
+  // command printed for the pivot fit.
   const std::string poses = read_text(out + "/poses.csv");
-  EXPECT_EQ(std::count(poses.begin(), poses.end(), '\n'), 32) << poses;
-  EXPECT_TRUE(std::filesystem::exists(out + "/states.csv"));
+  EXPECT_EQ(std::count(poses.begin(), poses.end(), '\n'), 31) << poses;
+  std::istringstream lines(poses);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "station,cycles,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,residual_mm");
+  double sum_sq = 0;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    const double res = std::stod(line.substr(line.rfind(',') + 1));
+    EXPECT_TRUE(res >= 0 && res < 1.0) << line;
+    sum_sq += res * res, ++n;
+  }
+  ASSERT_EQ(n, 30);
+  const auto at = r.out.find("pivot least squares");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const auto rms_at = r.out.find("residual RMS ", at);
+  ASSERT_NE(rms_at, std::string::npos) << r.out;
+  EXPECT_NEAR(std::sqrt(sum_sq / n), std::stod(r.out.substr(rms_at + 13)), 1e-4) << r.out;
+  expect_loads_in_python(out + "/poses.csv", "station,cycles,x_mm", 30);
+  expect_loads_in_python(out + "/states.csv", "t_s,cycle,n_sources,flags,x_mm", -1);
+  const nlohmann::json err = nlohmann::json::parse(std::ifstream(out + "/calibration_error.json"));
+  EXPECT_EQ(err["method"], "pivot");
+  EXPECT_EQ(err["true_gTp_mm"].size(), 3u);
 }
 
 TEST(CalibrateTip, ThroughTheAlterProtocol) {
@@ -146,6 +188,12 @@ TEST(Replay, ShortTrapeziumBeatsTable3) {
   const auto& paper = humanpt::report::paper_table("trapezium");
   for (std::size_t i = 0; i < 6; ++i) EXPECT_LT(table.mae[i], paper.mae[i]) << humanpt::report::kAxisNames[i];
   EXPECT_TRUE(std::filesystem::exists(out + "/replay_y_vs_x.png"));
+  // The record says tool_ and path_, never true_, and loads in pandas and numpy.
+  const std::string header = read_text(out + "/replay.csv").substr(0, read_text(out + "/replay.csv").find('\n'));
+  EXPECT_EQ(header.find("true_"), std::string::npos) << header;
+  EXPECT_NE(header.find("tool_x_mm"), std::string::npos) << header;
+  EXPECT_NE(header.find("path_x_mm"), std::string::npos) << header;
+  expect_loads_in_python(out + "/replay.csv", "t_s,cycle,n_sources,flags,tool_x_mm", static_cast<long>(rows.size()));
   // Tool speed along the path within the replay limit (15 mm/s) plus feedback slack, every period,
   // and down to a stop at each of the three interior corners.
   EXPECT_NE(r.out.find("3 corner stops"), std::string::npos) << r.out;

@@ -2,6 +2,7 @@
 
 #include <humanpt/atomic_file.hpp>
 
+#include <humanpt/report/csv_sidecar.hpp>
 #include <humanpt/report/plot.hpp>
 #include <humanpt/report/recorder.hpp>
 
@@ -64,9 +65,9 @@ LoadedPath load_path(const std::string& file, PathSource source, int min_points)
 }
 
 void write_path_csv(const std::string& file, const std::vector<PathSample>& path, bool tip) {
-  std::string text = std::string("# units: s and positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frame W; ") +
-                     (tip ? "tip P" : "TOB frame G") + "\n";
-  text += "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment\n";
+  // Only the header and the rows (pandas and numpy read it with default arguments); what the
+  // columns mean, the frame and the pose's point go to the sidecar.
+  std::string text = "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment\n";
   char buf[256];
   for (std::size_t i = 0; i < path.size(); ++i) {
     const PathSample& s = path[i];
@@ -82,6 +83,19 @@ void write_path_csv(const std::string& file, const std::vector<PathSample>& path
                   s.segment);
     text += buf;
   }
+  const std::string point = tip ? "the driver tip P" : "the TOB frame G";
+  report::CsvDescription d;
+  d.what = std::string("the cleaned path of ") + point + ", resampled along its arc length";
+  d.frame = "W (the cell's world frame, PSVS_MODEL.md)";
+  d.columns = {{"s_mm", "arc length from the first sample, mm"},
+               {"x_mm", "x of " + point + " in W, mm"},
+               {"y_mm", "y of " + point + " in W, mm"},
+               {"z_mm", "z of " + point + " in W, mm"},
+               {"yaw_deg", "yaw of " + point + " in W, deg"},
+               {"pitch_deg", "pitch of " + point + " in W, deg"},
+               {"roll_deg", "roll of " + point + " in W, deg"},
+               {"segment", report::describe_state_column("segment")}};
+  write_csv_sidecar(file, d);
   write_file_atomic(file, text);
 }
 

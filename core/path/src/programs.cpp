@@ -56,6 +56,21 @@ void guard_options(const char* writer, const ProgramOptions& o) {
   guard(writer, "speed_mm_s", o.speed_mm_s, ProgramLimits::speed_mm_s());
   guard(writer, "accel_mm_s2", o.accel_mm_s2, ProgramLimits::accel_mm_s2());
   guard(writer, "max_arc_piece_deg", o.max_arc_piece_deg, ProgramLimits::max_arc_piece_deg());
+  static const char* const kField[6] = {"x_mm", "y_mm", "z_mm", "yaw_deg", "pitch_deg", "roll_deg"};
+  const auto check_pose = [&](const char* what, const StateVector& s, const NumberRange& mm) {
+    const auto v = s.as_array();
+    for (int i = 0; i < 6; ++i) guard(writer, std::string(what) + " " + kField[i], v[i], i < 3 ? mm : ProgramLimits::angle_deg());
+  };
+  check_pose("ur_base", o.ur_base, ProgramLimits::ur_base_mm());
+  if (o.tcp) check_pose("tcp", *o.tcp, ProgramLimits::tcp_mm());
+}
+
+// URScript's p[x, y, z, rx, ry, rz]: metres and a rotation vector in rad.
+std::string ur_pose(const Vec3& p_mm, const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  const Vec3 rv = aa.axis() * aa.angle();
+  const Vec3 m = p_mm / 1000.0;
+  return fmt("p[%.7f, %.7f, %.7f, %.7f, %.7f, %.7f]", m.x(), m.y(), m.z(), rv.x(), rv.y(), rv.z());
 }
 
 void guard_path(const char* writer, const std::vector<PathSample>& path) {
@@ -153,22 +168,29 @@ std::string write_urscript(const std::vector<PathSample>& path, const std::vecto
   guard_options(kWriter, o);
   guard_path(kWriter, path);
   const std::vector<Move> moves = plan_moves(path, segments, false, o.max_arc_piece_deg);
+  const Pose bTw = from_state(o.ur_base);
   auto pose = [&](int i) {
-    const Eigen::AngleAxisd aa(path[i].q.normalized());
-    const Vec3 rv = aa.axis() * aa.angle();
-    const Vec3 m = path[i].p_mm / 1000.0;
-    const std::string at = "pose of path sample " + std::to_string(i);
-    for (int a = 0; a < 3; ++a) {
-      guard(kWriter, at + " " + "xyz"[a] + "_m", m[a] * 1000.0, ProgramLimits::position_mm());
-      guard(kWriter, at + " r" + "xyz"[a] + "_rad", rv[a], NumberRange::closed(-4, 4));  // |angle| <= pi
-    }
-    return fmt("p[%.7f, %.7f, %.7f, %.7f, %.7f, %.7f]", m.x(), m.y(), m.z(), rv.x(), rv.y(), rv.z());
+    const Vec3 p_mm = bTw * path[i].p_mm;
+    const Mat3 R = bTw.linear() * path[i].q.normalized().toRotationMatrix();
+    const std::string at = "pose of path sample " + std::to_string(i) + " in the UR base frame";
+    for (int a = 0; a < 3; ++a) guard(kWriter, at + " " + "xyz"[a] + "_mm", p_mm[a], ProgramLimits::position_mm());
+    return ur_pose(p_mm, R);
   };
   char av[96];
   std::snprintf(av, sizeof av, "a=%.4f, v=%.4f", o.accel_mm_s2 / 1000.0, o.speed_mm_s / 1000.0);
+  const auto b = o.ur_base;
   std::ostringstream out;
   out << "def " << o.name << "():\n";
-  out << "  # cleaned path from humanpt path: base frame = W, metres, rotation vectors in rad\n";
+  out << "  # cleaned path from humanpt path: " << path.size() << " samples, " << segments.size() << " segments\n";
+  out << "  # poses in the UR base frame B = ^B T_W ^W T_P, ^B T_W = "
+      << fmt("[%.3f, %.3f, %.3f mm, %.4f, %.4f, %.4f deg]", b.x_mm, b.y_mm, b.z_mm, b.yaw_deg, b.pitch_deg, b.roll_deg)
+      << " (yaw pitch roll: R = Rz Ry Rx)\n";
+  out << "  # metres, rotation vectors in rad; " << fmt("speed %.1f mm/s, acceleration %.1f mm/s^2", o.speed_mm_s, o.accel_mm_s2)
+      << "\n";
+  if (o.tcp) {
+    const Pose fTt = from_state(*o.tcp);
+    out << "  set_tcp(" << ur_pose(fTt.translation(), fTt.linear()) << ")  # the tool centre point in the flange frame\n";
+  }
   for (const Move& m : moves) {
     if (m.circular) out << "  movec(" << pose(m.via) << ", " << pose(m.target) << ", " << av << ", r=0)\n";
     else out << "  movel(" << pose(m.target) << ", " << av << ")\n";
@@ -215,6 +237,36 @@ std::vector<ProgramPose> parse_val2(const std::string& text) {
   return out;
 }
 
+namespace {
+ProgramPose read_ur_pose(const std::string& body, std::size_t& at, int no) {
+  const std::size_t open = body.find("p[", at), close = body.find(']', open);
+  if (open == std::string::npos || close == std::string::npos) fail(no, "expected a pose p[...]");
+  std::string inner = body.substr(open + 2, close - open - 2);
+  for (char& c : inner)
+    if (c == ',') c = ' ';
+  const std::vector<double> v = numbers(inner, no);
+  if (v.size() != 6) fail(no, "a pose needs 6 numbers");
+  const Vec3 rv(v[3], v[4], v[5]);
+  const double angle = rv.norm();
+  const Mat3 R = angle < 1e-15 ? Mat3::Identity() : Mat3(Eigen::AngleAxisd(angle, rv / angle));
+  at = close + 1;
+  return {Vec3(v[0], v[1], v[2]) * 1000.0, R};
+}
+}  // namespace
+
+std::optional<ProgramPose> parse_urscript_tcp(const std::string& text) {
+  std::istringstream in(text);
+  int no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++no;
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line.compare(first, 8, "set_tcp(") != 0) continue;
+    std::size_t at = first;
+    return read_ur_pose(line, at, no);
+  }
+  return std::nullopt;
+}
+
 std::vector<ProgramPose> parse_urscript(const std::string& text) {
   std::istringstream in(text);
   std::vector<ProgramPose> out;
@@ -224,24 +276,11 @@ std::vector<ProgramPose> parse_urscript(const std::string& text) {
     const std::size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
     const std::string body = line.substr(first);
-    if (body.rfind("def ", 0) == 0 || body == "end") continue;
+    if (body.rfind("def ", 0) == 0 || body == "end" || body.rfind("set_tcp(", 0) == 0) continue;
     if (body.rfind("movel(", 0) != 0 && body.rfind("movec(", 0) != 0) fail(no, "unknown statement: '" + body + "'");
     const int count = body[4] == 'c' ? 2 : 1;
     std::size_t at = 0;
-    for (int k = 0; k < count; ++k) {
-      const std::size_t open = body.find("p[", at), close = body.find(']', open);
-      if (open == std::string::npos || close == std::string::npos) fail(no, "expected a pose p[...]");
-      std::string inner = body.substr(open + 2, close - open - 2);
-      for (char& c : inner)
-        if (c == ',') c = ' ';
-      const std::vector<double> v = numbers(inner, no);
-      if (v.size() != 6) fail(no, "a pose needs 6 numbers");
-      const Vec3 rv(v[3], v[4], v[5]);
-      const double angle = rv.norm();
-      const Mat3 R = angle < 1e-15 ? Mat3::Identity() : Mat3(Eigen::AngleAxisd(angle, rv / angle));
-      out.push_back({Vec3(v[0], v[1], v[2]) * 1000.0, R});
-      at = close + 1;
-    }
+    for (int k = 0; k < count; ++k) out.push_back(read_ur_pose(body, at, no));
   }
   return out;
 }

@@ -63,7 +63,7 @@ class PathCli : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
   std::string file(const std::string& name) const { return (dir_ / name).string(); }
   std::string base() const {
-    return "--in " + file("states.csv") + " --out " + file("path.csv") + " --val2 " + file("SEAM.PG") +
+    return "--in " + file("states.csv") + " --out " + dir_.string() + " --val2 " + file("SEAM.PG") +
            " --urscript " + file("seam.script");
   }
   fs::path dir_;
@@ -76,7 +76,7 @@ TEST_F(PathCli, GoodRecordingWritesFinitePrograms) {
   const CmdResult r = run(base());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(contains(r.out, "wrote " + file("path.csv"))) << r.out;
-  for (const char* f : {"path.csv", "SEAM.PG", "seam.script", "path_segments.json"}) {
+  for (const char* f : {"path.csv", "SEAM.PG", "seam.script", "path_segments.json", "path.png", "path.csv-metadata.json"}) {
     std::ifstream in(file(f));
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_FALSE(text.empty()) << f;
@@ -109,7 +109,7 @@ TEST_F(PathCli, NonFiniteOrOutOfRangeOptionsAreRefusedByName) {
 
 TEST_F(PathCli, HugeValueInStatesIsRefusedAtItsLine) {
   if (!fs::exists(HUMANPT_BIN)) GTEST_SKIP() << HUMANPT_BIN << " not built";
-  // Line 10 of the file (3 comment/header lines, then data): its y_mm becomes 1e308.
+  // Line 10 of the file (the header, then data): its y_mm becomes 1e308.
   std::ifstream in(file("states.csv"));
   std::string text, line;
   for (int no = 1; std::getline(in, line); ++no) {
@@ -136,16 +136,54 @@ TEST_F(PathCli, FullDiskFailsWithThePathAndTheReasonAndLeavesNoFile) {
   HUMANPT_REQUIRE_TMPFS(disk);
   disk.fill();
   const std::string prog = disk.file("SEAM.PG");
-  const CmdResult r = run("--in " + file("states.csv") + " --out " + file("path.csv") + " --val2 " + prog);
+  const CmdResult r = run("--in " + file("states.csv") + " --out " + dir_.string() + " --val2 " + prog);
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(contains(r.out, prog + ": cannot write: No space left on device")) << r.out;
   EXPECT_TRUE(contains(r.out, "wrote " + file("path.csv"))) << "the files that were written say so: " << r.out;
-  EXPECT_FALSE(contains(r.out, "wrote " + file("path.csv") + ", " + file("path_segments.json") + ", " + prog)) << r.out;
+  EXPECT_FALSE(contains(r.out, prog + "\n")) << "SEAM.PG is not listed as written: " << r.out;
   EXPECT_EQ(disk.files(), std::vector<std::string>{"filler"}) << "no partial program and no temporary";
   // And when the first output is on the full disk, nothing says "wrote".
-  const CmdResult first = run("--in " + file("states.csv") + " --out " + disk.file("path.csv"));
+  const CmdResult first = run("--in " + file("states.csv") + " --out " + fs::path(disk.file("path.csv")).parent_path().string());
   EXPECT_EQ(first.exit_code, 1) << first.out;
-  EXPECT_TRUE(contains(first.out, disk.file("path.csv") + ": cannot write: No space left on device")) << first.out;
+  // The sidecar is written first: a path.csv never exists without what its columns mean.
+  EXPECT_TRUE(contains(first.out, disk.file("path.csv-metadata.json") + ": cannot write: No space left on device"))
+      << first.out;
   EXPECT_FALSE(contains(first.out, "wrote")) << first.out;
   EXPECT_EQ(disk.files(), std::vector<std::string>{"filler"});
+}
+
+TEST_F(PathCli, OutIsAFolderAndTheInputMayBePositional) {
+  if (!fs::exists(HUMANPT_BIN)) GTEST_SKIP() << HUMANPT_BIN << " not built";
+  const CmdResult old = run("--in " + file("states.csv") + " --out " + file("path.csv"));
+  EXPECT_EQ(old.exit_code, 2) << old.out;
+  EXPECT_TRUE(contains(old.out, "--out is the output folder (it gets path.csv)")) << old.out;
+  EXPECT_FALSE(fs::exists(file("path.csv")));
+  const CmdResult r = run(file("states.csv"));  // positional, --out defaults to the input's folder
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"path.csv", "path_segments.json", "path.png"}) EXPECT_TRUE(fs::exists(file(f))) << f;
+}
+
+TEST_F(PathCli, UrScriptOptionsReachTheProgramAndBadOnesAreRefused) {
+  if (!fs::exists(HUMANPT_BIN)) GTEST_SKIP() << HUMANPT_BIN << " not built";
+  const CmdResult r = run(base() + " --ur-base 1000,-500,200,90,0,0 --tcp 0,0,300,0,90,0 --accel-mm-s2 500");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(file("seam.script"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(text, "set_tcp(p[0.0000000, 0.0000000, 0.3000000, 0.0000000, 1.5707963, 0.0000000])")) << text;
+  EXPECT_TRUE(contains(text, "^B T_W = [1000.000, -500.000, 200.000 mm, 90.0000")) << text;
+  EXPECT_TRUE(contains(text, "a=0.5000, v=0.0200")) << text;
+  fs::remove(file("seam.script"));
+  const struct { const char* args; int code; const char* expected; } bad[] = {
+      {"--ur-base 1,2,3", 2, "--ur-base"},
+      {"--ur-base 0,0,nan,0,0,0", 2, "got 'nan'"},
+      {"--tcp 0,0,inf,0,0,0", 2, "got 'inf'"},
+      {"--tcp 0,0,300,0,400,0", 1, "write_urscript: tcp pitch_deg: expected a number in [-360, 360], got 400"},
+      {"--accel-mm-s2 nan", 2, "--accel-mm-s2"},
+  };
+  for (const auto& c : bad) {
+    const CmdResult b = run(base() + " " + c.args);
+    EXPECT_EQ(b.exit_code, c.code) << c.args << ": " << b.out;
+    EXPECT_TRUE(contains(b.out, c.expected)) << c.args << ": " << b.out;
+    EXPECT_FALSE(fs::exists(file("seam.script"))) << c.args;
+  }
 }

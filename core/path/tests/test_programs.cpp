@@ -155,3 +155,61 @@ TEST(Programs, WrittenProgramsNeverHoldNonFiniteText) {
   for (const auto& p : parse_val2(val2)) EXPECT_TRUE(p.p_mm.allFinite() && p.R.allFinite());
   for (const auto& p : parse_urscript(ur)) EXPECT_TRUE(p.p_mm.allFinite() && p.R.allFinite());
 }
+
+// --ur-base: ^B T_W = a turn of 90 deg about z and a shift; p_B = (1000 - y_W, x_W - 500, z_W + 200)
+// and R_B = Rz(90) R_W, computed here by hand.
+TEST(UrScript, PosesAreInTheUrBaseFrame) {
+  const CleanResult r = lines_and_arc();
+  ProgramOptions o;
+  o.ur_base = StateVector{1000, -500, 200, 90, 0, 0};
+  const std::string text = write_urscript(r.path, r.segments, o);
+  EXPECT_NE(text.find("^B T_W = [1000.000, -500.000, 200.000 mm, 90.0000, 0.0000, 0.0000 deg]"), std::string::npos) << text;
+  std::vector<int> idx;
+  for (const Move& m : plan_moves(r.path, r.segments, false)) {
+    if (m.circular) idx.push_back(m.via);
+    idx.push_back(m.target);
+  }
+  const auto got = parse_urscript(text);
+  ASSERT_EQ(got.size(), idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const PathSample& s = r.path[idx[k]];
+    const Vec3 want(1000 - s.p_mm.y(), s.p_mm.x() - 500, s.p_mm.z() + 200);
+    EXPECT_LT((got[k].p_mm - want).norm(), kPosTolMm) << "pose " << k;
+    EXPECT_LT(rotation_angle_deg(got[k].R, rot_z(kPi / 2) * s.q.normalized().toRotationMatrix()), kAngTolDeg) << k;
+  }
+  EXPECT_FALSE(parse_urscript_tcp(text).has_value());
+  EXPECT_EQ(text.find("set_tcp"), std::string::npos);
+}
+
+TEST(UrScript, TcpAndAccelerationAreWritten) {
+  const CleanResult r = lines_and_arc();
+  ProgramOptions o;
+  o.tcp = StateVector{0, 0, 300, 0, 90, 0};  // the torch 300 mm along the flange's z, pitched 90 deg
+  o.accel_mm_s2 = 500;
+  o.speed_mm_s = 15;
+  const std::string text = write_urscript(r.path, r.segments, o);
+  const auto tcp = parse_urscript_tcp(text);
+  ASSERT_TRUE(tcp.has_value()) << text;
+  EXPECT_LT((tcp->p_mm - Vec3(0, 0, 300)).norm(), 1e-6);
+  EXPECT_LT(rotation_angle_deg(tcp->R, rot_y(kPi / 2)), 1e-6);
+  EXPECT_LT(text.find("set_tcp("), text.find("movel(")) << "set_tcp comes before the first move";
+  EXPECT_NE(text.find("a=0.5000, v=0.0150"), std::string::npos) << text;
+  EXPECT_FALSE(holds_non_finite(text.substr(text.find("\n"))));
+}
+
+TEST(UrScript, RefusesANonFiniteOrHugeBaseOrTcpByName) {
+  const CleanResult r = lines_and_arc();
+  ProgramOptions o;
+  o.ur_base.pitch_deg = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(writer_error([&] { return write_urscript(r.path, r.segments, o); }),
+            "write_urscript: ur_base pitch_deg: expected a number in [-360, 360], got nan");
+  o.ur_base = StateVector{};
+  o.tcp = StateVector{0, 0, 5000, 0, 0, 0};
+  EXPECT_EQ(writer_error([&] { return write_urscript(r.path, r.segments, o); }),
+            "write_urscript: tcp z_mm: expected a number in [-1000, 1000], got 5000");
+  o.tcp.reset();
+  o.ur_base = StateVector{0, 0, 0, 0, 0, 0};
+  o.ur_base.x_mm = 2e4;
+  EXPECT_EQ(writer_error([&] { return write_urscript(r.path, r.segments, o); }),
+            "write_urscript: ur_base x_mm: expected a number in [-10000, 10000], got 20000");
+}

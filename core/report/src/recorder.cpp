@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <humanpt/numbers.hpp>
+#include <humanpt/report/csv_sidecar.hpp>
 
 #include <array>
 #include <cerrno>
@@ -40,15 +41,15 @@ void append_state(std::string& line, const std::optional<StateVector>& s) {
 
 }  // namespace
 
-std::vector<std::string> record_columns(bool with_tip) {
+std::vector<std::string> record_columns(bool with_tip, const ColumnPrefixes& prefixes) {
   std::vector<std::string> cols = {"t_s", "cycle", "n_sources", "flags"};
   auto add = [&](const std::string& prefix, const std::string& suffix) {
     for (const auto& c : group_columns(prefix, suffix)) cols.push_back(c);
   };
-  add("", "");
-  if (with_tip) add("", "p");
-  add("true_", "");
-  if (with_tip) add("true_", "p");
+  add(prefixes.measured, "");
+  if (with_tip) add(prefixes.measured, "p");
+  add(prefixes.reference, "");
+  if (with_tip) add(prefixes.reference, "p");
   return cols;
 }
 
@@ -61,19 +62,22 @@ std::string recording_metadata(const std::string& experiment, const std::string&
   return "experiment: " + experiment + "; config: " + config_file + "; date: " + date;
 }
 
-StateRecorder::StateRecorder(const std::string& path, bool with_tip, const std::string& metadata)
+StateRecorder::StateRecorder(const std::string& path, bool with_tip, const std::string& metadata,
+                             const ColumnPrefixes& prefixes)
     : path_(path), with_tip_(with_tip) {
+  const auto cols = record_columns(with_tip, prefixes);
+  CsvDescription d;
+  d.what = "one row per recorded servo cycle; empty fields: no value that cycle (TOB lost, no truth)";
+  d.frame = "W (the cell's world frame, PSVS_MODEL.md)";
+  d.metadata = metadata;
+  for (const auto& c : cols) d.columns.emplace_back(c, describe_state_column(c));
+  write_csv_sidecar(path, d);
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw InputError(path + ": cannot open for writing: " + std::strerror(errno));
   // Unbuffered: each line is handed to the kernel by its own fwrite, and nothing is left in a buffer
   // that a later fclose could write after the file was cut back (see append).
   std::setvbuf(file_, nullptr, _IONBF, 0);
-  std::string head =
-      "# units: t_s in s; positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frames in W\n";
-  std::istringstream meta(metadata);
-  for (std::string l; std::getline(meta, l);) head += "# " + l + "\n";
-  if (metadata.empty()) head += "# \n";
-  const auto cols = record_columns(with_tip);
+  std::string head;
   for (std::size_t i = 0; i < cols.size(); ++i) head += (i ? "," : "") + cols[i];
   head += '\n';
   if (std::fputs(head.c_str(), file_) < 0 || std::fflush(file_) != 0) {
@@ -230,10 +234,13 @@ std::vector<RecordRow> read_records(const std::string& path) {
       c_cycle = column("cycle");
       c_n = column("n_sources");
       c_flags = column("flags");
-      g_meas = group("", "", true);
-      p_meas = group("", "p", false);
-      g_true = group("true_", "", false);
-      p_true = group("true_", "p", false);
+      // A replay's record names its groups tool_ and path_ (ColumnPrefixes).
+      const bool replay = column("tool_x_mm") >= 0 && column("x_mm") < 0;
+      const ColumnPrefixes px = replay ? ColumnPrefixes{"tool_", "path_"} : ColumnPrefixes{};
+      g_meas = group(px.measured, "", true);
+      p_meas = group(px.measured, "p", false);
+      g_true = group(px.reference, "", false);
+      p_true = group(px.reference, "p", false);
       continue;
     }
     const RowParser p(path, line_no, header, fields);

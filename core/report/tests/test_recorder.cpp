@@ -2,7 +2,10 @@
 
 #include "temp_dir.hpp"
 
+#include <humanpt/test/python_csv.hpp>
 #include <humanpt/test/small_tmpfs.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -93,18 +96,83 @@ TEST_F(Recorder, RoundTripKeepsValuesAndAbsentFields) {
   }
 }
 
-TEST_F(Recorder, FileStartsWithUnitsMetadataAndHeader) {
+TEST_F(Recorder, FileStartsWithTheHeaderAndTheSidecarHoldsMetadataAndColumns) {
   StateRecorder rec(file("r.csv"), /*with_tip=*/false, "config: a.yaml; experiment: circle");
   std::ifstream in(file("r.csv"));
-  std::string units, meta, header;
-  std::getline(in, units);
-  std::getline(in, meta);
+  std::string header;
   std::getline(in, header);
-  EXPECT_EQ(units.rfind("# units:", 0), 0u) << units;
-  EXPECT_EQ(meta, "# config: a.yaml; experiment: circle");
   EXPECT_EQ(header,
             "t_s,cycle,n_sources,flags,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,"
             "true_x_mm,true_y_mm,true_z_mm,true_yaw_deg,true_pitch_deg,true_roll_deg");
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(file("r.csv-metadata.json")));
+  EXPECT_EQ(j["url"], "r.csv");
+  EXPECT_EQ(j["metadata"], "config: a.yaml; experiment: circle");
+  EXPECT_NE(j["angles"].get<std::string>().find("Rz(yaw) Ry(pitch) Rx(roll)"), std::string::npos);
+  EXPECT_EQ(j["frame"].get<std::string>().rfind("W", 0), 0u);
+  const auto& cols = j["tableSchema"]["columns"];
+  ASSERT_EQ(cols.size(), 16u);
+  EXPECT_EQ(cols[4]["name"], "x_mm");
+  EXPECT_EQ(cols[4]["dc:description"], "measured x position of the TOB frame G in W, mm");
+  EXPECT_EQ(cols[15]["dc:description"], "ground truth (simulator) of roll angle of the TOB frame G in W, deg");
+  for (const auto& c : cols) EXPECT_FALSE(c["dc:description"].get<std::string>().empty()) << c["name"];
+}
+
+TEST_F(Recorder, ReplayColumnsSayToolAndPathAndReadBack) {
+  const ColumnPrefixes replay{"tool_", "path_"};
+  std::vector<RecordRow> rows = {row(0, false, true, false), row(1, false, true, false)};
+  {
+    StateRecorder rec(file("replay.csv"), false, "replay", replay);
+    for (const auto& r : rows) rec.append(r);
+    rec.close();
+  }
+  std::ifstream in(file("replay.csv"));
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "t_s,cycle,n_sources,flags,tool_x_mm,tool_y_mm,tool_z_mm,tool_yaw_deg,tool_pitch_deg,tool_roll_deg,"
+            "path_x_mm,path_y_mm,path_z_mm,path_yaw_deg,path_pitch_deg,path_roll_deg");
+  EXPECT_EQ(header.find("true_"), std::string::npos);
+  const auto back = read_records(file("replay.csv"));
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    expect_state_near(back[k].X_WG, rows[k].X_WG);
+    expect_state_near(back[k].true_X_WG, rows[k].true_X_WG);
+  }
+}
+
+TEST_F(ReadRecords, ReadsTheEarlierFormatWithItsCommentLines) {
+  // What StateRecorder wrote before the sidecar: a units line and a metadata line before the header.
+  write_text(file("old.csv"),
+             "# units: t_s in s; positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frames in W\n"
+             "# experiment: circle\n"
+             "t_s,cycle,n_sources,flags,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n"
+             "0.028000,1,3,ok,1.5,2,3,4,5,6\n");
+  const auto back = read_records(file("old.csv"));
+  ASSERT_EQ(back.size(), 1u);
+  expect_state_near(back[0].X_WG, StateVector{1.5, 2, 3, 4, 5, 6});
+  EXPECT_EQ(back[0].cycle, 1u);
+}
+
+TEST_F(Recorder, LoadsInPandasAndNumpyWithDefaultArguments) {
+  if (!test::have_pandas()) GTEST_SKIP() << "python3-pandas / python3-numpy not installed";
+  for (const bool tip : {false, true}) {
+    const std::string f = file(tip ? "tip.csv" : "g.csv");
+    {
+      StateRecorder rec(f, tip, "experiment: circle");
+      rec.append(row(0));
+      rec.append(row(1, /*lost=*/true));
+      rec.append(row(2));
+      rec.close();
+    }
+    const test::PythonCsv py = test::load_with_pandas_and_numpy(f);
+    ASSERT_TRUE(py.ok) << py.error;
+    std::string want;
+    for (const auto& c : record_columns(tip)) want += (want.empty() ? "" : ",") + c;
+    EXPECT_EQ(py.columns, want);
+    EXPECT_EQ(py.pandas_rows, 3);
+    EXPECT_EQ(py.numpy_rows, 3);
+    EXPECT_TRUE(py.same_names);
+  }
 }
 
 TEST_F(Recorder, TipColumnsExistOnlyWhenAskedFor) {

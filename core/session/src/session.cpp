@@ -152,7 +152,8 @@ SessionSummary Session::run() {
 SessionSummary Session::follow(const PathFollower& follower, const FollowOptions& fo) {
   Loop L(*this, Loop::Mode::Follow);
   L.sum.experiment = "replay";
-  L.open_record(out_dir_, options_.record_name, false, fo.metadata);
+  // The record names its groups tool_ (the tool tip from the robot's kinematics) and path_ (the target).
+  L.open_record(out_dir_, options_.record_name, false, fo.metadata, report::ColumnPrefixes{"tool_", "path_"});
   std::optional<SignalScope> signals;
   if (options_.handle_signals) signals.emplace();
   RobotState state;

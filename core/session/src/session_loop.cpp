@@ -35,12 +35,13 @@ void Session::Loop::end(EndReason r, std::string detail) {
   sum.end_detail = std::move(detail);
 }
 
-void Session::Loop::open_record(const std::string& dir, const std::string& name, bool tip, const std::string& metadata) {
+void Session::Loop::open_record(const std::string& dir, const std::string& name, bool tip, const std::string& metadata,
+                                const report::ColumnPrefixes& prefixes) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the output folder (" + ec.message() + ")");
   sum.csv_path = (std::filesystem::path(dir) / name).string();
-  recorder = std::make_unique<report::StateRecorder>(sum.csv_path, tip, metadata);
+  recorder = std::make_unique<report::StateRecorder>(sum.csv_path, tip, metadata, prefixes);
 }
 
 bool Session::Loop::start(RobotState& state) {

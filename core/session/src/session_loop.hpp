@@ -49,7 +49,8 @@ struct Session::Loop {
   /// Ends the run (the first reason wins).
   void end(EndReason r, std::string detail);
   /// Creates the output folder and the record file. @throws InputError naming the path.
-  void open_record(const std::string& dir, const std::string& name, bool tip, const std::string& metadata);
+  void open_record(const std::string& dir, const std::string& name, bool tip, const std::string& metadata,
+                   const report::ColumnPrefixes& prefixes = {});
 
   /// Runs one plugin call. An exception or a call longer than run.max_call_s ends the run.
   /// @return true when the call returned normally and in time.

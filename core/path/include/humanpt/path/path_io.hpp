@@ -21,7 +21,8 @@ struct LoadedPath {
 /// (column named), "<path>: ..." for fewer than `min_points` usable rows or a missing tip.
 LoadedPath load_path(const std::string& file, PathSource source = PathSource::kAuto, int min_points = 5);
 
-/// CSV: "# units" comment, then s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment.
+/// CSV: the header s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment and the rows (no comment
+/// lines); frame W, angle convention and the columns in the sidecar "<file>-metadata.json".
 /// @throws InputError naming the file if it cannot be written.
 void write_path_csv(const std::string& file, const std::vector<PathSample>& path, bool tip);
 /// JSON array of segments: kind, first/last sample, s_start_mm, s_end_mm, max_error_mm and, for a

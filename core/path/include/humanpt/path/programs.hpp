@@ -3,6 +3,7 @@
 // these writers emit (for round-trip tests). Conventions are derived in docs/path.md.
 #include <humanpt/path/path.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,12 @@ struct ProgramOptions {
   double speed_mm_s = 20;
   double accel_mm_s2 = 200;           ///< URScript a=
   double max_arc_piece_deg = 90;      ///< URScript: arcs are split into movec pieces of at most this
+  /// URScript: ^B T_W, the cell frame W expressed in the UR's base frame B [x, y, z mm, yaw, pitch, roll
+  /// deg, R = Rz Ry Rx]: every target is written as ^B T_W ^W T_P. Zero: B is W.
+  StateVector ur_base{};
+  /// URScript: ^F T_T, the tool centre point in the UR's tool flange frame [mm, deg]; written as
+  /// set_tcp(p[...]) before the first move. Absent: no set_tcp (the controller's TCP is used).
+  std::optional<StateVector> tcp;
 };
 
 /// Allowed ranges of the program options and of every number written into a program (the writers'
@@ -31,6 +38,8 @@ struct ProgramLimits {
   static NumberRange max_arc_piece_deg() { return {0, 180, true}; }
   static NumberRange position_mm() { return NumberRange::closed(-kMaxCoordinate_mm, kMaxCoordinate_mm); }
   static NumberRange angle_deg() { return NumberRange::closed(-360, 360); }
+  static NumberRange ur_base_mm() { return NumberRange::closed(-10000, 10000); }  // a cell is a few metres
+  static NumberRange tcp_mm() { return NumberRange::closed(-1000, 1000); }       // a tool, not a second arm
 };
 
 /// One motion of a program: straight to `target`, or circular through `via` to `target`
@@ -58,8 +67,10 @@ struct ProgramPose {
 /// [A-Za-z][A-Za-z0-9_]* of at most 64 characters.
 std::string write_val2(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
                        const ProgramOptions& options = {});
-/// URScript text: def name(): ... movel(p[x,y,z,rx,ry,rz], a=, v=) / movec(p[..], p[..], a=, v=) ... end
-/// (metres, m/s, m/s^2, rotation vectors in rad).
+/// URScript text: def name(): [set_tcp(p[..])] movel(p[x,y,z,rx,ry,rz], a=, v=) / movec(p[..], p[..], a=,
+/// v=) ... end (metres, m/s, m/s^2, rotation vectors in rad), poses in the UR base frame B
+/// (options.ur_base). @throws std::invalid_argument as write_val2, also for ur_base or tcp values out of
+/// ProgramLimits (ur_base_mm, tcp_mm, angle_deg), naming the option and the value.
 std::string write_urscript(const std::vector<PathSample>& path, const std::vector<Segment>& segments,
                            const ProgramOptions& options = {});
 
@@ -69,5 +80,8 @@ std::vector<ProgramPose> parse_val2(const std::string& text);
 /// Poses in a program from write_urscript, in order (for movec: via then target).
 /// @throws std::runtime_error naming the line for anything it does not understand.
 std::vector<ProgramPose> parse_urscript(const std::string& text);
+/// The set_tcp pose of a program from write_urscript (mm), if it has one.
+/// @throws std::runtime_error naming the line for a set_tcp it cannot read.
+std::optional<ProgramPose> parse_urscript_tcp(const std::string& text);
 
 }  // namespace humanpt::path

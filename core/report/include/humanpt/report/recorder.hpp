@@ -25,17 +25,27 @@ struct RecordRow {
   std::optional<StateVector> true_X_WP;   ///< ground truth of P
 };
 
-/// Writes a state CSV:
-///   # units: ...            (one comment line)
-///   # <metadata>            (one comment line per line of metadata)
+/// Column prefixes of the two state groups of a recording. A run records the measured state and the
+/// simulator's truth ("", "true_"); a replay records the tool tip and the path it follows ("tool_",
+/// "path_"), so that no column name says "true" for what is a target.
+struct ColumnPrefixes {
+  std::string measured;             ///< "" (x_mm, ...) or "tool_" (tool_x_mm, ...)
+  std::string reference = "true_";  ///< "true_" or "path_"
+};
+
+/// Writes a state CSV: one header row, then data rows, nothing else, so that pandas.read_csv and
+/// numpy.genfromtxt(names=True) read it with their default arguments:
 ///   t_s,cycle,n_sources,flags,x_mm,...,roll_deg,[xp_mm,...,rollp_deg,]true_x_mm,...,true_roll_deg[,true_xp_mm,...]
+/// (with other prefixes: ColumnPrefixes). Units are in the names; the frame (W), the angle convention,
+/// the metadata and a sentence per column are in the sidecar "<path>-metadata.json" (csv_sidecar.hpp).
 /// Values are printed with %.6f. Each append() is one write followed by fflush: the data reach the
 /// kernel (they survive the process dying) but are not fsync-ed (a power cut may lose the tail).
 class StateRecorder {
  public:
-  /// Opens (truncates) `path` and writes the comment and header lines. `with_tip` decides whether the
-  /// tip columns (measured and truth) exist. @throws InputError naming the path if it cannot be opened.
-  StateRecorder(const std::string& path, bool with_tip, const std::string& metadata);
+  /// Opens (truncates) `path`, writes its sidecar and the header row. `with_tip` decides whether the
+  /// tip columns (measured and reference) exist. @throws InputError naming the path (or the sidecar's)
+  /// if it cannot be opened or written.
+  StateRecorder(const std::string& path, bool with_tip, const std::string& metadata, const ColumnPrefixes& prefixes = {});
   ~StateRecorder();
   StateRecorder(const StateRecorder&) = delete;
   StateRecorder& operator=(const StateRecorder&) = delete;
@@ -65,11 +75,12 @@ class StateRecorder {
 std::string recording_metadata(const std::string& experiment, const std::string& config_file);
 
 /// Column names of a state CSV, in file order.
-std::vector<std::string> record_columns(bool with_tip);
+std::vector<std::string> record_columns(bool with_tip, const ColumnPrefixes& prefixes = {});
 
 /// Reads a state CSV written by StateRecorder, or any CSV with at least the columns t_s and
-/// x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg in any order (unknown columns are ignored; lines
-/// starting with '#' and blank lines are skipped; no quoting). A group of six state columns that are
+/// x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg in any order (or tool_x_mm.. with path_x_mm.., a replay's
+/// record: read into X_WG and true_X_WG); unknown columns are ignored; lines starting with '#' (the
+/// files of earlier versions began with comment lines) and blank lines are skipped; no quoting. A group of six state columns that are
 /// all empty gives an absent value. Missing optional columns: cycle = row index, n_sources = -1,
 /// flags = "". Every number must be finite; positions within +-kMaxCoordinate_mm, angles within
 /// +-kMaxAngle_deg (numbers.hpp). @throws InputError "<path>: ..." if the file cannot be read or has no
