@@ -2,7 +2,7 @@
 # core/session); every role comes from a plugin named in the config.
 add_executable(humanpt humanpt/main.cpp humanpt/detect_command.cpp humanpt/run_command.cpp
   humanpt/robot_server_command.cpp humanpt/keygen_command.cpp humanpt/path_command.cpp
-  humanpt/calibrate_command.cpp humanpt/replay_command.cpp humanpt/session_print.cpp)
+  humanpt/calibrate_command.cpp humanpt/replay_command.cpp humanpt/session_print.cpp humanpt/pose_stream.cpp)
 target_link_libraries(humanpt PRIVATE humanpt_session humanpt_path humanpt_calibration humanpt_remote_server cppzmq CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(humanpt PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
 # --version: the project version and the git revision the build was configured from.

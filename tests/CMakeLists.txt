@@ -45,3 +45,11 @@ target_link_libraries(test_cli PRIVATE humanpt_test_support GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_cli humanpt)
 gtest_discover_tests(test_cli PROPERTIES TIMEOUT 60)
+
+# humanpt run --publish: a ZeroMQ subscriber follows the cell (docs/pose_stream.md).
+add_executable(test_pose_stream test_pose_stream.cpp)
+target_link_libraries(test_pose_stream PRIVATE humanpt_test_support GTest::gtest_main nlohmann_json::nlohmann_json cppzmq)
+target_compile_definitions(test_pose_stream PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_pose_stream humanpt)
+gtest_discover_tests(test_pose_stream PROPERTIES TIMEOUT 120)

@@ -46,6 +46,8 @@ bool refuse_unknown_command(const CLI::App& app, const std::string& word) {
 int main(int argc, char** argv) {
   CLI::App app{"HumanPT: robot paths taught by demonstration with a pseudo stereovision system"};
   app.require_subcommand(1);
+  // Every option of every subcommand (they inherit these) shows its default in --help.
+  app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", std::string("humanpt ") + HUMANPT_VERSION + " (git " + HUMANPT_GIT_REVISION + ")");
   int exit_code = 0;
   humanpt::cli::add_detect_command(app, exit_code);

@@ -1,6 +1,7 @@
 // humanpt run: the teach session (core/session) and its printed report: why it ended, the error table
 // against the simulator's ground truth next to the paper's, the files written.
 #include "commands.hpp"
+#include "pose_stream.hpp"
 #include "session_print.hpp"
 
 #include <humanpt/config.hpp>
@@ -16,12 +17,24 @@ namespace {
 struct RunOptions {
   std::string config, out_dir;
   bool quiet = false;
+  bool publish = false;
+  std::string publish_endpoint = "tcp://127.0.0.1:5560";
 };
 
 int run_experiment(const RunOptions& o) {
   SessionOptions so;
   so.out_dir = o.out_dir;
   if (!o.quiet) so.on_progress = print_progress;
+  std::unique_ptr<PoseStream> stream;
+  if (o.publish) {
+    stream = std::make_unique<PoseStream>(o.publish_endpoint);
+    std::printf("publishing each cycle on %s (topic %s, docs/pose_stream.md)\n", o.publish_endpoint.c_str(), kPoseStreamTopic);
+    std::fflush(stdout);
+    so.on_cycle = [&stream](const CycleView& v) {
+      stream->publish(cycle_message(v, true));
+      return true;
+    };
+  }
   const SessionSummary s = run_config(o.config, so);
   if (!o.quiet) end_progress_line();
   std::printf("%s: %llu cycles (%.1f s simulated in %.1f s wall, %.0fx real time), %llu state vectors\n",
@@ -60,6 +73,9 @@ int run_experiment(const RunOptions& o) {
               1e6 * s.time_image_s / n, 1e6 * s.time_detect_s / n, 1e6 * s.time_pose_s / n, 1e6 * s.time_servo_s / n,
               1e6 * s.time_robot_s / n, 1e6 * s.time_record_s / n);
   print_files(s);
+  if (stream && stream->dropped())
+    std::printf("pose stream: %llu messages dropped (a subscriber did not keep up)\n",
+                static_cast<unsigned long long>(stream->dropped()));
   return s.exit_code;
 }
 
@@ -72,6 +88,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--out", opts->out_dir, "output folder (default: run.out or results/<experiment>)");
   cmd->add_flag("--quiet", opts->quiet, "no progress line");
+  cmd->add_flag("--publish", opts->publish, "publish the TOB pose, the robot and the recording state each cycle (ZeroMQ PUB, JSON; docs/pose_stream.md)");
+  cmd->add_option("--publish-endpoint", opts->publish_endpoint, "where --publish binds (loopback by default)");
   cmd->callback([opts, &exit_code] { exit_code = run_experiment(*opts); });
 }
 

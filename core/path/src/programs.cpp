@@ -185,8 +185,9 @@ std::string write_urscript(const std::vector<PathSample>& path, const std::vecto
   out << "  # poses in the UR base frame B = ^B T_W ^W T_P, ^B T_W = "
       << fmt("[%.3f, %.3f, %.3f mm, %.4f, %.4f, %.4f deg]", b.x_mm, b.y_mm, b.z_mm, b.yaw_deg, b.pitch_deg, b.roll_deg)
       << " (yaw pitch roll: R = Rz Ry Rx)\n";
-  out << "  # metres, rotation vectors in rad; " << fmt("speed %.1f mm/s, acceleration %.1f mm/s^2", o.speed_mm_s, o.accel_mm_s2)
-      << "\n";
+  char sa[96];
+  std::snprintf(sa, sizeof sa, "speed %.1f mm/s, acceleration %.1f mm/s^2", o.speed_mm_s, o.accel_mm_s2);
+  out << "  # metres, rotation vectors in rad; " << sa << "\n";
   if (o.tcp) {
     const Pose fTt = from_state(*o.tcp);
     out << "  set_tcp(" << ur_pose(fTt.translation(), fTt.linear()) << ")  # the tool centre point in the flange frame\n";

@@ -85,6 +85,7 @@ StateRecorder::StateRecorder(const std::string& path, bool with_tip, const std::
     std::fclose(file_);
     file_ = nullptr;
     std::remove(path.c_str());  // not even the header: leave no empty recording behind
+    std::remove(sidecar_path(path).c_str());
     throw InputError(path + ": cannot write: " + std::strerror(err));
   }
   committed_bytes_ = static_cast<long>(head.size());

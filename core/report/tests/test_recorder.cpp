@@ -325,13 +325,14 @@ TEST(StateRecorderFullDisk, FailedWriteNamesThePathAndTheReason) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\n0.000000,0,0,ok,1.000000,2.000000,3.000000"), std::string::npos) << "the first row is kept";
   EXPECT_EQ(text.back(), '\n') << "the file was cut back to its last whole row";
-  // A recording that cannot even get its header out is refused and leaves no empty file.
+  // A recording that cannot even get its sidecar and header out is refused and leaves no file.
   const std::string other = fs.file("other.csv");
   try {
     StateRecorder second(other, false, "");
     FAIL() << "header written on a full disk";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), other + ": cannot write: No space left on device");
+    EXPECT_EQ(std::string(e.what()), other + "-metadata.json: cannot write: No space left on device");
   }
   EXPECT_FALSE(std::filesystem::exists(other));
+  EXPECT_FALSE(std::filesystem::exists(other + "-metadata.json"));
 }

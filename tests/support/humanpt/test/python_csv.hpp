@@ -9,8 +9,13 @@
 
 namespace humanpt::test {
 
+/// Debian's interpreter (python3-pandas installs there), else the first python3 on PATH.
+inline std::string python_exe() {
+  return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
 /// True if python3 can import pandas and numpy (Debian python3-pandas, python3-numpy).
-inline bool have_pandas() { return run_shell("python3 -c 'import pandas, numpy'").code == 0; }
+inline bool have_pandas() { return run_shell(python_exe() + " -c 'import pandas, numpy'").code == 0; }
 
 /// What both libraries read: the column names (comma-joined, as pandas gives them), the row count
 /// each found and whether numpy's names equal pandas's. `error` holds the Python output on failure.
@@ -34,7 +39,7 @@ inline PythonCsv load_with_pandas_and_numpy(const std::filesystem::path& csv) {
       "print('same_names=%d' % (list(a.dtype.names) == list(d.columns)))\n";
   const std::filesystem::path py = std::filesystem::temp_directory_path() / ("humanpt_load_csv_" + std::to_string(getpid()) + ".py");
   { std::ofstream(py) << script; }
-  const Shell s = run_shell("python3 " + py.string() + " '" + csv.string() + "'");
+  const Shell s = run_shell(python_exe() + " " + py.string() + " '" + csv.string() + "'");
   std::filesystem::remove(py);
   PythonCsv r;
   if (s.code != 0) {
