@@ -53,3 +53,12 @@ target_compile_definitions(test_pose_stream PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUN
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_pose_stream humanpt)
 gtest_discover_tests(test_pose_stream PROPERTIES TIMEOUT 120)
+
+# humanpt detect on the config's image source: synthetic, video, camera errors, --frames, Ctrl-C.
+add_executable(test_detect_sources test_detect_sources.cpp)
+target_link_libraries(test_detect_sources PRIVATE humanpt_test_support GTest::gtest_main nlohmann_json::nlohmann_json
+  opencv_videoio opencv_imgcodecs)
+target_compile_definitions(test_detect_sources PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_detect_sources humanpt psvs_render)
+gtest_discover_tests(test_detect_sources PROPERTIES TIMEOUT 180)

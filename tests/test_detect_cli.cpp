@@ -110,7 +110,7 @@ TEST_F(DetectCli, TableModePrintsOneRowPerImage) {
   const CmdResult r = run(kBin + "/humanpt detect --config " + kConfig + " " + img + " " + img);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + 2
-  EXPECT_NE(r.out.find("G = ("), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.rfind("ok  src      Gx_mm", 0), 0u) << r.out;  // numbers first, the name last
 }
 
 TEST_F(DetectCli, RelativeImagePathsAreRelativeToTheWorkingDirectory) {

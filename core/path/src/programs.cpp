@@ -56,6 +56,10 @@ void guard_options(const char* writer, const ProgramOptions& o) {
   guard(writer, "speed_mm_s", o.speed_mm_s, ProgramLimits::speed_mm_s());
   guard(writer, "accel_mm_s2", o.accel_mm_s2, ProgramLimits::accel_mm_s2());
   guard(writer, "max_arc_piece_deg", o.max_arc_piece_deg, ProgramLimits::max_arc_piece_deg());
+}
+
+// URScript only: the base transform and the TCP.
+void guard_ur_options(const char* writer, const ProgramOptions& o) {
   static const char* const kField[6] = {"x_mm", "y_mm", "z_mm", "yaw_deg", "pitch_deg", "roll_deg"};
   const auto check_pose = [&](const char* what, const StateVector& s, const NumberRange& mm) {
     const auto v = s.as_array();
@@ -166,6 +170,7 @@ std::string write_urscript(const std::vector<PathSample>& path, const std::vecto
                            const ProgramOptions& o) {
   constexpr const char* kWriter = "write_urscript";
   guard_options(kWriter, o);
+  guard_ur_options(kWriter, o);
   guard_path(kWriter, path);
   const std::vector<Move> moves = plan_moves(path, segments, false, o.max_arc_piece_deg);
   const Pose bTw = from_state(o.ur_base);

@@ -191,7 +191,7 @@ TEST(UrScript, TcpAndAccelerationAreWritten) {
   const auto tcp = parse_urscript_tcp(text);
   ASSERT_TRUE(tcp.has_value()) << text;
   EXPECT_LT((tcp->p_mm - Vec3(0, 0, 300)).norm(), 1e-6);
-  EXPECT_LT(rotation_angle_deg(tcp->R, rot_y(kPi / 2)), 1e-6);
+  EXPECT_LT(rotation_angle_deg(tcp->R, rot_y(kPi / 2)), 1e-4);  // 7 decimals of a rad: 6e-6 deg
   EXPECT_LT(text.find("set_tcp("), text.find("movel(")) << "set_tcp comes before the first move";
   EXPECT_NE(text.find("a=0.5000, v=0.0150"), std::string::npos) << text;
   EXPECT_FALSE(holds_non_finite(text.substr(text.find("\n"))));

@@ -5,6 +5,7 @@
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/image_files.hpp>
+#include <humanpt/numbers.hpp>
 
 #include <opencv2/core/check.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -14,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
@@ -34,6 +36,13 @@ const Config& config_of(const ComponentContext& ctx) {
 }
 
 std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+// A capture property as the driver reported it (OpenCV gives -1 or 0 for one it does not support).
+std::string format_setting(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 int read_bit_shift(const ConfigNode& section) {
   const int shift = section.get<int>("bit_shift", 0);
@@ -361,7 +370,7 @@ CameraImageSource::CameraImageSource(const Config& config) {
   width_px_ = psvs.image_width;
   height_px_ = psvs.image_height;
   const ConfigNode s = config.section("image_source");
-  s.check_keys({"device", "fps", "bit_shift"});
+  s.check_keys({"device", "fps", "bit_shift", "exposure", "auto_exposure", "gain"});
   const ConfigNode device =
       s.require_child("device", "a camera index such as 0, or a device path such as /dev/video0");
   bit_shift_ = read_bit_shift(s);
@@ -371,16 +380,47 @@ CameraImageSource::CameraImageSource(const Config& config) {
   const bool by_index = YAML::convert<int>::decode(device.yaml(), index);
   if (by_index && index < 0) device.fail("expected a camera index >= 0, got " + device_);
 
-  const double fps = s.get<double>("fps", 0.0);
-  if (s.has("fps") && !(fps > 0))
-    s.child("fps").fail("expected a frame rate > 0, got " + std::to_string(fps));
+  // Every key is checked before the device is touched: a typo is a config error, not a camera error.
+  const auto number = [&](const char* key, const NumberRange& range, const char* what) {
+    const double v = s.get<double>(key, 0.0);
+    if (s.has(key) && !number_problem(v, range).empty())
+      s.child(key).fail(std::string("expected ") + what + " " + range.describe() + ", got " + std::to_string(v));
+    return s.has(key) ? std::optional<double>(v) : std::nullopt;
+  };
+  const auto fps = number("fps", NumberRange::positive(1000), "a frame rate in Hz,");
+  const auto exposure = number("exposure", NumberRange::positive(1e7), "an exposure in the driver's units (V4L2: 100 us),");
+  const auto gain = number("gain", NumberRange::closed(0, 1e4), "a gain in the driver's units,");
+  const std::optional<bool> auto_exposure = s.has("auto_exposure") ? std::optional<bool>(s.get<bool>("auto_exposure", true)) : std::nullopt;
+  if (exposure && auto_exposure && *auto_exposure)
+    s.child("exposure").fail("an exposure is set but auto_exposure is true: remove one of them");
 
   const bool opened = by_index ? capture_.open(index, cv::CAP_V4L2) : capture_.open(device_, cv::CAP_V4L2);
   if (!opened || !capture_.isOpened())
     throw InputError("camera " + device_ + ": cannot open (no such device, busy, or not a V4L2 camera)");
   capture_.set(cv::CAP_PROP_FRAME_WIDTH, width_px_);
   capture_.set(cv::CAP_PROP_FRAME_HEIGHT, height_px_);
-  if (fps > 0) capture_.set(cv::CAP_PROP_FPS, fps);
+  const int got_w = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
+  const int got_h = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
+  if (got_w != width_px_ || got_h != height_px_)
+    throw InputError("camera " + device_ + ": asked for " + std::to_string(width_px_) + "x" + std::to_string(height_px_) +
+                     " (psvs.image_width x image_height), the camera gives " + std::to_string(got_w) + "x" +
+                     std::to_string(got_h) + ": set psvs to a mode the camera has");
+  // OpenCV's V4L2 backend: CAP_PROP_AUTO_EXPOSURE 1 = manual, 3 = aperture priority (automatic).
+  if (exposure || (auto_exposure && !*auto_exposure)) capture_.set(cv::CAP_PROP_AUTO_EXPOSURE, 1);
+  if (auto_exposure && *auto_exposure) capture_.set(cv::CAP_PROP_AUTO_EXPOSURE, 3);
+  if (exposure) capture_.set(cv::CAP_PROP_EXPOSURE, *exposure);
+  if (gain) capture_.set(cv::CAP_PROP_GAIN, *gain);
+  if (fps) capture_.set(cv::CAP_PROP_FPS, *fps);
+  // What the camera accepted, next to what was asked: drivers round or ignore settings silently.
+  const auto asked = [](const std::optional<double>& v) {
+    return v ? " (asked " + format_setting(*v) + ")" : std::string(" (not set)");
+  };
+  settings_ = "camera " + device_ + ": " + std::to_string(got_w) + "x" + std::to_string(got_h) + ", fps " +
+              format_setting(capture_.get(cv::CAP_PROP_FPS)) + asked(fps) + ", exposure " +
+              format_setting(capture_.get(cv::CAP_PROP_EXPOSURE)) + asked(exposure) + ", auto exposure " +
+              format_setting(capture_.get(cv::CAP_PROP_AUTO_EXPOSURE)) + ", gain " +
+              format_setting(capture_.get(cv::CAP_PROP_GAIN)) + asked(gain);
+  std::fprintf(stderr, "%s\n", settings_.c_str());
   opened_ = std::chrono::steady_clock::now();
 }
 

@@ -84,12 +84,17 @@ class VideoImageSource final : public ImageSource {
   std::string error_;
 };
 
-/// Component `camera`, through OpenCV's V4L2 backend. Config:
-///   image_source: {device: 0 | "/dev/videoN", fps: optional, bit_shift: 0}
-/// The capture size is set to psvs.image_width x image_height.
+/// Component `camera`, through OpenCV's V4L2 backend. Config (configs/camera_example.yaml):
+///   image_source: {device: 0 | "/dev/videoN", fps: Hz, exposure: driver units (V4L2: 100 us),
+///                  auto_exposure: bool, gain: driver units, bit_shift: 0}
+/// fps, exposure, auto_exposure and gain are optional (absent: the camera's own setting). The capture
+/// size is set to psvs.image_width x image_height and must be what the camera gives. Every setting is
+/// applied through OpenCV's capture properties and reported back, as the camera accepted it, in one
+/// line on stderr and in settings().
 class CameraImageSource final : public ImageSource {
  public:
-  /// @throws ConfigError on a bad key; InputError naming the device when it cannot be opened.
+  /// @throws ConfigError on a bad key or value (checked before the device is opened); InputError
+  /// naming the device when it cannot be opened or does not give the psvs image size.
   explicit CameraImageSource(const Config& config);
   explicit CameraImageSource(const ComponentContext& ctx);
 
@@ -97,10 +102,12 @@ class CameraImageSource final : public ImageSource {
   /// or the frame fails the to_complex_image check.
   GrabStatus grab(Frame& frame) override;
   std::string last_error() const override { return error_; }
+  /// "camera <device>: WxH, fps F (asked A), exposure E (asked ...), auto exposure X, gain G (asked ...)".
+  const std::string& settings() const { return settings_; }
 
  private:
   cv::VideoCapture capture_;
-  std::string device_;
+  std::string device_, settings_;
   int bit_shift_ = 0;
   int width_px_ = 0, height_px_ = 0;
   std::chrono::steady_clock::time_point opened_;
