@@ -126,7 +126,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> mode_names{"adaptive", "block_median", "fixed", "otsu"};
   app.add_option("--modes", mode_names, "threshold modes to compare on the same images; the first gets the full table")
       ->check(CLI::IsMember({"fixed", "otsu", "adaptive", "block_median"}));
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // usage errors are 2 (docs/cli.md), not CLI11's codes
+  }
 
   const PsvsModel model{PsvsParams{}};
   const TobLayout layout{};

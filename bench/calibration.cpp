@@ -44,7 +44,11 @@ int main(int argc, char** argv) {
   double background = 110, spread = 0.8;
   app.add_option("--spread", spread, "board centres over this middle fraction of the image");
   app.add_option("--background", background, "grey beyond the board in the speed test");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // usage errors are 2 (docs/cli.md), not CLI11's codes
+  }
 
   BoardSpec spec;
   spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;

@@ -488,7 +488,11 @@ int main(int argc, char** argv) {
   app.add_option("--sigmas", sigmas, "noise sweep: render.noise_sigma values, increasing")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 100.0));
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // usage errors are 2 (docs/cli.md), not CLI11's codes
+  }
   try {
     if (!sweep) return speed_table(configs);
     for (std::size_t i = 1; i < sigmas.size(); ++i)

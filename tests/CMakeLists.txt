@@ -62,3 +62,11 @@ target_compile_definitions(test_detect_sources PRIVATE HUMANPT_BIN_DIR="${CMAKE_
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_detect_sources humanpt psvs_render)
 gtest_discover_tests(test_detect_sources PROPERTIES TIMEOUT 180)
+
+# docs/cli.md against every command's and tool's --help.
+add_executable(test_cli_doc test_cli_doc.cpp)
+target_link_libraries(test_cli_doc PRIVATE humanpt_test_support GTest::gtest_main)
+target_compile_definitions(test_cli_doc PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cli_doc humanpt psvs_render alter_emulator)
+gtest_discover_tests(test_cli_doc PROPERTIES TIMEOUT 60)

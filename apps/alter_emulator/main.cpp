@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   using namespace humanpt::alter;
   EmulatorOptions o;
   CLI::App app{"ALTER controller emulator: a simulated PUMA 762 behind a pseudo-terminal"};
+  app.option_defaults()->always_capture_default();  // defaults in --help (docs/cli.md)
   app.add_option("--config", o.config, "HumanPT config; its robot: section builds the simulated arm")->required();
   app.add_option("--pty-link", o.pty_link, "also write the pty slave path to this file");
   app.add_option("--time-scale", o.time_scale, "wall s per simulated s (0: as fast as the host answers)")
@@ -28,7 +29,11 @@ int main(int argc, char** argv) {
   app.add_option("--unplug-at-cycle", f.unplug_at_cycle, "stop talking at this cycle for --unplug-s");
   app.add_option("--unplug-s", f.unplug_s, "how long the line stays silent, wall s");
   app.add_option("--close-at-cycle", f.close_at_cycle, "close the pty and exit at this cycle");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2 (docs/cli.md), not CLI11's codes
+  }
   std::signal(SIGPIPE, SIG_IGN);  // the host may close our stdout after reading the pty path
   try {
     const EmulatorStats s = run_emulator(o);

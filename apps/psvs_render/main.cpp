@@ -14,6 +14,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Render synthetic PSVS complex images with ground truth"};
+  app.option_defaults()->always_capture_default();  // defaults in --help (docs/cli.md)
   std::string config_file, out_dir, conditions = "all";
   int count = 4;
   std::uint64_t seed = 1;
@@ -22,7 +23,11 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "images per condition")->check(CLI::Range(1, 10000));
   app.add_option("--seed", seed, "scene seed; other seeds give other, unseen scenes");
   app.add_option("--conditions", conditions, "comma-separated conditions, or all");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2 (docs/cli.md), not CLI11's codes
+  }
   try {
     const auto config = humanpt::Config::load(config_file);
     const humanpt::PsvsModel model(humanpt::PsvsParams::from_config(config.section("psvs")));
