@@ -70,3 +70,11 @@ target_compile_definitions(test_cli_doc PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli_doc humanpt psvs_render alter_emulator)
 gtest_discover_tests(test_cli_doc PROPERTIES TIMEOUT 60)
+
+# The README's "Using it" block in order on a temporary copy (minutes: runs every command of it).
+add_executable(test_readme test_readme.cpp)
+target_link_libraries(test_readme PRIVATE humanpt_test_support GTest::gtest_main)
+target_compile_definitions(test_readme PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HUMANPT_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_readme humanpt psvs_render alter_emulator)
+gtest_discover_tests(test_readme PROPERTIES TIMEOUT 1600)
