@@ -48,22 +48,30 @@ struct Row {
   }
 };
 
+// "-" where there is nothing to summarise (the partial views have no complete scene): never "nan".
+std::string median_max(const std::vector<double>& v, const char* fmt) {
+  if (v.empty()) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, quantile(v, 0.5), max_of(v));
+  return b;
+}
+
 void print_row(const Row& r) {
-  auto cell = [](const Errors& e) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.4f / %.3f", quantile(e.pts, 0.5), max_of(e.pts));
-    return std::string(b);
-  };
-  std::printf("| %-14s | %4d | %4d/%-4d | %3d | %-17s | %-17s | %-17s | %.4f |\n", r.name.c_str(), r.scenes, r.complete,
-              r.expected_complete, r.false_ok, cell(r.eq4).c_str(), cell(r.ml).c_str(), cell(r.rigid).c_str(),
-              quantile(r.rigid.rot_deg, 0.5));
+  char rot[32] = "-";
+  if (!r.rigid.rot_deg.empty()) std::snprintf(rot, sizeof rot, "%.4f", quantile(r.rigid.rot_deg, 0.5));
+  std::printf("| %-14s | %4d | %4d/%-4d | %8d | %-17s | %-17s | %-17s | %-15s |\n", r.name.c_str(), r.scenes, r.complete,
+              r.expected_complete, r.false_ok, median_max(r.eq4.pts, "%.4f / %.3f").c_str(),
+              median_max(r.ml.pts, "%.4f / %.3f").c_str(), median_max(r.rigid.pts, "%.4f / %.3f").c_str(), rot);
 }
 
 void print_mode_row(const std::string& mode, const Row& r) {
-  std::printf("| %-12s | %-16s | %4d/%-4d | %5.1f%% | %.4f / %.4f / %.3f | %.4f / %.3f |\n", mode.c_str(),
-              r.name.c_str(), r.complete, r.expected_complete,
-              r.blobs_expected ? 100.0 * r.blobs_found / r.blobs_expected : NAN, quantile(r.centre_px, 0.5),
-              quantile(r.centre_px, 0.95), max_of(r.centre_px), quantile(r.ml.pts, 0.5), max_of(r.ml.pts));
+  char blobs[16] = "-", centre[64] = "-";
+  if (r.blobs_expected) std::snprintf(blobs, sizeof blobs, "%5.1f%%", 100.0 * r.blobs_found / r.blobs_expected);
+  if (!r.centre_px.empty())
+    std::snprintf(centre, sizeof centre, "%.4f / %.4f / %.3f", quantile(r.centre_px, 0.5), quantile(r.centre_px, 0.95),
+                  max_of(r.centre_px));
+  std::printf("| %-12s | %-16s | %4d/%-4d | %6s | %-28s | %-18s |\n", mode.c_str(), r.name.c_str(), r.complete,
+              r.expected_complete, blobs, centre, median_max(r.ml.pts, "%.4f / %.3f").c_str());
 }
 
 const char* mode_name(ThresholdMode m) {
@@ -181,8 +189,9 @@ int main(int argc, char** argv) {
               "blob centre: %s, threshold mode: %s,\n",
               static_cast<unsigned long long>(seed), count, centre.c_str(), mode_names[0].c_str());
   std::printf("sigma = 2 grey noise, 550-750 mm, tilts up to 45 deg (see plugins/psvs_camera/src/scenes.cpp).\n\n");
-  std::printf("| condition      | n    | complete  | ok! | eq. 4             | ML triangulation  | rigid fit         | rot. median deg |\n");
-  std::printf("|----------------|------|-----------|-----|-------------------|-------------------|-------------------|--------|\n");
+  std::printf("false ok: scenes reported ok although a source was missing (must be 0); '-': nothing to summarise.\n\n");
+  std::printf("| condition      | n    | complete  | false ok | eq. 4             | ML triangulation  | rigid fit         | rot. median deg |\n");
+  std::printf("|----------------|------|-----------|----------|-------------------|-------------------|-------------------|-----------------|\n");
   for (const auto& r : rows[0]) print_row(r);
   print_row(total_of(rows[0], "all (no partial)", {}));
   const Row& partial = rows[0].back();

@@ -15,6 +15,7 @@
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/report/csv_sidecar.hpp>
+#include <humanpt/report/plot.hpp>
 #include <humanpt/session/session.hpp>
 
 #include <cstdio>
@@ -104,6 +105,30 @@ void write_stations_csv(const std::string& file, const std::vector<Pose>& statio
                                "(empty when no calibration was made)"}};
   report::write_csv_sidecar(file, d);
   write_file_atomic(file, text);  // complete or absent; throws with the path and the reason
+}
+
+// calibration.png: what the calibration did with each pose. Left: the residual per pose (the tip's
+// distance from the pivot), right: the distance of G's origin from the pivot against the calibrated
+// sphere radius |^G t_P| (all G origins lie on that sphere when the tip was held still).
+std::string write_calibration_plot(const std::string& file, const std::vector<Pose>& stations,
+                                   const calibration::TipResult& tip) {
+  std::vector<double> index, residual, radius;
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    index.push_back(double(i));
+    residual.push_back((stations[i] * tip.gTp_mm - tip.wPivot_mm).norm());
+    radius.push_back((stations[i].translation() - tip.wPivot_mm).norm());
+  }
+  const double r = tip.gTp_mm.norm(), last = index.empty() ? 0 : index.back();
+  report::LinePlot res("residual per pose, RMS " + std::to_string(tip.residual_rms_mm).substr(0, 6) + " mm", "pose",
+                       "|T_G,i t_P - pivot| (mm)");
+  res.add({index, residual, report::palette::kBlue, "residual", report::SeriesStyle::kLineAndMarkers});
+  res.add_line({0, last}, {tip.residual_rms_mm, tip.residual_rms_mm}, report::palette::kGrey, "RMS");
+  report::LinePlot sphere("G on the pivot sphere", "pose", "|G origin - pivot| (mm)");
+  sphere.add({index, radius, report::palette::kBlue, "G origin", report::SeriesStyle::kMarkers});
+  sphere.add_line({0, last}, {r, r}, report::palette::kOrange, "|^G t_P| (calibrated)");
+  report::save_panels({res, sphere}, 2, file, 1400, 560,
+                      "tip calibration, " + std::to_string(stations.size()) + " poses (poses.csv, tob_tip.yaml)");
+  return file;
 }
 
 // calibration_error.json: the calibrated tip against the simulator's, named and with units.
@@ -213,14 +238,16 @@ int calibrate(const CalibrateOptions& o) {
   const std::string yaml = out_dir + "/tob_tip.yaml";
   calibration::write_tip_yaml(yaml, chosen);
   write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles(), chosen);
+  const std::string plot = write_calibration_plot(out_dir + "/calibration.png", stations, chosen);
   std::string error_file;
   if (true_tip) {
     error_file = out_dir + "/calibration_error.json";
     write_error_json(error_file, chosen, *true_tip);
     std::printf("simulated truth [%.4f, %.4f, %.4f] mm\n", true_tip->x(), true_tip->y(), true_tip->z());
   }
-  std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s%s%s\n", yaml.c_str(),
-              out_dir.c_str(), run.csv_path.c_str(), error_file.empty() ? "" : ", ", error_file.c_str());
+  std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s, %s%s%s\n",
+              yaml.c_str(), out_dir.c_str(), plot.c_str(), run.csv_path.c_str(), error_file.empty() ? "" : ", ",
+              error_file.c_str());
   return run.exit_code;
 }
 

@@ -1,7 +1,8 @@
 // humanpt replay: the robot's torch tip T follows a taught path, as a client of the session
 // (core/session: Session::follow, the control law in PathFollower). Dry run first through the robot's
 // kinematics (IK along the whole path, joint margins, manipulability); then trapezoidal speed profiles
-// on the arc length, stopping at corners. Report: tool tip vs path and plots.
+// on the arc length, stopping at corners. Report: tool tip vs path (the robot following its own path:
+// no comparison with the paper's Table 3, which scores the vision against a measured truth) and plots.
 #include "commands.hpp"
 #include "session_print.hpp"
 
@@ -86,7 +87,7 @@ int replay(const ReplayOptions& o) {
   if (s.score.table)
     std::printf("tool tip vs path, %zu periods (speed clamped in %llu):\n%s", s.score.table->samples,
                 static_cast<unsigned long long>(s.speed_clamped_cycles),
-                report::format_error_table("trapezium", *s.score.table).c_str());
+                report::format_error_table("replay", *s.score.table, std::nullopt, "path").c_str());
   print_files(s);
   return s.exit_code;
 }

@@ -8,8 +8,11 @@
 #include <humanpt/report/report.hpp>
 #include <humanpt/session/session.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 namespace humanpt::cli {
 namespace {
@@ -48,6 +51,16 @@ int run_experiment(const RunOptions& o) {
     std::printf("note: near a singularity for %llu cycles: the arm's manipulability was below its threshold, so its "
                 "damped least squares damped the joint rates there (motion slower than commanded)\n",
                 static_cast<unsigned long long>(s.singular_cycles));
+  // The servo error is not a measurement error; say what it is, once, with its size.
+  std::vector<double> servo_mm;
+  for (double e : s.error_mm_per_cycle)
+    if (std::isfinite(e)) servo_mm.push_back(e);
+  if (!servo_mm.empty()) {
+    std::sort(servo_mm.begin(), servo_mm.end());
+    std::printf("servo error |D - G| (how far the TOB is from the point D the camera servoes to): median %.2f mm, max "
+                "%.2f mm; while the hand moves it is the arm's lag behind it (speed / gain), not a measurement error\n",
+                servo_mm[servo_mm.size() / 2], servo_mm.back());
+  }
   std::printf("TOB lost %llu cycles (%llu times), position-only %llu cycles; max commanded %.1f mm/s %.1f deg/s, "
               "max flange %.1f mm/s %.1f deg/s, limit violations %llu\n",
               static_cast<unsigned long long>(s.tracking.lost_cycles),

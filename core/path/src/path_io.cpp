@@ -162,8 +162,10 @@ void write_path_plot(const std::string& file, const RawPath& raw, const CleanRes
       by.push_back(r.path[s.first].p_mm[v]);
     }
     if (!r.segments.empty()) { bx.push_back(r.path.back().p_mm[h]); by.push_back(r.path.back().p_mm[v]); }
-    plot.add_markers(rx, ry, report::palette::kGrey, "raw");
-    plot.add_line(cx, cy, report::palette::kBlue, "cleaned");
+    // Raw samples small and grey under a thick cleaned line: the line must stay visible where the raw
+    // markers are dense (every cycle of a slow hand).
+    plot.add({rx, ry, report::palette::kGrey, "raw", report::SeriesStyle::kMarkers, 0, 2});
+    plot.add({cx, cy, report::palette::kBlue, "cleaned", report::SeriesStyle::kLine, 3});
     if (!ox.empty()) plot.add_markers(ox, oy, report::palette::kVermilion, "outliers");
     report::Series b{bx, by, report::palette::kGreen, "breakpoints", report::SeriesStyle::kMarkers, 0, 6};
     plot.add(b);
@@ -171,7 +173,8 @@ void write_path_plot(const std::string& file, const RawPath& raw, const CleanRes
     return plot;
   };
   report::save_panels({panel(ax[0], ax[1], true), panel(ax[0], ax[2], false)}, 1, file, 1000, 1200,
-                      "recorded vs cleaned path, " + std::to_string(r.segments.size()) + " segments");
+                      "recorded vs cleaned path (path.csv), " + std::to_string(r.segments.size()) +
+                          " segments (path_segments.json)");
 }
 
 }  // namespace humanpt::path

@@ -2,6 +2,8 @@
 #include <humanpt/report/error_stats.hpp>
 #include <humanpt/report/plot.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -78,26 +80,47 @@ std::vector<std::string> write_paper_figures(const std::vector<RecordRow>& rows,
     t[i] = axis(truth, i);
     if (i >= 3) unwrap(t[i], nullptr), unwrap(m[i], &t[i]);
   }
-  const std::string frame = options.use_tip ? "tip P" : "TOB G";
+  const std::string frame = !options.subject.empty() ? options.subject : options.use_tip ? "tip P" : "TOB G";
+  const std::string& ref = options.reference;
+  const std::string from = options.data_file.empty() ? "" : " (" + fs::path(options.data_file).filename().string() + ")";
   // Measured first, truth over it as a thin dark line: both stay visible where they coincide.
   auto overlay = [&](LinePlot& plot, std::size_t ix, std::size_t iy, SeriesStyle measured_style) {
     const std::vector<double>& tx = ix < 6 ? t[ix] : sample;
     const std::vector<double>& mx = ix < 6 ? m[ix] : sample;
     plot.add({mx, m[iy], palette::kBlue, "measured", measured_style, 2});
     if (!has_truth) return;
-    if (ix < 6 && stationary(tx, t[iy])) plot.add({tx, t[iy], palette::kOrange, "truth", SeriesStyle::kMarkers, 0, 7});
-    else plot.add({tx, t[iy], kTruthLine, "truth", SeriesStyle::kLine, 1});
+    if (ix < 6 && stationary(tx, t[iy])) plot.add({tx, t[iy], palette::kOrange, ref, SeriesStyle::kMarkers, 0, 7});
+    else plot.add({tx, t[iy], kTruthLine, ref, SeriesStyle::kLine, 1});
   };
   std::vector<std::string> written;
   auto out = [&](const std::string& name) { return (fs::path(out_dir) / (prefix + "_" + name + ".png")).string(); };
 
+  // The path in its own plane: the two position axes with the largest range (x-z for the trapezium).
+  std::array<double, 3> range{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    double lo = kNaN, hi = kNaN;
+    for (const auto* series : {&m[i], &t[i]})
+      for (double v : *series)
+        if (std::isfinite(v)) lo = std::isfinite(lo) ? std::min(lo, v) : v, hi = std::isfinite(hi) ? std::max(hi, v) : v;
+    range[i] = std::isfinite(lo) ? hi - lo : 0;
+  }
+  std::size_t drop = 0;  // the axis with the smallest range
+  for (std::size_t i = 1; i < 3; ++i)
+    if (range[i] < range[drop]) drop = i;
+  const std::size_t ax = drop == 0 ? 1 : 0, ay = drop == 2 ? 1 : 2;
+  LinePlot plane(frame + " path in its plane: " + kAxisTitles[ay] + " vs " + kAxisTitles[ax] + from, axis_label(ax),
+                 axis_label(ay));
+  overlay(plane, ax, ay, SeriesStyle::kMarkers);
+  plane.set_equal_aspect(true).save(out("plane"));
+  written.push_back(out("plane"));
+
   // Spatial paths: measured samples as markers (noise around a static target would be a scribble).
-  LinePlot yx(frame + " path in W: y vs x", "x (mm)", "y (mm)");
+  LinePlot yx(frame + " path in W: y vs x" + from, "x (mm)", "y (mm)");
   overlay(yx, 0, 1, SeriesStyle::kMarkers);
   yx.set_equal_aspect(true).save(out("y_vs_x"));
   written.push_back(out("y_vs_x"));
 
-  LinePlot zy(frame + " path in W: z vs y", "y (mm)", "z (mm)");
+  LinePlot zy(frame + " path in W: z vs y" + from, "y (mm)", "z (mm)");
   overlay(zy, 1, 2, SeriesStyle::kMarkers);
   zy.save(out("z_vs_y"));
   written.push_back(out("z_vs_y"));
@@ -113,7 +136,7 @@ std::vector<std::string> write_paper_figures(const std::vector<RecordRow>& rows,
       panels.push_back(std::move(p));
     }
     save_panels(panels, 1, out(name), 900, 900,
-                frame + (first == 0 ? " position in W vs sample" : " angles (yaw, pitch, roll) vs sample"));
+                frame + (first == 0 ? " position in W vs sample" : " angles (yaw, pitch, roll) vs sample") + from);
     written.push_back(out(name));
   }
 
@@ -134,7 +157,7 @@ std::vector<std::string> write_paper_figures(const std::vector<RecordRow>& rows,
     p.add({sample, e, palette::kVermilion, "", SeriesStyle::kLine});
     panels.push_back(std::move(p));
   }
-  save_panels(panels, 2, out("errors"), 1200, 900, frame + " errors (measured - truth) vs sample");
+  save_panels(panels, 2, out("errors"), 1200, 900, frame + " errors (measured - " + ref + ") vs sample" + from);
   written.push_back(out("errors"));
   return written;
 }

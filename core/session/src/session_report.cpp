@@ -190,7 +190,13 @@ SessionSummary Session::finish(Loop& L) {
   }
   if (options_.write_figures && !L.rows.empty())
     attempt("plots", [&] {
-      sum.plots = report::write_paper_figures(L.rows, dir, L.mode == Loop::Mode::Teach ? run_.experiment : "replay");
+      // The plots show the quantity the table scores: the tip P when it is recorded, the tool tip
+      // against its path in a replay.
+      report::FigureOptions fig;
+      fig.use_tip = L.with_tip;
+      fig.data_file = sum.csv_path;
+      if (L.mode != Loop::Mode::Teach) fig.subject = "tool tip T", fig.reference = "path";
+      sum.plots = report::write_paper_figures(L.rows, dir, L.mode == Loop::Mode::Teach ? run_.experiment : "replay", fig);
     });
   sum.exit_code = exit_code(sum.end, sum.signal_number);
   if (!sum.stop_error.empty() && sum.exit_code == 0) sum.exit_code = 3;  // the robot may not have stopped

@@ -80,13 +80,18 @@ void save_panels(const std::vector<LinePlot>& panels, int cols, const std::strin
                  int height_px, const std::string& title = "");
 
 struct FigureOptions {
-  bool use_tip = false;  ///< plot the tip P (X_WP) instead of the TOB frame G (X_WG)
+  bool use_tip = false;        ///< plot the tip P (X_WP) instead of the TOB frame G (X_WG)
+  std::string subject;         ///< what the measured rows are, in titles; "": "TOB G" or "tip P"
+  std::string reference = "truth";  ///< what the reference rows are (legend, error titles): "truth", "path"
+  std::string data_file;       ///< the CSV the figures are drawn from, named in each title ("" : none)
 };
 
 /// The paper's figures from recorded rows, written to out_dir (created if missing):
-///   <prefix>_y_vs_x.png, <prefix>_z_vs_y.png  (measured and truth overlaid, y vs x at equal aspect),
+///   <prefix>_plane.png (the two axes with the largest range, equal aspect: the trapezium's x-z plane),
+///   <prefix>_y_vs_x.png, <prefix>_z_vs_y.png  (measured and reference overlaid, y vs x at equal aspect),
 ///   <prefix>_position.png (x, y, z vs sample), <prefix>_angles.png (yaw, pitch, roll vs sample),
-///   <prefix>_errors.png (per-axis error vs sample; only written when some row has truth).
+///   <prefix>_errors.png (per-axis error, measured - reference, vs sample; only written when some row has
+///   a reference).
 /// Returns the paths written. @throws InputError if a file cannot be written.
 std::vector<std::string> write_paper_figures(const std::vector<RecordRow>& rows, const std::string& out_dir,
                                              const std::string& prefix, const FigureOptions& options = {});
