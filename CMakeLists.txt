@@ -33,6 +33,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vs visp_visual_features visp_blob)
 find_package(cppzmq REQUIRED)
+find_package(spdlog REQUIRED)  # libspdlog-dev: the one logger (core/include/humanpt/log.hpp)
 
 include(cmake/HumanptPlugin.cmake)
 

@@ -4,13 +4,14 @@ add_library(humanpt_core SHARED
   src/errors.cpp
   src/geometry.cpp
   src/image_files.cpp
+  src/log.cpp
   src/names.cpp
   src/numbers.cpp
   src/plugin_loader.cpp
   src/pipeline.cpp
   src/tob_layout.cpp)
 target_include_directories(humanpt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(humanpt_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(humanpt_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core PRIVATE spdlog::spdlog ${CMAKE_DL_LIBS})
 install(TARGETS humanpt_core LIBRARY DESTINATION lib)
 
 # The servo law (ViSP vpServo), kept out of humanpt_core so that plugins do not pull ViSP in.

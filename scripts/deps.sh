@@ -5,7 +5,9 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libopencv-dev libvisp-dev libceres-dev libode-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev cppzmq-dev libzmq3-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libspdlog-dev
+  # tests: CSV files load in pandas and numpy with default arguments (SKIPPED without them)
+  python3-pandas python3-numpy
   # real footage and photographs for the detector and calibration tests (ViSP-images/mire-2, grid36;
   # OpenCV's left/right chessboards); the tests say SKIPPED without them
   opencv-doc visp-images-data

@@ -78,3 +78,11 @@ target_compile_definitions(test_readme PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOU
   HUMANPT_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(test_readme humanpt psvs_render alter_emulator)
 gtest_discover_tests(test_readme PROPERTIES TIMEOUT 1600)
+
+# --log-level, --log-file, the plugins' messages, progress lines into a file.
+add_executable(test_logging test_logging.cpp)
+target_link_libraries(test_logging PRIVATE humanpt_test_support GTest::gtest_main)
+target_compile_definitions(test_logging PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_logging humanpt psvs_render)
+gtest_discover_tests(test_logging PROPERTIES TIMEOUT 300)

@@ -115,6 +115,7 @@ TEST(CliDoc, EveryHumanptCommandAndOptionIsDocumented) {
   while (std::getline(ss, line))
     if (line.size() > 2 && line[0] == ' ' && line[2] != ' ') commands.insert(line.substr(2, line.find(' ', 2) - 2));
   ASSERT_GE(commands.size(), 10u) << top.out;
+  expect_documented(doc, "humanpt", {kBin + "/humanpt", "--help"});  // --log-level, --log-file, --version
   for (const auto& c : commands) expect_documented(doc, "humanpt " + c, {kBin + "/humanpt", c, "--help"});
   // And no section for a command that is gone.
   const std::regex heading("### `humanpt ([a-z-]+)`");

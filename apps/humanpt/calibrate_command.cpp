@@ -14,6 +14,7 @@
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/log.hpp>
 #include <humanpt/report/csv_sidecar.hpp>
 #include <humanpt/report/plot.hpp>
 #include <humanpt/session/session.hpp>
@@ -190,9 +191,11 @@ int calibrate(const CalibrateOptions& o) {
     }
     if (new_pose && !o.quiet) progress(v);
     if (!o.quiet && v.cycle % 200 == 0 && v.cycle > 0) {
-      std::fprintf(stderr, "  t = %6.1f s: %s, %zu poses taken\n", v.t_s,
-                   v.pose.ok ? "TOB in view" : seen_tob ? "TOB not in view" : marker.empty() ? "waiting" : "measuring P'",
-                   collector.stations().size());
+      char line[128];
+      std::snprintf(line, sizeof line, "  t = %6.1f s: %s, %zu poses taken", v.t_s,
+                    v.pose.ok ? "TOB in view" : seen_tob ? "TOB not in view" : marker.empty() ? "waiting" : "measuring P'",
+                    collector.stations().size());
+      logging::info(line);
     }
     return collector.stations().size() < static_cast<std::size_t>(p.poses);
   };
@@ -203,10 +206,12 @@ int calibrate(const CalibrateOptions& o) {
   const auto& stations = collector.stations();
   if (stations.size() < 3) {
     write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles(), std::nullopt);
-    std::fprintf(stderr, "humanpt: calibrate-tip: only %zu distinct pauses were found in %.1f s (%d needed, at least 3): "
-                 "hold the TOB still for %d cycles at each tilt, %.1f deg or more apart (calibration.min_cycles, "
-                 "min_separation_deg); measurements in %s\n", stations.size(), run.simulated_s, p.poses,
-                 p.stations.min_cycles, p.stations.min_separation_deg, run.csv_path.c_str());
+    char line[512];
+    std::snprintf(line, sizeof line, "humanpt: calibrate-tip: only %zu distinct pauses were found in %.1f s (%d needed, "
+                  "at least 3): hold the TOB still for %d cycles at each tilt, %.1f deg or more apart "
+                  "(calibration.min_cycles, min_separation_deg); measurements in %s", stations.size(), run.simulated_s,
+                  p.poses, p.stations.min_cycles, p.stations.min_separation_deg, run.csv_path.c_str());
+    logging::error(line);
     return run.exit_code ? run.exit_code : 3;
   }
   if (stations.size() < static_cast<std::size_t>(p.poses))
@@ -229,8 +234,8 @@ int calibrate(const CalibrateOptions& o) {
   if (paper) print_result("paper, eq. 12-13", *paper, true_tip);
   else std::printf("paper, eq. 12-13: not run (P' was neither shown alone nor given as calibration.point_mm)\n");
   if (p.method == "paper" && !paper) {
-    std::fprintf(stderr, "humanpt: calibrate-tip: calibration.method is paper but P' is unknown: show the mark on "
-                 "P' alone before the TOB, or set calibration.point_mm\n");
+    logging::error("humanpt: calibrate-tip: calibration.method is paper but P' is unknown: show the mark on P' alone "
+                   "before the TOB, or set calibration.point_mm");
     return 3;
   }
   const calibration::TipResult& chosen = p.method == "paper" ? *paper : pivot;

@@ -5,6 +5,7 @@
 
 #include <humanpt/config.hpp>
 #include <humanpt/image_files.hpp>
+#include <humanpt/log.hpp>
 #include <humanpt/pipeline.hpp>
 #include <humanpt/session/safety.hpp>
 
@@ -144,7 +145,7 @@ int detect_stream(const DetectOptions& o, const Config& config) {
     if (st == GrabStatus::Error) {
       ++errors;
       j = result_json("frame " + std::to_string(n), nullptr, nullptr, source->last_error());
-      std::cerr << "humanpt detect: " << source->last_error() << "\n";
+      logging::error("humanpt detect: " + source->last_error());
     } else {
       if (!o.track) detector->reset_tracking();
       const Detection det = detector->detect(frame.image);
@@ -155,7 +156,7 @@ int detect_stream(const DetectOptions& o, const Config& config) {
     else print_row(j), std::fflush(stdout);
   }
   if (const int sig = SignalScope::received()) {
-    std::cerr << "humanpt detect: stopped by " << SignalScope::name(sig) << " after " << n << " frames\n";
+    logging::warn("humanpt detect: stopped by " + SignalScope::name(sig) + " after " + std::to_string(n) + " frames");
     return 128 + sig;
   }
   return errors ? 1 : 0;
@@ -168,7 +169,7 @@ int run_detect(const DetectOptions& o) {
   try {
     images = expand_images(o.images);
   } catch (const InputError& e) {
-    std::cerr << "humanpt detect: " << e.what() << "\n";
+    logging::error(std::string("humanpt detect: ") + e.what());
     return 1;
   }
   if (o.frames > 0 && images.size() > o.frames) images.resize(o.frames);
@@ -212,7 +213,7 @@ int run_detect(const DetectOptions& o) {
     if (!why.empty()) {
       ++failed_inputs;
       j = result_json(images[i], nullptr, nullptr, why);
-      std::cerr << "humanpt detect: " << why << "\n";
+      logging::error("humanpt detect: " + why);
     }
     if (o.json) std::cout << j.dump() << "\n" << std::flush;
     else print_row(j);

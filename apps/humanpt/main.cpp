@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include <humanpt/errors.hpp>
+#include <humanpt/log.hpp>
 
 #include <algorithm>
 #include <cstring>
@@ -48,6 +49,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // Every option of every subcommand (they inherit these) shows its default in --help.
   app.option_defaults()->always_capture_default();
+  // --log-level and --log-file apply as soon as they are parsed, before any command runs; they may
+  // come before or after the command's name.
+  app.fallthrough();
+  app.add_option("--log-level", "diagnostics shown on stderr: trace, debug, info, warn, error, off")
+      ->default_str("info")
+      ->each([](const std::string& level) { humanpt::logging::set_level(level); });
+  app.add_option("--log-file", "also append the diagnostics to FILE, with UTC timestamps and levels")
+      ->each([](const std::string& file) { humanpt::logging::add_file(file); });
   app.set_version_flag("--version", std::string("humanpt ") + HUMANPT_VERSION + " (git " + HUMANPT_GIT_REVISION + ")");
   int exit_code = 0;
   humanpt::cli::add_detect_command(app, exit_code);
@@ -68,16 +77,16 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   } catch (const humanpt::ConfigError& e) {
-    std::cerr << "humanpt: config error: " << e.what() << "\n";
+    humanpt::logging::error(std::string("humanpt: config error: ") + e.what());
     return 2;
   } catch (const humanpt::PluginError& e) {
-    std::cerr << "humanpt: " << e.what() << "\n";
+    humanpt::logging::error(std::string("humanpt: ") + e.what());
     return 2;
   } catch (const humanpt::InputError& e) {
-    std::cerr << "humanpt: " << e.what() << "\n";
+    humanpt::logging::error(std::string("humanpt: ") + e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "humanpt: error: " << e.what() << "\n";
+    humanpt::logging::error(std::string("humanpt: error: ") + e.what());
     return 3;
   }
   return exit_code;

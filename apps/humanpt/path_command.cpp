@@ -3,6 +3,7 @@
 #include "number_option.hpp"
 
 #include <humanpt/atomic_file.hpp>
+#include <humanpt/log.hpp>
 #include <humanpt/path/path_io.hpp>
 #include <humanpt/path/programs.hpp>
 
@@ -94,7 +95,7 @@ int run_path(const PathOptions& o) {
     report_written();
     return 0;
   } catch (const InputError& e) {
-    std::cerr << "humanpt path: " << e.what() << "\n";
+    logging::error(std::string("humanpt path: ") + e.what());
     return 1;
   }
 }

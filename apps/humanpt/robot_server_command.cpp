@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include <humanpt/config.hpp>
+#include <humanpt/log.hpp>
 #include <humanpt/pipeline.hpp>
 #include <humanpt/session/safety.hpp>
 
@@ -11,6 +12,7 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <sstream>
 #include <memory>
 
 namespace humanpt::cli {
@@ -26,20 +28,23 @@ int serve(const std::string& config_file) {
   const remote::ServerParams params = remote::ServerParams::from_config(config);
   auto robot = plugins.robot();
   remote::RobotServer server(*robot, params);
-  std::cerr << "robot-server: serving " << config.section("plugins").get<std::string>("robot", "?") << " on "
-            << server.endpoint() << " (CURVE " << (server.auth_enabled() ? "on" : "off") << ", limits "
-            << params.max_linear_mm_s << " mm/s " << params.max_angular_deg_s << " deg/s, watchdog "
-            << params.watchdog_cycles << " cycles of " << robot->period_s() * 1000 << " ms)" << std::endl;
+  std::ostringstream serving;
+  serving << "robot-server: serving " << config.section("plugins").get<std::string>("robot", "?") << " on "
+          << server.endpoint() << " (CURVE " << (server.auth_enabled() ? "on" : "off") << ", limits "
+          << params.max_linear_mm_s << " mm/s " << params.max_angular_deg_s << " deg/s, watchdog "
+          << params.watchdog_cycles << " cycles of " << robot->period_s() * 1000 << " ms)";
+  logging::info(serving.str());
   g_stop = false;
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, server_stop_signal);
   RobotStopGuard guard(*robot);  // stop() once, also when run() throws (its socket cannot be bound again)
   server.run(g_stop);
-  if (!guard.stop().empty()) std::cerr << "robot-server: " << guard.error() << std::endl;
+  if (!guard.stop().empty()) logging::error("robot-server: " + guard.error());
   const auto s = server.stats();
-  std::cerr << "robot-server: stopped after " << s.requests << " requests (" << s.commands << " commands, "
-            << s.clamped << " clamped, " << s.bad_requests << " refused, " << s.watchdog_stops
-            << " watchdog stops, " << s.refused_clients << " clients refused, " << s.socket_resets
-            << " socket resets)" << std::endl;
+  std::ostringstream stopped;
+  stopped << "robot-server: stopped after " << s.requests << " requests (" << s.commands << " commands, " << s.clamped
+          << " clamped, " << s.bad_requests << " refused, " << s.watchdog_stops << " watchdog stops, "
+          << s.refused_clients << " clients refused, " << s.socket_resets << " socket resets)";
+  logging::info(stopped.str());
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/image_files.hpp>
+#include <humanpt/log.hpp>
 #include <humanpt/numbers.hpp>
 
 #include <opencv2/core/check.hpp>
@@ -341,6 +342,8 @@ VideoImageSource::VideoImageSource(const Config& config) {
   if (!capture_.read(first_) || first_.empty())
     throw InputError("video " + shown + ": no frame could be decoded (not a video, or no decoder for it)");
   fps_ = capture_.get(cv::CAP_PROP_FPS);
+  logging::info("video " + name_ + ": " + std::to_string(first_.cols) + "x" + std::to_string(first_.rows) + ", " +
+                format_setting(fps_) + " fps");
 }
 
 GrabStatus VideoImageSource::grab(Frame& frame) {
@@ -420,7 +423,7 @@ CameraImageSource::CameraImageSource(const Config& config) {
               format_setting(capture_.get(cv::CAP_PROP_EXPOSURE)) + asked(exposure) + ", auto exposure " +
               format_setting(capture_.get(cv::CAP_PROP_AUTO_EXPOSURE)) + ", gain " +
               format_setting(capture_.get(cv::CAP_PROP_GAIN)) + asked(gain);
-  std::fprintf(stderr, "%s\n", settings_.c_str());
+  logging::info(settings_);
   opened_ = std::chrono::steady_clock::now();
 }
 
