@@ -81,7 +81,7 @@ gtest_discover_tests(test_readme PROPERTIES TIMEOUT 1600)
 
 # --log-level, --log-file, the plugins' messages, progress lines into a file.
 add_executable(test_logging test_logging.cpp)
-target_link_libraries(test_logging PRIVATE humanpt_test_support GTest::gtest_main)
+target_link_libraries(test_logging PRIVATE humanpt_test_support GTest::gtest_main opencv_videoio opencv_imgcodecs)
 target_compile_definitions(test_logging PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_logging humanpt psvs_render)

@@ -4,6 +4,8 @@
 #include <humanpt/test/process.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -57,10 +59,18 @@ TEST(Logging, APluginsMessageObeysTheHostsLevel) {
                                     (dir / "png").string(), "--count", "1", "--seed", "77", "--conditions", "nominal"},
                                    dir, 60, "render");
   ASSERT_EQ(render.exit_code, 0) << render.err;
-  // A one-frame "video": an image sequence pattern is a video for OpenCV.
+  // A two-frame video of the rendered image.
+  {
+    cv::VideoWriter w((dir / "tob.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, cv::Size(1280, 1024),
+                      false);
+    if (!w.isOpened()) GTEST_SKIP() << "OpenCV cannot write an MJPG .avi here";
+    const cv::Mat frame = cv::imread((dir / "png" / "nominal_000.png").string(), cv::IMREAD_GRAYSCALE);
+    w.write(frame);
+    w.write(frame);
+  }
   std::string cfg = read_text(kSrc + "/configs/psvs_example.yaml");
   cfg.replace(cfg.find("psvs_camera:files"), 17, "psvs_camera:video");
-  cfg += "\nimage_source:\n  video: " + (dir / "png" / "nominal_%03d.png").string() + "\n";
+  cfg += "\nimage_source:\n  video: " + (dir / "tob.avi").string() + "\n";
   std::ofstream(dir / "video.yaml") << cfg;
   const Ended info = run_process({kBin + "/humanpt", "detect", "--config", (dir / "video.yaml").string()}, dir, 60, "info");
   ASSERT_EQ(info.exit_code, 0) << info.err;
