@@ -469,7 +469,7 @@ int noise_sweep(const std::string& base_config, const std::string& out_dir, cons
     panels.push_back(p);
   }
   const std::string png = out_dir + "/noise_sweep_angles.png";
-  report::save_panels(panels, 3, png, 1500, 520, "static experiment: angle MAE vs image noise");
+  report::save_panels(panels, 3, png, 1500, 520, "static experiment: angle MAE vs image noise (noise_sweep.csv)");
   std::printf("\nwrote %s, %s\n", csv.c_str(), png.c_str());
   return 0;
 }
