@@ -89,10 +89,12 @@ TEST(Logging, ABadLevelOrFileIsAUsageError) {
   EXPECT_EQ(level.exit_code, 2);
   EXPECT_NE(level.err.find("--log-level: expected trace, debug, info, warn, error or off, got 'loud'"), std::string::npos)
       << level.err;
-  const Ended file = run_process({kBin + "/humanpt", "--log-file", "/no/such/dir/x.log", "keygen", "--out", dir.string()},
-                                 dir, 30, "f");
+  // Under a regular file: no folder can be made there (a missing folder is created, as for --out).
+  std::ofstream(dir / "plain") << "x";
+  const std::string bad = (dir / "plain" / "x.log").string();
+  const Ended file = run_process({kBin + "/humanpt", "--log-file", bad, "keygen", "--out", dir.string()}, dir, 30, "f");
   EXPECT_EQ(file.exit_code, 2);
-  EXPECT_NE(file.err.find("--log-file /no/such/dir/x.log: cannot open"), std::string::npos) << file.err;
+  EXPECT_NE(file.err.find("--log-file " + bad + ": cannot open"), std::string::npos) << file.err;
   EXPECT_FALSE(fs::exists(dir / "humanpt.key")) << "nothing ran";
 }
 

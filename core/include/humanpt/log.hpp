@@ -25,7 +25,7 @@ const char* level_names();
 /// Sets the level (default info). @throws InputError "--log-level: expected trace, debug, info, warn,
 /// error or off, got 'x'".
 void set_level(const std::string& level);
-/// Adds a file that gets every message at the logger's level with an ISO 8601 UTC timestamp and the
+/// Adds a file (its folder is created when missing) that gets every message at the logger's level with an ISO 8601 UTC timestamp and the
 /// level ("2026-12-15T03:05:02.123Z warn ..."), appended and flushed per message. The terminal shows
 /// the messages as they are, without timestamps. @throws InputError "--log-file <file>: cannot open: ...".
 void add_file(const std::string& file);
