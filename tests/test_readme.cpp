@@ -47,7 +47,8 @@ TEST(Readme, TheUsingItBlockRunsInOrderOnAFreshCopy) {
   fs::create_directory_symlink(kBuild, dir / "build");
   // -e: the first failing command ends the block; -x: the log shows which one it was.
   { std::ofstream(dir / "block.sh") << "set -e -o pipefail -x\n" << block; }
-  const Ended e = run_process({"/bin/bash", (dir / "block.sh").string()}, dir, 1500, "block");
+  // Run from the copy: every relative path of the block (configs/, results/, keys/) is inside it.
+  const Ended e = run_process({"/bin/bash", "-c", "cd '" + dir.string() + "' && exec /bin/bash block.sh"}, dir, 1500, "block");
   const std::string log = e.out + e.err;
   ASSERT_FALSE(e.timed_out) << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
   ASSERT_EQ(e.exit_code, 0) << "a README command failed; the end of its output:\n"
