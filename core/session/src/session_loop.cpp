@@ -1,5 +1,7 @@
 #include "session_loop.hpp"
 
+#include <humanpt/report/csv_sidecar.hpp>
+
 #include <humanpt/session/path_follower.hpp>
 
 #include <cstdio>
@@ -234,6 +236,7 @@ void Session::Loop::stop_robot() {
     if (rows.empty() && (sum.end == EndReason::Refused || sum.end == EndReason::StartFailed)) {
       std::error_code ec;
       std::filesystem::remove(sum.csv_path, ec);
+      std::filesystem::remove(report::sidecar_path(sum.csv_path), ec);  // and what its columns meant
       sum.csv_path.clear();
     }
   }

@@ -113,6 +113,7 @@ TEST_P(SessionFaults, EndsWithTheDocumentedCodeAndStopsTheRobotOnce) {
     EXPECT_NE(j["end_detail"].get<std::string>().find(c.message), std::string::npos) << j.dump(2);
   if (std::string(c.end_reason) == "start_failed") {
     EXPECT_FALSE(fs::exists(dir / "out" / "states.csv"));  // nothing recorded: no record file left
+    EXPECT_FALSE(fs::exists(dir / "out" / "states.csv-metadata.json"));  // nor its sidecar
   } else {
     const auto csv = check_csv(dir / "out" / "states.csv");
     EXPECT_TRUE(csv.has_header);
