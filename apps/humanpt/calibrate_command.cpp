@@ -120,8 +120,9 @@ std::string write_calibration_plot(const std::string& file, const std::vector<Po
     radius.push_back((stations[i].translation() - tip.wPivot_mm).norm());
   }
   const double r = tip.gTp_mm.norm(), last = index.empty() ? 0 : index.back();
-  report::LinePlot res("residual per pose, RMS " + std::to_string(tip.residual_rms_mm).substr(0, 6) + " mm", "pose",
-                       "|T_G,i t_P - pivot| (mm)");
+  char title[64];
+  std::snprintf(title, sizeof title, "residual per pose, RMS %.4f mm", tip.residual_rms_mm);  // as printed
+  report::LinePlot res(title, "pose", "|T_G,i t_P - pivot| (mm)");
   res.add({index, residual, report::palette::kBlue, "residual", report::SeriesStyle::kLineAndMarkers});
   res.add_line({0, last}, {tip.residual_rms_mm, tip.residual_rms_mm}, report::palette::kGrey, "RMS");
   report::LinePlot sphere("G on the pivot sphere", "pose", "|G origin - pivot| (mm)");
