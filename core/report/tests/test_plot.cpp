@@ -105,20 +105,20 @@ TEST(NiceTicks, StepsAreOneTwoOrFiveTimesAPowerOfTen) {
   EXPECT_EQ(nice_ticks(-3, 3, 6).values[3], 0.0);
 }
 
-TEST_F(PaperFigures, WritesFiveFiguresWithTruth) {
+TEST_F(PaperFigures, WritesSixFiguresWithTruth) {
   const auto paths = write_paper_figures(circle_rows(true), file("figs"), "circle");
-  ASSERT_EQ(paths.size(), 5u);
-  for (const char* name : {"y_vs_x", "z_vs_y", "position", "angles", "errors"})
+  ASSERT_EQ(paths.size(), 6u);
+  for (const char* name : {"plane", "y_vs_x", "z_vs_y", "position", "angles", "errors"})
     EXPECT_TRUE(std::filesystem::exists(file("figs/circle_" + std::string(name) + ".png"))) << name;
   for (const auto& p : paths) EXPECT_FALSE(cv::imread(p).empty()) << p;
 }
 
 TEST_F(PaperFigures, WithoutTruthTheErrorFigureIsSkipped) {
   const auto paths = write_paper_figures(circle_rows(false), file("figs"), "real");
-  EXPECT_EQ(paths.size(), 4u);
+  EXPECT_EQ(paths.size(), 5u);
   EXPECT_FALSE(std::filesystem::exists(file("figs/real_errors.png")));
 }
 
 TEST_F(PaperFigures, NoRowsDoNotCrash) {
-  EXPECT_EQ(write_paper_figures({}, file("figs"), "empty").size(), 4u);
+  EXPECT_EQ(write_paper_figures({}, file("figs"), "empty").size(), 5u);
 }
