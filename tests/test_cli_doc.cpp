@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace humanpt::test;
@@ -76,6 +77,15 @@ std::set<std::string> doc_options(const std::string& text) {
   return out;
 }
 
+// Each test's own folder for the help output files: ctest runs the tests of this file in parallel.
+fs::path out_dir() {
+  const fs::path d = fs::temp_directory_path() /
+                     ("humanpt_cli_doc_" + std::to_string(getpid()) + "_" +
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::create_directories(d);
+  return d;
+}
+
 std::string joined(const std::set<std::string>& s) {
   std::string out;
   for (const auto& x : s) out += x + " ";
@@ -83,7 +93,7 @@ std::string joined(const std::set<std::string>& s) {
 }
 
 void expect_documented(const std::string& doc, const std::string& title, const std::vector<std::string>& argv) {
-  const Ended e = run_process(argv, fs::temp_directory_path(), 30, "help");
+  const Ended e = run_process(argv, out_dir(), 30, "help");
   ASSERT_EQ(e.exit_code, 0) << title << ": " << e.err;
   const Help help = parse_help(e.out);
   const std::string text = section(doc, title);
@@ -106,7 +116,7 @@ void expect_documented(const std::string& doc, const std::string& title, const s
 TEST(CliDoc, EveryHumanptCommandAndOptionIsDocumented) {
   const std::string doc = read(kDoc);
   ASSERT_FALSE(doc.empty()) << kDoc;
-  const Ended top = run_process({kBin + "/humanpt", "--help"}, fs::temp_directory_path(), 30, "help");
+  const Ended top = run_process({kBin + "/humanpt", "--help"}, out_dir(), 30, "help");
   ASSERT_EQ(top.exit_code, 0);
   std::stringstream ss(top.out.substr(top.out.find("Subcommands:")));
   std::string line;
@@ -127,7 +137,7 @@ TEST(CliDoc, TheToolsAreDocumentedAndExit2OnBadUsage) {
   const std::string doc = read(kDoc);
   for (const char* tool : {"psvs_render", "alter_emulator"}) {
     expect_documented(doc, tool, {kBin + "/" + tool, "--help"});
-    const Ended bad = run_process({kBin + "/" + tool, "--no-such-option"}, fs::temp_directory_path(), 30, "bad");
+    const Ended bad = run_process({kBin + "/" + tool, "--no-such-option"}, out_dir(), 30, "bad");
     EXPECT_EQ(bad.exit_code, 2) << tool << ": " << bad.err;
   }
 }
