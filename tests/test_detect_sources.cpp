@@ -158,3 +158,20 @@ TEST_F(DetectSources, TheCameraExampleIsAValidConfig) {
   EXPECT_EQ(e.exit_code, 2) << e.err;
   EXPECT_NE(e.err.find("camera /dev/video0: cannot open"), std::string::npos) << e.err;
 }
+
+// A camera config with image files on the command line reads the files (it said
+// "image_source.files: unknown key" before).
+TEST_F(DetectSources, ACameraConfigReadsImageFilesGivenOnTheCommandLine) {
+  const Ended render = humanpt::test::run_process(
+      {kBin + "/psvs_render", "--config", kSrc + "/configs/psvs_example.yaml", "--out", (dir_ / "png").string(),
+       "--count", "1", "--seed", "616", "--conditions", "nominal"},
+      dir_, 120, "render");
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  const Ended e = humanpt::test::run_process({kBin + "/humanpt", "detect", "--config", kSrc + "/configs/camera_example.yaml",
+                                              "--json", (dir_ / "png" / "nominal_000.png").string()},
+                                             dir_, 60, "files");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto rows = json_lines(e.out);
+  ASSERT_EQ(rows.size(), 1u) << e.out;
+  EXPECT_TRUE(rows[0]["ok"].get<bool>()) << rows[0].dump();
+}
