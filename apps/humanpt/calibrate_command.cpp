@@ -14,6 +14,9 @@
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/log.hpp>
+#include <humanpt/report/csv_sidecar.hpp>
+#include <humanpt/report/plot.hpp>
 #include <humanpt/session/session.hpp>
 
 #include <cstdio>
@@ -21,6 +24,8 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 
 namespace humanpt::cli {
 namespace {
@@ -74,17 +79,69 @@ void print_result(const char* name, const calibration::TipResult& r, const std::
   std::printf("\n");
 }
 
-void write_stations_csv(const std::string& file, const std::vector<Pose>& stations, const std::vector<int>& cycles) {
-  std::string text = "# humanpt calibrate-tip: the calibration poses, ^W T_G (mean of each pause)\n"
-                     "station,cycles,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+// poses.csv: one row per pause, with its distance from the calibrated pivot (the residual the tip
+// calibration leaves at that pose), and its sidecar. Written after the calibration.
+void write_stations_csv(const std::string& file, const std::vector<Pose>& stations, const std::vector<int>& cycles,
+                        const std::optional<calibration::TipResult>& tip) {
+  std::string text = "station,cycles,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,residual_mm\n";
   char buf[256];
   for (std::size_t i = 0; i < stations.size(); ++i) {
     const StateVector s = to_state(stations[i]);
-    std::snprintf(buf, sizeof buf, "%zu,%d,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f\n", i, cycles[i], s.x_mm, s.y_mm, s.z_mm,
+    std::snprintf(buf, sizeof buf, "%zu,%d,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,", i, cycles[i], s.x_mm, s.y_mm, s.z_mm,
                   s.yaw_deg, s.pitch_deg, s.roll_deg);
     text += buf;
+    if (tip) {
+      std::snprintf(buf, sizeof buf, "%.6f", (stations[i] * tip->gTp_mm - tip->wPivot_mm).norm());
+      text += buf;
+    }
+    text += '\n';
   }
+  report::CsvDescription d;
+  d.what = "the calibration poses of humanpt calibrate-tip: ^W T_G, the mean of each pause";
+  d.frame = "W (the cell's world frame, PSVS_MODEL.md); the pose is that of the TOB frame G";
+  d.columns = {{"station", "pause index"}, {"cycles", "servo cycles averaged in the pause"},
+               {"x_mm", "x of G in W, mm"}, {"y_mm", "y of G in W, mm"}, {"z_mm", "z of G in W, mm"},
+               {"yaw_deg", "yaw of G in W, deg"}, {"pitch_deg", "pitch of G in W, deg"}, {"roll_deg", "roll of G in W, deg"},
+               {"residual_mm", "|^W T_G ^G t_P - pivot|: the tip's distance from the calibrated pivot at this pose, mm "
+                               "(empty when no calibration was made)"}};
+  report::write_csv_sidecar(file, d);
   write_file_atomic(file, text);  // complete or absent; throws with the path and the reason
+}
+
+// calibration.png: what the calibration did with each pose. Left: the residual per pose (the tip's
+// distance from the pivot), right: the distance of G's origin from the pivot against the calibrated
+// sphere radius |^G t_P| (all G origins lie on that sphere when the tip was held still).
+std::string write_calibration_plot(const std::string& file, const std::vector<Pose>& stations,
+                                   const calibration::TipResult& tip) {
+  std::vector<double> index, residual, radius;
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    index.push_back(double(i));
+    residual.push_back((stations[i] * tip.gTp_mm - tip.wPivot_mm).norm());
+    radius.push_back((stations[i].translation() - tip.wPivot_mm).norm());
+  }
+  const double r = tip.gTp_mm.norm(), last = index.empty() ? 0 : index.back();
+  char title[64];
+  std::snprintf(title, sizeof title, "residual per pose, RMS %.4f mm", tip.residual_rms_mm);  // as printed
+  report::LinePlot res(title, "pose", "|T_G,i t_P - pivot| (mm)");
+  res.add({index, residual, report::palette::kBlue, "residual", report::SeriesStyle::kLineAndMarkers});
+  res.add_line({0, last}, {tip.residual_rms_mm, tip.residual_rms_mm}, report::palette::kGrey, "RMS");
+  report::LinePlot sphere("G on the pivot sphere", "pose", "|G origin - pivot| (mm)");
+  sphere.add({index, radius, report::palette::kBlue, "G origin", report::SeriesStyle::kMarkers});
+  sphere.add_line({0, last}, {r, r}, report::palette::kOrange, "|^G t_P| (calibrated)");
+  report::save_panels({res, sphere}, 2, file, 1400, 560,
+                      "tip calibration, " + std::to_string(stations.size()) + " poses (poses.csv, tob_tip.yaml)");
+  return file;
+}
+
+// calibration_error.json: the calibrated tip against the simulator's, named and with units.
+void write_error_json(const std::string& file, const calibration::TipResult& chosen, const Vec3& true_tip) {
+  const nlohmann::json j{
+      {"tip_error_mm", (chosen.gTp_mm - true_tip).norm()},
+      {"calibrated_gTp_mm", {chosen.gTp_mm.x(), chosen.gTp_mm.y(), chosen.gTp_mm.z()}},
+      {"true_gTp_mm", {true_tip.x(), true_tip.y(), true_tip.z()}},
+      {"method", chosen.method == calibration::TipMethod::Pivot ? "pivot" : "paper"},
+      {"what", "|calibrated ^G t_P - the simulator's world.tip_mm| in the TOB frame G, mm"}};
+  write_file_atomic(file, j.dump(2) + "\n");
 }
 
 int calibrate(const CalibrateOptions& o) {
@@ -135,9 +192,11 @@ int calibrate(const CalibrateOptions& o) {
     }
     if (new_pose && !o.quiet) progress(v);
     if (!o.quiet && v.cycle % 200 == 0 && v.cycle > 0) {
-      std::fprintf(stderr, "  t = %6.1f s: %s, %zu poses taken\n", v.t_s,
-                   v.pose.ok ? "TOB in view" : seen_tob ? "TOB not in view" : marker.empty() ? "waiting" : "measuring P'",
-                   collector.stations().size());
+      char line[128];
+      std::snprintf(line, sizeof line, "  t = %6.1f s: %s, %zu poses taken", v.t_s,
+                    v.pose.ok ? "TOB in view" : seen_tob ? "TOB not in view" : marker.empty() ? "waiting" : "measuring P'",
+                    collector.stations().size());
+      logging::info(line);
     }
     return collector.stations().size() < static_cast<std::size_t>(p.poses);
   };
@@ -146,12 +205,14 @@ int calibrate(const CalibrateOptions& o) {
   if (collector.interrupt() && !o.quiet) std::printf("  pose %2zu/%d at the end of the run\n", collector.stations().size(), p.poses);
   print_end(run);
   const auto& stations = collector.stations();
-  write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles());
   if (stations.size() < 3) {
-    std::fprintf(stderr, "humanpt: calibrate-tip: only %zu distinct pauses were found in %.1f s (%d needed, at least 3): "
-                 "hold the TOB still for %d cycles at each tilt, %.1f deg or more apart (calibration.min_cycles, "
-                 "min_separation_deg); measurements in %s\n", stations.size(), run.simulated_s, p.poses,
-                 p.stations.min_cycles, p.stations.min_separation_deg, run.csv_path.c_str());
+    write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles(), std::nullopt);
+    char line[512];
+    std::snprintf(line, sizeof line, "humanpt: calibrate-tip: only %zu distinct pauses were found in %.1f s (%d needed, "
+                  "at least 3): hold the TOB still for %d cycles at each tilt, %.1f deg or more apart "
+                  "(calibration.min_cycles, min_separation_deg); measurements in %s", stations.size(), run.simulated_s,
+                  p.poses, p.stations.min_cycles, p.stations.min_separation_deg, run.csv_path.c_str());
+    logging::error(line);
     return run.exit_code ? run.exit_code : 3;
   }
   if (stations.size() < static_cast<std::size_t>(p.poses))
@@ -174,20 +235,25 @@ int calibrate(const CalibrateOptions& o) {
   if (paper) print_result("paper, eq. 12-13", *paper, true_tip);
   else std::printf("paper, eq. 12-13: not run (P' was neither shown alone nor given as calibration.point_mm)\n");
   if (p.method == "paper" && !paper) {
-    std::fprintf(stderr, "humanpt: calibrate-tip: calibration.method is paper but P' is unknown: show the mark on "
-                 "P' alone before the TOB, or set calibration.point_mm\n");
+    logging::error("humanpt: calibrate-tip: calibration.method is paper but P' is unknown: show the mark on P' alone "
+                   "before the TOB, or set calibration.point_mm");
     return 3;
   }
   const calibration::TipResult& chosen = p.method == "paper" ? *paper : pivot;
   for (const auto& w : chosen.warnings) std::printf("warning: %s\n", w.c_str());
   const std::string yaml = out_dir + "/tob_tip.yaml";
   calibration::write_tip_yaml(yaml, chosen);
+  write_stations_csv(out_dir + "/poses.csv", stations, collector.station_cycles(), chosen);
+  const std::string plot = write_calibration_plot(out_dir + "/calibration.png", stations, chosen);
+  std::string error_file;
   if (true_tip) {
-    write_file_atomic(out_dir + "/calibration_error.txt", std::to_string((chosen.gTp_mm - *true_tip).norm()) + "\n");
+    error_file = out_dir + "/calibration_error.json";
+    write_error_json(error_file, chosen, *true_tip);
     std::printf("simulated truth [%.4f, %.4f, %.4f] mm\n", true_tip->x(), true_tip->y(), true_tip->z());
   }
-  std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s\n", yaml.c_str(),
-              out_dir.c_str(), run.csv_path.c_str());
+  std::printf("wrote %s (its tip line goes into the tob section of a run config), %s/poses.csv, %s, %s%s%s\n",
+              yaml.c_str(), out_dir.c_str(), plot.c_str(), run.csv_path.c_str(), error_file.empty() ? "" : ", ",
+              error_file.c_str());
   return run.exit_code;
 }
 

@@ -1,14 +1,18 @@
 // humanpt run: the teach session (core/session) and its printed report: why it ended, the error table
 // against the simulator's ground truth next to the paper's, the files written.
 #include "commands.hpp"
+#include "pose_stream.hpp"
 #include "session_print.hpp"
 
 #include <humanpt/config.hpp>
 #include <humanpt/report/report.hpp>
 #include <humanpt/session/session.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 namespace humanpt::cli {
 namespace {
@@ -16,12 +20,24 @@ namespace {
 struct RunOptions {
   std::string config, out_dir;
   bool quiet = false;
+  bool publish = false;
+  std::string publish_endpoint = "tcp://127.0.0.1:5560";
 };
 
 int run_experiment(const RunOptions& o) {
   SessionOptions so;
   so.out_dir = o.out_dir;
   if (!o.quiet) so.on_progress = print_progress;
+  std::unique_ptr<PoseStream> stream;
+  if (o.publish) {
+    stream = std::make_unique<PoseStream>(o.publish_endpoint);
+    std::printf("publishing each cycle on %s (topic %s, docs/pose_stream.md)\n", o.publish_endpoint.c_str(), kPoseStreamTopic);
+    std::fflush(stdout);
+    so.on_cycle = [&stream](const CycleView& v) {
+      stream->publish(cycle_message(v, true));
+      return true;
+    };
+  }
   const SessionSummary s = run_config(o.config, so);
   if (!o.quiet) end_progress_line();
   std::printf("%s: %llu cycles (%.1f s simulated in %.1f s wall, %.0fx real time), %llu state vectors\n",
@@ -35,6 +51,16 @@ int run_experiment(const RunOptions& o) {
     std::printf("note: near a singularity for %llu cycles: the arm's manipulability was below its threshold, so its "
                 "damped least squares damped the joint rates there (motion slower than commanded)\n",
                 static_cast<unsigned long long>(s.singular_cycles));
+  // The servo error is not a measurement error; say what it is, once, with its size.
+  std::vector<double> servo_mm;
+  for (double e : s.error_mm_per_cycle)
+    if (std::isfinite(e)) servo_mm.push_back(e);
+  if (!servo_mm.empty()) {
+    std::sort(servo_mm.begin(), servo_mm.end());
+    std::printf("servo error |D - G| (how far the TOB is from the point D the camera servoes to): median %.2f mm, max "
+                "%.2f mm; while the hand moves it is the arm's lag behind it (speed / gain), not a measurement error\n",
+                servo_mm[servo_mm.size() / 2], servo_mm.back());
+  }
   std::printf("TOB lost %llu cycles (%llu times), position-only %llu cycles; max commanded %.1f mm/s %.1f deg/s, "
               "max flange %.1f mm/s %.1f deg/s, limit violations %llu\n",
               static_cast<unsigned long long>(s.tracking.lost_cycles),
@@ -60,6 +86,9 @@ int run_experiment(const RunOptions& o) {
               1e6 * s.time_image_s / n, 1e6 * s.time_detect_s / n, 1e6 * s.time_pose_s / n, 1e6 * s.time_servo_s / n,
               1e6 * s.time_robot_s / n, 1e6 * s.time_record_s / n);
   print_files(s);
+  if (stream && stream->dropped())
+    std::printf("pose stream: %llu messages dropped (a subscriber did not keep up)\n",
+                static_cast<unsigned long long>(stream->dropped()));
   return s.exit_code;
 }
 
@@ -72,6 +101,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--out", opts->out_dir, "output folder (default: run.out or results/<experiment>)");
   cmd->add_flag("--quiet", opts->quiet, "no progress line");
+  cmd->add_flag("--publish", opts->publish, "publish the TOB pose, the robot and the recording state each cycle (ZeroMQ PUB, JSON; docs/pose_stream.md)");
+  cmd->add_option("--publish-endpoint", opts->publish_endpoint, "where --publish binds (loopback by default)");
   cmd->callback([opts, &exit_code] { exit_code = run_experiment(*opts); });
 }
 

@@ -2,6 +2,7 @@
 
 #include <humanpt/atomic_file.hpp>
 
+#include <humanpt/report/csv_sidecar.hpp>
 #include <humanpt/report/plot.hpp>
 #include <humanpt/report/recorder.hpp>
 
@@ -64,9 +65,9 @@ LoadedPath load_path(const std::string& file, PathSource source, int min_points)
 }
 
 void write_path_csv(const std::string& file, const std::vector<PathSample>& path, bool tip) {
-  std::string text = std::string("# units: s and positions in mm; angles in deg, R = Rz(yaw) Ry(pitch) Rx(roll); frame W; ") +
-                     (tip ? "tip P" : "TOB frame G") + "\n";
-  text += "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment\n";
+  // Only the header and the rows (pandas and numpy read it with default arguments); what the
+  // columns mean, the frame and the pose's point go to the sidecar.
+  std::string text = "s_mm,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,segment\n";
   char buf[256];
   for (std::size_t i = 0; i < path.size(); ++i) {
     const PathSample& s = path[i];
@@ -82,6 +83,19 @@ void write_path_csv(const std::string& file, const std::vector<PathSample>& path
                   s.segment);
     text += buf;
   }
+  const std::string point = tip ? "the driver tip P" : "the TOB frame G";
+  report::CsvDescription d;
+  d.what = std::string("the cleaned path of ") + point + ", resampled along its arc length";
+  d.frame = "W (the cell's world frame, PSVS_MODEL.md)";
+  d.columns = {{"s_mm", "arc length from the first sample, mm"},
+               {"x_mm", "x of " + point + " in W, mm"},
+               {"y_mm", "y of " + point + " in W, mm"},
+               {"z_mm", "z of " + point + " in W, mm"},
+               {"yaw_deg", "yaw of " + point + " in W, deg"},
+               {"pitch_deg", "pitch of " + point + " in W, deg"},
+               {"roll_deg", "roll of " + point + " in W, deg"},
+               {"segment", report::describe_state_column("segment")}};
+  write_csv_sidecar(file, d);
   write_file_atomic(file, text);
 }
 
@@ -148,8 +162,10 @@ void write_path_plot(const std::string& file, const RawPath& raw, const CleanRes
       by.push_back(r.path[s.first].p_mm[v]);
     }
     if (!r.segments.empty()) { bx.push_back(r.path.back().p_mm[h]); by.push_back(r.path.back().p_mm[v]); }
-    plot.add_markers(rx, ry, report::palette::kGrey, "raw");
-    plot.add_line(cx, cy, report::palette::kBlue, "cleaned");
+    // Raw samples small and grey under a thick cleaned line: the line must stay visible where the raw
+    // markers are dense (every cycle of a slow hand).
+    plot.add({rx, ry, report::palette::kGrey, "raw", report::SeriesStyle::kMarkers, 0, 2});
+    plot.add({cx, cy, report::palette::kBlue, "cleaned", report::SeriesStyle::kLine, 3});
     if (!ox.empty()) plot.add_markers(ox, oy, report::palette::kVermilion, "outliers");
     report::Series b{bx, by, report::palette::kGreen, "breakpoints", report::SeriesStyle::kMarkers, 0, 6};
     plot.add(b);
@@ -157,7 +173,8 @@ void write_path_plot(const std::string& file, const RawPath& raw, const CleanRes
     return plot;
   };
   report::save_panels({panel(ax[0], ax[1], true), panel(ax[0], ax[2], false)}, 1, file, 1000, 1200,
-                      "recorded vs cleaned path, " + std::to_string(r.segments.size()) + " segments");
+                      "recorded vs cleaned path (path.csv), " + std::to_string(r.segments.size()) +
+                          " segments (path_segments.json)");
 }
 
 }  // namespace humanpt::path

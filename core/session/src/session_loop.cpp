@@ -1,5 +1,7 @@
 #include "session_loop.hpp"
 
+#include <humanpt/report/csv_sidecar.hpp>
+
 #include <humanpt/session/path_follower.hpp>
 
 #include <cstdio>
@@ -35,12 +37,13 @@ void Session::Loop::end(EndReason r, std::string detail) {
   sum.end_detail = std::move(detail);
 }
 
-void Session::Loop::open_record(const std::string& dir, const std::string& name, bool tip, const std::string& metadata) {
+void Session::Loop::open_record(const std::string& dir, const std::string& name, bool tip, const std::string& metadata,
+                                const report::ColumnPrefixes& prefixes) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the output folder (" + ec.message() + ")");
   sum.csv_path = (std::filesystem::path(dir) / name).string();
-  recorder = std::make_unique<report::StateRecorder>(sum.csv_path, tip, metadata);
+  recorder = std::make_unique<report::StateRecorder>(sum.csv_path, tip, metadata, prefixes);
 }
 
 bool Session::Loop::start(RobotState& state) {
@@ -233,6 +236,7 @@ void Session::Loop::stop_robot() {
     if (rows.empty() && (sum.end == EndReason::Refused || sum.end == EndReason::StartFailed)) {
       std::error_code ec;
       std::filesystem::remove(sum.csv_path, ec);
+      std::filesystem::remove(report::sidecar_path(sum.csv_path), ec);  // and what its columns meant
       sum.csv_path.clear();
     }
   }
