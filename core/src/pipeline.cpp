@@ -39,7 +39,7 @@ PluginsConfig PluginsConfig::from_config(const Config& config) {
 const std::vector<std::string>& known_sections() {
   static const std::vector<std::string> k{"plugins", "psvs", "tob", "detector", "pose",
                                           "image_source", "render", "robot", "servo", "cell", "world", "run",
-                                          "server", "remote", "calibration", "replay"};
+                                          "server", "remote", "calibration", "replay", "cell_calibration"};
   return k;
 }
 

@@ -1,0 +1,66 @@
+#include <humanpt/cell_calibration/cell_config.hpp>
+
+#include <humanpt/pipeline.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+namespace humanpt::cellcal {
+
+CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
+  CellCalibrationConfig c;
+  const ConfigNode s = config.section("cell_calibration");
+  if (!s.defined()) return c;
+  s.check_keys({"stations", "check_stations", "target", "huber_px", "truth", "max_linear_mm_s", "max_angular_deg_s",
+                "gain_per_s", "arrive_mm", "arrive_deg", "settle_s", "max_move_s", "frames"});
+  c.stations = StationSpec::from_config(s.child("stations"));
+  c.check_stations = s.get<int>("check_stations", c.check_stations);
+  if (c.check_stations < 3 || c.check_stations > 100) s.child("check_stations").fail("expected an integer in [3, 100]");
+  if (s.has("target")) c.target = from_state(s.require<StateVector>("target"));
+  c.acquisition = AcquisitionOptions::from_config(s);
+  c.huber_px = s.get_number("huber_px", c.huber_px, NumberRange::non_negative(100));
+  const ConfigNode t = s.child("truth");
+  if (t.defined()) {
+    t.check_keys({"psvs", "tob", "fTc"});
+    if (t.has("fTc")) c.truth_fTc = from_state(t.require<StateVector>("fTc"));
+    c.has_truth_sections = t.has("psvs") || t.has("tob");
+    for (const char* k : {"psvs", "tob"})
+      if (t.has(k) && !t.child(k).yaml().IsMap()) t.child(k).fail("expected a map of keys replacing those of the section");
+  }
+  return c;
+}
+
+Config truth_config(const Config& config) {
+  const ConfigNode t = config.section("cell_calibration").child("truth");
+  if (!t.defined() || !(t.has("psvs") || t.has("tob"))) return config;
+  YAML::Node root = YAML::Clone(config.root().yaml());
+  for (const char* sec : {"psvs", "tob"}) {
+    if (!t.has(sec)) continue;
+    YAML::Node target = root[sec];
+    if (target["from"]) t.child(sec).fail("a psvs section given by `from` cannot be replaced key by key");
+    for (const auto& kv : t.child(sec).yaml()) target[kv.first.as<std::string>()] = kv.second;
+  }
+  root["cell_calibration"].remove("truth");
+  YAML::Emitter out;
+  out << root;
+  // Same name as the original, so that relative paths resolve the same way.
+  return Config::from_string(out.c_str(), config.file());
+}
+
+SessionParts make_parts(const Config& config) {
+  SessionParts parts = SessionParts::teach(config);
+  const ConfigNode t = config.section("cell_calibration").child("truth");
+  if (t.defined() && (t.has("psvs") || t.has("tob"))) {
+    const PluginSet plugins(config);
+    parts.source = plugins.image_source(truth_config(config));
+  }
+  return parts;
+}
+
+Pose nominal_target(const Config& config, const CellCalibrationConfig& cc, SessionParts& parts) {
+  if (cc.target) return *cc.target;
+  if (SimulatedScene* scene = parts.source ? parts.source->simulated_scene() : nullptr) return scene->initial_tob();
+  config.section("cell_calibration").require_child("target", "the TOB's rough pose in W [x, y, z, yaw, pitch, roll] (mm, deg)");
+  return Pose::Identity();
+}
+
+}  // namespace humanpt::cellcal
