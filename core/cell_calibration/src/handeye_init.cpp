@@ -6,6 +6,11 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/vision/vpHandEyeCalibration.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
 #include <stdexcept>
 
 namespace humanpt::cellcal {
@@ -34,6 +39,32 @@ Pose from_visp_m(const vpHomogeneousMatrix& M) {
   return p;
 }
 
+// Sends stdout (the C++ stream and file descriptor 1) to /dev/null while it lives.
+class StdoutMute {
+ public:
+  StdoutMute() {
+    std::cout.flush();
+    std::fflush(stdout);
+    saved_ = ::dup(1);
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null_fd >= 0) ::dup2(null_fd, 1);
+    if (null_fd >= 0) ::close(null_fd);
+  }
+  ~StdoutMute() {
+    std::cout.flush();
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 1);
+      ::close(saved_);
+    }
+  }
+  StdoutMute(const StdoutMute&) = delete;
+  StdoutMute& operator=(const StdoutMute&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 }  // namespace
 
 Pose handeye_visp(const std::vector<Pose>& wTf, const std::vector<Pose>& cTg) {
@@ -47,10 +78,15 @@ Pose handeye_visp(const std::vector<Pose>& wTf, const std::vector<Pose>& cTg) {
   }
   vpHomogeneousMatrix eMc;
   int rc = -1;
-  try {
-    rc = vpHandEyeCalibration::calibrate(cMo, rMe, eMc);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("ViSP vpHandEyeCalibration failed: ") + e.what());
+  {
+    // ViSP 3.5 prints its per-station check of rMo to stdout (40 lines, std::cout and printf); our
+    // report gives the residuals that matter, so stdout is muted for the call.
+    StdoutMute mute;
+    try {
+      rc = vpHandEyeCalibration::calibrate(cMo, rMe, eMc);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string("ViSP vpHandEyeCalibration failed: ") + e.what());
+    }
   }
   if (rc != 0) throw std::invalid_argument("ViSP vpHandEyeCalibration failed (return code " + std::to_string(rc) + ")");
   const Pose fTc = from_visp_m(eMc);

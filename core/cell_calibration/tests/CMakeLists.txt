@@ -1,6 +1,12 @@
 # The station generator and the acquisition on the simulator's plugins (loaded at run time, as the host
 # does: core links no plugin) and on the session tests' fault_mock plugin.
 add_executable(test_cell_stations test_stations.cpp test_acquisition.cpp)
+add_executable(test_cell_bundle test_bundle.cpp)
+target_link_libraries(test_cell_bundle PRIVATE humanpt_cell_calibration GTest::gtest_main)
+target_compile_definitions(test_cell_bundle PRIVATE HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cell_bundle humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
+  humanpt_plugin_sim_world humanpt_plugin_sim_robot)
+gtest_discover_tests(test_cell_bundle PROPERTIES TIMEOUT 300)
 target_link_libraries(test_cell_stations PRIVATE humanpt_cell_calibration humanpt_test_support GTest::gtest_main)
 target_compile_definitions(test_cell_stations PRIVATE HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}"
   FAULT_MOCK_DIR="${CMAKE_BINARY_DIR}/core/session/tests/fault_mock" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

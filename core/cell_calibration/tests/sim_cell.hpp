@@ -31,3 +31,50 @@ inline Config sim_config(const std::string& extra = "") {
 inline Pose sim_tob(const Config& c) { return from_state(c.section("world").require<StateVector>("state")); }
 
 }  // namespace humanpt::test
+
+#include <humanpt/cell_calibration/campaign.hpp>
+#include <humanpt/cell_calibration/cell_config.hpp>
+#include <humanpt/tob_layout.hpp>
+
+namespace humanpt::test {
+
+/// A simulated cell that differs from its nominal config: baseline, scale, image centres, the TOB's
+/// layout and the camera mount, as an as-built cell would.
+inline const char* kTruthSection = R"(
+cell_calibration:
+  truth:
+    psvs: {b: 100.3, au: 1403.5, av: 1398.0, u0R: 634.9, v0R: 510.3, u0L: 647.2, v0L: 512.6}
+    tob: {sources: {A: [10.06, 0.04, 0.0], B: [-0.05, 30.03, 0.0], C: [20.04, 29.95, 0.0]}}
+    fTc: [1.5, -2.0, 121.2, 0.35, -0.4, 0.25]
+)";
+
+/// The truth of kTruthSection, for the assertions.
+struct CellTruth {
+  PsvsParams psvs;
+  TobLayout layout;
+  Pose fTc;
+};
+inline CellTruth truth_of(const Config& c) {
+  const Config t = cellcal::truth_config(c);
+  return {PsvsParams::from_config(t.section("psvs")), TobLayout::from_config(t.section("tob")),
+          *cellcal::CellCalibrationConfig::from_config(c).truth_fTc};
+}
+
+/// Acquires `count` generated stations of the config's cell (its truth if any).
+inline cellcal::AcquisitionResult acquire_stations(const Config& c, int count, std::optional<Pose> scene_fTc = {}) {
+  const auto cc = cellcal::CellCalibrationConfig::from_config(c);
+  SessionParts parts = cellcal::make_parts(c);
+  cellcal::StationSpec spec = cc.stations;
+  spec.count = count;
+  const Pose fTc = CellParams::from_config(c).fTc;
+  const auto set = cellcal::generate_stations(spec, cellcal::nominal_target(c, cc, parts), fTc,
+                                              *parts.robot->arm_kinematics(), ArmKinematics::JointVector::Zero(6));
+  std::vector<Pose> goals;
+  for (const auto& s : set.stations) goals.push_back(s.wTf);
+  cellcal::AcquisitionOptions o = cc.acquisition;
+  o.handle_signals = false;
+  o.scene_fTc = scene_fTc ? scene_fTc : cc.truth_fTc;
+  return cellcal::acquire(parts, goals, fTc, o);
+}
+
+}  // namespace humanpt::test
