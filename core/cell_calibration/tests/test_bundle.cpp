@@ -175,3 +175,72 @@ TEST(Bundle, TooFewObservationsAreRefused) {
 
 }  // namespace
 }  // namespace humanpt::cellcal
+
+namespace humanpt::cellcal {
+namespace {
+
+// check-cell: the fixture's calibration as the reference; a short station set on the same cell passes,
+// on a cell whose mount or mirror has moved it fails.
+struct Reference {
+  CellEstimate cell;
+  double sigma_px = 0;
+};
+const Reference& reference() {
+  static const Reference r = [] {
+    const Fixture& f = fixture();
+    const CellEstimate start = initial_estimate(f.campaign.observations, f.campaign.station_wTf, f.campaign.station_cTg,
+                                                PsvsParams::from_config(f.config.section("psvs")));
+    const BundleResult b = adjust_cell(f.campaign.observations, start);
+    return Reference{b.estimate, b.sigma_px};
+  }();
+  return r;
+}
+
+CheckResult check_with_truth(const std::string& truth_section) {
+  const Config c = test::sim_config(truth_section);
+  const AcquisitionResult a = test::acquire_stations(c, 5);
+  EXPECT_TRUE(a.completed()) << a.end_detail;
+  EXPECT_TRUE(a.robot_stopped);
+  const Campaign cam = campaign_from(a);
+  EXPECT_EQ(cam.observations.size(), 5u);
+  const CheckResult r = check_cell(cam.observations, reference().cell, reference().sigma_px);
+  std::printf("%s\n", r.verdict.c_str());
+  return r;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(CheckCell, TheUnchangedCellPasses) {
+  const CheckResult r = check_with_truth(test::kTruthSection);
+  EXPECT_FALSE(r.drifted) << r.verdict;
+  EXPECT_LT(r.rms_px, r.max_rms_px);
+  EXPECT_DOUBLE_EQ(r.max_rms_px, 0.25) << "3 x sigma is below the 0.25 px floor here";
+}
+
+TEST(CheckCell, AMountMovedByHalfAMillimetreIsDrift) {
+  const CheckResult r = check_with_truth(
+      replaced(test::kTruthSection, "fTc: [1.5, -2.0, 121.2, 0.35, -0.4, 0.25]", "fTc: [2.0, -2.0, 121.2, 0.35, -0.4, 0.25]"));
+  EXPECT_TRUE(r.drifted) << r.verdict;
+  EXPECT_NE(r.verdict.find("DRIFT"), std::string::npos);
+}
+
+TEST(CheckCell, AMountTurnedByAFifthOfADegreeIsDriftOfThePsvsOrMount) {
+  const CheckResult r = check_with_truth(
+      replaced(test::kTruthSection, "fTc: [1.5, -2.0, 121.2, 0.35, -0.4, 0.25]", "fTc: [1.5, -2.0, 121.2, 0.35, -0.2, 0.25]"));
+  EXPECT_TRUE(r.drifted) << r.verdict;
+  EXPECT_NE(r.verdict.find("the PSVS (a mirror, the lens) or the camera's mount"), std::string::npos) << r.verdict;
+}
+
+TEST(CheckCell, AMirrorTiltMovingTheLeftViewByOnePixelIsDrift) {
+  // A mirror turned about the camera's x axis by 0.04 deg moves the left view's rows by 1 px (au 1400).
+  const CheckResult r = check_with_truth(replaced(test::kTruthSection, "v0L: 512.6", "v0L: 513.6"));
+  EXPECT_TRUE(r.drifted) << r.verdict;
+  EXPECT_NE(r.verdict.find("the PSVS (a mirror, the lens) or the camera's mount"), std::string::npos) << r.verdict;
+}
+
+}  // namespace
+}  // namespace humanpt::cellcal
