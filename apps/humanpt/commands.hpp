@@ -21,4 +21,7 @@ void add_calibrate_camera_command(CLI::App& app, int& exit_code);
 /// Registers `humanpt calibrate-psvs` and `humanpt check-mirrors` (the two virtual cameras, the mirror check).
 void add_calibrate_psvs_command(CLI::App& app, int& exit_code);
 void add_check_mirrors_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt calibrate-cell` and `humanpt check-cell` (the cell from the TOB and the robot alone).
+void add_calibrate_cell_command(CLI::App& app, int& exit_code);
+void add_check_cell_command(CLI::App& app, int& exit_code);
 }  // namespace humanpt::cli

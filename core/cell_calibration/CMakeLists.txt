@@ -7,9 +7,12 @@ add_library(humanpt_cell_calibration SHARED
   src/cell_config.cpp
   src/check.cpp
   src/campaign.cpp
+  src/calibrate.cpp
+  src/cell_files.cpp
+  src/cell_plots.cpp
   src/handeye_init.cpp)
 target_include_directories(humanpt_cell_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(humanpt_cell_calibration PUBLIC humanpt_core humanpt_session humanpt_psvs_model
+target_link_libraries(humanpt_cell_calibration PUBLIC humanpt_core humanpt_session humanpt_psvs_model humanpt_report
   PRIVATE Ceres::ceres visp_core visp_vision)
 target_include_directories(humanpt_cell_calibration SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 install(TARGETS humanpt_cell_calibration LIBRARY DESTINATION lib)

@@ -32,8 +32,10 @@ struct CheckResult {
 };
 
 /// @param reference the calibration; @param reference_sigma_px its residual SD (BundleResult::sigma_px).
+/// @param tob_known false when the reference has no TOB in W (a config's own PSVS and ^F T_C, no
+///        calibration folder): the TOB is then always refitted and the verdict is on that fit's RMS.
 /// @throws std::invalid_argument when the stations give fewer than 3 complete views of the TOB.
 CheckResult check_cell(const std::vector<StationObservation>& stations, const CellEstimate& reference,
-                       double reference_sigma_px, const CheckThresholds& thresholds = {});
+                       double reference_sigma_px, const CheckThresholds& thresholds = {}, bool tob_known = true);
 
 }  // namespace humanpt::cellcal
