@@ -13,3 +13,11 @@ target_compile_definitions(test_cell_stations PRIVATE HUMANPT_PLUGIN_DIR="${HUMA
 add_dependencies(test_cell_stations humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot test_plugin_fault_mock)
 gtest_discover_tests(test_cell_stations PROPERTIES TIMEOUT 240)
+
+# The two commands as processes (needs the humanpt binary and its plugins).
+add_executable(test_cell_commands test_cell_commands.cpp)
+target_link_libraries(test_cell_commands PRIVATE humanpt_session humanpt_psvs_model humanpt_test_support GTest::gtest_main)
+target_compile_definitions(test_cell_commands PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cell_commands humanpt)
+gtest_discover_tests(test_cell_commands PROPERTIES TIMEOUT 300)
