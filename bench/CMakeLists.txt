@@ -18,3 +18,9 @@ add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_
 add_executable(bench_calibration calibration.cpp)
 target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_board_render opencv_calib3d
   opencv_imgproc CLI11::CLI11)
+
+# The cell from the TOB and the robot alone (docs/calibration.md): accuracy against the simulator's truth.
+add_executable(bench_cell_calibration cell_calibration.cpp)
+target_link_libraries(bench_cell_calibration PRIVATE humanpt_cell_calibration CLI11::CLI11)
+add_dependencies(bench_cell_calibration humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
+  humanpt_plugin_sim_world humanpt_plugin_sim_robot)

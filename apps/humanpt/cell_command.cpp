@@ -28,8 +28,7 @@ cellcal::RunOptions run_options(const CellOptions& o, std::size_t total) {
   if (o.stations > 0) r.stations = o.stations;
   if (!o.quiet)
     r.on_station = [total](const cellcal::StationCapture& c) {
-      std::printf("  station %2d%s: %s\n", c.index, total ? "" : "",
-                  c.complete() ? "three sources" : c.problem.c_str());
+      std::printf("  station %2d%s: %s\n", c.index, total ? "" : "", c.complete() ? "three sources" : c.problem.c_str());
       std::fflush(stdout);
     };
   return r;
@@ -79,6 +78,8 @@ int check_cell(const CellOptions& o) {
       std::printf("  TOB refitted alone: RMS %.4f px, moved %.4f mm / %.4f deg from the calibration\n", c.tob_free_rms_px,
                   c.tob_shift_mm, c.tob_shift_deg);
   }
+  std::printf("%zu stations, %.0f s of robot time, robot stopped: %s\n", run.acquisition.captures.size(),
+              run.acquisition.robot_time_s, run.acquisition.robot_stopped ? "yes" : "NO");
   std::printf("%s\n", c.verdict.c_str());
   return run.exit_code;
 }
