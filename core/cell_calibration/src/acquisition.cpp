@@ -215,21 +215,29 @@ struct Loop {
       c.problem = "frame " + std::to_string(c.frames.size()) + " could not be read: " + why;
       return true;
     }
+    SceneTruth truth;
+    if (SimulatedScene* scene = parts.source->simulated_scene())
+      if (!call(parts.source_name + " truth()", [&] { truth = scene->truth(); })) return false;
+    if (!parts.detector) {  // a board acquisition: the frames alone, the caller detects
+      c.frames.push_back(std::move(frame));
+      c.truths.push_back(truth);
+      c.captured = true;
+      return true;
+    }
     Detection det;
     PoseResult pose;
+    if (!parts.estimator) pose.error = "no pose estimator";
     if (!call(parts.detector_name + " detect()", [&] { det = parts.detector->detect(frame.image); })) return false;
     if (!finite_detection(det)) {
       end(EndReason::InvalidOutput, parts.detector_name + ": a non-finite point or blob centre");
       return false;
     }
-    if (!call(parts.estimator_name + " estimate()", [&] { pose = parts.estimator->estimate(det); })) return false;
+    if (parts.estimator && !call(parts.estimator_name + " estimate()", [&] { pose = parts.estimator->estimate(det); }))
+      return false;
     if (pose.ok && !finite_rigid(pose.cTg)) {
       end(EndReason::InvalidOutput, parts.estimator_name + ": a non-finite or non-rigid pose ^C T_G");
       return false;
     }
-    SceneTruth truth;
-    if (SimulatedScene* scene = parts.source->simulated_scene())
-      if (!call(parts.source_name + " truth()", [&] { truth = scene->truth(); })) return false;
     if (c.problem.empty() && !det.complete())
       c.problem = "frame " + std::to_string(c.frames.size()) + ": " + std::to_string(det.pairs.size()) +
                   " of 3 sources (" + (det.error.empty() ? "not all paired" : det.error) + ")";
@@ -273,8 +281,8 @@ struct Loop {
 
 AcquisitionResult acquire(SessionParts& parts, const std::vector<Pose>& wTf_stations, const Pose& fTc,
                           const AcquisitionOptions& o, const std::function<void(const StationCapture&)>& on_station) {
-  if (!parts.robot || !parts.source || !parts.detector || !parts.estimator)
-    throw std::logic_error("acquire: needs a robot, an image source, a detector and a pose estimator");
+  if (!parts.robot || !parts.source || (parts.estimator && !parts.detector))
+    throw std::logic_error("acquire: needs a robot, an image source, and a detector for the pose estimator");
   if (!(o.max_linear_mm_s > 0 && o.max_angular_deg_s > 0 && o.gain_per_s > 0 && o.arrive_mm > 0 && o.arrive_deg > 0 &&
         o.settle_s >= 0 && o.max_move_s > 0 && o.frames >= 1 && o.max_call_s > 0) ||
       !std::isfinite(o.max_linear_mm_s + o.max_angular_deg_s + o.gain_per_s + o.settle_s + o.max_move_s))
@@ -322,7 +330,7 @@ AcquisitionResult acquire(SessionParts& parts, const std::vector<Pose>& wTf_stat
                   " mm, " + num(rad2deg(Eigen::AngleAxisd(d.linear()).angle())) + " deg away): not captured";
     } else {
       if (!L.hold(o.settle_s, state)) break;
-      L.call(parts.detector_name + " reset_tracking()", [&] { parts.detector->reset_tracking(); });
+      if (parts.detector) L.call(parts.detector_name + " reset_tracking()", [&] { parts.detector->reset_tracking(); });
       c.wTf = state.wTf;
       for (int f = 0; !L.ended && f < o.frames; ++f) {
         if (f > 0 && !L.hold(L.period_s, state)) break;

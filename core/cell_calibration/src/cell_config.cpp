@@ -25,6 +25,12 @@ CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
     c.has_truth_sections = t.has("psvs") || t.has("tob");
     for (const char* k : {"psvs", "tob"})
       if (t.has(k) && !t.child(k).yaml().IsMap()) t.child(k).fail("expected a map of keys replacing those of the section");
+    // Checked here, where the line numbers are the file's (the merged config is re-emitted text).
+    if (t.has("psvs"))
+      t.child("psvs").check_keys({"image_width", "image_height", "au", "av", "u0R", "v0R", "u0L", "v0L", "b",
+                                  "mirror_thickness", "refraction_index", "omega1_deg", "au_left", "av_left",
+                                  "distortion", "u0", "v0"});
+    if (t.has("tob")) t.child("tob").check_keys({"sources", "source_diameter", "tip"});
   }
   return c;
 }

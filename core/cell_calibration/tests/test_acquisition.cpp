@@ -6,6 +6,8 @@
 
 #include "sim_cell.hpp"
 
+#include <humanpt/errors.hpp>
+
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -198,6 +200,44 @@ TEST(AcquisitionExits, SignalAndStopFlagAndThrowingClientStopOnce) {
     EXPECT_EQ(r.end, EndReason::ClientStopped);
     EXPECT_NE(r.end_detail.find("disk full"), std::string::npos);
     EXPECT_EQ(m.count("stop"), 1);
+  }
+}
+
+}  // namespace
+}  // namespace humanpt::cellcal
+
+namespace humanpt::cellcal {
+namespace {
+
+TEST(Acquisition, WithoutADetectorOnlyFramesAndPosesAreTaken) {
+  // The board acquisition of the live hand-eye: the caller detects the board in the frames.
+  const Config c = test::sim_config();
+  SessionParts parts = SessionParts::teach(c);
+  parts.detector = nullptr;
+  parts.estimator = nullptr;
+  const Pose fTc = CellParams::from_config(c).fTc;
+  const Pose wTf = test::sim_tob(c) * Pose(Eigen::Translation3d(0, 0, -600)) * fTc.inverse();
+  AcquisitionOptions o;
+  o.handle_signals = false;
+  o.frames = 2;
+  const AcquisitionResult r = acquire(parts, {wTf}, fTc, o);
+  ASSERT_TRUE(r.completed()) << r.end_detail;
+  ASSERT_EQ(r.captures.size(), 1u);
+  EXPECT_TRUE(r.captures[0].captured);
+  EXPECT_EQ(r.captures[0].frames.size(), 2u);
+  EXPECT_TRUE(r.captures[0].detections.empty());
+  EXPECT_FALSE(r.captures[0].complete());
+  EXPECT_TRUE(r.robot_stopped);
+}
+
+TEST(CellCalibrationConfig, AMisspeltTruthKeyIsNamedWithItsLine) {
+  const Config c = test::sim_config("cell_calibration:\n  truth:\n    psvs: {baseline: 100.2}\n");
+  try {
+    CellCalibrationConfig::from_config(c);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("baseline"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sim_static.yaml:"), std::string::npos) << e.what();
   }
 }
 

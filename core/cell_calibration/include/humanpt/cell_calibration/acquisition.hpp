@@ -65,7 +65,7 @@ struct StationCapture {
   std::vector<SceneTruth> truths;    ///< simulator truth per frame (invalid for a real camera)
   std::string problem;               ///< why the station is unusable ("" when every frame has three sources)
 
-  /// Every frame has its three sources paired and a pose.
+  /// Every frame has its three sources paired and a pose (false when no detector ran).
   bool complete() const;
 };
 
@@ -89,8 +89,10 @@ struct AcquisitionResult {
   int complete_count() const;
 };
 
-/// Moves the robot of `parts` through `wTf_stations` (in order) and captures at each. parts.robot is
-/// needed; parts.source, parts.detector and parts.estimator too (else std::logic_error).
+/// Moves the robot of `parts` through `wTf_stations` (in order) and captures at each. parts.robot and
+/// parts.source are needed (else std::logic_error). Without parts.detector (a board acquisition: the
+/// caller detects) only the frames, the flange poses and the truth are captured (complete() is then
+/// false); without parts.estimator the poses are left not ok.
 /// @param fTc the nominal ^F T_C (where the camera is believed to be; told to a simulated scene unless
 ///        options.scene_fTc is set).
 /// @param on_station called after each station (progress lines); a throw from it ends the acquisition.
