@@ -8,7 +8,9 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -171,8 +173,71 @@ std::vector<StationResidual> station_residuals(const std::vector<StationObservat
   return out;
 }
 
+std::vector<std::string> outlier_stations(const std::vector<StationResidual>& stations, double factor) {
+  std::vector<double> rms;
+  for (const auto& s : stations) rms.push_back(s.rms_px);
+  if (rms.size() < 3) return {};
+  std::vector<double> sorted = rms;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  std::vector<std::string> out;
+  for (const auto& s : stations)
+    if (s.rms_px > factor * median && s.rms_px > 0.05) {
+      char b[256];
+      std::snprintf(b, sizeof b, "station %d: RMS %.3f px, %.1f x the median station's %.4f px: a bad view? look at it",
+                    s.station, s.rms_px, s.rms_px / median, median);
+      out.push_back(b);
+    }
+  return out;
+}
+
 BundleResult adjust_cell(const std::vector<StationObservation>& stations, const CellEstimate& start,
                          const BundleOptions& o) {
+  if (o.huber_px < 0) {
+    // Automatic: a plain fit; the residuals' robust SD (1.4826 x their median absolute value); a Cauchy-loss
+    // fit at 3 of those (a misdetected blob keeps almost no weight: on the simulator the noise is 0.004 px,
+    // where any fixed scale in px would leave it its full weight); the blob pairs with a coordinate beyond
+    // 5 robust SDs dropped (and listed); and a last plain fit, whose covariance is then the textbook one.
+    BundleOptions plain = o;
+    plain.huber_px = 0;
+    const BundleResult first = adjust_cell(stations, start, plain);
+    auto robust_sd = [](const BundleResult& r) {
+      std::vector<double> a;
+      for (const auto& q : r.residuals_px)
+        for (double v : q) a.push_back(std::abs(v));
+      std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+      return 1.4826 * a[a.size() / 2];
+    };
+    BundleOptions robust = o;
+    robust.huber_px = std::max(3 * robust_sd(first), 1e-4);
+    const BundleResult second = adjust_cell(stations, first.estimate, robust);
+    const double limit = 5 * std::max(robust_sd(second), 1e-4);
+    std::vector<StationObservation> kept = stations;
+    std::vector<std::string> rejected;
+    std::size_t k = 0;  // residuals_px follows the labelled pairs in order
+    for (StationObservation& s : kept) {
+      std::vector<SourcePair> pairs;
+      for (const SourcePair& p : s.pairs) {
+        if (label_index(p.label) < 0) continue;
+        const auto& q = second.residuals_px[k++];
+        const double worst = std::max({std::abs(q[0]), std::abs(q[1]), std::abs(q[2]), std::abs(q[3])});
+        if (worst > limit) {
+          char b[200];
+          std::snprintf(b, sizeof b, "station %d source %s: a blob %.3f px off (limit 5 robust SDs = %.4f px)", s.station,
+                        to_string(p.label), worst, limit);
+          rejected.push_back(b);
+        } else {
+          pairs.push_back(p);
+        }
+      }
+      s.pairs = std::move(pairs);
+    }
+    BundleResult r = adjust_cell(kept, second.estimate, plain);
+    r.start_rms_px = first.start_rms_px;
+    r.iterations += first.iterations + second.iterations;
+    r.rejected = std::move(rejected);
+    return r;
+  }
   const Fixed fixed = fixed_of(start.psvs);
   const Mat3 R0 = start.fTc.linear();
   std::array<double, 7> psvs = psvs_block(start.psvs);
@@ -188,7 +253,7 @@ BundleResult adjust_cell(const std::vector<StationObservation>& stations, const 
       const int i = label_index(p.label);
       if (i < 0) continue;
       auto* cost = new ceres::AutoDiffCostFunction<Reprojection, 4, 7, 6, 3>(new Reprojection(s.wTf, R0, fixed, p));
-      problem.AddResidualBlock(cost, o.huber_px > 0 ? new ceres::HuberLoss(o.huber_px) : nullptr, psvs.data(),
+      problem.AddResidualBlock(cost, o.huber_px > 0 ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(o.huber_px)) : nullptr, psvs.data(),
                                mount.data(), wp[i].data());
       coords += 4;
     }

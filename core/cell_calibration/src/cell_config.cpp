@@ -17,7 +17,8 @@ CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
   if (c.check_stations < 3 || c.check_stations > 100) s.child("check_stations").fail("expected an integer in [3, 100]");
   if (s.has("target")) c.target = from_state(s.require<StateVector>("target"));
   c.acquisition = AcquisitionOptions::from_config(s);
-  c.huber_px = s.get_number("huber_px", c.huber_px, NumberRange::non_negative(100));
+  if (s.has("huber_px") && !(s.child("huber_px").yaml().IsScalar() && s.child("huber_px").yaml().Scalar() == "auto"))
+    c.huber_px = s.get_number("huber_px", c.huber_px, NumberRange::non_negative(100));
   const ConfigNode t = s.child("truth");
   if (t.defined()) {
     t.check_keys({"psvs", "tob", "fTc"});

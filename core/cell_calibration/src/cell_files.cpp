@@ -101,7 +101,9 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
 
   os << "Fit: " << r.message << "\n  " << r.observations << " image coordinates, " << r.parameters
      << " free parameters; RMS residual " << f(r.rms_px) << " px (residual SD " << f(r.sigma_px) << " px), "
-     << f(r.start_rms_px, 3) << " px from ViSP's hand-eye start\n\n";
+     << f(r.start_rms_px, 3) << " px from ViSP's hand-eye start; " << r.rejected.size() << " blob pair(s) left out as outliers\n";
+  for (const auto& w : r.rejected) os << "  left out: " << w << "\n";
+  os << "\n";
   const bool sim = run.truth.has_value();
   const CellSd sd = r.sd.value_or(CellSd{});
   const CellEstimate& e = r.estimate;
@@ -176,6 +178,7 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
                   st.tob_offset_mm, st.tob_offset_deg);
     os << line;
   }
+  for (const auto& w : outlier_stations(r.stations)) os << "WARNING " << w << "\n";
   os << "\nHow to read it: the RMS should be near the blob noise (a few hundredths of a px on a good image); a\n"
         "station whose RMS is several times the others' is a bad view (a reflection, a blob cut by the image edge):\n"
         "look at it. The SDs come from the fit's covariance scaled by the residual SD: a parameter whose SD is\n"

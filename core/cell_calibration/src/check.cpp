@@ -46,6 +46,7 @@ CheckResult check_cell(const std::vector<StationObservation>& stations, const Ce
   BundleOptions tob_only;
   tob_only.free_psvs = false;
   tob_only.free_fTc = false;
+  tob_only.huber_px = 0;  // every blob counts: dropping the worst would hide the drift being diagnosed
   const BundleResult refit = adjust_cell(stations, reference, tob_only);
   r.tob_free_rms_px = refit.rms_px;
   const Pose g0 = reference.wTg(), g1 = refit.estimate.wTg();

@@ -20,8 +20,9 @@ inline std::string read_source_file(const std::string& rel) {
 
 /// configs/sim_static.yaml with the plugins' search path set to the build tree, plus `extra` YAML
 /// (top-level sections appended; a section already in the file must not be repeated).
-inline Config sim_config(const std::string& extra = "") {
+inline Config sim_config(const std::string& extra = "", const std::string& from = "", const std::string& to = "") {
   std::string text = read_source_file("configs/sim_static.yaml");
+  if (!from.empty()) text.replace(text.find(from), from.size(), to);
   const std::string key = "plugins:\n";
   text.replace(text.find(key), key.size(), key + "  search_path: [" + std::string(HUMANPT_PLUGIN_DIR) + "]\n");
   return Config::from_string(text + "\n" + extra, "sim_static.yaml");

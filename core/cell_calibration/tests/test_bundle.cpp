@@ -157,6 +157,36 @@ TEST(Bundle, SdsMatchTheScatterOfRepeatedFits) {
   }
 }
 
+TEST(Bundle, AMisdetectedBlobIsDownWeightedAndItsStationNamed) {
+  // One blob centre 3 px off (a reflection merged into it): the robust loss keeps the fit on the truth,
+  // and the station stands out.
+  const Fixture& f = fixture();
+  std::vector<StationObservation> obs = f.campaign.observations;
+  obs[6].pairs[1].left_px.x() += 3.0;
+  const CellEstimate start = initial_estimate(obs, f.campaign.station_wTf, f.campaign.station_cTg,
+                                              PsvsParams::from_config(f.config.section("psvs")));
+  const BundleResult r = adjust_cell(obs, start);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_LT(std::abs(r.estimate.psvs.b_mm - f.truth.psvs.b_mm) / f.truth.psvs.b_mm, 1e-3);
+  ASSERT_EQ(r.rejected.size(), 1u);
+  EXPECT_EQ(r.rejected[0].rfind("station " + std::to_string(obs[6].station) + " source " +
+                                    to_string(obs[6].pairs[1].label) + ":", 0),
+            0u)
+      << r.rejected[0];
+  EXPECT_EQ(r.observations, 180 - 4);
+  EXPECT_TRUE(r.sd.has_value());
+  // Plain least squares keeps the outlier: biased, and its station stands out in the report's warnings.
+  BundleOptions plain;
+  plain.huber_px = 0;
+  const BundleResult p = adjust_cell(obs, start, plain);
+  const auto warnings = outlier_stations(p.stations);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind("station " + std::to_string(obs[6].station) + ":", 0), 0u) << warnings[0];
+  std::printf("baseline error with one 3 px outlier: robust %.4f %%, plain least squares %.4f %%\n",
+              100 * (r.estimate.psvs.b_mm - f.truth.psvs.b_mm) / f.truth.psvs.b_mm,
+              100 * (p.estimate.psvs.b_mm - f.truth.psvs.b_mm) / f.truth.psvs.b_mm);
+}
+
 TEST(Bundle, TooFewObservationsAreRefused) {
   const Fixture& f = fixture();
   std::vector<StationObservation> one(f.campaign.observations.begin(), f.campaign.observations.begin() + 1);
@@ -196,8 +226,8 @@ const Reference& reference() {
   return r;
 }
 
-CheckResult check_with_truth(const std::string& truth_section) {
-  const Config c = test::sim_config(truth_section);
+CheckResult check_with_truth(const std::string& truth_section, const std::string& from = "", const std::string& to = "") {
+  const Config c = test::sim_config(truth_section, from, to);
   const AcquisitionResult a = test::acquire_stations(c, 5);
   EXPECT_TRUE(a.completed()) << a.end_detail;
   EXPECT_TRUE(a.robot_stopped);
@@ -233,6 +263,13 @@ TEST(CheckCell, AMountTurnedByAFifthOfADegreeIsDriftOfThePsvsOrMount) {
       replaced(test::kTruthSection, "fTc: [1.5, -2.0, 121.2, 0.35, -0.4, 0.25]", "fTc: [1.5, -2.0, 121.2, 0.35, -0.2, 0.25]"));
   EXPECT_TRUE(r.drifted) << r.verdict;
   EXPECT_NE(r.verdict.find("the PSVS (a mirror, the lens) or the camera's mount"), std::string::npos) << r.verdict;
+}
+
+TEST(CheckCell, ATobMovedByHalfAMillimetreIsDriftOfTheTob) {
+  const CheckResult r = check_with_truth(test::kTruthSection, "state: [236.132, 1248.772", "state: [236.632, 1248.772");
+  EXPECT_TRUE(r.drifted) << r.verdict;
+  EXPECT_NE(r.verdict.find("the TOB (or the robot's base) moved"), std::string::npos) << r.verdict;
+  EXPECT_NEAR(r.tob_shift_mm, 0.5, 0.02);
 }
 
 TEST(CheckCell, AMirrorTiltMovingTheLeftViewByOnePixelIsDrift) {

@@ -57,7 +57,10 @@ struct BundleOptions {
   bool free_psvs = true;   ///< false: PSVS held at the start values (check-cell, hand-eye only)
   bool free_fTc = true;
   bool free_tob = true;    ///< false: the sources held in W (check-cell against a calibration)
-  double huber_px = 1.0;   ///< robust loss scale (a blob misdetected by more is down-weighted)
+  /// Robust (Cauchy) loss scale, px: a blob farther off is down-weighted. < 0 (default): automatic - a plain
+  /// fit, a Cauchy fit at 3 robust SDs of its residuals, the pairs beyond 5 robust SDs dropped (listed in
+  /// BundleResult::rejected), a last plain fit for the covariance; 0: plain least squares.
+  double huber_px = -1;
   int max_iterations = 200;
 };
 
@@ -83,6 +86,7 @@ struct BundleResult {
   int observations = 0;           ///< image coordinates (4 per source and station)
   int parameters = 0;             ///< free parameters
   int iterations = 0;
+  std::vector<std::string> rejected;  ///< blob pairs left out as outliers (automatic robust mode)
   std::vector<StationResidual> stations;
   /// Every coordinate's residual (predicted - measured, px): per station and source, (uR, vR, uL, vL).
   std::vector<std::array<double, 4>> residuals_px;
@@ -92,6 +96,10 @@ struct BundleResult {
 /// @throws std::invalid_argument when fewer coordinates than free parameters are observed.
 BundleResult adjust_cell(const std::vector<StationObservation>& stations, const CellEstimate& start,
                          const BundleOptions& options = {});
+
+/// Stations whose RMS residual is more than `factor` times the median station's (and above 0.05 px):
+/// bad views (a reflection, a blob at the image edge), as warnings with the figures.
+std::vector<std::string> outlier_stations(const std::vector<StationResidual>& stations, double factor = 3.0);
 
 /// Per-station residuals and TOB offsets of `estimate` on `stations`, no fit (for start values and checks).
 std::vector<StationResidual> station_residuals(const std::vector<StationObservation>& stations,

@@ -8,7 +8,7 @@
 //     target: [x, y, z, yaw, pitch, roll]   # the TOB's rough pose in W, mm/deg (a real cell; the
 //                                           # simulator's default is world.state)
 //     settle_s: 0.3  frames: 1  arrive_mm: 0.2 ...           # AcquisitionOptions
-//     huber_px: 1.0                # the bundle adjustment's robust loss
+//     huber_px: auto               # the bundle adjustment's robust loss scale (px, 0: none)
 //     truth:                       # simulator only: the cell as built, which the calibration must find
 //       psvs: {b: 100.25, u0L: 647.1}       # keys replacing those of `psvs` for the rendering
 //       tob: {sources: {A: [...], B: [...], C: [...]}}   # replacing those of `tob` for the rendering
@@ -30,7 +30,7 @@ struct CellCalibrationConfig {
   int check_stations = 5;
   std::optional<Pose> target;       ///< `target`, ^W T_G nominal
   AcquisitionOptions acquisition;
-  double huber_px = 1.0;
+  double huber_px = -1;             ///< `huber_px`: px, 0 none, auto (-1): 3 x the residuals' robust SD
   std::optional<Pose> truth_fTc;    ///< `truth.fTc` (simulator)
   bool has_truth_sections = false;  ///< `truth.psvs` or `truth.tob` present
 
