@@ -7,19 +7,6 @@ namespace humanpt::cellcal {
 
 namespace {
 
-ArmKinematics::JointVector current_joints(const ArmKinematics& arm, RobotInterface& robot) {
-  // The arm is not started here: a simulated arm reports its configured start; a real one its joints
-  // as they are, when it reports them before start() (otherwise zeros: the IK's own seeds take over).
-  ArmKinematics::JointVector q = ArmKinematics::JointVector::Zero(arm.joint_count());
-  RobotState s;
-  try {
-    if (robot.read(s) == RobotStatus::Ok && s.q_rad.size() == static_cast<std::size_t>(arm.joint_count()))
-      q = Eigen::Map<const Eigen::VectorXd>(s.q_rad.data(), arm.joint_count());
-  } catch (const std::exception&) {
-  }
-  return q;
-}
-
 struct Prepared {
   SessionParts parts;
   CellCalibrationConfig cc;
@@ -36,8 +23,10 @@ Prepared prepare(const Config& config, int count) {
   if (!arm)
     throw InputError(p.parts.robot_name + " offers no arm kinematics: the stations' reach cannot be checked before "
                                           "moving, so calibrate-cell and check-cell refuse to move it");
+  // Seeded from zero joints: the robot is not started yet, so its joints are not read (its lifecycle);
+  // acquire() checks every station's reach again from the joints it reports once started.
   p.stations = generate_stations(spec, nominal_target(config, p.cc, p.parts), p.fTc, *arm,
-                                 current_joints(*arm, *p.parts.robot));
+                                 ArmKinematics::JointVector::Zero(arm->joint_count()));
   for (const auto& s : p.stations.stations) p.goals.push_back(s.wTf);
   return p;
 }
