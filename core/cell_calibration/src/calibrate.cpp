@@ -48,6 +48,7 @@ CalibrationRun run_calibration(const Config& config, const RunOptions& o) {
   run.stations = p.stations;
   const PsvsParams nominal_psvs = PsvsParams::from_config(config.section("psvs"));
   const TobLayout nominal_layout = TobLayout::from_config(config.section("tob"));
+  run.nominal_layout = nominal_layout;
   if (SimulatedScene* scene = p.parts.source->simulated_scene()) {
     const Config t = truth_config(config);
     run.truth = SimTruth{PsvsParams::from_config(t.section("psvs")), TobLayout::from_config(t.section("tob")),

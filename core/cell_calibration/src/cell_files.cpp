@@ -61,7 +61,7 @@ std::string cell_yaml(const CalibrationRun& run, const std::string& config_file)
      << "tob:   # as built, in the TOB frame G (eq. 7-8)\n  sources:\n";
   const auto l = e.layout_g();
   for (int i = 0; i < 3; ++i) os << "    " << kLabels[i] << ": [" << f(l[i].x(), 5) << ", " << f(l[i].y(), 5) << ", 0.0]\n";
-  os << "  source_diameter: " << f(run.truth ? run.truth->layout.source_diameter_mm : 3.5, 3) << "\n";
+  os << "  source_diameter: " << f(run.nominal_layout.source_diameter_mm, 3) << "\n";
   return os.str();
 }
 

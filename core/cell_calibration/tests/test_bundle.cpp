@@ -281,3 +281,26 @@ TEST(CheckCell, AMirrorTiltMovingTheLeftViewByOnePixelIsDrift) {
 
 }  // namespace
 }  // namespace humanpt::cellcal
+
+#include <humanpt/cell_calibration/cell_files.hpp>
+
+namespace humanpt::cellcal {
+namespace {
+
+TEST(CheckCell, WithoutACalibrationTheConfigsOwnValuesAreChecked) {
+  // A simulated cell exactly as its config says passes; the as-built one of kTruthSection does not.
+  const Config exact = test::sim_config();
+  const CellReference ref = reference_from_config(exact);
+  ASSERT_FALSE(ref.tob_known);
+  const Campaign a = campaign_from(test::acquire_stations(exact, 5));
+  const CheckResult ok = check_cell(a.observations, ref.cell, ref.sigma_px, {}, false);
+  std::printf("%s\n", ok.verdict.c_str());
+  EXPECT_FALSE(ok.drifted) << ok.verdict;
+  const Campaign b = campaign_from(test::acquire_stations(test::sim_config(test::kTruthSection), 5));
+  const CheckResult bad = check_cell(b.observations, ref.cell, ref.sigma_px, {}, false);
+  std::printf("%s\n", bad.verdict.c_str());
+  EXPECT_TRUE(bad.drifted) << bad.verdict;
+}
+
+}  // namespace
+}  // namespace humanpt::cellcal

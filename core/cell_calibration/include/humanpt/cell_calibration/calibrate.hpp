@@ -42,6 +42,7 @@ struct CalibrationRun {
   /// stations, a degenerate set (check_spread), ViSP's start failing.
   std::string refusal;
   CellEstimate nominal;   ///< the config's psvs, cell.fTc and the sources where the nominal layout puts them
+  TobLayout nominal_layout;  ///< the config's `tob`
   CellEstimate start;     ///< ViSP's hand-eye start
   BundleResult fit;
   bool fitted = false;
