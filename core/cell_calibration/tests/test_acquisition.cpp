@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -86,7 +88,11 @@ struct Mock {
   fs::path dir, log;
   Config config;
   explicit Mock(const std::string& name, const std::string& robot_fault = "")
-      : dir(fs::temp_directory_path() / ("humanpt_acq_" + name)), log(dir / "robot.log"), config(make(robot_fault)) {}
+      : dir(fs::temp_directory_path() / ("humanpt_acq_" + name + "_" + std::to_string(::getpid()))), log(dir / "robot.log"), config(make(robot_fault)) {}
+  ~Mock() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
   Config make(const std::string& fault) {
     fs::remove_all(dir);
     fs::create_directories(dir);

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -21,8 +23,19 @@ namespace {
 
 const std::string kBin = std::string(HUMANPT_BIN_DIR) + "/humanpt";
 
+// Per-process folders (several checkouts run their tests on one machine), removed when the tests end.
+struct Cleanup {
+  std::vector<fs::path> dirs;
+  ~Cleanup() {
+    std::error_code ec;
+    for (const auto& d : dirs) fs::remove_all(d, ec);
+  }
+};
+Cleanup g_cleanup;
+
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("humanpt_cellcmd_" + name);
+  const fs::path d = fs::temp_directory_path() / ("humanpt_cellcmd_" + name + "_" + std::to_string(::getpid()));
+  g_cleanup.dirs.push_back(d);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
