@@ -23,12 +23,12 @@ struct CellOptions {
   bool quiet = false;
 };
 
-cellcal::RunOptions run_options(const CellOptions& o, std::size_t total) {
+cellcal::RunOptions run_options(const CellOptions& o) {
   cellcal::RunOptions r;
   if (o.stations > 0) r.stations = o.stations;
   if (!o.quiet)
-    r.on_station = [total](const cellcal::StationCapture& c) {
-      std::printf("  station %2d%s: %s\n", c.index, total ? "" : "", c.complete() ? "three sources" : c.problem.c_str());
+    r.on_station = [](const cellcal::StationCapture& c) {
+      std::printf("  station %2d: %s\n", c.index, c.complete() ? "three sources" : c.problem.c_str());
       std::fflush(stdout);
     };
   return r;
@@ -38,7 +38,7 @@ int calibrate_cell(const CellOptions& o) {
   const Config cfg = Config::load(o.config);
   std::printf("calibrate-cell: moving the arm through the stations (the robot is stopped at the end or on any fault)\n");
   std::fflush(stdout);
-  const cellcal::CalibrationRun run = cellcal::run_calibration(cfg, run_options(o, 0));
+  const cellcal::CalibrationRun run = cellcal::run_calibration(cfg, run_options(o));
   std::vector<std::string> written;
   try {
     written = cellcal::write_calibration(o.out_dir, run, o.config);
@@ -63,7 +63,7 @@ int check_cell(const CellOptions& o) {
   std::printf("check-cell: against %s%s\n", ref.file.c_str(),
               ref.tob_known ? "" : " (the config's PSVS and cell.fTc; the TOB is refitted)");
   std::fflush(stdout);
-  const cellcal::CheckRun run = cellcal::run_check(cfg, ref, t, run_options(o, 0));
+  const cellcal::CheckRun run = cellcal::run_check(cfg, ref, t, run_options(o));
   if (!run.refusal.empty()) {
     std::fprintf(stderr, "humanpt: check-cell: %s\n", run.refusal.c_str());
     return run.exit_code;
