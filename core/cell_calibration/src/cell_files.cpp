@@ -171,6 +171,31 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
     os << "  sides |BC| |CA| |AB|: " << f(sb[0]) << " " << f(sb[1]) << " " << f(sb[2]) << " mm (as drawn " << f(sn[0])
        << " " << f(sn[1]) << " " << f(sn[2]) << ")\n";
   }
+  // Cross-check against the config's own values: when its psvs came from calibrate-psvs and its cell.fTc
+  // from calibrate-handeye (the board-based calibrations), this says whether the two methods agree.
+  {
+    os << "\nCross-check against the config's values (board-based when psvs and cell.fTc came from calibrate-psvs\n"
+          "and calibrate-handeye): calibrated - config, in SDs of the calibration\n";
+    int disagree = 0;
+    auto item = [&](const std::string& name, double diff, double sdv, const char* unit) {
+      const double z = sdv > 0 ? diff / sdv : NAN;
+      std::snprintf(line, sizeof line, "  %-16s %+10.4f %-3s %8.1f SD%s\n", name.c_str(), diff, unit, z,
+                    std::abs(z) > 3 ? "  DISAGREE" : "");
+      os << line;
+      disagree += std::abs(z) > 3;
+    };
+    for (const auto& q : rows) item(q.name, q.est - q.nom, q.sd, "");
+    const Vec3 dt = e.fTc.translation() - run.nominal.fTc.translation();
+    const Eigen::AngleAxisd dr(Mat3(e.fTc.linear() * run.nominal.fTc.linear().transpose()));
+    const Vec3 dv = rad2deg(dr.angle()) * dr.axis();
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) item(std::string("fTc t") + axes[k], dt[k], sd.fTc_t_mm[k], "mm");
+    for (int k = 0; k < 3; ++k) item(std::string("fTc rot ") + axes[k], dv[k], sd.fTc_r_deg[k], "deg");
+    os << "  " << disagree << " of 13 differ by more than 3 SD"
+       << (disagree ? ": the config's values (or the board-based calibration they came from) do not describe this cell"
+                    : ": the config agrees with this calibration")
+       << "\n";
+  }
   os << "\nPer station (RMS and largest residual px; the TOB as this station alone sees it against the fit)\n"
      << "  station sources   rms_px   max_px  tob_mm  tob_deg\n";
   for (const auto& st : r.stations) {

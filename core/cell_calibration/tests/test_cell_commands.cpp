@@ -90,6 +90,22 @@ TEST(CalibrateCellCommand, WritesTheCellThatARunConfigCanUse) {
   EXPECT_NEAR(sides[0], 20.0893, 0.01);  // |BC| of the as-built truth (C - B = (20.09, -0.08))
 }
 
+TEST(CalibrateCellCommand, CrossCheckAgreesWithAConfigThatIsRight) {
+  // The simulated cell exactly as its config says (no truth section): the cross-check of the calibrated
+  // values against the config's finds no parameter more than 3 SD away; the as-built cell had all 13.
+  const fs::path dir = fresh_dir("exact");
+  std::string text = read_text(std::string(HUMANPT_SOURCE_DIR) + "/configs/sim_calibrate_cell.yaml");
+  text = text.substr(0, text.find("  truth:"));
+  const fs::path file = dir / "config.yaml";
+  std::ofstream(file) << text;
+  const auto e = run_process({kBin, "calibrate-cell", "--config", file.string(), "--out", (dir / "cal").string(), "--quiet"},
+                             dir, 240);
+  ASSERT_EQ(e.exit_code, 0) << e.out << e.err;
+  const std::string report = read_text(dir / "cal" / "report.txt");
+  EXPECT_NE(report.find("0 of 13 differ by more than 3 SD: the config agrees"), std::string::npos) << report;
+  EXPECT_NE(read_text(calibrated() / "report.txt").find("13 of 13 differ by more than 3 SD"), std::string::npos);
+}
+
 TEST(CheckCellCommand, PassesTheSameCellAndFlagsAMovedMount) {
   const fs::path& cal = calibrated();
   {
