@@ -15,8 +15,9 @@ target_compile_definitions(humanpt PRIVATE HUMANPT_VERSION="${PROJECT_VERSION}" 
 # The host finds plugins in <bin>/../plugins; make sure they are built with it.
 add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot)
-target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/calibrate_psvs_command.cpp)
-target_link_libraries(humanpt PRIVATE humanpt_camera_calibration opencv_imgcodecs)
+target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/calibrate_psvs_command.cpp
+  humanpt/calibrate_handeye_command.cpp)
+target_link_libraries(humanpt PRIVATE humanpt_camera_calibration humanpt_handeye opencv_imgcodecs)
 install(TARGETS humanpt RUNTIME DESTINATION bin)
 
 # psvs_render: writes rendered complex images and their ground truth (for samples, tests, benchmarks).

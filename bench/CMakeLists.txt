@@ -15,6 +15,7 @@ add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
 
 # Camera calibration figures (docs/calibration.md): accuracy and SDs over seeds, detector speed.
-add_executable(bench_calibration calibration.cpp)
-target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_board_render opencv_calib3d
+add_executable(bench_calibration calibration.cpp handeye.cpp)
+target_compile_definitions(bench_calibration PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_handeye humanpt_board_render opencv_calib3d
   opencv_imgproc CLI11::CLI11)

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <functional>
+#include <string>
 
 #include <algorithm>
 #include <chrono>
@@ -35,7 +36,10 @@ double time_us(const std::function<void()>& f, int reps) {
 
 }  // namespace
 
+int run_handeye_bench(int argc, char** argv);  // handeye.cpp
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "handeye") return run_handeye_bench(argc - 1, argv + 1);
   CLI::App app{"bench_calibration: camera calibration accuracy, SD calibration and detector speed"};
   int seeds = 20, n_views = 20, reps = 20;
   app.add_option("--seeds", seeds, "calibrations (each from new views)");

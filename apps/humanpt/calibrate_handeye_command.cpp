@@ -1,0 +1,196 @@
+// humanpt calibrate-handeye: the camera on the flange (^F T_C) from board images and the robot's flange poses.
+//   humanpt calibrate-handeye --camera CAM --board chessboard --cols 9 --rows 6 --square-mm 23.6
+//                             --images IMAGES... --poses POSES... --out DIR
+// POSES: ViSP pose files (pose_fPe_N.yaml, one per image, in the images' order) or one CSV naming each image.
+// Exit 0 calibrated, 3 degenerate input (too few stations, parallel axes, ...), 2 bad arguments or files.
+#include "commands.hpp"
+#include "number_option.hpp"
+
+#include <humanpt/atomic_file.hpp>
+#include <humanpt/camera_calibration/board.hpp>
+#include <humanpt/camera_calibration/zhang.hpp>
+#include <humanpt/errors.hpp>
+#include <humanpt/handeye/pose_files.hpp>
+#include <humanpt/handeye/report.hpp>
+#include <humanpt/handeye/solver.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <regex>
+
+namespace humanpt::cli {
+namespace {
+
+struct HandEyeArgs {
+  std::string camera, board = "chessboard", cols, rows, square_mm, pitch_mm, out_dir;
+  std::vector<std::string> images, poses;
+  bool free_scale = false;
+  double min_rotation_deg = 3.0;
+  int shuffles = 5;
+};
+
+// The last number in a file's name ("image-12.png" -> 12), or -1.
+long trailing_number(const std::string& path) {
+  const std::string stem = std::filesystem::path(path).stem().string();
+  std::smatch m;
+  if (!std::regex_search(stem, m, std::regex("([0-9]+)[^0-9]*$"))) return -1;
+  return std::stol(m[1]);
+}
+
+struct Pairing {
+  std::vector<std::string> images;
+  std::vector<std::string> pose_names;            // file (or file:line) each pose came from
+  std::vector<std::optional<Pose>> bTf;           // empty: the pose was refused
+  std::vector<std::string> pose_problem;
+};
+
+Pairing pair_inputs(const HandEyeArgs& a) {
+  Pairing p;
+  if (a.poses.empty()) throw InputError("calibrate-handeye: --poses is required (ViSP pose_fPe_N.yaml files or one CSV)");
+  const bool csv = a.poses.size() == 1 && std::filesystem::path(a.poses[0]).extension() == ".csv";
+  if (csv) {
+    const auto rows = handeye::read_pose_csv(a.poses[0]);  // a CSV that does not parse is refused whole: InputError
+    if (a.images.empty()) {
+      for (const auto& r : rows) {
+        p.images.push_back(r.image_path), p.pose_names.push_back(a.poses[0] + ":" + std::to_string(r.line));
+        p.bTf.push_back(r.bTf), p.pose_problem.push_back("");
+      }
+      return p;
+    }
+    for (const auto& img : a.images) {
+      const std::string name = std::filesystem::path(img).filename().string();
+      const handeye::CsvPose* hit = nullptr;
+      for (const auto& r : rows)
+        if (std::filesystem::path(r.image).filename().string() == name) hit = &r;
+      if (!hit) throw InputError("calibrate-handeye: " + img + ": no row of " + a.poses[0] + " names this image");
+      p.images.push_back(img), p.pose_names.push_back(a.poses[0] + ":" + std::to_string(hit->line));
+      p.bTf.push_back(hit->bTf), p.pose_problem.push_back("");
+    }
+    return p;
+  }
+  if (a.images.size() != a.poses.size())
+    throw InputError("calibrate-handeye: " + std::to_string(a.images.size()) + " images but " + std::to_string(a.poses.size()) +
+                     " pose files: give one pose file per image, in the same order (or one CSV naming the images)");
+  for (std::size_t i = 0; i < a.images.size(); ++i) {
+    const long ni = trailing_number(a.images[i]), np = trailing_number(a.poses[i]);
+    if (ni >= 0 && np >= 0 && ni != np)
+      throw InputError("calibrate-handeye: " + a.images[i] + " is paired with " + a.poses[i] +
+                       " (their numbers differ): list the images and the pose files in the same order");
+  }
+  for (std::size_t i = 0; i < a.images.size(); ++i) {
+    p.images.push_back(a.images[i]), p.pose_names.push_back(a.poses[i]);
+    try {
+      p.bTf.push_back(handeye::read_visp_pose(a.poses[i]));
+      p.pose_problem.push_back("");
+    } catch (const InputError& e) {
+      p.bTf.push_back(std::nullopt), p.pose_problem.push_back(e.what());
+    }
+  }
+  return p;
+}
+
+int run_calibrate_handeye(const HandEyeArgs& a) {
+  calib::BoardSpec board;
+  try {
+    board = calib::board_from_options(a.board, a.cols, a.rows, a.square_mm, a.pitch_mm);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("calibrate-handeye: ") + e.what());
+  }
+  if (a.camera.empty()) throw InputError("calibrate-handeye: --camera CAM is required (camera.yaml or camera.xml)");
+  if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
+  const calib::CameraModel camera = handeye::read_camera(a.camera);
+  const Pairing pairing = pair_inputs(a);
+
+  std::vector<handeye::RefusedInput> refused;
+  std::vector<std::string> to_detect;
+  std::vector<int> index;
+  for (std::size_t i = 0; i < pairing.images.size(); ++i) {
+    if (!pairing.bTf[i]) {
+      refused.push_back({pairing.images[i], "pose refused: " + pairing.pose_problem[i]});
+      std::fprintf(stderr, "calibrate-handeye: %s (station %s skipped)\n", pairing.pose_problem[i].c_str(), pairing.images[i].c_str());
+      continue;
+    }
+    to_detect.push_back(pairing.images[i]), index.push_back(static_cast<int>(i));
+  }
+  cv::Size size;
+  const std::vector<calib::ViewObservation> views = calib::detect_in_images(to_detect, board, size);
+  if (camera.width > 0 && size.area() > 0 && (size.width != camera.width || size.height != camera.height))
+    throw InputError("calibrate-handeye: the images are " + std::to_string(size.width) + " x " + std::to_string(size.height) + " but " +
+                     a.camera + " is for " + std::to_string(camera.width) + " x " + std::to_string(camera.height));
+  std::vector<handeye::Station> stations;
+  const std::vector<cv::Point3f> object = board.object_points();
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    const auto& v = views[k];
+    if (!v.problem.empty()) {
+      refused.push_back({v.name, v.problem});
+      std::fprintf(stderr, "calibrate-handeye: %s: %s (station skipped)\n", v.name.c_str(), v.problem.c_str());
+      continue;
+    }
+    handeye::Station s;
+    s.name = v.name;
+    s.bTf = *pairing.bTf[index[k]];
+    for (std::size_t j = 0; j < v.image_px.size(); ++j) {
+      s.target_mm.emplace_back(v.object_mm[j].x, v.object_mm[j].y, v.object_mm[j].z);
+      s.image_px.emplace_back(v.image_px[j].x, v.image_px[j].y);
+    }
+    stations.push_back(std::move(s));
+  }
+  std::printf("calibrate-handeye: %zu stations with the board and a pose, %zu refused\n", stations.size(), refused.size());
+
+  handeye::SolverOptions o;
+  o.free_scale = a.free_scale, o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
+  o.stated_size_mm = board.square_mm;
+  handeye::HandEyeResult r;
+  try {
+    r = handeye::calibrate_hand_eye(stations, &camera, o);
+  } catch (const handeye::DegenerateInput& e) {
+    std::fprintf(stderr, "calibrate-handeye: refused: %s\n", e.what());
+    return 3;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) throw InputError(a.out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  const std::string dir = a.out_dir + "/";
+  const std::string header = "humanpt calibrate-handeye: camera " + a.camera + ", board " + calib::to_string(board.kind) + " " +
+                             std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " + a.square_mm + " mm\n";
+  auto wrote = [](const std::string& f) { std::printf("wrote %s\n", f.c_str()); };
+  write_file_atomic(dir + "hand_eye.yaml", handeye::hand_eye_yaml(r)), wrote(dir + "hand_eye.yaml");
+  write_file_atomic(dir + "eMc.yaml", handeye::visp_pose_yaml(r.fTc)), wrote(dir + "eMc.yaml");
+  const std::string report = handeye::report_text(r, refused, header);
+  write_file_atomic(dir + "report.txt", report), wrote(dir + "report.txt");
+  write_file_atomic(dir + "report.json", handeye::report_json(r, refused)), wrote(dir + "report.json");
+  handeye::plot_stations(dir + "stations.png", r), wrote(dir + "stations.png");
+  std::fputs(report.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+
+void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<HandEyeArgs>();
+  CLI::App* sub = app.add_subcommand("calibrate-handeye", "Hand-eye calibration (camera on the flange, fTc) from board images and robot poses");
+  sub->add_option("--camera", args->camera, "the camera: camera.yaml (OpenCV) or camera.xml (ViSP)");
+  sub->add_option("--board", args->board, "chessboard | circles | squares (the paper's square grid)");
+  sub->add_option("--cols", args->cols, "inner corners per row (chessboard), discs or squares per row");
+  sub->add_option("--rows", args->rows, "inner corners per column, discs or squares per column");
+  sub->add_option("--square-mm", args->square_mm, "square side (chessboard, squares) or disc spacing (circles), mm");
+  sub->add_option("--pitch-mm", args->pitch_mm, "squares: centre-to-centre pitch of the squares, mm");
+  sub->add_option("--images", args->images, "board images, one per station");
+  sub->add_option("--poses", args->poses, "flange poses in the base: ViSP pose_fPe_N.yaml files (one per image) or one CSV");
+  sub->add_option("--out", args->out_dir, "output folder: hand_eye.yaml, eMc.yaml, report.txt, report.json, stations.png");
+  sub->add_flag("--free-scale", args->free_scale, "also estimate the board's scale (a print of unknown size)");
+  sub->add_option("--min-rotation-deg", args->min_rotation_deg, "closed forms: leave out stations closer in rotation than this")
+      ->check(NumberIn(NumberRange::closed(0, 90)));
+  sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
+  sub->allow_extras();
+  sub->callback([args, sub, &exit_code] {
+    const auto extra = sub->remaining();
+    if (!extra.empty()) throw InputError("calibrate-handeye: unknown argument '" + extra.front() + "'");
+    exit_code = run_calibrate_handeye(*args);
+  });
+}
+
+}  // namespace humanpt::cli

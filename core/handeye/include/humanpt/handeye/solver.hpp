@@ -1,0 +1,133 @@
+#pragma once
+// Hand-eye calibration of a camera on the robot's flange (eye-in-hand), with the numbers that say how far to
+// trust it.
+//
+// Frames (PSVS_MODEL.md): B the robot base, F the flange, C the camera, O the target fixed in the cell (a
+// board, or the TOB). ^A T_B maps B coordinates to A; millimetres, degrees in reports.
+//   bTf[i]  the flange in the base at station i (from the robot);
+//   fTc     the camera on the flange (what is calibrated, the paper's ^F T_C);
+//   bTo     the target in the base (also estimated; fixed during the calibration).
+//
+// Method: each station's target pose cTo[i] (PnP for pixel observations, Umeyama for 3D ones) feeds the
+// closed-form methods (closed_form.hpp), run on the stations whose rotations differ enough; the best of them
+// (smallest spread of the target's pose in the base) starts one Ceres refinement of fTc and bTo (optionally
+// also the target's scale) on every observed point: the reprojection error in px for pixel observations, the
+// 3D distance in mm for camera-frame points, under a Huber loss. The covariance gives fTc's standard
+// deviations; leave-one-out and shuffled-order runs its stability.
+#include <humanpt/camera_calibration/camera_model.hpp>
+#include <humanpt/geometry.hpp>
+#include <humanpt/handeye/closed_form.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace humanpt::handeye {
+
+/// One station: where the robot held the flange and what the camera saw of the target there.
+/// Give target_mm (points in O) and exactly one of
+///  - image_px: their measured pixels (board corners; needs the camera model), at least 4 points, or
+///  - camera_mm: their positions in C (3D-3D: e.g. the TOB's three triangulated sources), at least 3 points.
+struct Station {
+  std::string name;  ///< image or station label, used in every message
+  Pose bTf = Pose::Identity();
+  std::vector<Vec3> target_mm;
+  std::vector<Vec2> image_px;
+  std::vector<Vec3> camera_mm;
+};
+
+/// A station from a camera-frame pose of the target (e.g. the TOB's pose estimated by the PSVS): camera_mm are
+/// `points_mm` (in O; at least 3, not collinear) mapped by cTo. Their spread sets the weight of rotation
+/// against translation in the refinement: use the target's real points (the TOB's sources).
+Station station_from_target_pose(const std::string& name, const Pose& bTf, const Pose& cTo,
+                                 const std::vector<Vec3>& points_mm);
+
+struct SolverOptions {
+  double min_pair_rotation_deg = 3.0;  ///< closed forms: stations closer in rotation to a kept one are dropped
+  double min_axis_spread_deg = 2.0;    ///< all motion axes within this of one line: refused (DegenerateInput)
+  bool free_scale = false;             ///< estimate the target's scale too (the result uses it)
+  double sigma_3d_mm = 0.5;            ///< camera_mm: the residual unit (3D residuals are divided by it)
+  double stated_size_mm = 0;           ///< the target's stated size (square side), for the scale warning's message
+  int shuffles = 5;                    ///< shuffled-order runs (0: none)
+  bool leave_one_out = true;
+  std::uint64_t seed = 1;
+};
+
+/// The input cannot give a hand-eye calibration: what() says why and what to do.
+class DegenerateInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Warning {
+  std::string reason;  ///< what is wrong, with the numbers
+  std::string remedy;  ///< what to do
+};
+
+/// A closed-form result with the spread of the target's pose in the base it implies.
+struct MethodResult {
+  ClosedFormResult solution;
+  double shuffled_max_mm = 0, shuffled_max_deg = 0;  ///< largest change over the shuffled-order runs
+  double rms = 0;             ///< residual RMS with this fTc and its mean bTo (px, or mm for 3D)
+  double spread_mm = 0;       ///< RMS over stations of |position of O from station i - mean|, mm
+  double spread_deg = 0;      ///< RMS over stations of the angle to the mean orientation, deg
+};
+
+struct StationResult {
+  std::string name;
+  bool used = true;
+  std::string problem;                   ///< why not used (its target pose could not be found)
+  double rms = 0;                        ///< residual RMS with the refined solution (px, or mm for 3D)
+  Vec3 target_offset_mm = Vec3::Zero();  ///< position of O seen from this station (bTf fTc cTo_i) - refined bTo, in B
+  double target_angle_deg = 0;           ///< angle between that orientation and the refined one
+  bool used_by_closed_form = false;
+  bool outlier = false;
+};
+
+/// fTc as the run config's state vector, with standard deviations.
+struct PoseUncertainty {
+  std::array<double, 6> sd_state{};  ///< x y z (mm) yaw pitch roll (deg)
+  std::array<double, 6> sd_local{};  ///< translation x y z in F (mm), rotation about F's x y z (deg)
+};
+
+struct Stability {
+  bool done = false;
+  std::string reason;                  ///< why not done
+  double max_mm = 0, max_deg = 0;      ///< largest change of fTc (translation, rotation)
+  std::vector<double> per_run_mm, per_run_deg;  ///< leave-one-out: index = left-out station
+};
+
+struct HandEyeResult {
+  bool pixels = true;          ///< the residual unit is px (else mm)
+  Pose fTc = Pose::Identity();
+  Pose bTo = Pose::Identity();
+  double scale = 1.0;          ///< target scale used (1 unless free_scale)
+  PoseUncertainty sd;
+  double rms = 0, sigma = 0;   ///< residual RMS and dof-corrected SD per coordinate
+  int points = 0;
+  std::string start_method;    ///< the closed form the refinement started from
+  std::vector<MethodResult> methods;  ///< every closed-form method, in closed_form_solutions' order
+  double refined_spread_mm = 0, refined_spread_deg = 0;  ///< the same spread with the refined fTc
+  std::vector<StationResult> stations;  ///< in input order
+  /// The scale the robot's motion implies for the target (always fitted, whatever free_scale): 1 = as stated.
+  double fitted_scale = 1.0, fitted_scale_sd = 0;
+  double largest_rotation_deg = 0;  ///< largest rotation between two stations
+  double axis_spread_deg = 0;       ///< largest angle of a motion axis to the main one
+  Stability leave_one_out, shuffled;
+  std::vector<Warning> warnings;
+};
+
+/// Calibrates. `camera` is needed when any station has image_px; all stations must be of one kind.
+/// @throws DegenerateInput: fewer than 3 stations, every motion about parallel axes, no closed form worked,
+///         a station whose target pose cannot be found; std::invalid_argument for malformed stations
+///         (sizes, mixed kinds, missing camera), naming the station.
+HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const calib::CameraModel* camera,
+                                 const SolverOptions& options = {});
+
+/// Distance between two fTc: translation (mm) and rotation (deg).
+std::pair<double, double> pose_difference(const Pose& a, const Pose& b);
+
+}  // namespace humanpt::handeye

@@ -1,0 +1,190 @@
+// Joint refinement (refine.hpp). Rotations are perturbations on the left of the start (R = exp(w) R0), so
+// that w is small, has no singularity, and its covariance is directly the rotation's uncertainty about the
+// axes of the frame the pose maps into (F for fTc).
+#include "refine.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <cmath>
+
+namespace humanpt::handeye::detail {
+namespace {
+
+// The common chain: target point P (O) -> camera frame, given the parameter blocks.
+struct Chain {
+  Mat3 R_fb;    // bTf^-1 rotation (station constant)
+  Vec3 t_fb;
+  Mat3 Rf0_T;   // start rotation of fTc, transposed
+  Mat3 Ro0;     // start rotation of bTo
+  Vec3 P;
+
+  template <typename T>
+  void to_camera(const T* wf, const T* tf, const T* wo, const T* to, const T* s, T* pc) const {
+    T q[3], qb[3];
+    for (int r = 0; r < 3; ++r) q[r] = s[0] * (Ro0(r, 0) * P.x() + Ro0(r, 1) * P.y() + Ro0(r, 2) * P.z());
+    ceres::AngleAxisRotatePoint(wo, q, qb);
+    T pb[3] = {qb[0] + to[0], qb[1] + to[1], qb[2] + to[2]};
+    T d[3];
+    for (int r = 0; r < 3; ++r) d[r] = R_fb(r, 0) * pb[0] + R_fb(r, 1) * pb[1] + R_fb(r, 2) * pb[2] + t_fb(r) - tf[r];
+    const T minus_wf[3] = {-wf[0], -wf[1], -wf[2]};
+    T e[3];
+    ceres::AngleAxisRotatePoint(minus_wf, d, e);
+    for (int r = 0; r < 3; ++r) pc[r] = Rf0_T(r, 0) * e[0] + Rf0_T(r, 1) * e[1] + Rf0_T(r, 2) * e[2];
+  }
+};
+
+struct PixelCost {
+  Chain chain;
+  Vec2 uv;
+  calib::CameraModel c;
+  template <typename T>
+  bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, T* r) const {
+    T pc[3];
+    chain.to_camera(wf, tf, wo, to, s, pc);
+    if (pc[2] <= T(1e-6)) return false;
+    const T x = pc[0] / pc[2], y = pc[1] / pc[2];
+    const T r2 = x * x + y * y;
+    const auto& k = c.dist;  // OpenCV's order k1 k2 p1 p2 k3
+    const T radial = 1.0 + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2;
+    const T xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
+    const T yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
+    r[0] = c.fx * xd + c.cx - uv.x();
+    r[1] = c.fy * yd + c.cy - uv.y();
+    return true;
+  }
+};
+
+struct PointCost {
+  Chain chain;
+  Vec3 measured;
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, T* r) const {
+    T pc[3];
+    chain.to_camera(wf, tf, wo, to, s, pc);
+    for (int i = 0; i < 3; ++i) r[i] = (pc[i] - measured(i)) * inv_sigma;
+    return true;
+  }
+};
+
+Vec3 camera_point(const Station& s, std::size_t i, const Pose& fTc, const Pose& bTo, double scale) {
+  const Vec3 pb = bTo * (scale * s.target_mm[i]);
+  return (s.bTf * fTc).inverse() * pb;
+}
+
+}  // namespace
+
+std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, const Pose& fTc, const Pose& bTo, double scale) {
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < s.target_mm.size(); ++i) {
+    const Vec3 pc = camera_point(s, i, fTc, bTo, scale);
+    const cv::Point2d px = c.project_normalised(pc.x() / pc.z(), pc.y() / pc.z());
+    out.emplace_back(px.x - s.image_px[i].x(), px.y - s.image_px[i].y());
+  }
+  return out;
+}
+
+std::vector<Vec3> residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale) {
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < s.target_mm.size(); ++i) out.push_back(camera_point(s, i, fTc, bTo, scale) - s.camera_mm[i]);
+  return out;
+}
+
+RefineResult refine(const RefineProblem& p) {
+  RefineResult out;
+  double wf[3] = {0, 0, 0}, tf[3], wo[3] = {0, 0, 0}, to[3], s[1] = {p.scale};
+  for (int i = 0; i < 3; ++i) tf[i] = p.fTc.translation()(i), to[i] = p.bTo.translation()(i);
+  const Mat3 Rf0 = p.fTc.linear(), Ro0 = p.bTo.linear();
+
+  ceres::Problem problem;
+  ceres::LossFunction* loss = new ceres::HuberLoss(p.huber);  // shared by every residual; the problem owns it once
+  int m = 0;
+  for (int idx : p.use) {
+    const Station& st = (*p.stations)[idx];
+    const Pose fTb = st.bTf.inverse();
+    for (std::size_t i = 0; i < st.target_mm.size(); ++i) {
+      Chain ch{fTb.linear(), fTb.translation(), Rf0.transpose(), Ro0, st.target_mm[i]};
+      ceres::CostFunction* cost;
+      if (p.pixels) {
+        cost = new ceres::AutoDiffCostFunction<PixelCost, 2, 3, 3, 3, 3, 1>(new PixelCost{ch, st.image_px[i], *p.camera});
+        m += 2;
+      } else {
+        cost = new ceres::AutoDiffCostFunction<PointCost, 3, 3, 3, 3, 3, 1>(new PointCost{ch, st.camera_mm[i], 1.0 / p.sigma_3d_mm});
+        m += 3;
+      }
+      problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s);
+    }
+  }
+  if (!p.free_scale) problem.SetParameterBlockConstant(s);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 200;
+  so.function_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-14;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    out.message = "Ceres: " + summary.message;
+    return out;
+  }
+  auto rot = [](const double* w, const Mat3& R0) {
+    const Vec3 v(w[0], w[1], w[2]);
+    return Mat3(rotation_from_vector(v) * R0);
+  };
+  out.fTc = Pose::Identity(), out.bTo = Pose::Identity();
+  out.fTc.linear() = rot(wf, Rf0), out.fTc.translation() = Vec3(tf[0], tf[1], tf[2]);
+  out.bTo.linear() = rot(wo, Ro0), out.bTo.translation() = Vec3(to[0], to[1], to[2]);
+  out.scale = s[0];
+  out.points = m / (p.pixels ? 2 : 3);
+
+  // Plain (not robustified) residuals for the RMS and the dof-corrected sigma.
+  double ss = 0;
+  for (int idx : p.use) {
+    const Station& st = (*p.stations)[idx];
+    if (p.pixels) {
+      for (const Vec2& r : residuals_px(st, *p.camera, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm();
+    } else {
+      for (const Vec3& r : residuals_3d(st, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm() / (p.sigma_3d_mm * p.sigma_3d_mm);
+    }
+  }
+  const int n_par = 12 + (p.free_scale ? 1 : 0);
+  out.rms = std::sqrt(ss / std::max(1, m / (p.pixels ? 2 : 3)));
+  if (!p.pixels) out.rms *= p.sigma_3d_mm;  // back to mm
+  out.sigma = std::sqrt(ss / std::max(1, m - n_par));
+  if (!p.pixels) out.sigma *= p.sigma_3d_mm;
+
+  if (p.covariance) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;  // a rank-deficient problem gives large, not failed, variances
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> blocks{{tf, tf}, {wf, wf}, {tf, wf}};
+    if (p.free_scale) blocks.push_back({s, s});
+    if (cov.Compute(blocks, &problem)) {
+      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> tt, ww, tw;
+      cov.GetCovarianceBlock(tf, tf, tt.data());
+      cov.GetCovarianceBlock(wf, wf, ww.data());
+      cov.GetCovarianceBlock(tf, wf, tw.data());
+      // Residuals are in units of sigma_3d (3D) or px with unit weight: scale by the residual variance.
+      const double var = p.pixels ? out.sigma * out.sigma : std::pow(out.sigma / p.sigma_3d_mm, 2);
+      out.cov.block<3, 3>(0, 0) = tt * var;
+      out.cov.block<3, 3>(3, 3) = ww * var;
+      out.cov.block<3, 3>(0, 3) = tw * var;
+      out.cov.block<3, 3>(3, 0) = tw.transpose() * var;
+      if (p.free_scale) {
+        double v = 0;
+        cov.GetCovarianceBlock(s, s, &v);
+        out.scale_sd = std::sqrt(std::max(0.0, v * var));
+      }
+    } else {
+      out.message = "covariance not computed (rank-deficient problem)";
+    }
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace humanpt::handeye::detail

@@ -1,0 +1,39 @@
+#pragma once
+// The joint Ceres refinement of fTc, bTo and the target's scale (private to humanpt_handeye).
+#include <humanpt/handeye/solver.hpp>
+
+#include <Eigen/Core>
+
+namespace humanpt::handeye::detail {
+
+struct RefineProblem {
+  const std::vector<Station>* stations = nullptr;
+  std::vector<int> use;                       ///< indices into stations
+  const calib::CameraModel* camera = nullptr; ///< pixel stations
+  bool pixels = true;
+  double sigma_3d_mm = 0.5;
+  bool free_scale = false;
+  double scale = 1.0;                         ///< start (and value when fixed)
+  Pose fTc = Pose::Identity(), bTo = Pose::Identity();  ///< start
+  double huber = 1.0;                         ///< Huber loss scale in residual units (px, or sigma_3d)
+  bool covariance = false;
+};
+
+struct RefineResult {
+  bool ok = false;
+  std::string message;
+  Pose fTc = Pose::Identity(), bTo = Pose::Identity();
+  double scale = 1.0, scale_sd = 0;
+  /// Covariance of fTc: [translation in F (mm), rotation vector about F's axes (rad)], sigma^2-scaled.
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+  double rms = 0, sigma = 0;
+  int points = 0;
+};
+
+RefineResult refine(const RefineProblem& p);
+
+/// Residual vectors (px, or mm / sigma_3d) of one station's points under (fTc, bTo, scale).
+std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, const Pose& fTc, const Pose& bTo, double scale);
+std::vector<Vec3> residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale);
+
+}  // namespace humanpt::handeye::detail

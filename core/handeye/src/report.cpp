@@ -1,0 +1,181 @@
+// Report texts and plots (report.hpp).
+#include <humanpt/handeye/report.hpp>
+
+#include <humanpt/handeye/pose_files.hpp>
+#include <humanpt/report/plot.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+namespace humanpt::handeye {
+namespace {
+
+std::string f(const char* format, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, format);
+  std::vsnprintf(buf, sizeof buf, format, ap);
+  va_end(ap);
+  return buf;
+}
+
+std::string state_row(const Pose& p) {
+  const auto s = to_state(p).as_array();
+  return f("%10.3f %10.3f %10.3f %10.4f %10.4f %10.4f", s[0], s[1], s[2], s[3], s[4], s[5]);
+}
+
+}  // namespace
+
+std::string hand_eye_yaml(const HandEyeResult& r) {
+  const auto s = to_state(r.fTc).as_array();
+  const auto& sd = r.sd.sd_state;
+  std::string y = "# Hand-eye calibration (humanpt calibrate-handeye): the camera on the flange, ^F T_C.\n";
+  y += f("# standard deviations: x %.3f y %.3f z %.3f mm, yaw %.4f pitch %.4f roll %.4f deg; residual RMS %.3f %s\n",
+         sd[0], sd[1], sd[2], sd[3], sd[4], sd[5], r.rms, r.pixels ? "px" : "mm");
+  y += f("cell:\n  fTc: [%.4f, %.4f, %.4f, %.5f, %.5f, %.5f]\n", s[0], s[1], s[2], s[3], s[4], s[5]);
+  return y;
+}
+
+std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>& refused, const std::string& header) {
+  const char* unit = r.pixels ? "px" : "mm";
+  std::string t = header;
+  const auto s = to_state(r.fTc).as_array();
+  const auto& sd = r.sd.sd_state;
+  t += "\n== Result: fTc (camera on the flange), refined on every point from " + r.start_method + "\n";
+  t += f("  x %.3f +- %.3f mm   y %.3f +- %.3f mm   z %.3f +- %.3f mm\n", s[0], sd[0], s[1], sd[1], s[2], sd[2]);
+  t += f("  yaw %.4f +- %.4f deg   pitch %.4f +- %.4f deg   roll %.4f +- %.4f deg\n", s[3], sd[3], s[4], sd[4], s[5], sd[5]);
+  const auto& l = r.sd.sd_local;
+  t += f("  SD in the flange frame: translation %.3f %.3f %.3f mm, rotation about x y z %.4f %.4f %.4f deg\n", l[0], l[1], l[2], l[3], l[4], l[5]);
+  t += f("  residual RMS %.3f %s over %d points (sigma %.3f %s per coordinate)\n", r.rms, unit, r.points, r.sigma, unit);
+  t += f("  target in the base: %s (x y z mm, yaw pitch roll deg)\n", state_row(r.bTo).c_str());
+  t += f("  target scale used %.5f; the scale the robot's motion fits: %.5f +- %.5f\n", r.scale, r.fitted_scale, r.fitted_scale_sd);
+  t += f("  motions: largest rotation between stations %.1f deg, motion axes within %.1f deg of the main one\n",
+         r.largest_rotation_deg, r.axis_spread_deg);
+
+  t += "\n== Every method (the target's pose in the base from each station: spread = RMS about the mean)\n";
+  t += f("  %-18s %10s %10s %10s %10s %10s %10s | %8s %8s | %9s %9s | %8s | %9s %9s\n", "method", "x_mm", "y_mm", "z_mm", "yaw_deg",
+         "pitch_deg", "roll_deg", "d_mm", "d_deg", "spread_mm", "spr_deg", (std::string("rms_") + unit).c_str(), "shuf_mm", "shuf_deg");
+  for (const auto& m : r.methods) {
+    if (!m.solution.ok) {
+      t += f("  %-18s FAILED: %s\n", m.solution.method.c_str(), m.solution.failure.c_str());
+      continue;
+    }
+    const auto [dmm, ddeg] = pose_difference(m.solution.fTc, r.fTc);
+    t += f("  %-18s %s | %8.3f %8.4f | %9.3f %9.4f | %8.3f | %9.3f %9.4f\n", m.solution.method.c_str(), state_row(m.solution.fTc).c_str(),
+           dmm, ddeg, m.spread_mm, m.spread_deg, m.rms, m.shuffled_max_mm, m.shuffled_max_deg);
+  }
+  t += f("  %-18s %s | %8.3f %8.4f | %9.3f %9.4f | %8.3f | %9.3f %9.4f\n", "refined (this)", state_row(r.fTc).c_str(), 0.0, 0.0,
+         r.refined_spread_mm, r.refined_spread_deg, r.rms, r.shuffled.max_mm, r.shuffled.max_deg);
+  t += "  d_mm, d_deg: distance to the refined fTc; shuf: largest change over the shuffled-order runs\n";
+
+  t += "\n== Stations (target offset: its position in the base seen from this station minus the refined one)\n";
+  t += f("  %-28s %-5s %-3s %8s %9s %9s %9s %9s %9s %8s %8s\n", "station", "used", "cf", (std::string("rms_") + unit).c_str(), "dx_mm",
+         "dy_mm", "dz_mm", "|d|_mm", "angle_deg", "loo_mm", "loo_deg");
+  for (std::size_t i = 0; i < r.stations.size(); ++i) {
+    const auto& st = r.stations[i];
+    if (!st.used) {
+      t += f("  %-28s no    -   %s\n", st.name.c_str(), st.problem.c_str());
+      continue;
+    }
+    const double lmm = r.leave_one_out.done ? r.leave_one_out.per_run_mm[i] : NAN;
+    const double ldeg = r.leave_one_out.done ? r.leave_one_out.per_run_deg[i] : NAN;
+    t += f("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f%s\n", st.name.c_str(), "yes",
+           st.used_by_closed_form ? "yes" : "no", st.rms, st.target_offset_mm.x(), st.target_offset_mm.y(), st.target_offset_mm.z(),
+           st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, st.outlier ? "  OUTLIER" : "");
+  }
+  t += "  cf: used by the closed forms (stations too close in rotation to an earlier one are left to the refinement)\n";
+  for (const auto& x : refused) t += f("  %-28s REFUSED: %s\n", x.name.c_str(), x.reason.c_str());
+
+  t += "\n== Stability\n";
+  if (r.leave_one_out.done)
+    t += f("  leave-one-out: fTc moves by at most %.3f mm and %.4f deg when one station is left out\n", r.leave_one_out.max_mm, r.leave_one_out.max_deg);
+  else t += "  leave-one-out not done: " + r.leave_one_out.reason + "\n";
+  if (r.shuffled.done)
+    t += f("  shuffled order (%zu runs, closed forms included): fTc moves by at most %.4f mm and %.5f deg\n", r.shuffled.per_run_mm.size(),
+           r.shuffled.max_mm, r.shuffled.max_deg);
+  else t += "  shuffled order not done: " + r.shuffled.reason + "\n";
+
+  t += "\n== Warnings\n";
+  if (r.warnings.empty()) t += "  none\n";
+  for (const auto& w : r.warnings) t += "  WARNING: " + w.reason + "\n    what to do: " + w.remedy + "\n";
+  return t;
+}
+
+std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>& refused) {
+  using nlohmann::json;
+  auto state = [](const Pose& p) { return json(to_state(p).as_array()); };
+  json j;
+  j["unit"] = r.pixels ? "px" : "mm";
+  j["fTc"] = state(r.fTc);
+  j["fTc_sd"] = r.sd.sd_state;
+  j["fTc_sd_flange"] = r.sd.sd_local;
+  j["bTo"] = state(r.bTo);
+  j["rms"] = r.rms, j["sigma"] = r.sigma, j["points"] = r.points, j["start_method"] = r.start_method;
+  j["scale"] = r.scale, j["fitted_scale"] = r.fitted_scale, j["fitted_scale_sd"] = r.fitted_scale_sd;
+  j["largest_rotation_deg"] = r.largest_rotation_deg, j["axis_spread_deg"] = r.axis_spread_deg;
+  j["refined_spread_mm"] = r.refined_spread_mm, j["refined_spread_deg"] = r.refined_spread_deg;
+  for (const auto& m : r.methods) {
+    json x{{"method", m.solution.method}, {"ok", m.solution.ok}};
+    if (m.solution.ok) {
+      x["fTc"] = state(m.solution.fTc);
+      x["spread_mm"] = m.spread_mm, x["spread_deg"] = m.spread_deg, x["rms"] = m.rms;
+      x["shuffled_max_mm"] = m.shuffled_max_mm, x["shuffled_max_deg"] = m.shuffled_max_deg;
+    } else {
+      x["failure"] = m.solution.failure;
+    }
+    j["methods"].push_back(x);
+  }
+  for (std::size_t i = 0; i < r.stations.size(); ++i) {
+    const auto& s = r.stations[i];
+    json x{{"name", s.name}, {"used", s.used}};
+    if (!s.used) x["problem"] = s.problem;
+    else {
+      x["rms"] = s.rms, x["target_offset_mm"] = {s.target_offset_mm.x(), s.target_offset_mm.y(), s.target_offset_mm.z()};
+      x["target_angle_deg"] = s.target_angle_deg, x["used_by_closed_form"] = s.used_by_closed_form, x["outlier"] = s.outlier;
+      if (r.leave_one_out.done) x["leave_one_out_mm"] = r.leave_one_out.per_run_mm[i], x["leave_one_out_deg"] = r.leave_one_out.per_run_deg[i];
+    }
+    j["stations"].push_back(x);
+  }
+  for (const auto& x : refused) j["refused"].push_back({{"name", x.name}, {"reason", x.reason}});
+  auto stab = [](const Stability& s) {
+    json x{{"done", s.done}};
+    if (s.done) x["max_mm"] = s.max_mm, x["max_deg"] = s.max_deg;
+    else x["reason"] = s.reason;
+    return x;
+  };
+  j["leave_one_out"] = stab(r.leave_one_out);
+  j["shuffled"] = stab(r.shuffled);
+  j["warnings"] = json::array();
+  for (const auto& w : r.warnings) j["warnings"].push_back({{"reason", w.reason}, {"remedy", w.remedy}});
+  return j.dump(2) + "\n";
+}
+
+void plot_stations(const std::string& path, const HandEyeResult& r) {
+  using namespace report;
+  std::vector<double> x, rms, off, ang, loo, xo, rmso;
+  for (std::size_t i = 0; i < r.stations.size(); ++i) {
+    const auto& s = r.stations[i];
+    if (!s.used) continue;
+    x.push_back(static_cast<double>(i + 1)), rms.push_back(s.rms), off.push_back(s.target_offset_mm.norm());
+    ang.push_back(s.target_angle_deg);
+    loo.push_back(r.leave_one_out.done ? r.leave_one_out.per_run_mm[i] : NAN);
+    if (s.outlier) xo.push_back(static_cast<double>(i + 1)), rmso.push_back(s.rms);
+  }
+  const std::string unit = r.pixels ? "px" : "mm";
+  LinePlot a("Residual RMS per station", "station", "RMS, " + unit);
+  a.add(Series{x, rms, palette::kBlue, "station RMS", SeriesStyle::kLineAndMarkers});
+  a.add_line({x.front(), x.back()}, {r.rms, r.rms}, palette::kGrey, "overall RMS");
+  if (!xo.empty()) a.add(Series{xo, rmso, palette::kVermilion, "outlier", SeriesStyle::kMarkers, 0, 6});
+  LinePlot b("Target position in the base seen from each station", "station", "offset from the refined pose, mm");
+  b.add(Series{x, off, palette::kOrange, "|offset| mm", SeriesStyle::kLineAndMarkers});
+  LinePlot c("Target orientation seen from each station", "station", "angle to the refined pose, deg");
+  c.add(Series{x, ang, palette::kGreen, "angle deg", SeriesStyle::kLineAndMarkers});
+  LinePlot d("Leave-one-out: change of fTc", "left-out station", "mm");
+  d.add(Series{x, loo, palette::kPurple, "translation change mm", SeriesStyle::kLineAndMarkers});
+  save_panels({a, b, c, d}, 2, path, 1200, 900, "Hand-eye calibration: stations");
+}
+
+}  // namespace humanpt::handeye

@@ -1,0 +1,428 @@
+// The hand-eye pipeline (solver.hpp): target poses per station, the motions' conditioning, the closed forms,
+// the refinement, and the numbers that say how far to trust the result.
+#include <humanpt/handeye/solver.hpp>
+
+#include "refine.hpp"
+
+#include <opencv2/calib3d.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <numeric>
+#include <random>
+
+namespace humanpt::handeye {
+namespace {
+
+std::string fmt(const char* f, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(buf, sizeof buf, f, ap);
+  va_end(ap);
+  return buf;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// cTo from one station's observations; false when it cannot be found.
+bool target_pose(const Station& s, const calib::CameraModel* cam, double scale, Pose& cTo) {
+  cTo = Pose::Identity();
+  if (!s.image_px.empty()) {
+    std::vector<cv::Point3d> obj;
+    std::vector<cv::Point2d> ray;
+    for (std::size_t i = 0; i < s.target_mm.size(); ++i) {
+      const Vec3 P = scale * s.target_mm[i];
+      obj.emplace_back(P.x(), P.y(), P.z());
+      ray.push_back(cam->unproject(cv::Point2d(s.image_px[i].x(), s.image_px[i].y())));
+    }
+    cv::Mat rvec, tvec;
+    bool ok = false;
+    try {
+      ok = cv::solvePnP(obj, ray, cv::Mat::eye(3, 3, CV_64F), cv::Mat(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (!ok) return false;
+    const Vec3 w(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2));
+    cTo.linear() = rotation_from_vector(w);
+    cTo.translation() = Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  } else {
+    Eigen::Matrix3Xd src(3, s.target_mm.size()), dst(3, s.target_mm.size());
+    for (std::size_t i = 0; i < s.target_mm.size(); ++i) src.col(i) = scale * s.target_mm[i], dst.col(i) = s.camera_mm[i];
+    cTo.matrix() = Eigen::umeyama(src, dst, false);
+  }
+  return cTo.matrix().allFinite() && cTo.translation().norm() < 1e7;
+}
+
+// Spread of the target's pose in the base implied by fTc, over `use`: RMS position and angle to the mean.
+void target_spread(const std::vector<Pose>& bTf, const std::vector<Pose>& cTo, const std::vector<int>& use,
+                   const Pose& fTc, Pose& mean, double& mm, double& deg) {
+  PoseMean pm;
+  for (int i : use) pm.add(bTf[i] * fTc * cTo[i]);
+  mean = pm.mean();
+  double s_mm = 0, s_deg = 0;
+  for (int i : use) {
+    const Pose b = bTf[i] * fTc * cTo[i];
+    s_mm += (b.translation() - mean.translation()).squaredNorm();
+    s_deg += std::pow(rotation_angle_deg(b.linear(), mean.linear()), 2);
+  }
+  mm = std::sqrt(s_mm / use.size()), deg = std::sqrt(s_deg / use.size());
+}
+
+struct Prepared {
+  const std::vector<Station>* stations;
+  const calib::CameraModel* camera;
+  bool pixels;
+  std::vector<Pose> bTf, cTo;  // per input station (cTo valid only for used ones)
+  std::vector<int> used;
+};
+
+double rms_of(const Prepared& P, const SolverOptions& o, const std::vector<int>& use, const Pose& fTc, const Pose& bTo,
+              double scale, std::vector<double>* per_station = nullptr) {
+  double ss = 0;
+  int n = 0;
+  for (int i : use) {
+    double si = 0;
+    int ni = 0;
+    if (P.pixels) {
+      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale)) si += r.squaredNorm(), ++ni;
+    } else {
+      for (const Vec3& r : detail::residuals_3d((*P.stations)[i], fTc, bTo, scale)) si += r.squaredNorm(), ++ni;
+    }
+    if (per_station) per_station->push_back(std::sqrt(si / std::max(1, ni)));
+    ss += si, n += ni;
+  }
+  (void)o;
+  return std::sqrt(ss / std::max(1, n));
+}
+
+// Huber scale from the residuals at a start: 3 robust SDs (MAD), at least 1 px (or 1 sigma_3d).
+double huber_scale(const Prepared& P, const SolverOptions& o, const std::vector<int>& use, const Pose& fTc,
+                   const Pose& bTo, double scale) {
+  std::vector<double> a;
+  for (int i : use) {
+    if (P.pixels) {
+      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale)) a.push_back(std::abs(r.x())), a.push_back(std::abs(r.y()));
+    } else {
+      for (const Vec3& r : detail::residuals_3d((*P.stations)[i], fTc, bTo, scale))
+        for (int k = 0; k < 3; ++k) a.push_back(std::abs(r(k)) / o.sigma_3d_mm);
+    }
+  }
+  return std::max(1.0, 3.0 * 1.4826 * median(a));
+}
+
+detail::RefineResult run_refine(const Prepared& P, const SolverOptions& o, const std::vector<int>& use, const Pose& fTc,
+                                const Pose& bTo, double scale, bool free_scale, bool covariance) {
+  detail::RefineProblem rp;
+  rp.stations = P.stations, rp.use = use, rp.camera = P.camera, rp.pixels = P.pixels, rp.sigma_3d_mm = o.sigma_3d_mm;
+  rp.free_scale = free_scale, rp.scale = scale, rp.fTc = fTc, rp.bTo = bTo;
+  // Two rounds: the first from the closed form with a loss scaled to its residuals, the second with a
+  // loss scaled to the refined residuals (an outlier station is then down-weighted, not fitted).
+  rp.huber = huber_scale(P, o, use, fTc, bTo, scale);
+  detail::RefineResult r = detail::refine(rp);
+  if (!r.ok) return r;
+  rp.fTc = r.fTc, rp.bTo = r.bTo, rp.scale = r.scale, rp.covariance = covariance;
+  rp.huber = huber_scale(P, o, use, r.fTc, r.bTo, r.scale);
+  return detail::refine(rp);
+}
+
+// Closed forms on `order` (station indices in this order) and the refinement from the best of them.
+struct CoreResult {
+  std::vector<MethodResult> methods;
+  std::vector<int> closed_form_stations;
+  std::string start;
+  detail::RefineResult refined;
+};
+
+CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vector<int>& order, bool covariance) {
+  CoreResult c;
+  std::vector<Pose> bTf, cTo;
+  for (int i : order) bTf.push_back(P.bTf[i]), cTo.push_back(P.cTo[i]);
+  std::vector<int> kept = stations_with_rotation(bTf, o.min_pair_rotation_deg);
+  if (kept.size() < 3) {
+    kept.resize(order.size());
+    std::iota(kept.begin(), kept.end(), 0);
+  }
+  std::vector<Pose> kb, kc;
+  for (int k : kept) kb.push_back(bTf[k]), kc.push_back(cTo[k]), c.closed_form_stations.push_back(order[k]);
+  const std::vector<ClosedFormResult> cf = closed_form_solutions(kb, kc);
+  int best = -1;
+  for (const auto& s : cf) {
+    MethodResult m;
+    m.solution = s;
+    if (s.ok) {
+      Pose mean;
+      target_spread(P.bTf, P.cTo, order, s.fTc, mean, m.spread_mm, m.spread_deg);
+      m.rms = rms_of(P, o, order, s.fTc, mean, 1.0);
+      if (!std::isfinite(m.rms)) {
+        m.solution.ok = false, m.solution.failure = "puts the target behind the camera";
+      } else if (best < 0 || m.spread_mm < c.methods[best].spread_mm) {
+        best = static_cast<int>(c.methods.size());
+      }
+    }
+    c.methods.push_back(m);
+  }
+  if (best < 0) {
+    std::string why = "no closed-form method gave a solution:";
+    for (const auto& m : c.methods) why += " " + m.solution.method + " " + m.solution.failure + ";";
+    throw DegenerateInput(why + " check that the poses are the flange in the base (not the inverse) and in metres (ViSP) or mm (CSV)");
+  }
+  c.start = c.methods[best].solution.method;
+  Pose bTo;
+  double mm, deg;
+  target_spread(P.bTf, P.cTo, order, c.methods[best].solution.fTc, bTo, mm, deg);
+  c.refined = run_refine(P, o, order, c.methods[best].solution.fTc, bTo, 1.0, o.free_scale, covariance);
+  if (!c.refined.ok) throw DegenerateInput("the refinement failed: " + c.refined.message);
+  return c;
+}
+
+// The motions' conditioning: largest rotation between stations and the spread of the motion axes (in F).
+void motion_geometry(const std::vector<Pose>& bTf, const std::vector<int>& used, double min_rot_deg,
+                     double& largest_deg, double& axis_spread_deg, int& pairs) {
+  largest_deg = 0, axis_spread_deg = 0, pairs = 0;
+  std::vector<Vec3> axes;
+  for (std::size_t a = 0; a < used.size(); ++a)
+    for (std::size_t b = a + 1; b < used.size(); ++b) {
+      const Eigen::AngleAxisd m(Mat3(bTf[used[a]].linear().transpose() * bTf[used[b]].linear()));
+      largest_deg = std::max(largest_deg, rad2deg(m.angle()));
+      if (rad2deg(m.angle()) >= min_rot_deg) axes.push_back(m.axis());
+    }
+  pairs = static_cast<int>(axes.size());
+  if (axes.empty()) return;
+  Mat3 S = Mat3::Zero();
+  for (const Vec3& a : axes) S += a * a.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(S);
+  const Vec3 main_axis = es.eigenvectors().col(2);
+  for (const Vec3& a : axes) axis_spread_deg = std::max(axis_spread_deg, rad2deg(std::acos(std::min(1.0, std::abs(a.dot(main_axis))))));
+}
+
+PoseUncertainty state_uncertainty(const Pose& fTc, const Eigen::Matrix<double, 6, 6>& cov) {
+  PoseUncertainty u;
+  for (int i = 0; i < 3; ++i) {
+    u.sd_local[i] = std::sqrt(std::max(0.0, cov(i, i)));
+    u.sd_local[3 + i] = rad2deg(std::sqrt(std::max(0.0, cov(3 + i, 3 + i))));
+  }
+  // The state vector's covariance through the numerical Jacobian of to_state at fTc.
+  Eigen::Matrix<double, 6, 6> J;
+  const auto s0 = to_state(fTc).as_array();
+  for (int k = 0; k < 6; ++k) {
+    const double h = k < 3 ? 1e-4 : 1e-7;
+    Pose p = fTc;
+    if (k < 3) p.translation()(k) += h;
+    else p.linear() = rotation_from_vector(Vec3::Unit(k - 3) * h) * fTc.linear();
+    const auto s1 = to_state(p).as_array();
+    for (int r = 0; r < 6; ++r) J(r, k) = (s1[r] - s0[r]) / h;
+  }
+  const Eigen::Matrix<double, 6, 6> cs = J * cov * J.transpose();
+  for (int i = 0; i < 6; ++i) u.sd_state[i] = std::sqrt(std::max(0.0, cs(i, i)));
+  return u;
+}
+
+}  // namespace
+
+std::pair<double, double> pose_difference(const Pose& a, const Pose& b) {
+  return {(a.translation() - b.translation()).norm(), rotation_angle_deg(a.linear(), b.linear())};
+}
+
+Station station_from_target_pose(const std::string& name, const Pose& bTf, const Pose& cTo, const std::vector<Vec3>& points_mm) {
+  Station s;
+  s.name = name, s.bTf = bTf, s.target_mm = points_mm;
+  for (const Vec3& p : points_mm) s.camera_mm.push_back(cTo * p);
+  return s;
+}
+
+HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const calib::CameraModel* camera, const SolverOptions& o) {
+  if (stations.size() < 3)
+    throw DegenerateInput("only " + std::to_string(stations.size()) + " station(s): a hand-eye calibration needs at least 3 "
+                          "(two motions about different axes); take 10-20");
+  const bool pixels = !stations.front().image_px.empty();
+  for (const Station& s : stations) {
+    if (s.image_px.empty() == s.camera_mm.empty())
+      throw std::invalid_argument(s.name + ": give either image_px or camera_mm");
+    if (s.image_px.empty() == pixels) throw std::invalid_argument(s.name + ": all stations must be of one kind (pixels or 3D points)");
+    const std::size_t obs = pixels ? s.image_px.size() : s.camera_mm.size();
+    if (obs != s.target_mm.size()) throw std::invalid_argument(s.name + ": target points and observations differ in number");
+    if (obs < (pixels ? 4u : 3u)) throw std::invalid_argument(s.name + ": too few points (pixels: 4, 3D: 3)");
+    if (!s.bTf.matrix().allFinite()) throw std::invalid_argument(s.name + ": robot pose is not finite");
+  }
+  if (pixels && !camera) throw std::invalid_argument("pixel observations need the camera model");
+
+  HandEyeResult R;
+  R.pixels = pixels;
+  Prepared P{&stations, camera, pixels, {}, {}, {}};
+  R.stations.resize(stations.size());
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    P.bTf.push_back(stations[i].bTf);
+    Pose cTo;
+    R.stations[i].name = stations[i].name;
+    if (target_pose(stations[i], camera, 1.0, cTo)) {
+      P.used.push_back(static_cast<int>(i));
+    } else {
+      R.stations[i].used = false;
+      R.stations[i].problem = "the target's pose could not be found from its points";
+      R.warnings.push_back({stations[i].name + ": " + R.stations[i].problem + " (station left out)",
+                            "check the detection in the image"});
+    }
+    P.cTo.push_back(cTo);
+  }
+  if (P.used.size() < 3)
+    throw DegenerateInput("only " + std::to_string(P.used.size()) + " usable station(s): at least 3 are needed; take 10-20");
+
+  int pairs = 0;
+  motion_geometry(P.bTf, P.used, o.min_pair_rotation_deg, R.largest_rotation_deg, R.axis_spread_deg, pairs);
+  if (pairs == 0)
+    throw DegenerateInput(fmt("the flange barely rotates between stations (largest rotation %.2f deg, %.1f deg needed): "
+                              "the camera's position on the flange cannot be found; tilt the flange 20-40 deg about two different axes",
+                              R.largest_rotation_deg, o.min_pair_rotation_deg));
+  if (R.axis_spread_deg < o.min_axis_spread_deg)
+    throw DegenerateInput(fmt("every motion between stations rotates about parallel axes (within %.2f deg): the camera's "
+                              "offset along that axis cannot be found; add stations tilted about a second, perpendicular axis",
+                              R.axis_spread_deg));
+  if (R.largest_rotation_deg < 30)
+    R.warnings.push_back({fmt("rotation spread too small: the largest rotation between two stations is %.1f deg", R.largest_rotation_deg),
+                          "tilt the flange by 30-60 deg between stations (the error of fTc's position grows as the rotations shrink)"});
+  if (R.axis_spread_deg < 20)
+    R.warnings.push_back({fmt("the motion axes are nearly parallel (all within %.1f deg of one axis)", R.axis_spread_deg),
+                          "add stations rotated about the other two axes of the flange"});
+  for (std::size_t a = 0; a < P.used.size(); ++a)
+    for (std::size_t b = a + 1; b < P.used.size(); ++b) {
+      const auto [mm, deg] = pose_difference(P.bTf[P.used[a]], P.bTf[P.used[b]]);
+      if (mm < 5 && deg < 1)
+        R.warnings.push_back({stations[P.used[a]].name + " and " + stations[P.used[b]].name +
+                                  fmt(": stations too similar (%.1f mm, %.2f deg apart)", mm, deg),
+                              "replace one with a station rotated 20 deg or more from both"});
+    }
+
+  // The main solution, with the covariance.
+  const CoreResult core = solve_core(P, o, P.used, true);
+  R.methods = core.methods;
+  R.start_method = core.start;
+  const detail::RefineResult& F = core.refined;
+  R.fTc = F.fTc, R.bTo = F.bTo, R.scale = F.scale, R.rms = F.rms, R.sigma = F.sigma, R.points = F.points;
+  R.sd = state_uncertainty(F.fTc, F.cov);
+  if (!F.message.empty()) R.warnings.push_back({F.message, "add stations with more varied rotations"});
+  for (int i : core.closed_form_stations) R.stations[i].used_by_closed_form = true;
+  const int dropped = static_cast<int>(P.used.size() - core.closed_form_stations.size());
+  (void)dropped;
+
+  // The scale the robot's motion implies (always fitted, so that a misstated board size is caught).
+  if (o.free_scale) {
+    R.fitted_scale = F.scale, R.fitted_scale_sd = F.scale_sd;
+  } else {
+    const detail::RefineResult S = run_refine(P, o, P.used, F.fTc, F.bTo, 1.0, true, true);
+    if (S.ok) R.fitted_scale = S.scale, R.fitted_scale_sd = S.scale_sd;
+  }
+  if (std::abs(R.fitted_scale - 1) > 0.01) {
+    std::string size = o.stated_size_mm > 0 ? fmt(" (stated %.3f mm, the size that fits: %.3f mm)", o.stated_size_mm, o.stated_size_mm * R.fitted_scale) : "";
+    R.warnings.push_back({fmt("the target's stated size disagrees with the robot's motion by %.2f%% (scale %.4f +- %.4f)",
+                              100 * (R.fitted_scale - 1), R.fitted_scale, R.fitted_scale_sd) + size,
+                          o.free_scale ? "the result uses the fitted scale; measure the printed board to confirm"
+                                       : "measure the printed board with a ruler and give its real square size, or run with --free-scale"});
+  }
+
+  // Per station: residual, and the target's pose in the base seen from it (its own PnP with the used scale).
+  std::vector<double> rms_st, off_st;
+  for (int i : P.used) {
+    StationResult& s = R.stations[i];
+    std::vector<double> one;
+    rms_of(P, o, {i}, R.fTc, R.bTo, R.scale, &one);
+    s.rms = one[0];
+    Pose cTo;
+    if (!target_pose(stations[i], camera, R.scale, cTo)) cTo = P.cTo[i];
+    const Pose b = P.bTf[i] * R.fTc * cTo;
+    s.target_offset_mm = b.translation() - R.bTo.translation();
+    s.target_angle_deg = rotation_angle_deg(b.linear(), R.bTo.linear());
+    rms_st.push_back(s.rms), off_st.push_back(s.target_offset_mm.norm());
+  }
+  {
+    // With the scale used (the stations' own poses of the scaled target), as the offsets above.
+    std::vector<Pose> cTo_scaled = P.cTo;
+    for (int i : P.used) {
+      Pose cTo;
+      if (target_pose(stations[i], camera, R.scale, cTo)) cTo_scaled[i] = cTo;
+    }
+    Pose mean;
+    target_spread(P.bTf, cTo_scaled, P.used, R.fTc, mean, R.refined_spread_mm, R.refined_spread_deg);
+  }
+  const double med_rms = median(rms_st), med_off = median(off_st);
+  const char* unit = pixels ? "px" : "mm";
+  for (int i : P.used) {
+    StationResult& s = R.stations[i];
+    const bool bad_rms = s.rms > 3 * med_rms && s.rms > (pixels ? 1.0 : 3 * o.sigma_3d_mm);
+    const bool bad_off = s.target_offset_mm.norm() > 3 * med_off && s.target_offset_mm.norm() > 1.0;
+    if (bad_rms || bad_off) {
+      s.outlier = true;
+      R.warnings.push_back({s.name + ": outlier station: " + fmt("residual %.2f ", s.rms) + unit + fmt(" (median %.2f ", med_rms) + unit +
+                                fmt("), target seen %.2f mm from the others' (median %.2f mm)", s.target_offset_mm.norm(), med_off),
+                            "look at this image's detection and the robot pose recorded with it; re-take the station or leave it out"});
+    }
+  }
+
+  // Leave-one-out: the refinement without each station in turn.
+  if (o.leave_one_out && P.used.size() >= 4) {
+    R.leave_one_out.done = true;
+    R.leave_one_out.per_run_mm.assign(stations.size(), 0), R.leave_one_out.per_run_deg.assign(stations.size(), 0);
+    for (int k : P.used) {
+      std::vector<int> use;
+      for (int i : P.used)
+        if (i != k) use.push_back(i);
+      const detail::RefineResult L = run_refine(P, o, use, R.fTc, R.bTo, R.scale, o.free_scale, false);
+      if (!L.ok) continue;
+      const auto [mm, deg] = pose_difference(L.fTc, R.fTc);
+      R.leave_one_out.per_run_mm[k] = mm, R.leave_one_out.per_run_deg[k] = deg;
+      R.leave_one_out.max_mm = std::max(R.leave_one_out.max_mm, mm);
+      R.leave_one_out.max_deg = std::max(R.leave_one_out.max_deg, deg);
+    }
+    // The SDs assume independent errors per point; errors shared by a station's points (the arm's pose error,
+    // a bent board) make them optimistic, and leaving a station out shows it.
+    const double sd_mm = std::sqrt(R.sd.sd_local[0] * R.sd.sd_local[0] + R.sd.sd_local[1] * R.sd.sd_local[1] + R.sd.sd_local[2] * R.sd.sd_local[2]);
+    const double sd_deg = std::sqrt(R.sd.sd_local[3] * R.sd.sd_local[3] + R.sd.sd_local[4] * R.sd.sd_local[4] + R.sd.sd_local[5] * R.sd.sd_local[5]);
+    if (R.leave_one_out.max_mm > 3 * sd_mm + 0.05 || R.leave_one_out.max_deg > 3 * sd_deg + 0.005)
+      R.warnings.push_back({fmt("leaving one station out moves fTc by up to %.2f mm and %.3f deg, more than 3 standard deviations "
+                                "(%.2f mm, %.3f deg): the errors are per station (the arm's pose accuracy, a bent board), not per corner",
+                                R.leave_one_out.max_mm, R.leave_one_out.max_deg, sd_mm, sd_deg),
+                            "trust the leave-one-out figures rather than the SDs; check the stations the leave-one-out table flags, "
+                            "add stations, and check the camera's intrinsics and the board's size"});
+  } else {
+    R.leave_one_out.reason = o.leave_one_out ? "needs 4 or more stations" : "not asked for";
+  }
+
+  // Shuffled order: the whole pipeline, closed forms included, on permutations of the stations.
+  if (o.shuffles > 0) {
+    R.shuffled.done = true;
+    std::mt19937_64 rng(o.seed);
+    for (int k = 0; k < o.shuffles; ++k) {
+      std::vector<int> order = P.used;
+      std::shuffle(order.begin(), order.end(), rng);
+      try {
+        const CoreResult c = solve_core(P, o, order, false);
+        const auto [mm, deg] = pose_difference(c.refined.fTc, R.fTc);
+        R.shuffled.per_run_mm.push_back(mm), R.shuffled.per_run_deg.push_back(deg);
+        R.shuffled.max_mm = std::max(R.shuffled.max_mm, mm), R.shuffled.max_deg = std::max(R.shuffled.max_deg, deg);
+        for (std::size_t m = 0; m < c.methods.size() && m < R.methods.size(); ++m) {
+          if (!c.methods[m].solution.ok || !R.methods[m].solution.ok) continue;
+          const auto [a, b] = pose_difference(c.methods[m].solution.fTc, R.methods[m].solution.fTc);
+          R.methods[m].shuffled_max_mm = std::max(R.methods[m].shuffled_max_mm, a);
+          R.methods[m].shuffled_max_deg = std::max(R.methods[m].shuffled_max_deg, b);
+        }
+      } catch (const DegenerateInput& e) {
+        R.shuffled.reason = e.what();
+      }
+    }
+  } else {
+    R.shuffled.reason = "not asked for";
+  }
+  return R;
+}
+
+}  // namespace humanpt::handeye

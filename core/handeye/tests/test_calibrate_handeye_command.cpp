@@ -1,0 +1,201 @@
+// `humanpt calibrate-handeye` as a process on rendered board images with known fTc: the files it writes, the
+// refusals of degenerate input (each named with its file), its exit codes.
+#include "handeye_scenes.hpp"
+
+#include <humanpt/camera_calibration/camera_files.hpp>
+#include <humanpt/handeye/pose_files.hpp>
+#include <humanpt/psvs/board_render.hpp>
+#include <humanpt/test/process.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace humanpt::handeye {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kBin = HUMANPT_BIN_DIR "/humanpt";
+
+humanpt::test::Shell run(const std::string& args) { return humanpt::test::run_shell(kBin + " " + args); }
+
+fs::path temp(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("calibrate_handeye_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+BoardCamera board_camera(const calib::CameraModel& c) {
+  BoardCamera b;
+  b.width = c.width, b.height = c.height, b.fx = c.fx, b.fy = c.fy, b.cx = c.cx, b.cy = c.cy;
+  b.distortion.assign(c.dist.begin(), c.dist.end());
+  return b;
+}
+
+struct Written {
+  std::string images, poses, camera;
+  std::vector<std::string> image_files, pose_files;
+  std::vector<Pose> bTf;
+};
+
+// Renders each station's view (cTo; or takes it from `rendered`), writes image-N.png, pose_fPe_N.yaml and
+// camera.yaml.
+Written write_stations(const fs::path& d, const testing::Cell& c, const std::vector<Pose>& cTo,
+                       const std::vector<cv::Mat>* rendered = nullptr) {
+  Written w;
+  BoardPattern pat;
+  pat.cols = c.board.cols, pat.rows = c.board.rows, pat.square_mm = c.board.square_mm;
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.7, ro.noise_sigma = 2.0;
+  for (std::size_t i = 0; i < cTo.size(); ++i) {
+    ro.seed = i + 1;
+    const cv::Mat image = rendered ? (*rendered)[i] : render_board(pat, board_camera(c.camera), cTo[i], ro).image;
+    const std::string img = (d / ("image-" + std::to_string(i + 1) + ".png")).string();
+    const std::string pose = (d / ("pose_fPe_" + std::to_string(i + 1) + ".yaml")).string();
+    EXPECT_TRUE(cv::imwrite(img, image));
+    const Pose bTf = c.bTo * cTo[i].inverse() * c.fTc.inverse();
+    std::ofstream(pose) << visp_pose_yaml(bTf);
+    w.images += " " + img, w.poses += " " + pose;
+    w.image_files.push_back(img), w.pose_files.push_back(pose), w.bTf.push_back(bTf);
+  }
+  calib::CalibrationResult cal;
+  cal.camera = c.camera;
+  w.camera = (d / "camera.yaml").string();
+  calib::write_opencv_camera(w.camera, cal, c.board);
+  return w;
+}
+
+std::string board_args(const Written& w) {
+  return "calibrate-handeye --camera " + w.camera + " --board chessboard --cols 9 --rows 6 --square-mm 23.6";
+}
+
+class CalibrateHandEyeCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    cell_ = testing::default_cell();
+    testing::pixel_stations(cell_, 12, 0.0, 21, &cTo_);
+    // Rendered once for the suite (the slow part); each test writes its own copy.
+    const fs::path d = temp("suite");
+    const Written w = write_stations(d, cell_, cTo_);
+    for (const auto& f : w.image_files) images_.push_back(cv::imread(f, cv::IMREAD_GRAYSCALE));
+  }
+  static Written write(const fs::path& d) { return write_stations(d, cell_, cTo_, &images_); }
+  static testing::Cell cell_;
+  static std::vector<Pose> cTo_;
+  static std::vector<cv::Mat> images_;
+};
+testing::Cell CalibrateHandEyeCommand::cell_;
+std::vector<Pose> CalibrateHandEyeCommand::cTo_;
+std::vector<cv::Mat> CalibrateHandEyeCommand::images_;
+
+TEST_F(CalibrateHandEyeCommand, WritesHandEyeYamlEmcAndTheReportCloseToTheTruth) {
+  const fs::path d = temp("ok");
+  const Written w = write(d);
+  const fs::path out = d / "out";
+  const auto r = run(board_args(w) + " --images" + w.images + " --poses" + w.poses + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node y = YAML::LoadFile((out / "hand_eye.yaml").string());
+  ASSERT_TRUE(y["cell"]["fTc"].IsSequence());
+  ASSERT_EQ(y["cell"]["fTc"].size(), 6u);
+  StateVector s;
+  s.x_mm = y["cell"]["fTc"][0].as<double>(), s.y_mm = y["cell"]["fTc"][1].as<double>(), s.z_mm = y["cell"]["fTc"][2].as<double>();
+  s.yaw_deg = y["cell"]["fTc"][3].as<double>(), s.pitch_deg = y["cell"]["fTc"][4].as<double>(), s.roll_deg = y["cell"]["fTc"][5].as<double>();
+  const Pose fTc = from_state(s);
+  EXPECT_LT(pose_difference(fTc, cell_.fTc).first, 1.0) << r.out;
+  EXPECT_LT(pose_difference(fTc, cell_.fTc).second, 0.1) << r.out;
+  const Pose eMc = read_visp_pose((out / "eMc.yaml").string());
+  EXPECT_LT(pose_difference(eMc, fTc).first, 1e-3);
+  const std::string report = humanpt::test::read_text(out / "report.txt");
+  for (const char* m : {"opencv-tsai", "opencv-park", "opencv-horaud", "opencv-andreff", "opencv-daniilidis", "visp", "refined (this)",
+                        "leave-one-out", "shuffled order", "image-12.png"})
+    EXPECT_NE(report.find(m), std::string::npos) << m;
+  const auto j = nlohmann::json::parse(humanpt::test::read_text(out / "report.json"));
+  EXPECT_EQ(j["stations"].size(), 12u);
+  EXPECT_EQ(j["methods"].size(), 6u);
+  EXPECT_TRUE(fs::exists(out / "stations.png"));
+}
+
+TEST_F(CalibrateHandEyeCommand, AnImageWithoutTheBoardAndABadPoseFileAreNamedAndTheRestGoesOn) {
+  const fs::path d = temp("partial");
+  Written w = write(d);
+  cv::imwrite(w.image_files[2], cv::Mat(cell_.camera.height, cell_.camera.width, CV_8UC1, cv::Scalar(128)));
+  std::ofstream(w.pose_files[5]) << "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [zero]\n  - [0]\n  - [0]\n  - [0]\n  - [0]\n";
+  const fs::path out = d / "out";
+  const auto r = run(board_args(w) + " --images" + w.images + " --poses" + w.poses + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("image-3.png"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pose_fPe_6.yaml:5: data[1]"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(humanpt::test::read_text(out / "report.json"));
+  EXPECT_EQ(j["stations"].size(), 10u);
+  ASSERT_EQ(j["refused"].size(), 2u);
+}
+
+TEST_F(CalibrateHandEyeCommand, ReadsTheProjectsCsvNamingTheImages) {
+  const fs::path d = temp("csv");
+  const Written w = write(d);
+  std::ofstream csv(d / "poses.csv");
+  csv << "image,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+  for (std::size_t i = 0; i < w.bTf.size(); ++i) {
+    const auto s = to_state(w.bTf[i]).as_array();
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "image-%zu.png,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f\n", i + 1, s[0], s[1], s[2], s[3], s[4], s[5]);
+    csv << buf;
+  }
+  csv.close();
+  const fs::path out = d / "out";
+  const auto r = run(board_args(w) + " --poses " + (d / "poses.csv").string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Pose eMc = read_visp_pose((out / "eMc.yaml").string());
+  EXPECT_LT(pose_difference(eMc, cell_.fTc).first, 1.0);
+}
+
+TEST_F(CalibrateHandEyeCommand, MismatchedCountsAndBadFilesAreRefusedWithTheirNames) {
+  const fs::path d = temp("refuse");
+  const Written w = write(d);
+  const std::string out = " --out " + (d / "out").string();
+  auto r = run(board_args(w) + " --images" + w.images + " --poses " + w.pose_files[0] + " " + w.pose_files[1] + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("12 images but 2 pose files"), std::string::npos) << r.out;
+  r = run(board_args(w) + " --images " + w.image_files[0] + " " + w.image_files[1] + " --poses " + w.pose_files[1] + " " + w.pose_files[0] + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("is paired with"), std::string::npos) << r.out;
+  std::ofstream(d / "bad.yaml") << "nothing: here\n";
+  r = run("calibrate-handeye --camera " + (d / "bad.yaml").string() + " --cols 9 --rows 6 --square-mm 23.6 --images" + w.images + " --poses" + w.poses + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("bad.yaml"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out" / "hand_eye.yaml"));
+}
+
+TEST_F(CalibrateHandEyeCommand, FewerThanThreeStationsAreRefused) {
+  const fs::path d = temp("two");
+  std::vector<cv::Mat> two{images_[0], images_[1]};
+  const Written w = write_stations(d, cell_, {cTo_[0], cTo_[1]}, &two);
+  const auto r = run(board_args(w) + " --images" + w.images + " --poses" + w.poses + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.out.find("at least 3"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out" / "hand_eye.yaml"));
+}
+
+TEST_F(CalibrateHandEyeCommand, StationsRotatedAboutParallelAxesAreRefused) {
+  // The camera only rolls about its optical axis (and slides along it): every motion's axis is the same.
+  const fs::path d = temp("parallel");
+  std::vector<Pose> cTo;
+  for (int k = 0; k < 6; ++k) {
+    Pose roll = Pose::Identity();
+    roll.linear() = rotation_from_vector(Vec3(0, 0, deg2rad(8.0 * k - 20)));
+    roll.translation() = Vec3(0, 0, 10.0 * k - 25);
+    cTo.push_back(roll.inverse() * cTo_[0]);
+  }
+  const Written w = write_stations(d, cell_, cTo);
+  const auto r = run(board_args(w) + " --images" + w.images + " --poses" + w.poses + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("parallel axes"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace humanpt::handeye

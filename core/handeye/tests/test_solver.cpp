@@ -1,0 +1,201 @@
+// The solver against simulated truth (handeye_scenes.hpp): exact data, noise against the stated SDs, 3D
+// observations, the refusals and the warnings.
+#include "handeye_scenes.hpp"
+
+#include <humanpt/handeye/closed_form.hpp>
+#include <humanpt/handeye/solver.hpp>
+
+#include <gtest/gtest.h>
+
+namespace humanpt::handeye {
+namespace {
+
+using testing::Cell;
+using testing::default_cell;
+using testing::pixel_stations;
+
+bool has_warning(const HandEyeResult& r, const std::string& word) {
+  for (const auto& w : r.warnings)
+    if (w.reason.find(word) != std::string::npos) return true;
+  return false;
+}
+
+TEST(HandEyeSolver, ExactDataGivesTheTruthAndEveryClosedFormAgrees) {
+  const Cell c = default_cell();
+  const auto st = pixel_stations(c, 12, 0.0, 3);
+  ASSERT_EQ(st.size(), 12u);
+  SolverOptions o;
+  o.shuffles = 2;
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+  const auto [mm, deg] = pose_difference(r.fTc, c.fTc);
+  EXPECT_LT(mm, 1e-5);
+  EXPECT_LT(deg, 1e-6);
+  EXPECT_LT(r.rms, 1e-5);
+  ASSERT_EQ(r.methods.size(), 6u);
+  for (const auto& m : r.methods) {
+    ASSERT_TRUE(m.solution.ok) << m.solution.method << ": " << m.solution.failure;
+    const auto [a, b] = pose_difference(m.solution.fTc, c.fTc);
+    EXPECT_LT(a, 0.01) << m.solution.method;
+    EXPECT_LT(b, 1e-3) << m.solution.method;
+  }
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front().reason;
+  EXPECT_NEAR(r.fitted_scale, 1.0, 1e-7);
+}
+
+TEST(HandEyeSolver, NoisyErrorsAgreeWithTheStatedStandardDeviations) {
+  const Cell c = default_cell();
+  // Over several seeds the error of each component divided by its SD should look like N(0, 1).
+  double chi2 = 0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const auto st = pixel_stations(c, 15, 0.5, seed);
+    SolverOptions o;
+    o.shuffles = 0, o.leave_one_out = false;
+    const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+    const auto e = to_state(r.fTc).as_array(), t = to_state(c.fTc).as_array();
+    for (int k = 0; k < 6; ++k) {
+      ASSERT_GT(r.sd.sd_state[k], 0);
+      const double z = (e[k] - t[k]) / r.sd.sd_state[k];
+      chi2 += z * z, ++n;
+      EXPECT_LT(std::abs(z), 4.5) << "seed " << seed << " component " << k;
+    }
+    EXPECT_NEAR(r.sigma, 0.5, 0.05);
+    EXPECT_LT(pose_difference(r.fTc, c.fTc).first, 0.5);
+  }
+  // Mean z^2 near 1: the SDs are neither optimistic nor pessimistic by more than a factor ~1.6.
+  EXPECT_GT(chi2 / n, 0.4);
+  EXPECT_LT(chi2 / n, 2.5);
+}
+
+TEST(HandEyeSolver, CameraFramePosesOfATargetAreObservationsToo) {
+  const Cell c = default_cell();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0, 0.2);
+  const std::vector<Vec3> tob{{0, 0, 0}, {60, 0, 0}, {0, 45, 10}};  // three sources, as the TOB's
+  std::vector<Station> st;
+  for (int k = 0; k < 12; ++k) {
+    const Pose cTo = testing::station_cTo(c, k, 12, rng);
+    Station s = station_from_target_pose("tob-" + std::to_string(k), c.bTo * cTo.inverse() * c.fTc.inverse(), cTo, tob);
+    for (auto& p : s.camera_mm) p += Vec3(N(rng), N(rng), N(rng));
+    st.push_back(s);
+  }
+  SolverOptions o;
+  o.sigma_3d_mm = 0.2;
+  const HandEyeResult r = calibrate_hand_eye(st, nullptr, o);
+  EXPECT_FALSE(r.pixels);
+  const auto [mm, deg] = pose_difference(r.fTc, c.fTc);
+  EXPECT_LT(mm, 4 * std::hypot(std::hypot(r.sd.sd_local[0], r.sd.sd_local[1]), r.sd.sd_local[2]) + 0.05);
+  EXPECT_LT(deg, 0.2);
+  EXPECT_NEAR(r.sigma, 0.2, 0.05);
+}
+
+TEST(HandEyeSolver, FewerThanThreeStationsAreRefused) {
+  const Cell c = default_cell();
+  auto st = pixel_stations(c, 2, 0.5, 1);
+  try {
+    calibrate_hand_eye(st, &c.camera);
+    FAIL() << "no exception";
+  } catch (const DegenerateInput& e) {
+    EXPECT_NE(std::string(e.what()).find("at least 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HandEyeSolver, ParallelRotationAxesAreRefused) {
+  Cell c = default_cell();
+  // Every station turns the flange about its own z axis only (joint 6): fTc's z offset is unobservable.
+  const auto obj = c.board.object_points();
+  std::vector<Station> st;
+  std::mt19937 rng(1);
+  const Pose bTf0 = c.bTo * testing::station_cTo(c, 0, 1, rng).inverse() * c.fTc.inverse();
+  for (int k = 0; k < 8; ++k) {
+    Station s;
+    s.name = "spin-" + std::to_string(k);
+    s.bTf = bTf0;
+    s.bTf.linear() = bTf0.linear() * rotation_from_vector(Vec3(0, 0, deg2rad(6.0 * k - 20)));
+    s.bTf.translation() += Vec3(10 * k, -5 * k, 3 * k);
+    const Pose cTo = (s.bTf * c.fTc).inverse() * c.bTo;
+    for (const auto& p : obj) {
+      const Vec3 q = cTo * Vec3(p.x, p.y, p.z);
+      const cv::Point2d px = c.camera.project_normalised(q.x() / q.z(), q.y() / q.z());
+      s.target_mm.emplace_back(p.x, p.y, p.z), s.image_px.emplace_back(px.x, px.y);
+    }
+    st.push_back(s);
+  }
+  try {
+    calibrate_hand_eye(st, &c.camera);
+    FAIL() << "no exception";
+  } catch (const DegenerateInput& e) {
+    EXPECT_NE(std::string(e.what()).find("parallel axes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HandEyeSolver, AMisstatedBoardSizeIsWarnedWithTheSizeThatFits) {
+  Cell c = default_cell();
+  Cell printed = c;
+  printed.board.square_mm = 23.6 * 1.03;  // the print came out 3% larger than stated
+  auto st = pixel_stations(printed, 15, 0.3, 7);
+  const auto stated = c.board.object_points();
+  for (auto& s : st)
+    for (std::size_t i = 0; i < stated.size(); ++i) s.target_mm[i] = Vec3(stated[i].x, stated[i].y, stated[i].z);
+  SolverOptions o;
+  o.stated_size_mm = 23.6, o.shuffles = 0;
+  const HandEyeResult fixed = calibrate_hand_eye(st, &c.camera, o);
+  EXPECT_NEAR(fixed.fitted_scale, 1.03, 0.002);
+  ASSERT_TRUE(has_warning(fixed, "disagrees with the robot's motion")) << "no scale warning";
+  EXPECT_TRUE(has_warning(fixed, "24.3")) << "the size that fits (24.308 mm) is not in the warning";
+  o.free_scale = true;
+  const HandEyeResult free = calibrate_hand_eye(st, &c.camera, o);
+  EXPECT_NEAR(free.scale, 1.03, 0.002);
+  EXPECT_LT(pose_difference(free.fTc, c.fTc).first, 0.5);
+  EXPECT_LT(pose_difference(free.fTc, c.fTc).first, pose_difference(fixed.fTc, c.fTc).first);
+}
+
+TEST(HandEyeSolver, AStationWithAWrongRobotPoseIsNamedAsOutlierAndBarelyMovesTheResult) {
+  const Cell c = default_cell();
+  auto st = pixel_stations(c, 15, 0.3, 11);
+  st[6].bTf.translation() += Vec3(12, -8, 5);  // a pose recorded from the wrong moment
+  SolverOptions o;
+  o.shuffles = 0;
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+  EXPECT_TRUE(r.stations[6].outlier);
+  int outliers = 0;
+  for (const auto& s : r.stations) outliers += s.outlier;
+  EXPECT_EQ(outliers, 1);
+  EXPECT_TRUE(has_warning(r, "station-7: outlier"));
+  EXPECT_GT(r.leave_one_out.per_run_mm[6], r.leave_one_out.per_run_mm[5]);
+}
+
+TEST(HandEyeSolver, NearDuplicateStationsAreWarnedAndLeftOutOfTheClosedForms) {
+  const Cell c = default_cell();
+  auto st = pixel_stations(c, 10, 0.3, 2);
+  Station dup = st[3];
+  dup.name = "station-4-again";
+  st.push_back(dup);
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera);
+  EXPECT_TRUE(has_warning(r, "too similar"));
+  EXPECT_TRUE(r.stations[3].used_by_closed_form);
+  EXPECT_FALSE(r.stations[10].used_by_closed_form);
+}
+
+TEST(HandEyeSolver, TheShuffledOrderGivesTheSameResult) {
+  const Cell c = default_cell();
+  const auto st = pixel_stations(c, 15, 1.0, 4);
+  SolverOptions o;
+  o.shuffles = 4;
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+  ASSERT_TRUE(r.shuffled.done);
+  EXPECT_EQ(r.shuffled.per_run_mm.size(), 4u);
+  EXPECT_LT(r.shuffled.max_mm, 1e-3);
+  EXPECT_LT(r.shuffled.max_deg, 1e-4);
+}
+
+TEST(ClosedForm, StationsTooCloseInRotationAreLeftOut) {
+  std::vector<Pose> bTf(4, Pose::Identity());
+  bTf[1].linear() = rotation_from_vector(Vec3(0, 0, deg2rad(1)));
+  bTf[2].linear() = rotation_from_vector(Vec3(0, deg2rad(10), 0));
+  bTf[3].linear() = rotation_from_vector(Vec3(0, deg2rad(11), 0));
+  EXPECT_EQ(stations_with_rotation(bTf, 3.0), (std::vector<int>{0, 2}));
+}
+
+}  // namespace
+}  // namespace humanpt::handeye
