@@ -30,17 +30,17 @@ double percentile(std::vector<double> v, double q) {
   return v.empty() ? NAN : v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
 }
 
-void simulated(int seeds, int n, double sigma) {
-  const testing::Cell c = testing::default_cell();
-  std::printf("1. Simulated: %d cells x %d stations, chessboard 9 x 6 x 23.6 mm, 800 x 600 camera (fx 820 px, barrel lens),"
-              " corner noise sigma %.1f px, camera 360-480 mm from the board, tilts 20-40 deg\n", seeds, n, sigma);
+void simulated(const char* title, const testing::Cell& c, double distance_mm, int seeds, int n, double sigma) {
+  std::printf("%s: %d cells x %d stations, chessboard 9 x 6 x 23.6 mm, %d x %d camera (fx %.0f px), corner noise sigma %.1f px, "
+              "camera %.0f-%.0f mm from the board, tilts 20-40 deg\n", title, seeds, n, c.camera.width, c.camera.height, c.camera.fx, sigma,
+              0.85 * distance_mm, 1.15 * distance_mm);
   std::map<std::string, std::vector<double>> e_mm, e_deg;
   std::vector<std::string> order;
   std::map<std::string, int> beaten;  // seeds where the refinement is better in both translation and rotation
   std::vector<double> z2;
   double time_ms = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const auto st = testing::pixel_stations(c, n, sigma, 1000 + seed);
+    const auto st = testing::pixel_stations(c, n, sigma, 1000 + seed, nullptr, distance_mm);
     SolverOptions o;
     o.shuffles = 0, o.leave_one_out = false;
     const auto t0 = std::chrono::steady_clock::now();
@@ -76,6 +76,36 @@ void simulated(int seeds, int n, double sigma) {
   for (double v : z2) mz += v;
   std::printf("stated SDs: mean of (error / SD)^2 over the 6 components and all seeds = %.2f (1 = the SDs are right)\n", mz / z2.size());
   std::printf("time per calibration (closed forms + refinement + scale fit): %.1f ms\n\n", time_ms / seeds);
+}
+
+// The refined fTc's error against the corner noise (the PSVS's camera), with Park's (the best closed form
+// above) on the same data: how the error scales, and what noise the 0.2 mm / 0.02 deg target needs.
+void noise_sweep(int seeds, int n) {
+  const testing::Cell c = testing::psvs_camera_cell();
+  std::printf("1c. Noise sweep, the PSVS's camera, %d cells x %d stations: median (p90) error of fTc\n", seeds, n);
+  std::printf("%8s | %18s %20s | %18s %20s | %s\n", "sigma_px", "refined_mm", "refined_deg", "park_mm", "park_deg", "median stated SD (mm, deg)");
+  for (double sigma : {0.1, 0.25, 0.5, 1.0, 2.0}) {
+    std::vector<double> rmm, rdeg, pmm, pdeg, sdmm, sddeg;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const auto st = testing::pixel_stations(c, n, sigma, 2000 + seed, nullptr, 330);
+      SolverOptions o;
+      o.shuffles = 0, o.leave_one_out = false;
+      const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+      const auto [a, b] = pose_difference(r.fTc, c.fTc);
+      rmm.push_back(a), rdeg.push_back(b);
+      for (const auto& m : r.methods)
+        if (m.solution.method == "opencv-park" && m.solution.ok) {
+          const auto [x, y] = pose_difference(m.solution.fTc, c.fTc);
+          pmm.push_back(x), pdeg.push_back(y);
+        }
+      const auto& l = r.sd.sd_local;
+      sdmm.push_back(std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2])), sddeg.push_back(std::sqrt(l[3] * l[3] + l[4] * l[4] + l[5] * l[5]));
+    }
+    std::printf("%8.2f | %8.4f (%7.4f) %9.5f (%8.5f) | %8.4f (%7.4f) %9.5f (%8.5f) | %.4f mm, %.5f deg\n", sigma, percentile(rmm, 0.5),
+                percentile(rmm, 0.9), percentile(rdeg, 0.5), percentile(rdeg, 0.9), percentile(pmm, 0.5), percentile(pmm, 0.9),
+                percentile(pdeg, 0.5), percentile(pdeg, 0.9), percentile(sdmm, 0.5), percentile(sddeg, 0.5));
+  }
+  std::printf("\n");
 }
 
 void real_data(const std::string& dir) {
@@ -149,7 +179,9 @@ int run_handeye_bench(int argc, char** argv) {
   app.add_option("--sigma", sigma, "corner noise, px");
   app.add_option("--real", real, "folder of ViSP's Franka eye-in-hand data");
   CLI11_PARSE(app, argc, argv);
-  simulated(seeds, stations, sigma);
+  simulated("1a. Simulated, the test camera", testing::default_cell(), 420, seeds, stations, sigma);
+  simulated("1b. Simulated, the PSVS's camera", testing::psvs_camera_cell(), 330, seeds, stations, sigma);
+  noise_sweep(seeds, stations);
   real_data(real);
   return 0;
 }

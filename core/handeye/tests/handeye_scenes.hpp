@@ -30,6 +30,16 @@ inline Cell default_cell() {
   return c;
 }
 
+/// The same cell seen by the PSVS's camera (configs/psvs_example.yaml: 1280 x 1024, 1400 px focal length,
+/// a mild lens), closer to the board so that it fills most of the image.
+inline Cell psvs_camera_cell() {
+  Cell c = default_cell();
+  c.camera.width = 1280, c.camera.height = 1024;
+  c.camera.fx = 1400, c.camera.fy = 1400, c.camera.cx = 636.2, c.camera.cy = 512.4;
+  c.camera.dist = {-0.08, 0.05, 0, 0, 0};
+  return c;
+}
+
 /// The camera's pose on the board for station k of n: looking at the board's centre from `distance_mm`,
 /// tilted by 20-40 deg from the board normal in a direction that turns with k, rolled by +-40 deg.
 inline Pose station_cTo(const Cell& c, int k, int n, std::mt19937& rng, double distance_mm = 420) {
@@ -54,14 +64,15 @@ inline Pose station_cTo(const Cell& c, int k, int n, std::mt19937& rng, double d
 
 /// n pixel stations with Gaussian corner noise sigma_px (per coordinate). Deterministic for a seed. Every
 /// corner is in the image (stations that would leave it are redrawn).
-inline std::vector<Station> pixel_stations(const Cell& c, int n, double sigma_px, unsigned seed, std::vector<Pose>* cTo_out = nullptr) {
+inline std::vector<Station> pixel_stations(const Cell& c, int n, double sigma_px, unsigned seed, std::vector<Pose>* cTo_out = nullptr,
+                                           double distance_mm = 420) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> N(0, 1);
   std::vector<Station> out;
   const auto obj = c.board.object_points();
   for (int k = 0; k < n; ++k) {
     for (int attempt = 0; attempt < 50; ++attempt) {
-      const Pose cTo = station_cTo(c, k, n, rng);
+      const Pose cTo = station_cTo(c, k, n, rng, distance_mm);
       Station s;
       s.name = "station-" + std::to_string(k + 1);
       s.bTf = c.bTo * cTo.inverse() * c.fTc.inverse();
