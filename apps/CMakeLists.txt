@@ -17,6 +17,8 @@ add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector 
   humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot)
 target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/calibrate_psvs_command.cpp
   humanpt/calibrate_handeye_command.cpp)
+target_sources(humanpt PRIVATE humanpt/cell_command.cpp)
+target_link_libraries(humanpt PRIVATE humanpt_cell_calibration)
 target_link_libraries(humanpt PRIVATE humanpt_camera_calibration humanpt_handeye opencv_imgcodecs)
 install(TARGETS humanpt RUNTIME DESTINATION bin)
 
