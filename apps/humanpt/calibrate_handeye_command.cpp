@@ -2,11 +2,19 @@
 //   humanpt calibrate-handeye --camera CAM --board chessboard --cols 9 --rows 6 --square-mm 23.6
 //                             --images IMAGES... --poses POSES... --out DIR
 // POSES: ViSP pose files (pose_fPe_N.yaml, one per image, in the images' order) or one CSV naming each image.
-// Exit 0 calibrated, 3 degenerate input (too few stations, parallel axes, ...), 2 bad arguments or files.
+//   humanpt calibrate-handeye --config F [--stations N] --out DIR
+// Live: the arm (simulated, or the PUMA through ALTER) moves the PSVS through generated stations around the TOB
+// (core/cell_calibration's generator and acquisition), the TOB's pose at each is the observation (3D-3D), and
+// the same solver runs.
+// Exit 0 calibrated, 3 degenerate input (too few stations, parallel axes, ...), 2 bad arguments or files;
+// live: the acquisition's codes (3 fault, 4 refused, 128 + signal).
 #include "commands.hpp"
 #include "number_option.hpp"
 
 #include <humanpt/atomic_file.hpp>
+#include <humanpt/cell_calibration/calibrate.hpp>
+#include <humanpt/config.hpp>
+#include <humanpt/tob_layout.hpp>
 #include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
 #include <humanpt/errors.hpp>
@@ -29,6 +37,8 @@ struct HandEyeArgs {
   bool free_scale = false;
   double min_rotation_deg = 3.0;
   int shuffles = 5;
+  std::string config;  // live mode
+  int stations = 0;    // live: 0 = the config's cell_calibration.stations.count
 };
 
 // The last number in a file's name ("image-12.png" -> 12), or -1.
@@ -91,6 +101,9 @@ Pairing pair_inputs(const HandEyeArgs& a) {
   return p;
 }
 
+void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, const std::vector<handeye::RefusedInput>& refused,
+                   const std::string& header);
+
 int run_calibrate_handeye(const HandEyeArgs& a) {
   calib::BoardSpec board;
   try {
@@ -149,13 +162,18 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
     std::fprintf(stderr, "calibrate-handeye: refused: %s\n", e.what());
     return 3;
   }
-
-  std::error_code ec;
-  std::filesystem::create_directories(a.out_dir, ec);
-  if (ec) throw InputError(a.out_dir + ": cannot create the output folder (" + ec.message() + ")");
-  const std::string dir = a.out_dir + "/";
   const std::string header = "humanpt calibrate-handeye: camera " + a.camera + ", board " + calib::to_string(board.kind) + " " +
                              std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " + a.square_mm + " mm\n";
+  write_outputs(a.out_dir, r, refused, header);
+  return 0;
+}
+
+void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, const std::vector<handeye::RefusedInput>& refused,
+                   const std::string& header) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  const std::string dir = out_dir + "/";
   auto wrote = [](const std::string& f) { std::printf("wrote %s\n", f.c_str()); };
   write_file_atomic(dir + "hand_eye.yaml", handeye::hand_eye_yaml(r)), wrote(dir + "hand_eye.yaml");
   write_file_atomic(dir + "eMc.yaml", handeye::visp_pose_yaml(r.fTc)), wrote(dir + "eMc.yaml");
@@ -164,6 +182,61 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   write_file_atomic(dir + "report.json", handeye::report_json(r, refused)), wrote(dir + "report.json");
   handeye::plot_stations(dir + "stations.png", r), wrote(dir + "stations.png");
   std::fputs(report.c_str(), stdout);
+}
+
+// Live: stations generated around the TOB, the arm moved through them (cell_calibration's acquisition, the
+// robot stopped on every exit), the pose estimator's ^C T_G at each as a camera-frame target observation.
+int run_live(const HandEyeArgs& a) {
+  if (!a.images.empty() || !a.poses.empty() || !a.camera.empty())
+    throw InputError("calibrate-handeye: --config (live) takes no --images, --poses or --camera (those are the offline mode)");
+  if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
+  const Config cfg = Config::load(a.config);
+  const TobLayout layout = TobLayout::from_config(cfg.section("tob"));
+  const auto src = layout.sources_in_g();
+  const std::vector<Vec3> tob_g(src.begin(), src.end());
+  cellcal::RunOptions ro;
+  if (a.stations > 0) ro.stations = a.stations;
+  ro.on_station = [](const cellcal::StationCapture& c) {
+    std::printf("  station %2d: %s\n", c.index, c.complete() ? "three sources" : c.problem.c_str());
+    std::fflush(stdout);
+  };
+  std::printf("calibrate-handeye: moving the arm through the stations (the robot is stopped at the end or on any fault)\n");
+  std::fflush(stdout);
+  const cellcal::CalibrationRun run = cellcal::run_calibration(cfg, ro);
+  if (!run.acquisition.completed()) {
+    std::fprintf(stderr, "calibrate-handeye: the acquisition ended early: %s\n", run.acquisition.end_detail.c_str());
+    return run.acquisition.exit_code() ? run.acquisition.exit_code() : 3;
+  }
+  std::vector<handeye::RefusedInput> refused;
+  for (const auto& s : run.campaign.skipped) refused.push_back({s, "incomplete"});
+  std::vector<handeye::Station> stations;
+  for (std::size_t i = 0; i < run.campaign.station_wTf.size(); ++i)
+    stations.push_back(handeye::station_from_target_pose("station-" + std::to_string(run.campaign.station_index[i]),
+                                                         run.campaign.station_wTf[i], run.campaign.station_cTg[i], tob_g));
+  handeye::SolverOptions o;
+  o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
+  handeye::HandEyeResult r;
+  try {
+    r = handeye::calibrate_hand_eye(stations, nullptr, o);
+  } catch (const handeye::DegenerateInput& e) {
+    std::fprintf(stderr, "calibrate-handeye: refused: %s\n", e.what());
+    return 3;
+  }
+  std::string header = "humanpt calibrate-handeye (live): config " + a.config + ", " + std::to_string(stations.size()) +
+                       " stations, the TOB's pose from the PSVS at each (3D-3D: its three sources in the camera frame)\n";
+  if (run.truth) {
+    const auto [mm, deg] = handeye::pose_difference(r.fTc, run.truth->fTc);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "simulated cell: fTc is %.3f mm and %.4f deg from the truth (cell_calibration.truth.fTc)\n", mm, deg);
+    header += buf;
+  }
+  if (run.fitted) {
+    const auto [mm, deg] = handeye::pose_difference(r.fTc, run.fit.estimate.fTc);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "cross-check: the TOB-only bundle adjustment (calibrate-cell) puts fTc %.3f mm and %.4f deg from this\n", mm, deg);
+    header += buf;
+  }
+  write_outputs(a.out_dir, r, refused, header);
   return 0;
 }
 
@@ -185,11 +258,13 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   sub->add_option("--min-rotation-deg", args->min_rotation_deg, "closed forms: leave out stations closer in rotation than this")
       ->check(NumberIn(NumberRange::closed(0, 90)));
   sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
+  sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB (cell_calibration section)");
+  sub->add_option("--stations", args->stations, "live: number of stations (default: cell_calibration.stations.count)")->check(CLI::Range(3, 200));
   sub->allow_extras();
   sub->callback([args, sub, &exit_code] {
     const auto extra = sub->remaining();
     if (!extra.empty()) throw InputError("calibrate-handeye: unknown argument '" + extra.front() + "'");
-    exit_code = run_calibrate_handeye(*args);
+    exit_code = args->config.empty() ? run_calibrate_handeye(*args) : run_live(*args);
   });
 }
 

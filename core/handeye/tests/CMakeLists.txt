@@ -7,6 +7,7 @@ gtest_discover_tests(test_handeye PROPERTIES TIMEOUT 300)
 add_executable(test_calibrate_handeye_command test_calibrate_handeye_command.cpp)
 target_link_libraries(test_calibrate_handeye_command PRIVATE humanpt_test_support humanpt_handeye humanpt_camera_calibration
   humanpt_board_render opencv_imgcodecs nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(test_calibrate_handeye_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_compile_definitions(test_calibrate_handeye_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_calibrate_handeye_command humanpt)
 gtest_discover_tests(test_calibrate_handeye_command PROPERTIES TIMEOUT 300)

@@ -197,5 +197,28 @@ TEST_F(CalibrateHandEyeCommand, StationsRotatedAboutParallelAxesAreRefused) {
   EXPECT_NE(r.out.find("parallel axes"), std::string::npos) << r.out;
 }
 
+TEST(CalibrateHandEyeLive, TheSimulatedArmThroughGeneratedStationsFindsTheMountAsBuilt) {
+  // configs/sim_calibrate_handeye.yaml: nominal cell.fTc [0, 0, 120, 0, 0, 0], as built [1.5, -2, 121.2, 0.35, -0.4, 0.25].
+  const fs::path d = temp("live");
+  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye.yaml --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node y = YAML::LoadFile((d / "out" / "hand_eye.yaml").string());
+  const auto v = y["cell"]["fTc"];
+  ASSERT_EQ(v.size(), 6u);
+  const Pose fTc = from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
+  const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
+  EXPECT_LT(pose_difference(fTc, truth).first, 0.2) << r.out;
+  EXPECT_LT(pose_difference(fTc, truth).second, 0.02) << r.out;
+  EXPECT_NE(r.out.find("from the truth"), std::string::npos);
+}
+
+TEST(CalibrateHandEyeLive, TheLiveModeRefusesOfflineInputs) {
+  const fs::path d = temp("live_mixed");
+  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye.yaml --images a.png --poses a.yaml --out " +
+                     (d / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("takes no --images"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace humanpt::handeye
