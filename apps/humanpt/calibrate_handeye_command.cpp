@@ -211,7 +211,7 @@ int run_live(const HandEyeArgs& a) {
   for (const auto& s : run.campaign.skipped) refused.push_back({s, "incomplete"});
   std::vector<handeye::Station> stations;
   for (std::size_t i = 0; i < run.campaign.station_wTf.size(); ++i)
-    stations.push_back(handeye::station_from_target_pose("station-" + std::to_string(run.campaign.station_index[i]),
+    stations.push_back(handeye::station_from_target_pose("station-" + std::to_string(run.campaign.station_index[i] + 1),
                                                          run.campaign.station_wTf[i], run.campaign.station_cTg[i], tob_g));
   handeye::SolverOptions o;
   o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
