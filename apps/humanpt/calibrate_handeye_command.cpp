@@ -37,6 +37,7 @@ struct HandEyeArgs {
   bool free_scale = false;
   double min_rotation_deg = 3.0;
   int shuffles = 5;
+  double robot_sd_mm = 0, robot_sd_deg = 0;
   std::string config;  // live mode
   int stations = 0;    // live: 0 = the config's cell_calibration.stations.count
 };
@@ -155,6 +156,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   handeye::SolverOptions o;
   o.free_scale = a.free_scale, o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
   o.stated_size_mm = board.square_mm;
+  o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg;
   handeye::HandEyeResult r;
   try {
     r = handeye::calibrate_hand_eye(stations, &camera, o);
@@ -215,6 +217,7 @@ int run_live(const HandEyeArgs& a) {
                                                          run.campaign.station_wTf[i], run.campaign.station_cTg[i], tob_g));
   handeye::SolverOptions o;
   o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
+  o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg;
   handeye::HandEyeResult r;
   try {
     r = handeye::calibrate_hand_eye(stations, nullptr, o);
@@ -257,6 +260,9 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--free-scale", args->free_scale, "also estimate the board's scale (a print of unknown size)");
   sub->add_option("--min-rotation-deg", args->min_rotation_deg, "closed forms: leave out stations closer in rotation than this")
       ->check(NumberIn(NumberRange::closed(0, 90)));
+  sub->add_option("--robot-sd-mm", args->robot_sd_mm, "the arm's pose accuracy, translation (with --robot-sd-deg: modelled per station)")
+      ->check(NumberIn(NumberRange::non_negative(100)));
+  sub->add_option("--robot-sd-deg", args->robot_sd_deg, "the arm's pose accuracy, rotation")->check(NumberIn(NumberRange::non_negative(10)));
   sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
   sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB (cell_calibration section)");
   sub->add_option("--stations", args->stations, "live: number of stations (default: cell_calibration.stations.count)")->check(CLI::Range(3, 200));

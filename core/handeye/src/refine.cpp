@@ -27,12 +27,36 @@ struct Chain {
     T pb[3] = {qb[0] + to[0], qb[1] + to[1], qb[2] + to[2]};
     T d[3];
     for (int r = 0; r < 3; ++r) d[r] = R_fb(r, 0) * pb[0] + R_fb(r, 1) * pb[1] + R_fb(r, 2) * pb[2] + t_fb(r) - tf[r];
+    finish(wf, d, pc);
+  }
+
+  // The same with the arm's pose corrected: bTf' = bTf [exp(dw) | dt], so p_f' = exp(-dw) (p_f - dt).
+  template <typename T>
+  void to_camera(const T* wf, const T* tf, const T* wo, const T* to, const T* s, const T* delta, T* pc) const {
+    T q[3], qb[3];
+    for (int r = 0; r < 3; ++r) q[r] = s[0] * (Ro0(r, 0) * P.x() + Ro0(r, 1) * P.y() + Ro0(r, 2) * P.z());
+    ceres::AngleAxisRotatePoint(wo, q, qb);
+    T pb[3] = {qb[0] + to[0], qb[1] + to[1], qb[2] + to[2]};
+    T pf[3];
+    for (int r = 0; r < 3; ++r) pf[r] = R_fb(r, 0) * pb[0] + R_fb(r, 1) * pb[1] + R_fb(r, 2) * pb[2] + t_fb(r) - delta[r];
+    const T minus_dw[3] = {-delta[3], -delta[4], -delta[5]};
+    T pf2[3];
+    ceres::AngleAxisRotatePoint(minus_dw, pf, pf2);
+    T d[3] = {pf2[0] - tf[0], pf2[1] - tf[1], pf2[2] - tf[2]};
+    finish(wf, d, pc);
+  }
+
+  template <typename T>
+  void finish(const T* wf, const T* d, T* pc) const {
     const T minus_wf[3] = {-wf[0], -wf[1], -wf[2]};
     T e[3];
     ceres::AngleAxisRotatePoint(minus_wf, d, e);
     for (int r = 0; r < 3; ++r) pc[r] = Rf0_T(r, 0) * e[0] + Rf0_T(r, 1) * e[1] + Rf0_T(r, 2) * e[2];
   }
 };
+
+template <typename T>
+bool project(const calib::CameraModel& c, const Vec2& uv, double inv_sigma, const T* pc, T* r);
 
 struct PixelCost {
   Chain chain;
@@ -42,6 +66,49 @@ struct PixelCost {
   bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, T* r) const {
     T pc[3];
     chain.to_camera(wf, tf, wo, to, s, pc);
+    return project(c, uv, 1.0, pc, r);
+  }
+};
+
+struct PixelCostRobot {
+  Chain chain;
+  Vec2 uv;
+  calib::CameraModel c;
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, const T* delta, T* r) const {
+    T pc[3];
+    chain.to_camera(wf, tf, wo, to, s, delta, pc);
+    return project(c, uv, inv_sigma, pc, r);
+  }
+};
+
+struct PointCostRobot {
+  Chain chain;
+  Vec3 measured;
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, const T* delta, T* r) const {
+    T pc[3];
+    chain.to_camera(wf, tf, wo, to, s, delta, pc);
+    for (int i = 0; i < 3; ++i) r[i] = (pc[i] - measured(i)) * inv_sigma;
+    return true;
+  }
+};
+
+// The prior on one station's arm pose error.
+struct RobotPrior {
+  double inv_sd_mm, inv_sd_rad;
+  template <typename T>
+  bool operator()(const T* delta, T* r) const {
+    for (int i = 0; i < 3; ++i) r[i] = delta[i] * inv_sd_mm, r[3 + i] = delta[3 + i] * inv_sd_rad;
+    return true;
+  }
+};
+
+template <typename T>
+bool project(const calib::CameraModel& c, const Vec2& uv, double inv_sigma, const T* pc, T* r) {
+  {
     if (pc[2] <= T(1e-6)) return false;
     const T x = pc[0] / pc[2], y = pc[1] / pc[2];
     const T r2 = x * x + y * y;
@@ -49,11 +116,11 @@ struct PixelCost {
     const T radial = 1.0 + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2;
     const T xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
     const T yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
-    r[0] = c.fx * xd + c.cx - uv.x();
-    r[1] = c.fy * yd + c.cy - uv.y();
+    r[0] = (c.fx * xd + c.cx - uv.x()) * inv_sigma;
+    r[1] = (c.fy * yd + c.cy - uv.y()) * inv_sigma;
     return true;
   }
-};
+}
 
 struct PointCost {
   Chain chain;
@@ -100,12 +167,30 @@ RefineResult refine(const RefineProblem& p) {
   ceres::Problem problem;
   ceres::LossFunction* loss = new ceres::HuberLoss(p.huber);  // shared by every residual; the problem owns it once
   int m = 0;
-  for (int idx : p.use) {
+  const bool robot = p.robot_sd_mm > 0 && p.robot_sd_deg > 0;
+  std::vector<std::array<double, 6>> delta(p.use.size(), std::array<double, 6>{0, 0, 0, 0, 0, 0});
+  for (std::size_t k = 0; k < p.use.size(); ++k) {
+    const int idx = p.use[k];
     const Station& st = (*p.stations)[idx];
     const Pose fTb = st.bTf.inverse();
+    if (robot)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RobotPrior, 6, 6>(new RobotPrior{1.0 / p.robot_sd_mm, 1.0 / deg2rad(p.robot_sd_deg)}),
+                               nullptr, delta[k].data());
     for (std::size_t i = 0; i < st.target_mm.size(); ++i) {
       Chain ch{fTb.linear(), fTb.translation(), Rf0.transpose(), Ro0, st.target_mm[i]};
       ceres::CostFunction* cost;
+      if (robot) {
+        if (p.pixels) {
+          cost = new ceres::AutoDiffCostFunction<PixelCostRobot, 2, 3, 3, 3, 3, 1, 6>(
+              new PixelCostRobot{ch, st.image_px[i], *p.camera, 1.0 / p.pixel_sigma});
+          m += 2;
+        } else {
+          cost = new ceres::AutoDiffCostFunction<PointCostRobot, 3, 3, 3, 3, 3, 1, 6>(new PointCostRobot{ch, st.camera_mm[i], 1.0 / p.sigma_3d_mm});
+          m += 3;
+        }
+        problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s, delta[k].data());
+        continue;
+      }
       if (p.pixels) {
         cost = new ceres::AutoDiffCostFunction<PixelCost, 2, 3, 3, 3, 3, 1>(new PixelCost{ch, st.image_px[i], *p.camera});
         m += 2;
@@ -150,6 +235,7 @@ RefineResult refine(const RefineProblem& p) {
       for (const Vec3& r : residuals_3d(st, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm() / (p.sigma_3d_mm * p.sigma_3d_mm);
     }
   }
+  out.corrections = delta;
   const int n_par = 12 + (p.free_scale ? 1 : 0);
   out.rms = std::sqrt(ss / std::max(1, m / (p.pixels ? 2 : 3)));
   if (!p.pixels) out.rms *= p.sigma_3d_mm;  // back to mm
@@ -169,7 +255,13 @@ RefineResult refine(const RefineProblem& p) {
       cov.GetCovarianceBlock(wf, wf, ww.data());
       cov.GetCovarianceBlock(tf, wf, tw.data());
       // Residuals are in units of sigma_3d (3D) or px with unit weight: scale by the residual variance.
-      const double var = p.pixels ? out.sigma * out.sigma : std::pow(out.sigma / p.sigma_3d_mm, 2);
+      double var = p.pixels ? out.sigma * out.sigma : std::pow(out.sigma / p.sigma_3d_mm, 2);
+      if (robot) {
+        // Whitened residuals (pixels / pixel_sigma and the priors): the reduced chi-square of the whole fit.
+        double cost = 0;
+        problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+        var = 2 * cost / std::max(1, m - n_par);
+      }
       out.cov.block<3, 3>(0, 0) = tt * var;
       out.cov.block<3, 3>(3, 3) = ww * var;
       out.cov.block<3, 3>(0, 3) = tw * var;

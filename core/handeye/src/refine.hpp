@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 namespace humanpt::handeye::detail {
 
 struct RefineProblem {
@@ -17,6 +19,12 @@ struct RefineProblem {
   Pose fTc = Pose::Identity(), bTo = Pose::Identity();  ///< start
   double huber = 1.0;                         ///< Huber loss scale in residual units (px, or sigma_3d)
   bool covariance = false;
+  /// The arm's own pose error (0: the robot poses are exact). When set, each station's flange pose gets a
+  /// correction bTf exp(delta) with a Gaussian prior of these SDs (translation mm, rotation deg, in F), and the
+  /// pixel residuals are divided by pixel_sigma (the corners' own noise), so that the fit is weighted as the
+  /// two error sources say.
+  double robot_sd_mm = 0, robot_sd_deg = 0;
+  double pixel_sigma = 1.0;
 };
 
 struct RefineResult {
@@ -28,6 +36,7 @@ struct RefineResult {
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
   double rms = 0, sigma = 0;
   int points = 0;
+  std::vector<std::array<double, 6>> corrections;  ///< per used station (robot model): delta t (mm), delta w (rad)
 };
 
 RefineResult refine(const RefineProblem& p);

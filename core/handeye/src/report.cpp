@@ -51,6 +51,8 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
   t += f("  SD in the flange frame: translation %.3f %.3f %.3f mm, rotation about x y z %.4f %.4f %.4f deg\n", l[0], l[1], l[2], l[3], l[4], l[5]);
   t += f("  residual RMS %.3f %s over %d points (sigma %.3f %s per coordinate)\n", r.rms, unit, r.points, r.sigma, unit);
   t += f("  target in the base: %s (x y z mm, yaw pitch roll deg)\n", state_row(r.bTo).c_str());
+  if (r.pixels) t += f("  the corners' own noise (each station's PnP residual, pooled): %.3f px per coordinate\n", r.corner_sigma_px);
+  if (r.arm_model) t += "  the arm's pose error modelled (a correction per station with the given prior; column arm_mm, arm_deg)\n";
   t += f("  target scale used %.5f; the scale the robot's motion fits: %.5f +- %.5f\n", r.scale, r.fitted_scale, r.fitted_scale_sd);
   t += f("  motions: largest rotation between stations %.1f deg, motion axes within %.1f deg of the main one\n",
          r.largest_rotation_deg, r.axis_spread_deg);
@@ -85,6 +87,7 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
     t += f("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f%s\n", st.name.c_str(), "yes",
            st.used_by_closed_form ? "yes" : "no", st.rms, st.target_offset_mm.x(), st.target_offset_mm.y(), st.target_offset_mm.z(),
            st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, st.outlier ? "  OUTLIER" : "");
+    if (r.arm_model) t.insert(t.size() - 1, f("   arm_mm %.3f arm_deg %.4f", st.arm_correction_mm, st.arm_correction_deg));
   }
   t += "  cf: used by the closed forms (stations too close in rotation to an earlier one are left to the refinement)\n";
   for (const auto& x : refused) t += f("  %-28s REFUSED: %s\n", x.name.c_str(), x.reason.c_str());
@@ -113,6 +116,7 @@ std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>&
   j["fTc_sd"] = r.sd.sd_state;
   j["fTc_sd_flange"] = r.sd.sd_local;
   j["bTo"] = state(r.bTo);
+  j["corner_sigma_px"] = r.corner_sigma_px, j["arm_model"] = r.arm_model;
   j["rms"] = r.rms, j["sigma"] = r.sigma, j["points"] = r.points, j["start_method"] = r.start_method;
   j["scale"] = r.scale, j["fitted_scale"] = r.fitted_scale, j["fitted_scale_sd"] = r.fitted_scale_sd;
   j["largest_rotation_deg"] = r.largest_rotation_deg, j["axis_spread_deg"] = r.axis_spread_deg;
@@ -135,6 +139,7 @@ std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>&
     else {
       x["rms"] = s.rms, x["target_offset_mm"] = {s.target_offset_mm.x(), s.target_offset_mm.y(), s.target_offset_mm.z()};
       x["target_angle_deg"] = s.target_angle_deg, x["used_by_closed_form"] = s.used_by_closed_form, x["outlier"] = s.outlier;
+      if (r.arm_model) x["arm_correction_mm"] = s.arm_correction_mm, x["arm_correction_deg"] = s.arm_correction_deg;
       if (r.leave_one_out.done) x["leave_one_out_mm"] = r.leave_one_out.per_run_mm[i], x["leave_one_out_deg"] = r.leave_one_out.per_run_deg[i];
     }
     j["stations"].push_back(x);

@@ -85,6 +85,7 @@ struct Prepared {
   bool pixels;
   std::vector<Pose> bTf, cTo;  // per input station (cTo valid only for used ones)
   std::vector<int> used;
+  double pixel_sigma = 1.0;    // pooled PnP residual SD (pixels), the corners' own noise
 };
 
 double rms_of(const Prepared& P, const SolverOptions& o, const std::vector<int>& use, const Pose& fTc, const Pose& bTo,
@@ -126,13 +127,16 @@ detail::RefineResult run_refine(const Prepared& P, const SolverOptions& o, const
   detail::RefineProblem rp;
   rp.stations = P.stations, rp.use = use, rp.camera = P.camera, rp.pixels = P.pixels, rp.sigma_3d_mm = o.sigma_3d_mm;
   rp.free_scale = free_scale, rp.scale = scale, rp.fTc = fTc, rp.bTo = bTo;
+  const bool arm = o.robot_sd_mm > 0 && o.robot_sd_deg > 0;
+  if (arm) rp.robot_sd_mm = o.robot_sd_mm, rp.robot_sd_deg = o.robot_sd_deg, rp.pixel_sigma = P.pixels ? P.pixel_sigma : 1.0;
   // Two rounds: the first from the closed form with a loss scaled to its residuals, the second with a
   // loss scaled to the refined residuals (an outlier station is then down-weighted, not fitted).
-  rp.huber = huber_scale(P, o, use, fTc, bTo, scale);
+  rp.huber = huber_scale(P, o, use, fTc, bTo, scale) / (arm ? rp.pixel_sigma : 1.0);
   detail::RefineResult r = detail::refine(rp);
   if (!r.ok) return r;
   rp.fTc = r.fTc, rp.bTo = r.bTo, rp.scale = r.scale, rp.covariance = covariance;
-  rp.huber = huber_scale(P, o, use, r.fTc, r.bTo, r.scale);
+  // With the arm modelled the residuals are whitened and the fixed-arm residuals no longer say their scale.
+  rp.huber = arm ? 3.0 : huber_scale(P, o, use, r.fTc, r.bTo, r.scale);
   return detail::refine(rp);
 }
 
@@ -277,6 +281,23 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
   }
   if (P.used.size() < 3)
     throw DegenerateInput("only " + std::to_string(P.used.size()) + " usable station(s): at least 3 are needed; take 10-20");
+  if (pixels) {
+    // The corners' own noise, free of the robot: each station's PnP residual, pooled with its dof.
+    double ss = 0;
+    int dof = 0;
+    for (int i : P.used) {
+      const Station& s = stations[i];
+      for (std::size_t k = 0; k < s.target_mm.size(); ++k) {
+        const Vec3 q = P.cTo[i] * s.target_mm[k];
+        const cv::Point2d px = camera->project_normalised(q.x() / q.z(), q.y() / q.z());
+        ss += std::pow(px.x - s.image_px[k].x(), 2) + std::pow(px.y - s.image_px[k].y(), 2);
+      }
+      dof += 2 * static_cast<int>(s.target_mm.size()) - 6;
+    }
+    P.pixel_sigma = std::max(0.01, std::sqrt(ss / std::max(1, dof)));
+    R.corner_sigma_px = P.pixel_sigma;
+  }
+  R.arm_model = o.robot_sd_mm > 0 && o.robot_sd_deg > 0;
 
   int pairs = 0;
   motion_geometry(P.bTf, P.used, o.min_pair_rotation_deg, R.largest_rotation_deg, R.axis_spread_deg, pairs);
@@ -312,6 +333,11 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
   R.sd = state_uncertainty(F.fTc, F.cov);
   if (!F.message.empty()) R.warnings.push_back({F.message, "add stations with more varied rotations"});
   for (int i : core.closed_form_stations) R.stations[i].used_by_closed_form = true;
+  for (std::size_t k = 0; k < F.corrections.size() && k < P.used.size(); ++k) {
+    const auto& d = F.corrections[k];
+    R.stations[P.used[k]].arm_correction_mm = Vec3(d[0], d[1], d[2]).norm();
+    R.stations[P.used[k]].arm_correction_deg = rad2deg(Vec3(d[3], d[4], d[5]).norm());
+  }
   const int dropped = static_cast<int>(P.used.size() - core.closed_form_stations.size());
   (void)dropped;
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 namespace humanpt::handeye {
 namespace {
 
@@ -187,6 +189,40 @@ TEST(HandEyeSolver, TheShuffledOrderGivesTheSameResult) {
   EXPECT_EQ(r.shuffled.per_run_mm.size(), 4u);
   EXPECT_LT(r.shuffled.max_mm, 1e-3);
   EXPECT_LT(r.shuffled.max_deg, 1e-4);
+}
+
+TEST(HandEyeSolver, ModellingTheArmsPoseErrorBeatsTakingThePosesAsExact) {
+  // Robot poses with 1 mm / 0.05 deg errors and sharp corners (0.2 px): the errors are per station.
+  const Cell c = default_cell();
+  double err_exact = 0, err_arm = 0, z2 = 0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    auto st = pixel_stations(c, 15, 0.2, 40 + seed);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> N(0, 1);
+    for (auto& s : st) {
+      Pose d = Pose::Identity();
+      d.linear() = rotation_from_vector(Vec3(N(rng), N(rng), N(rng)) * deg2rad(0.05));
+      d.translation() = Vec3(N(rng), N(rng), N(rng)) * 1.0;
+      s.bTf = s.bTf * d;
+    }
+    SolverOptions o;
+    o.shuffles = 0, o.leave_one_out = false;
+    const HandEyeResult exact = calibrate_hand_eye(st, &c.camera, o);
+    o.robot_sd_mm = 1.0, o.robot_sd_deg = 0.05;
+    const HandEyeResult arm = calibrate_hand_eye(st, &c.camera, o);
+    EXPECT_TRUE(arm.arm_model);
+    EXPECT_NEAR(arm.corner_sigma_px, 0.2, 0.03);
+    err_exact += pose_difference(exact.fTc, c.fTc).first, err_arm += pose_difference(arm.fTc, c.fTc).first;
+    const auto e = to_state(arm.fTc).as_array(), t = to_state(c.fTc).as_array();
+    for (int k = 0; k < 3; ++k) z2 += std::pow((e[k] - t[k]) / arm.sd.sd_state[k], 2), ++n;
+  }
+  std::printf("mean fTc error over 6 cells: poses taken as exact %.3f mm, arm modelled %.3f mm; arm model mean (error/SD)^2 %.2f\n",
+              err_exact / 6, err_arm / 6, z2 / n);
+  EXPECT_LT(err_arm, err_exact);
+  // With the arm modelled the SDs are those of the actual errors (they are 3-10x optimistic without it).
+  EXPECT_GT(z2 / n, 0.3);
+  EXPECT_LT(z2 / n, 3.0);
 }
 
 TEST(ClosedForm, StationsTooCloseInRotationAreLeftOut) {

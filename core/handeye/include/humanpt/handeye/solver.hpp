@@ -51,6 +51,11 @@ struct SolverOptions {
   bool free_scale = false;             ///< estimate the target's scale too (the result uses it)
   double sigma_3d_mm = 0.5;            ///< camera_mm: the residual unit (3D residuals are divided by it)
   double stated_size_mm = 0;           ///< the target's stated size (square side), for the scale warning's message
+  /// The arm's own pose accuracy (0, 0: the robot poses are taken as exact). When both are set, every
+  /// station's flange pose gets a correction with this prior (mm, deg; in F), the corners are weighted by
+  /// their own noise (the pooled residual of each station's PnP), and the fit weighs rotation against position
+  /// as the two error sources say (errors in variables).
+  double robot_sd_mm = 0, robot_sd_deg = 0;
   int shuffles = 5;                    ///< shuffled-order runs (0: none)
   bool leave_one_out = true;
   std::uint64_t seed = 1;
@@ -85,6 +90,7 @@ struct StationResult {
   double target_angle_deg = 0;           ///< angle between that orientation and the refined one
   bool used_by_closed_form = false;
   bool outlier = false;
+  double arm_correction_mm = 0, arm_correction_deg = 0;  ///< the arm pose correction the fit gave (robot_sd set)
 };
 
 /// fTc as the run config's state vector, with standard deviations.
@@ -114,6 +120,8 @@ struct HandEyeResult {
   std::vector<StationResult> stations;  ///< in input order
   /// The scale the robot's motion implies for the target (always fitted, whatever free_scale): 1 = as stated.
   double fitted_scale = 1.0, fitted_scale_sd = 0;
+  double corner_sigma_px = 0;       ///< the corners' own noise: pooled residual SD of the stations' PnP fits
+  bool arm_model = false;           ///< robot_sd was set: the arm's pose error was modelled
   double largest_rotation_deg = 0;  ///< largest rotation between two stations
   double axis_spread_deg = 0;       ///< largest angle of a motion axis to the main one
   Stability leave_one_out, shuffled;
