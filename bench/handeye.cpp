@@ -108,7 +108,7 @@ void noise_sweep(int seeds, int n) {
   std::printf("\n");
 }
 
-void real_data(const std::string& dir) {
+void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg) {
   namespace fs = std::filesystem;
   std::printf("2. Real data: %s (ViSP's Franka eye-in-hand set, 8 stations, chessboard 9 x 6 x 23.6 mm, GPL-2.0+)\n", dir.c_str());
   if (!fs::exists(fs::path(dir) / "franka_camera.xml")) {
@@ -140,11 +140,13 @@ void real_data(const std::string& dir) {
   }
   SolverOptions o;
   o.stated_size_mm = 23.6;
+  o.robot_sd_mm = robot_sd_mm, o.robot_sd_deg = robot_sd_deg;
   const HandEyeResult r = calibrate_hand_eye(st, &cam, o);
+  if (robot_sd_mm > 0) std::printf("   the arm's pose error modelled: prior %.1f mm, %.2f deg per station\n", robot_sd_mm, robot_sd_deg);
   std::printf("   board found in %zu of 8 images; the board's pose in the base seen from each station (spread = RMS about the mean):\n", st.size());
   std::printf("   %-18s %10s %10s %10s %10s %10s %10s | %10s %10s | %8s\n", "method", "x_mm", "y_mm", "z_mm", "yaw_deg", "pitch_deg", "roll_deg",
               "spread_mm", "spread_deg", "rms_px");
-  double best_cv = INFINITY;
+  double best_cv = INFINITY, best_cv_deg = INFINITY;
   for (const auto& m : r.methods) {
     if (!m.solution.ok) {
       std::printf("   %-18s FAILED: %s\n", m.solution.method.c_str(), m.solution.failure.c_str());
@@ -153,7 +155,7 @@ void real_data(const std::string& dir) {
     const auto s = to_state(m.solution.fTc).as_array();
     std::printf("   %-18s %10.3f %10.3f %10.3f %10.4f %10.4f %10.4f | %10.3f %10.4f | %8.3f\n", m.solution.method.c_str(), s[0], s[1], s[2], s[3], s[4],
                 s[5], m.spread_mm, m.spread_deg, m.rms);
-    if (m.solution.method.rfind("opencv", 0) == 0) best_cv = std::min(best_cv, m.spread_mm);
+    if (m.solution.method.rfind("opencv", 0) == 0) best_cv = std::min(best_cv, m.spread_mm), best_cv_deg = std::min(best_cv_deg, m.spread_deg);
   }
   const auto s = to_state(r.fTc).as_array();
   std::printf("   %-18s %10.3f %10.3f %10.3f %10.4f %10.4f %10.4f | %10.3f %10.4f | %8.3f\n", "refined (ours)", s[0], s[1], s[2], s[3], s[4], s[5],
@@ -163,8 +165,9 @@ void real_data(const std::string& dir) {
               r.leave_one_out.max_deg, r.shuffled.max_mm);
   std::printf("   board scale fitted from the robot's motion: %.4f +- %.4f\n", r.fitted_scale, r.fitted_scale_sd);
   for (const auto& w : r.warnings) std::printf("   warning: %s\n", w.reason.c_str());
-  std::printf("   target: refined spread %.3f mm <= best OpenCV spread %.3f mm: %s\n", r.refined_spread_mm, best_cv,
-              r.refined_spread_mm <= best_cv ? "met" : "NOT met");
+  std::printf("   target: refined spread %.3f mm <= best OpenCV spread %.3f mm: %s; %.4f deg <= best OpenCV %.4f deg: %s\n\n",
+              r.refined_spread_mm, best_cv, r.refined_spread_mm <= best_cv ? "met" : "NOT met", r.refined_spread_deg, best_cv_deg,
+              r.refined_spread_deg <= best_cv_deg ? "met" : "NOT met");
 }
 
 }  // namespace
@@ -182,6 +185,8 @@ int run_handeye_bench(int argc, char** argv) {
   simulated("1a. Simulated, the test camera", testing::default_cell(), 420, seeds, stations, sigma);
   simulated("1b. Simulated, the PSVS's camera", testing::psvs_camera_cell(), 330, seeds, stations, sigma);
   noise_sweep(seeds, stations);
-  real_data(real);
+  real_data(real, 0, 0);
+  real_data(real, 5.0, 0.2);
+  real_data(real, 1.0, 0.05);
   return 0;
 }
