@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <filesystem>
 
 namespace humanpt::handeye {
 namespace {
@@ -78,13 +79,14 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
          "dy_mm", "dz_mm", "|d|_mm", "angle_deg", "loo_mm", "loo_deg");
   for (std::size_t i = 0; i < r.stations.size(); ++i) {
     const auto& st = r.stations[i];
+    const std::string shown = std::filesystem::path(st.name).filename().string();  // the column; JSON has the whole name
     if (!st.used) {
-      t += f("  %-28s no    -   %s\n", st.name.c_str(), st.problem.c_str());
+      t += f("  %-28s no    -   %s\n", shown.c_str(), st.problem.c_str());
       continue;
     }
     const double lmm = r.leave_one_out.done ? r.leave_one_out.per_run_mm[i] : NAN;
     const double ldeg = r.leave_one_out.done ? r.leave_one_out.per_run_deg[i] : NAN;
-    t += f("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f%s\n", st.name.c_str(), "yes",
+    t += f("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f%s\n", shown.c_str(), "yes",
            st.used_by_closed_form ? "yes" : "no", st.rms, st.target_offset_mm.x(), st.target_offset_mm.y(), st.target_offset_mm.z(),
            st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, st.outlier ? "  OUTLIER" : "");
     if (r.arm_model) t.insert(t.size() - 1, f("   arm_mm %.3f arm_deg %.4f", st.arm_correction_mm, st.arm_correction_deg));

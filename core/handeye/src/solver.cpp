@@ -88,8 +88,8 @@ struct Prepared {
   double pixel_sigma = 1.0;    // pooled PnP residual SD (pixels), the corners' own noise
 };
 
-double rms_of(const Prepared& P, const SolverOptions& o, const std::vector<int>& use, const Pose& fTc, const Pose& bTo,
-              double scale, std::vector<double>* per_station = nullptr) {
+double rms_of(const Prepared& P, const std::vector<int>& use, const Pose& fTc, const Pose& bTo, double scale,
+              std::vector<double>* per_station = nullptr) {
   double ss = 0;
   int n = 0;
   for (int i : use) {
@@ -103,7 +103,6 @@ double rms_of(const Prepared& P, const SolverOptions& o, const std::vector<int>&
     if (per_station) per_station->push_back(std::sqrt(si / std::max(1, ni)));
     ss += si, n += ni;
   }
-  (void)o;
   return std::sqrt(ss / std::max(1, n));
 }
 
@@ -167,7 +166,7 @@ CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vect
     if (s.ok) {
       Pose mean;
       target_spread(P.bTf, P.cTo, order, s.fTc, mean, m.spread_mm, m.spread_deg);
-      m.rms = rms_of(P, o, order, s.fTc, mean, 1.0);
+      m.rms = rms_of(P, order, s.fTc, mean, 1.0);
       if (!std::isfinite(m.rms)) {
         m.solution.ok = false, m.solution.failure = "puts the target behind the camera";
       } else if (best < 0 || m.spread_mm < c.methods[best].spread_mm) {
@@ -338,8 +337,6 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     R.stations[P.used[k]].arm_correction_mm = Vec3(d[0], d[1], d[2]).norm();
     R.stations[P.used[k]].arm_correction_deg = rad2deg(Vec3(d[3], d[4], d[5]).norm());
   }
-  const int dropped = static_cast<int>(P.used.size() - core.closed_form_stations.size());
-  (void)dropped;
 
   // The scale the robot's motion implies (always fitted, so that a misstated board size is caught).
   if (o.free_scale) {
@@ -361,7 +358,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
   for (int i : P.used) {
     StationResult& s = R.stations[i];
     std::vector<double> one;
-    rms_of(P, o, {i}, R.fTc, R.bTo, R.scale, &one);
+    rms_of(P, {i}, R.fTc, R.bTo, R.scale, &one);
     s.rms = one[0];
     Pose cTo;
     if (!target_pose(stations[i], camera, R.scale, cTo)) cTo = P.cTo[i];

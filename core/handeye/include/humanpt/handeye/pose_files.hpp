@@ -15,8 +15,8 @@
 namespace humanpt::handeye {
 
 /// Reads one vpPoseVector YAML file. @throws InputError "<path>:<line>: <key>: expected ..., got ..." for a
-/// missing or malformed key (rows, cols, data), a non-finite or out-of-range number (|t| <= 1000 m,
-/// |theta-u| <= 2 pi... up to 10 rad), or an unreadable file.
+/// missing, unknown or malformed key (rows, cols, data), a non-finite or out-of-range number (|t| at most
+/// 1000 m, each theta-u component at most 10 rad), or an unreadable file.
 Pose read_visp_pose(const std::string& path);
 
 /// The vpPoseVector YAML text of a pose (translation converted to metres), as vpPoseVector::saveYAML writes it.

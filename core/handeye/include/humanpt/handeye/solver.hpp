@@ -129,9 +129,11 @@ struct HandEyeResult {
 };
 
 /// Calibrates. `camera` is needed when any station has image_px; all stations must be of one kind.
-/// @throws DegenerateInput: fewer than 3 stations, every motion about parallel axes, no closed form worked,
-///         a station whose target pose cannot be found; std::invalid_argument for malformed stations
-///         (sizes, mixed kinds, missing camera), naming the station.
+/// A station whose target pose cannot be found from its points is left out (StationResult::problem, and a
+/// warning); the rest go on.
+/// @throws DegenerateInput: fewer than 3 usable stations, the flange barely rotating, every motion about
+///         parallel axes, no closed form working, the refinement failing; std::invalid_argument for malformed
+///         stations (sizes, mixed kinds, missing camera, a non-finite pose), naming the station.
 HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const calib::CameraModel* camera,
                                  const SolverOptions& options = {});
 
