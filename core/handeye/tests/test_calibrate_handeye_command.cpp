@@ -24,7 +24,7 @@ const std::string kBin = HUMANPT_BIN_DIR "/humanpt";
 humanpt::test::Shell run(const std::string& args) { return humanpt::test::run_shell(kBin + " " + args); }
 
 fs::path temp(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("calibrate_handeye_" + name);
+  const fs::path d = fs::path(::testing::TempDir()) / ("calibrate_handeye_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -43,21 +43,29 @@ struct Written {
   std::vector<Pose> bTf;
 };
 
-// Renders each station's view (cTo; or takes it from `rendered`), writes image-N.png, pose_fPe_N.yaml and
-// camera.yaml.
-Written write_stations(const fs::path& d, const testing::Cell& c, const std::vector<Pose>& cTo,
-                       const std::vector<cv::Mat>* rendered = nullptr) {
-  Written w;
+// The station views (cTo) rendered with blur and noise, in memory.
+std::vector<cv::Mat> render_views(const testing::Cell& c, const std::vector<Pose>& cTo) {
   BoardPattern pat;
   pat.cols = c.board.cols, pat.rows = c.board.rows, pat.square_mm = c.board.square_mm;
   BoardRenderOptions ro;
   ro.blur_sigma_px = 0.7, ro.noise_sigma = 2.0;
+  std::vector<cv::Mat> out;
   for (std::size_t i = 0; i < cTo.size(); ++i) {
     ro.seed = i + 1;
-    const cv::Mat image = rendered ? (*rendered)[i] : render_board(pat, board_camera(c.camera), cTo[i], ro).image;
+    out.push_back(render_board(pat, board_camera(c.camera), cTo[i], ro).image);
+  }
+  return out;
+}
+
+// Writes image-N.png (rendered, or from `rendered`), pose_fPe_N.yaml and camera.yaml.
+Written write_stations(const fs::path& d, const testing::Cell& c, const std::vector<Pose>& cTo,
+                       const std::vector<cv::Mat>* rendered = nullptr) {
+  Written w;
+  const std::vector<cv::Mat> views = rendered ? *rendered : render_views(c, cTo);
+  for (std::size_t i = 0; i < cTo.size(); ++i) {
     const std::string img = (d / ("image-" + std::to_string(i + 1) + ".png")).string();
     const std::string pose = (d / ("pose_fPe_" + std::to_string(i + 1) + ".yaml")).string();
-    EXPECT_TRUE(cv::imwrite(img, image));
+    EXPECT_TRUE(cv::imwrite(img, views[i]));
     const Pose bTf = c.bTo * cTo[i].inverse() * c.fTc.inverse();
     std::ofstream(pose) << visp_pose_yaml(bTf);
     w.images += " " + img, w.poses += " " + pose;
@@ -79,10 +87,8 @@ class CalibrateHandEyeCommand : public ::testing::Test {
   static void SetUpTestSuite() {
     cell_ = testing::default_cell();
     testing::pixel_stations(cell_, 12, 0.0, 21, &cTo_);
-    // Rendered once for the suite (the slow part); each test writes its own copy.
-    const fs::path d = temp("suite");
-    const Written w = write_stations(d, cell_, cTo_);
-    for (const auto& f : w.image_files) images_.push_back(cv::imread(f, cv::IMREAD_GRAYSCALE));
+    // Rendered once per process, in memory (ctest runs the tests in parallel processes: no shared folder).
+    images_ = render_views(cell_, cTo_);
   }
   static Written write(const fs::path& d) { return write_stations(d, cell_, cTo_, &images_); }
   static testing::Cell cell_;
