@@ -1,6 +1,7 @@
 add_library(humanpt_core SHARED
   src/atomic_file.cpp
   src/config.cpp
+  src/detector_tuning.cpp
   src/errors.cpp
   src/geometry.cpp
   src/image_files.cpp

@@ -6,6 +6,8 @@ packages=(
   libeigen3-dev libopencv-dev libvisp-dev libceres-dev libode-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev cppzmq-dev libzmq3-dev
   libcli11-dev nlohmann-json3-dev
+  # the operator's window (humanpt gui): Qt 6 Widgets and Qt Test; never Qt 5 (docs/operator.md)
+  qt6-base-dev
   # real footage and photographs for the detector and calibration tests (ViSP-images/mire-2, grid36;
   # OpenCV's left/right chessboards); the tests say SKIPPED without them
   opencv-doc visp-images-data

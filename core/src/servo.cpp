@@ -79,6 +79,12 @@ PoseServo::PoseServo(const ServoParams& params, const Pose& fTc) : p_(params), f
 
 PoseServo::~PoseServo() = default;
 
+bool PoseServo::set_dz_mm(double dz_mm) {
+  if (!(dz_mm > 0) || !std::isfinite(dz_mm)) return false;
+  p_.dz_mm = dz_mm;
+  return true;
+}
+
 Pose PoseServo::cTd() const {
   Pose d = Pose::Identity();
   d.translation() = Vec3(0, 0, p_.dz_mm);

@@ -27,6 +27,7 @@ class NonCopyable {
 class SimulatedScene;
 class SimulatedRobot;
 class ArmKinematics;
+class DetectorTuning;
 
 /// One complex image: 8-bit grey, CV_8UC1, of the configured size.
 struct Frame {
@@ -54,6 +55,9 @@ class FeatureDetector : public NonCopyable {
   virtual Detection detect(const cv::Mat& image) = 0;
   /// Forget the tracking state; the next detect() searches the full frame.
   virtual void reset_tracking() {}
+  /// Non-null for detectors whose segmentation may be changed while the loop runs (capability
+  /// interface, detector_tuning.hpp); others return nullptr.
+  virtual DetectorTuning* tuning() { return nullptr; }
 };
 
 /// Role 3: the TOB pose ^C T_G from a detection.

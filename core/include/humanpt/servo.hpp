@@ -50,6 +50,9 @@ class PoseServo {
   /// ^C T_D, the desired frame in the camera.
   Pose cTd() const;
   const ServoParams& params() const { return p_; }
+  /// The desired distance at run time (the operator's window). @return false (nothing changed) unless
+  /// 0 < dz_mm and finite.
+  bool set_dz_mm(double dz_mm);
   /// Error of the last track(): translation |^D t_G| (mm) and rotation angle (deg).
   double last_error_mm() const { return err_mm_; }
   double last_error_deg() const { return err_deg_; }

@@ -3,6 +3,7 @@
 // (teach) or the path follower (replay).
 #include <humanpt/session/session.hpp>
 
+#include "session_live.hpp"
 #include "session_loop.hpp"
 
 #include <humanpt/config.hpp>
@@ -10,6 +11,7 @@
 #include <humanpt/session/path_follower.hpp>
 
 #include <filesystem>
+#include <thread>
 
 namespace humanpt {
 
@@ -30,6 +32,10 @@ Session::Session(const Config& config, SessionParts parts, SessionOptions option
 }
 
 Session::~Session() = default;
+
+bool Session::stop_now() const {
+  return stop_requested_ || (options_.live && options_.live->stop_requested());
+}
 
 SessionSummary Session::run() {
   if (!parts_.source || !parts_.detector || !parts_.estimator)
@@ -66,12 +72,74 @@ SessionSummary Session::run() {
   if (!L.ended) supervisor_->set_initial_location(state.wTf);
 
   report::RecordingWindow window(run_.average, gTp);
+  // The operator's window, when there is one: its controls are applied between cycles.
+  DetectorTuning* tuning = nullptr;
+  std::optional<SegmentationSettings> seg0;
+  if (!L.ended && (options_.live || options_.view) &&
+      L.call(parts_.detector_name + " tuning()", L.sum.time_detect_s, [&] {
+        tuning = parts_.detector->tuning();
+        if (tuning) seg0 = tuning->segmentation();
+      }) == false)
+    tuning = nullptr;
+  LiveLink live(options_.live, options_.view, *servo_, *supervisor_, run_.record_every, true, seg0 ? &*seg0 : nullptr);
+  // The window's copy of this cycle: the readout every cycle, the image and the detection only when
+  // the window took the last one (it is slow: frames are dropped, the loop does not wait).
+  auto publish_cycle = [&](double t_s, std::uint64_t k, const RobotState& st, const Pose& wTc, const Frame& fr,
+                           const Detection& det, const PoseResult& pose) {
+    CycleReadout r;
+    r.t_s = t_s;
+    r.cycle = k;
+    r.samples = L.sum.samples;
+    r.sources = static_cast<int>(det.pairs.size());
+    r.tracking = supervisor_->last();
+    r.error_mm = servo_->last_error_mm();
+    r.error_deg = servo_->last_error_deg();
+    r.cmd_linear_mm_s = L.cmd_linear_mm_s;
+    r.cmd_angular_deg_s = L.cmd_angular_deg_s;
+    r.flange_linear_mm_s = L.flange_linear_mm_s;
+    r.flange_angular_deg_s = L.flange_angular_deg_s;
+    r.robot_flags = L.robot_flag_bits;
+    r.robot_warnings = L.sum.robot_warnings;
+    r.source_errors = L.sum.source_errors;
+    r.lost_events = supervisor_->counts().lost_events;
+    live.fill(r);
+    live.publish_point(r);
+    if (!live.snapshot_wanted()) return true;
+    auto snap = std::make_shared<LiveSnapshot>();
+    snap->r = r;
+    fr.image.copyTo(snap->image);
+    snap->detection = det;
+    snap->pose = pose;
+    snap->wTf = st.wTf;
+    snap->wTc = wTc;
+    snap->last_robot_warning = L.sum.last_robot_warning;
+    snap->last_source_error = L.sum.last_source_error;
+    snap->tuning_error = live.tuning_error();
+    if (tuning && !L.call(parts_.detector_name + " last_thresholds()", L.sum.time_detect_s, [&] {
+          tuning->last_thresholds(snap->thresholds);
+          tuning->last_rejected(snap->rejected);
+        }))
+      return false;
+    live.publish(std::move(snap));
+    return true;
+  };
+  const bool pace = options_.pace_real_time && parts_.robot->simulated_robot();
   Frame frame;
   double t = 0, end_t = -1;
   std::uint64_t cycle = 0;
-  int errors_in_row = 0;
+  int errors_in_row = 0, since_record = 0;
   for (; !L.ended; ++cycle) {
+    const auto cycle_start = Clock::now();
     if (!L.prologue(t, cycle)) break;
+    std::optional<SegmentationSettings> seg_due;
+    live.begin_cycle(cycle_start, seg_due);
+    if (seg_due && tuning) {
+      std::string why;
+      if (!L.call(parts_.detector_name + " set_segmentation()", L.sum.time_detect_s,
+                  [&] { why = tuning->set_segmentation(*seg_due); }))
+        break;
+      live.segmentation_result(*seg_due, why);
+    }
     if (scene && L.call(parts_.source_name + " finished()", L.sum.time_image_s, [&] {
           if (scene->finished() && end_t < 0) end_t = t + run_.settle_s;
         }) &&
@@ -130,15 +198,21 @@ SessionSummary Session::run() {
     const auto lap1 = Clock::now();
     const SceneTruth truth = scene ? scene->truth() : SceneTruth{};
     window.add(t, pose.ok ? std::optional<Pose>(wTc * pose.cTg) : std::nullopt, truth);
-    if ((cycle + 1) % static_cast<std::uint64_t>(run_.record_every) == 0 &&
-        !L.record(window.take(t, cycle, static_cast<int>(det.pairs.size()), flags, truth)))
-      break;
+    if (++since_record >= live.record_every()) {
+      since_record = 0;
+      const report::RecordRow row = window.take(t, cycle, static_cast<int>(det.pairs.size()), flags, truth);
+      if (live.recording() && !L.record(row)) break;  // not recording: the window's samples are dropped
+    }
     L.sum.time_record_s += seconds_since(lap1);
     if (!L.hook(CycleView{t, cycle, state.wTf, wTc, det, pose, supervisor_->last(), truth})) break;
-    if (!L.command(cmd, servo_params_.max_linear_mm_s, deg2rad(servo_params_.max_angular_deg_s))) break;
+    const double max_v = servo_params_.max_linear_mm_s, max_w = deg2rad(servo_params_.max_angular_deg_s);
+    if (!L.command(live.command(cmd, state.wTf, max_v, max_w), max_v, max_w)) break;
+    if (live.has_view() && !publish_cycle(t, cycle, state, wTc, frame, det, pose)) break;
     t += L.period_s;
     L.sum.cycles = cycle + 1;
     L.progress(t, cycle, servo_->last_error_mm(), servo_->last_error_deg(), 0, 0);
+    if (pace) std::this_thread::sleep_until(cycle_start + std::chrono::duration_cast<Clock::duration>(
+                                                              std::chrono::duration<double>(L.period_s)));
   }
   L.sum.simulated_s = t;
   L.sum.final_error_mm = servo_->last_error_mm();

@@ -80,10 +80,14 @@ bool Session::Loop::read(RobotState& state) {
   }
   if (prev_wTf && period_s > 0) {  // measured flange speed over the last period
     const Pose d = prev_wTf->inverse() * state.wTf;
-    sum.max_flange_linear_mm_s = std::max(sum.max_flange_linear_mm_s, d.translation().norm() / period_s);
-    sum.max_flange_angular_deg_s =
-        std::max(sum.max_flange_angular_deg_s, rad2deg(Eigen::AngleAxisd(d.linear()).angle()) / period_s);
+    flange_linear_mm_s = d.translation().norm() / period_s;
+    flange_angular_deg_s = rad2deg(Eigen::AngleAxisd(d.linear()).angle()) / period_s;
+    sum.max_flange_linear_mm_s = std::max(sum.max_flange_linear_mm_s, flange_linear_mm_s);
+    sum.max_flange_angular_deg_s = std::max(sum.max_flange_angular_deg_s, flange_angular_deg_s);
+  } else {
+    flange_linear_mm_s = flange_angular_deg_s = 0;
   }
+  robot_flag_bits = state.flags;
   prev_wTf = state.wTf;
   return true;
 }
@@ -95,7 +99,12 @@ bool Session::Loop::command(const FlangeTwist& fV, double max_linear_mm_s, doubl
     end(EndReason::InvalidOutput, "the control law produced a non-finite twist: not sent");
     return false;
   }
+  if (s.stop_now()) {  // the stop button came while this cycle ran: its command is not sent
+    end(EndReason::StopRequested, "stop requested by the operator");
+    return false;
+  }
   const double v = fV.v_mm_s.norm(), w = fV.w_rad_s.norm();
+  cmd_linear_mm_s = v, cmd_angular_deg_s = rad2deg(w);
   sum.max_cmd_linear_mm_s = std::max(sum.max_cmd_linear_mm_s, v);
   sum.max_cmd_angular_deg_s = std::max(sum.max_cmd_angular_deg_s, rad2deg(w));
   if (v > max_linear_mm_s * (1 + 1e-9) || w > max_angular_rad_s * (1 + 1e-9)) ++sum.limit_violations;
@@ -118,7 +127,7 @@ bool Session::Loop::prologue(double t, std::uint64_t cycle) {
   if (const int sig = s.options_.handle_signals ? SignalScope::received() : 0) {
     sum.signal_number = sig;
     end(EndReason::Signal, "interrupted by " + SignalScope::name(sig));
-  } else if (s.stop_requested_) {
+  } else if (s.stop_now()) {
     end(EndReason::StopRequested, "stop requested by the operator");
   } else if (t > s.run_.max_duration_s) {
     end(EndReason::MaxDuration, "run.max_duration_s = " + format_number(s.run_.max_duration_s) + " s reached");

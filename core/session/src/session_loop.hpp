@@ -44,6 +44,9 @@ struct Session::Loop {
   Clock::time_point wall0;
   std::clock_t cpu0;
   std::optional<Pose> prev_wTf;
+  double flange_linear_mm_s = 0, flange_angular_deg_s = 0;  // measured over the last period
+  double cmd_linear_mm_s = 0, cmd_angular_deg_s = 0;        // the last command sent
+  std::uint32_t robot_flag_bits = 0;                        // of the last read
   std::string last_warning;
 
   /// Ends the run (the first reason wins).

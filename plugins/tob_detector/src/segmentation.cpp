@@ -151,6 +151,7 @@ void Segmenter::segment(const cv::Mat& image, std::vector<Blob>& blobs, Segmenta
 void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect>& windows,
                                 std::vector<Blob>& blobs, SegmentationStats* st, const std::vector<Vec2>* hints) {
   blobs.clear();
+  rejected_.clear();
   taken_.clear();
   split_taken_.clear();
   if (st) *st = SegmentationStats{};
@@ -170,6 +171,24 @@ void Segmenter::segment_windows(const cv::Mat& image, const std::vector<cv::Rect
     }
     scan_rect(image, w, blobs, st);
   }
+}
+
+void Segmenter::set_segmentation(const SegmentationSettings& s) {
+  p_.threshold = s.threshold;
+  p_.threshold_mode = s.mode;
+  p_.invert = s.invert;
+}
+
+void Segmenter::thresholds(ThresholdMap& out) const {
+  out.invert = p_.invert;
+  out.thr = block_thr_;
+  if (block_thr_.size() == 1) {  // one level for the frame: one block that covers it
+    out.block_px = 1 << 20, out.blocks_x = 1, out.blocks_y = 1;
+    return;
+  }
+  out.block_px = block_;
+  out.blocks_x = blocks_x_;
+  out.blocks_y = blocks_x_ > 0 ? static_cast<int>(block_thr_.size()) / blocks_x_ : 0;
 }
 
 bool Segmenter::TakenSet::holds(int x, int y, std::size_t first) const {

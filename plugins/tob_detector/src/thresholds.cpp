@@ -138,10 +138,25 @@ int Segmenter::find_at(const cv::Mat& im, int x0, int y0, std::vector<Blob>& blo
     blobs.push_back(b);
     return 1;
   }
-  if (!adaptive || (g != Grown::Ok && g != Grown::Large && g != Grown::Shape)) return 0;
+  // What the operator's window shows on hover: the region's box and why it is no blob.
+  auto refuse = [&] {
+    const char* why = g == Grown::Ok          ? "two cores (sources joined by their rims)"
+                      : g == Grown::Large      ? "too large (glare, reflection): reaches the search window"
+                      : g == Grown::Unprepared ? "outside the searched blocks"
+                      : g == Grown::Small      ? "too small (speck, hot pixel)"
+                      : g == Grown::NoSeed     ? "no cross seed (thin streak, noise)"
+                      : g == Grown::Border     ? "cut by the image border"
+                                               : "not a disc (elongated or sparse)";
+    rejected_.push_back({b.bbox_x, b.bbox_y, b.bbox_w, b.bbox_h, b.area_px, why});
+  };
+  if (!adaptive || (g != Grown::Ok && g != Grown::Large && g != Grown::Shape)) {
+    refuse();
+    return 0;
+  }
   int found = 0;
   const std::vector<Run> region(runs_.begin(), runs_.end());
   split_region(im, region, thr_at(x0, y0), 0, blobs, st, found);
+  if (found == 0 && g != Grown::Ok) refuse();
   if (g == Grown::Ok && found == 0) {  // its parts are no blobs: keep it whole
     runs_ = region;
     grow(im, x0, y0, b, nullptr);  // restores the support of the whole region for measure()

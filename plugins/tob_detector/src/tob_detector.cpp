@@ -49,6 +49,21 @@ void TobDetector::reset_tracking() {
   previous_.clear();
 }
 
+SegmentationSettings TobDetector::segmentation() const {
+  return {p_.threshold, p_.threshold_mode, p_.invert};
+}
+
+std::string TobDetector::set_segmentation(const SegmentationSettings& s) {
+  if (s.threshold < 0 || s.threshold > 254)
+    return "threshold " + std::to_string(s.threshold) + " is outside 0..254";
+  p_.threshold = s.threshold;
+  p_.threshold_mode = s.mode;
+  p_.invert = s.invert;
+  seg_.set_segmentation(s);
+  reset_tracking();  // the last blobs were found with the old settings
+  return "";
+}
+
 bool TobDetector::try_tracking(const cv::Mat& image, Detection& out) {
   std::vector<cv::Rect>& windows = windows_;
   windows.clear();

@@ -1,4 +1,5 @@
-add_executable(test_detector test_detector.cpp test_disc_fit.cpp test_bright_clutter.cpp test_real_footage.cpp)
+add_executable(test_detector test_detector.cpp test_disc_fit.cpp test_bright_clutter.cpp test_real_footage.cpp
+  test_tuning.cpp)
 target_link_libraries(test_detector PRIVATE humanpt_detector humanpt_scenes humanpt_psvs_render GTest::gtest_main
                       opencv_imgproc opencv_imgcodecs)
 # Real footage from the Debian package visp-images-data (scripts/deps.sh); the test says SKIPPED without it.

@@ -29,6 +29,8 @@ namespace humanpt {
 
 class Config;
 class PathFollower;
+class LiveControls;
+class SnapshotSlot;
 
 /// Why a run ended.
 enum class EndReason {
@@ -92,6 +94,13 @@ struct SessionOptions {
   /// Called every progress_every cycles (a progress line for a terminal).
   std::function<void(const struct SessionProgress&)> on_progress;
   int progress_every = 100;
+  /// The operator's window (may be null): controls the teach loop reads once per cycle
+  /// (live_controls.hpp), and the slot it publishes the latest cycle to (live_view.hpp).
+  std::shared_ptr<LiveControls> live;
+  std::shared_ptr<SnapshotSlot> view;
+  /// With a simulated robot, each cycle takes the robot's period of wall time (a window's operator
+  /// watches it at the real pace); otherwise the simulation runs as fast as it can.
+  bool pace_real_time = false;
 };
 
 struct SessionProgress {
@@ -159,7 +168,8 @@ class Session {
   /// The robot must be at the path's start (a simulated arm is placed there). Throws like run().
   SessionSummary follow(const PathFollower& follower, const FollowOptions& options = {});
 
-  /// Ends the running loop at the next cycle (thread-safe; the operator's stop button).
+  /// Ends the running loop at the next cycle, or before this cycle's command if it is under way: no
+  /// further command is sent (thread-safe; the operator's stop button). The robot is then stopped.
   void request_stop() { stop_requested_ = true; }
 
   RobotInterface& robot() { return *parts_.robot; }
@@ -173,6 +183,7 @@ class Session {
  private:
   struct Loop;
   SessionSummary finish(Loop& loop);
+  bool stop_now() const;
 
   std::string config_file_;
   SessionParts parts_;

@@ -1,5 +1,7 @@
 #pragma once
 // The `detector` config section.
+#include <humanpt/detector_tuning.hpp>
+
 #include <opencv2/core/mat.hpp>
 
 #include <string>
@@ -9,15 +11,6 @@ namespace humanpt {
 class Config;
 class ConfigNode;
 
-/// How the foreground threshold is set (docs/detector.md, "Threshold").
-enum class ThresholdMode {
-  Fixed,        ///< one grey level `threshold` for the whole frame
-  Otsu,         ///< Otsu's level of a sparse histogram of the frame
-  Adaptive,     ///< per block: the darkest median of its 3x3 blocks + offset; a refused bright region
-                ///< is searched again at higher levels for the sources it swallowed (the default)
-  BlockMedian,  ///< per block: its own median + offset (the adaptive mode before issue 11; loses a
-                ///< source whose block is mostly bright; kept for comparison)
-};
 enum class Triangulation { Eq4, MaximumLikelihood };
 enum class CentreMethod { Mean, DiscFit };
 

@@ -47,6 +47,12 @@ class Segmenter {
                        SegmentationStats* stats = nullptr, const std::vector<Vec2>* hints = nullptr);
 
   int cross_px() const { return cross_; }
+  /// New threshold, mode and inversion for the next call (the operator's window).
+  void set_segmentation(const SegmentationSettings& s);
+  /// The per-block thresholds of the last call (255: not searched).
+  void thresholds(ThresholdMap& out) const;
+  /// The candidates the last call refused (top-level regions, not the levels of a split), with why.
+  const std::vector<RejectedBlob>& last_rejected() const { return rejected_; }
   /// Threshold used in the last call (for the fixed and Otsu modes; an adaptive mode's middle block).
   int last_threshold() const { return last_threshold_; }
 
@@ -109,6 +115,7 @@ class Segmenter {
     bool holds(int x, int y, std::size_t first = 0) const;
   };
   TakenSet taken_, split_taken_;
+  std::vector<RejectedBlob> rejected_;
   bool is_taken(int x, int y) const { return taken_.holds(x, y); }
   // Support mask of the last grown blob (blob dilated by the centroid margin), origin (sup_x_, sup_y_).
   std::vector<std::uint8_t> support_;

@@ -3,11 +3,12 @@
 // windows around the last blobs and falls back to the full frame when it loses them.
 #include <humanpt/detector/pairing.hpp>
 #include <humanpt/detector/segmentation.hpp>
+#include <humanpt/detector_tuning.hpp>
 #include <humanpt/interfaces.hpp>
 
 namespace humanpt {
 
-class TobDetector final : public FeatureDetector {
+class TobDetector final : public FeatureDetector, public DetectorTuning {
  public:
   /// @throws std::invalid_argument when the mask does not match the image size.
   TobDetector(const PsvsModel& model, const TobLayout& layout, const DetectorParams& params,
@@ -17,6 +18,14 @@ class TobDetector final : public FeatureDetector {
 
   Detection detect(const cv::Mat& image) override;
   void reset_tracking() override;
+  DetectorTuning* tuning() override { return this; }
+
+  // DetectorTuning: threshold, mode and inversion at run time (the operator's window).
+  SegmentationSettings segmentation() const override;
+  /// Refuses a threshold outside 0..254. The tracking state is reset: the next frame is searched whole.
+  std::string set_segmentation(const SegmentationSettings& s) override;
+  void last_thresholds(ThresholdMap& out) const override { seg_.thresholds(out); }
+  void last_rejected(std::vector<RejectedBlob>& out) const override { out = seg_.last_rejected(); }
 
   const Segmenter& segmenter() const { return seg_; }
   const SegmentationStats& last_stats() const { return stats_; }
