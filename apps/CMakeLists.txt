@@ -15,7 +15,8 @@ target_compile_definitions(humanpt PRIVATE HUMANPT_VERSION="${PROJECT_VERSION}" 
 # The host finds plugins in <bin>/../plugins; make sure they are built with it.
 add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot)
-target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/calibrate_psvs_command.cpp)
+target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/calibrate_psvs_command.cpp
+  humanpt/gui_command.cpp)
 target_link_libraries(humanpt PRIVATE humanpt_camera_calibration opencv_imgcodecs)
 install(TARGETS humanpt RUNTIME DESTINATION bin)
 

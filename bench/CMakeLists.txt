@@ -18,3 +18,12 @@ add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_
 add_executable(bench_calibration calibration.cpp)
 target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_board_render opencv_calib3d
   opencv_imgproc CLI11::CLI11)
+
+# What the operator's window costs the loop (docs/operator.md); built with the window (Qt 6).
+if(TARGET humanpt_gui_lib)
+  add_executable(bench_gui_latency gui_latency.cpp)
+  target_link_libraries(bench_gui_latency PRIVATE humanpt_gui_lib benchmark::benchmark)
+  target_compile_definitions(bench_gui_latency PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(bench_gui_latency humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
+    humanpt_plugin_sim_world humanpt_plugin_sim_robot)
+endif()

@@ -21,4 +21,6 @@ void add_calibrate_camera_command(CLI::App& app, int& exit_code);
 /// Registers `humanpt calibrate-psvs` and `humanpt check-mirrors` (the two virtual cameras, the mirror check).
 void add_calibrate_psvs_command(CLI::App& app, int& exit_code);
 void add_check_mirrors_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt gui` (runs the sibling program humanpt-gui, the operator's window).
+void add_gui_command(CLI::App& app, int& exit_code);
 }  // namespace humanpt::cli

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   humanpt::cli::add_calibrate_camera_command(app, exit_code);
   humanpt::cli::add_calibrate_psvs_command(app, exit_code);
   humanpt::cli::add_check_mirrors_command(app, exit_code);
+  humanpt::cli::add_gui_command(app, exit_code);
   if (argc > 1 && argv[1][0] != '-' && refuse_unknown_command(app, argv[1])) return 2;
   try {
     app.parse(argc, argv);

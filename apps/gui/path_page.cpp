@@ -1,0 +1,179 @@
+#include "path_page.hpp"
+
+#include "session_runner.hpp"
+
+#include <humanpt/atomic_file.hpp>
+#include <humanpt/path/path_io.hpp>
+#include <humanpt/path/programs.hpp>
+
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPainter>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include <filesystem>
+
+namespace humanpt::gui {
+
+void PathPreview::set_paths(const path::RawPath* raw, const path::CleanResult* clean) {
+  raw_ = raw;
+  clean_ = clean;
+  update();
+}
+
+void PathPreview::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(250, 250, 250));
+  if (!raw_ || raw_->p_mm.empty()) {
+    p.drawText(rect(), Qt::AlignCenter, "no path yet: record a run, then Clean up");
+    return;
+  }
+  // Two panels, x-y and x-z, each with equal aspect around the recorded points.
+  const int w = width() / 2;
+  const std::pair<int, int> planes[2] = {{0, 1}, {0, 2}};
+  const char* names[2] = {"x-y (mm, W)", "x-z (mm, W)"};
+  for (int k = 0; k < 2; ++k) {
+    const QRectF box(k * w + 30, 20, w - 40, height() - 40);
+    const auto [a, b] = planes[k];
+    double lo_a = 1e18, hi_a = -1e18, lo_b = 1e18, hi_b = -1e18;
+    for (const Vec3& q : raw_->p_mm)
+      lo_a = std::min(lo_a, q[a]), hi_a = std::max(hi_a, q[a]), lo_b = std::min(lo_b, q[b]), hi_b = std::max(hi_b, q[b]);
+    const double span = std::max({hi_a - lo_a, hi_b - lo_b, 1.0}) * 1.1;
+    const double s = std::min(box.width(), box.height()) / span;
+    const double ca = 0.5 * (lo_a + hi_a), cb = 0.5 * (lo_b + hi_b);
+    auto at = [&](const Vec3& q) { return QPointF(box.center().x() + s * (q[a] - ca), box.center().y() - s * (q[b] - cb)); };
+    p.setPen(QColor(180, 180, 180));
+    p.drawRect(box);
+    p.setPen(Qt::black);
+    p.drawText(QPointF(box.left(), box.top() - 5), names[k]);
+    p.setPen(QPen(QColor(150, 150, 150), 1));
+    for (std::size_t i = 1; i < raw_->p_mm.size(); ++i) p.drawLine(at(raw_->p_mm[i - 1]), at(raw_->p_mm[i]));
+    if (!clean_) continue;
+    const QColor seg_colours[2] = {QColor(0, 90, 200), QColor(220, 80, 0)};
+    for (std::size_t i = 1; i < clean_->path.size(); ++i) {
+      const auto& s0 = clean_->path[i - 1];
+      const auto& s1 = clean_->path[i];
+      const int seg = s1.segment;
+      const bool arc = seg >= 0 && static_cast<std::size_t>(seg) < clean_->segments.size() &&
+                       clean_->segments[static_cast<std::size_t>(seg)].kind == path::SegmentKind::kArc;
+      p.setPen(QPen(seg_colours[arc ? 1 : 0], 2));
+      p.drawLine(at(s0.p_mm), at(s1.p_mm));
+    }
+    p.setPen(QPen(Qt::black, 1));
+    for (const auto& sg : clean_->segments) p.drawEllipse(at(clean_->path[static_cast<std::size_t>(sg.first)].p_mm), 3, 3);
+    p.setPen(QPen(Qt::red, 2));
+    for (int o : clean_->outliers) p.drawEllipse(at(raw_->p_mm[static_cast<std::size_t>(o)]), 4, 4);
+  }
+  p.setPen(Qt::black);
+  p.drawText(QPointF(10, height() - 6), "grey: recorded; blue: line segments; orange: arcs; dots: segment starts; red: outliers");
+}
+
+PathPage::PathPage(SessionRunner& runner, QWidget* parent) : QWidget(parent), runner_(runner) {
+  auto* col = new QVBoxLayout(this);
+  auto* row = new QHBoxLayout;
+  clean_btn_ = new QPushButton("Clean up the recording");
+  save_btn_ = new QPushButton("Save path.csv");
+  val2_btn_ = new QPushButton("Export VAL II");
+  ur_btn_ = new QPushButton("Export URScript");
+  for (auto* b : {clean_btn_, save_btn_, val2_btn_, ur_btn_}) row->addWidget(b);
+  col->addLayout(row);
+  preview_ = new PathPreview;
+  col->addWidget(preview_, 1);
+  table_ = new QLabel;
+  table_->setStyleSheet("font-family: monospace;");
+  table_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  col->addWidget(table_);
+  status_ = new QLabel("record a run first");
+  status_->setWordWrap(true);
+  col->addWidget(status_);
+  connect(clean_btn_, &QPushButton::clicked, this, [this] { clean_up(); });
+  connect(save_btn_, &QPushButton::clicked, this, [this] { save_path_csv(); });
+  connect(val2_btn_, &QPushButton::clicked, this, [this] { export_val2(); });
+  connect(ur_btn_, &QPushButton::clicked, this, [this] { export_urscript(); });
+  recording_changed();
+}
+
+void PathPage::recording_changed() {
+  const bool have = !runner_.record_path().empty() && !runner_.running();
+  clean_btn_->setEnabled(have);
+  for (auto* b : {save_btn_, val2_btn_, ur_btn_}) b->setEnabled(clean_.has_value() && !runner_.running());
+}
+
+void PathPage::say(const QString& s) { status_->setText(s); }
+QString PathPage::status() const { return status_->text(); }
+
+bool PathPage::clean_up() {
+  const std::string file = runner_.record_path();
+  if (file.empty()) {
+    say("no recording yet");
+    return false;
+  }
+  try {
+    path::LoadedPath lp = path::load_path(file);
+    clean_ = path::clean_path(lp.raw);
+    raw_ = std::move(lp.raw);
+    tip_ = lp.tip;
+  } catch (const std::exception& e) {
+    say(QString("cannot clean up %1: %2").arg(QString::fromStdString(file), e.what()));
+    return false;
+  }
+  preview_->set_paths(&*raw_, &*clean_);
+  table_->setText(QString::fromStdString(path::segment_table(clean_->segments)));
+  say(QString("%1 recorded points (%2) -> %3 samples, %4 segments, %5 outliers removed")
+          .arg(raw_->p_mm.size())
+          .arg(tip_ ? "tip" : "TOB centre")
+          .arg(clean_->path.size())
+          .arg(clean_->segments.size())
+          .arg(clean_->outliers.size()));
+  recording_changed();
+  return true;
+}
+
+namespace {
+std::string in_out(const SessionRunner& r, const char* name) {
+  return (std::filesystem::path(r.out_dir()) / name).string();
+}
+}  // namespace
+
+QString PathPage::save_path_csv() {
+  if (!clean_) return {};
+  const std::string f = in_out(runner_, "path.csv");
+  try {
+    path::write_path_csv(f, clean_->path, tip_);
+    path::write_segments_json(in_out(runner_, "segments.json"), clean_->segments);
+  } catch (const std::exception& e) {
+    say(QString("not saved: %1").arg(e.what()));
+    return {};
+  }
+  say(QString("wrote %1 and segments.json").arg(QString::fromStdString(f)));
+  return QString::fromStdString(f);
+}
+
+QString PathPage::export_val2() {
+  if (!clean_) return {};
+  const std::string f = in_out(runner_, "SEAM.PG");
+  try {
+    write_file_atomic(f, path::write_val2(clean_->path, clean_->segments));
+  } catch (const std::exception& e) {
+    say(QString("VAL II not written: %1").arg(e.what()));
+    return {};
+  }
+  say(QString("wrote %1").arg(QString::fromStdString(f)));
+  return QString::fromStdString(f);
+}
+
+QString PathPage::export_urscript() {
+  if (!clean_) return {};
+  const std::string f = in_out(runner_, "seam.script");
+  try {
+    write_file_atomic(f, path::write_urscript(clean_->path, clean_->segments));
+  } catch (const std::exception& e) {
+    say(QString("URScript not written: %1").arg(e.what()));
+    return {};
+  }
+  say(QString("wrote %1").arg(QString::fromStdString(f)));
+  return QString::fromStdString(f);
+}
+
+}  // namespace humanpt::gui

@@ -1,0 +1,28 @@
+#pragma once
+// The plot strip: servo error (mm) and commanded / measured flange speed (mm/s) against its limit,
+// over the last `span_s` seconds of the robot's time.
+#include <humanpt/session/live_view.hpp>
+
+#include <QWidget>
+
+#include <deque>
+
+namespace humanpt::gui {
+
+class PlotStrip : public QWidget {
+  Q_OBJECT
+ public:
+  explicit PlotStrip(QWidget* parent = nullptr, double span_s = 20);
+  void add(const std::vector<CycleReadout>& points);
+  void clear();
+  QSize sizeHint() const override { return {800, 140}; }
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+
+ private:
+  double span_s_;
+  std::deque<CycleReadout> pts_;
+};
+
+}  // namespace humanpt::gui

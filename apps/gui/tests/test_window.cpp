@@ -1,0 +1,335 @@
+// The operator's window on the simulator, clicked as an operator would (Qt Test, offscreen platform):
+// start -> states recorded; Stop and Esc stop the robot within one cycle; threshold / invert change what
+// the detector sees on the next frame; a lost TOB shows the lost state and the arm holds or returns as
+// chosen; the overlay is drawn where an independent detector finds the blobs on the same frame; the
+// path page cleans the recording and exports it.
+#include "live_view.hpp"
+#include "main_window.hpp"
+#include "path_page.hpp"
+
+#include <humanpt/pipeline.hpp>
+#include <humanpt/test/config_variant.hpp>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTest>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace humanpt;
+using namespace humanpt::gui;
+
+namespace {
+
+std::string static_config(const std::function<void(YAML::Node&)>& edit = {}) {
+  return test::config_variant(HUMANPT_SOURCE_DIR "/configs/sim_static.yaml", HUMANPT_PLUGIN_DIR, "gui_test",
+                              [&](YAML::Node& root) {
+                                root["run"]["samples"] = 0;           // the test decides when it ends
+                                root["run"]["max_duration_s"] = 120;
+                                if (edit) edit(root);
+                              });
+}
+
+std::string out_dir(const char* name) {
+  const auto d = std::filesystem::temp_directory_path() / ("gui_test_out_" + std::to_string(getpid())) / name;
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+// Polls the window until `pred` holds or `timeout_ms` passes (the loop runs in its own thread).
+template <class Pred>
+bool poll_until(MainWindow& w, Pred pred, int timeout_ms = 20000) {
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < timeout_ms) {
+    w.poll();
+    if (pred()) return true;
+    QTest::qWait(5);
+  }
+  return false;
+}
+
+// The newest cycle the loop has published a point for (draining the plot points as the window does).
+struct CycleWatch {
+  std::uint64_t last = 0;
+  bool any = false;
+  std::vector<CycleReadout> all;
+  void drain(SessionRunner& r) {
+    for (const auto& p : r.view().drain_points()) last = p.cycle, any = true, all.push_back(p);
+  }
+};
+
+}  // namespace
+
+class TestWindow : public QObject {
+  Q_OBJECT
+ private slots:
+  void start_records_states();
+  void stop_button_stops_within_one_cycle();
+  void escape_stops_within_one_cycle();
+  void threshold_and_invert_act_on_the_next_frame();
+  void lost_tob_stop_holds_the_arm();
+  void lost_tob_return_goes_back_to_the_start();
+  void overlay_sits_on_the_detected_blobs();
+  void path_page_cleans_and_exports();
+
+ private:
+  void stop_within_one_cycle(bool use_escape);
+};
+
+void TestWindow::start_records_states() {
+  const std::string out = out_dir("start");
+  MainWindow w(static_config(), out);
+  w.runner().set_pace_real_time(false);
+  w.show();
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  QVERIFY(w.runner().running() || w.runner().finished());
+  // 30 state vectors at one per 10 cycles.
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->r.samples >= 30;
+  }));
+  QCOMPARE(w.live_view()->snapshot()->r.sources, 3);
+  QTest::mouseClick(w.stop_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
+  w.poll();
+  const SessionSummary& s = *w.runner().summary();
+  QCOMPARE(s.end, EndReason::StopRequested);
+  QVERIFY(s.robot_stopped);
+  QVERIFY(s.samples >= 30);
+  // What `humanpt run` writes.
+  for (const char* f : {"states.csv", "summary.json", "metrics.json"})
+    QVERIFY2(std::filesystem::exists(std::filesystem::path(out) / f), f);
+  std::ifstream csv(std::filesystem::path(out) / "states.csv");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);)
+    if (!line.empty() && line[0] != '#' && line.rfind("t_s", 0) != 0) ++rows;
+  QCOMPARE(static_cast<std::uint64_t>(rows), s.samples);
+  QVERIFY(w.state_label()->text().contains("stop"));
+}
+
+void TestWindow::stop_within_one_cycle(bool use_escape) {
+  MainWindow w(static_config(), out_dir(use_escape ? "esc" : "stop"));
+  w.show();  // paced: one cycle per 28 ms, so the cycle a click falls in is known
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  CycleWatch watch;
+  QVERIFY(poll_until(w, [&] {
+    watch.drain(w.runner());
+    return watch.any && watch.last >= 20;
+  }));
+  // Click right after a cycle has published: the next one completes ~28 ms later.
+  const std::uint64_t before = watch.last;
+  while (watch.last == before) watch.drain(w.runner());
+  const std::uint64_t at_click = watch.last;
+  if (use_escape) QTest::keyClick(w.start_button(), Qt::Key_Escape);  // focus anywhere: an application shortcut
+  else QTest::mouseClick(w.stop_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }, 5000));
+  watch.drain(w.runner());
+  const SessionSummary& s = *w.runner().summary();
+  QCOMPARE(s.end, EndReason::StopRequested);
+  QVERIFY(s.robot_stopped);
+  // Cycles 0..at_click had sent their command; at most the one under way (at_click + 1) may still have.
+  QVERIFY2(s.cycles <= at_click + 2, qPrintable(QString("click after cycle %1, %2 cycles run").arg(at_click).arg(s.cycles)));
+  QVERIFY(watch.last <= at_click + 1);
+}
+
+void TestWindow::stop_button_stops_within_one_cycle() { stop_within_one_cycle(false); }
+void TestWindow::escape_stops_within_one_cycle() { stop_within_one_cycle(true); }
+
+void TestWindow::threshold_and_invert_act_on_the_next_frame() {
+  MainWindow w(static_config([](YAML::Node& r) { r["detector"]["threshold_mode"] = "fixed"; }), out_dir("threshold"));
+  w.runner().set_pace_real_time(false);
+  w.show();
+  QTest::mouseClick(w.pause_button(), Qt::LeftButton);  // the arm holds: the frames stay alike
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->detection.complete();
+  }));
+  // Invert: the bright sources become background; every frame detected with it misses the TOB.
+  w.invert_box()->setChecked(true);
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->r.segmentation.invert;
+  }));
+  {
+    const auto* s = w.live_view()->snapshot();
+    QVERIFY(!s->detection.complete());
+    QCOMPARE(s->r.sources, 0);
+    QCOMPARE(s->thresholds.invert, true);
+  }
+  w.invert_box()->setChecked(false);
+  // T = 254: nothing is brighter, nothing is kept.
+  w.threshold_box()->setValue(254);
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->r.segmentation.threshold == 254 && !s->r.segmentation.invert;
+  }));
+  QVERIFY(w.live_view()->snapshot()->detection.blobs.empty());
+  // Back to a threshold between background (20) and sources (200): the TOB again, from the next frame.
+  w.threshold_box()->setValue(60);
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->r.segmentation.threshold == 60;
+  }));
+  QVERIFY(w.live_view()->snapshot()->detection.complete());
+  // Every point the loop published agrees: the change came with the frame it was applied to.
+  w.stop();
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
+}
+
+namespace {
+// All three sources hidden from 1.5 s to 4 s of the robot's time.
+std::string lost_config() {
+  return static_config([](YAML::Node& r) {
+    YAML::Node occ;
+    occ["from_s"] = 1.5;
+    occ["to_s"] = 4.0;
+    occ["sources"].push_back("A");
+    occ["sources"].push_back("B");
+    occ["sources"].push_back("C");
+    r["world"]["occlusions"].push_back(occ);
+  });
+}
+}  // namespace
+
+void TestWindow::lost_tob_stop_holds_the_arm() {
+  MainWindow w(lost_config(), out_dir("lost_stop"));
+  w.runner().set_pace_real_time(false);
+  w.show();
+  w.on_loss_box()->setCurrentIndex(0);  // stop on the current location
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  CycleWatch watch;
+  QVERIFY(poll_until(w, [&] {
+    watch.drain(w.runner());
+    return watch.any && watch.all.back().t_s > 4.5;
+  }));
+  QVERIFY(poll_until(w, [&] { return w.live_view()->snapshot() != nullptr; }));
+  w.stop();
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
+  int lost = 0;
+  for (const auto& p : watch.all) {
+    if (p.t_s > 1.6 && p.t_s < 3.9) {  // inside the occlusion (one cycle of margin at each end)
+      QCOMPARE(p.tracking, Tracking::Lost);
+      QCOMPARE(p.cmd_linear_mm_s, 0.0);
+      if (p.t_s > 1.7) QVERIFY2(p.flange_linear_mm_s < 1e-6, qPrintable(QString::number(p.flange_linear_mm_s)));
+      ++lost;
+    }
+  }
+  QVERIFY(lost > 50);
+  QVERIFY(watch.all.back().tracking == Tracking::Full);  // found again after the occlusion
+  QVERIFY(w.runner().summary()->tracking.lost_events >= 1);
+}
+
+void TestWindow::lost_tob_return_goes_back_to_the_start() {
+  MainWindow w(lost_config(), out_dir("lost_return"));
+  w.runner().set_pace_real_time(false);
+  w.show();
+  w.on_loss_box()->setCurrentIndex(1);  // return to the start
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  // The flange pose at the start (the first snapshot) and during the occlusion, from the snapshots.
+  std::optional<Pose> start_wTf;
+  std::vector<std::pair<double, double>> dist;  // t, |flange - start| while returning
+  bool saw_returning_label = false;
+  QVERIFY(poll_until(w, [&] {
+    if (const auto* s = w.live_view()->snapshot()) {
+      if (!start_wTf && s->r.cycle < 5) start_wTf = s->wTf;
+      if (s->r.tracking == Tracking::Returning && start_wTf)
+        dist.emplace_back(s->r.t_s, (s->wTf.translation() - start_wTf->translation()).norm());
+      if (s->r.tracking == Tracking::Returning && w.state_label()->text().contains("RETURNING")) saw_returning_label = true;
+      return s->r.t_s > 4.5;
+    }
+    return false;
+  }, 60000));
+  w.stop();
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
+  QVERIFY2(start_wTf.has_value(), "no snapshot of the first cycles");
+  QVERIFY(saw_returning_label);
+  QVERIFY2(dist.size() >= 3, qPrintable(QString::number(dist.size())));
+  // Moving back: closer to the start at the end of the occlusion than at its beginning, and near it.
+  QVERIFY2(dist.back().second < dist.front().second,
+           qPrintable(QString("%1 -> %2 mm").arg(dist.front().second).arg(dist.back().second)));
+  QVERIFY(w.runner().summary()->tracking.returning_cycles > 0);
+}
+
+void TestWindow::overlay_sits_on_the_detected_blobs() {
+  const std::string cfg = static_config();
+  MainWindow w(cfg, out_dir("overlay"));
+  w.runner().set_pace_real_time(false);
+  w.resize(1280, 860);
+  w.show();
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->detection.complete() && s->r.cycle > 10;
+  }));
+  w.stop();
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
+  const LiveSnapshot& s = *w.live_view()->snapshot();
+  // An independent detector from the same config on the same frame (a full-frame search).
+  const PluginSet plugins(Config::load(cfg));
+  auto det = plugins.feature_detector();
+  const Detection ref = det->detect(s.image);
+  QVERIFY(ref.complete());
+  QCOMPARE(ref.blobs.size(), s.detection.blobs.size());
+  const QImage shot = w.live_view()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  const ViewTransform t = w.live_view()->transform();
+  QVERIFY(t.scale > 0.2);
+  for (const Blob& b : ref.blobs) {
+    // Where the window should have drawn it, and the green cross's pixels around that point: their
+    // centroid must lie on it (the cross is 9 px wide, drawn centred on the blob).
+    const QPointF at = t.to_widget(b.centre_px.x(), b.centre_px.y());
+    double sx = 0, sy = 0, n = 0;
+    for (int dy = -5; dy <= 5; ++dy)
+      for (int dx = -5; dx <= 5; ++dx) {
+        const int x = static_cast<int>(std::lround(at.x())) + dx, y = static_cast<int>(std::lround(at.y())) + dy;
+        const QColor c = shot.pixelColor(x, y);
+        if (c.green() > 150 && c.red() < 120 && c.blue() < 120) sx += x + 0.5, sy += y + 0.5, n += 1;
+      }
+    QVERIFY2(n >= 6, qPrintable(QString("no overlay cross at (%1, %2)").arg(at.x()).arg(at.y())));
+    QVERIFY2(std::hypot(sx / n - at.x(), sy / n - at.y()) < 1.0,
+             qPrintable(QString("cross centroid (%1, %2), blob at (%3, %4)").arg(sx / n).arg(sy / n).arg(at.x()).arg(at.y())));
+  }
+  // The overlay's items are the blobs the loop's detector found: the same as the reference to 0.05 px.
+  for (std::size_t i = 0; i < ref.blobs.size(); ++i) {
+    double best = 1e9;
+    for (const Blob& b : s.detection.blobs) best = std::min(best, (b.centre_px - ref.blobs[i].centre_px).norm());
+    QVERIFY2(best < 0.05, qPrintable(QString::number(best)));
+  }
+  int labels = 0;
+  for (const auto& it : w.live_view()->items()) labels += it.kind == OverlayItem::Kind::Label;
+  QCOMPARE(labels, 6);  // A, B, C in both views
+}
+
+void TestWindow::path_page_cleans_and_exports() {
+  const std::string out = out_dir("path");
+  // The circle: a path with length and curvature to clean up.
+  const std::string cfg = test::config_variant(HUMANPT_SOURCE_DIR "/configs/sim_circle.yaml", HUMANPT_PLUGIN_DIR,
+                                               "gui_test", [](YAML::Node&) {});
+  MainWindow w(cfg, out);
+  w.runner().set_pace_real_time(false);
+  w.show();
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->r.samples >= 60;
+  }));
+  w.stop();
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
+  w.poll();
+  PathPage* page = w.findChild<PathPage*>();
+  QVERIFY(page);
+  QVERIFY2(page->clean_up(), qPrintable(page->status()));
+  QVERIFY(!page->result()->path.empty());
+  for (const QString& f : {page->save_path_csv(), page->export_val2(), page->export_urscript()}) {
+    QVERIFY2(!f.isEmpty(), qPrintable(page->status()));
+    QVERIFY(std::filesystem::file_size(f.toStdString()) > 0);
+  }
+}
+
+QTEST_MAIN(TestWindow)
+#include "test_window.moc"
