@@ -5,6 +5,7 @@
 #include <QToolTip>
 
 #include <algorithm>
+#include <cmath>
 
 namespace humanpt::gui {
 
@@ -133,9 +134,14 @@ void LiveView::paintEvent(QPaintEvent*) {
         // A cross exactly on the centre, a ring around it: the test finds the cross's pixels.
         const QColor c = it.kind == OverlayItem::Kind::PairedBlob ? OverlayColours::paired() : OverlayColours::unpaired();
         p.setPen(QPen(c, 1));
-        p.drawLine(it.a + QPointF(-4, 0), it.a + QPointF(4, 0));
-        p.drawLine(it.a + QPointF(0, -4), it.a + QPointF(0, 4));
         p.drawEllipse(it.a, 7, 7);
+        // The cross aliased: whole pixels of the pure colour, on the pixel that holds the centre
+        // (within half a widget pixel), rather than two half-covered rows blended with the disc.
+        p.setRenderHint(QPainter::Antialiasing, false);
+        const QPoint c0(static_cast<int>(std::floor(it.a.x())), static_cast<int>(std::floor(it.a.y())));
+        p.drawLine(c0 + QPoint(-4, 0), c0 + QPoint(4, 0));
+        p.drawLine(c0 + QPoint(0, -4), c0 + QPoint(0, 4));
+        p.setRenderHint(QPainter::Antialiasing, true);
         break;
       }
       case OverlayItem::Kind::Rejected:

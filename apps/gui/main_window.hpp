@@ -33,6 +33,7 @@ class MainWindow : public QMainWindow {
 
   SessionRunner& runner() { return *runner_; }
   LiveView* live_view() const { return view_; }
+  PlotStrip* plot() const { return plot_; }
   /// Polls the loop once (the timer does this every 30 ms): snapshot, plot points, end of the run.
   void poll();
   /// The last error shown in the status line ("" none).

@@ -15,6 +15,8 @@ class PlotStrip : public QWidget {
   explicit PlotStrip(QWidget* parent = nullptr, double span_s = 20);
   void add(const std::vector<CycleReadout>& points);
   void clear();
+  /// The points on the strip (the last span_s seconds), oldest first.
+  const std::deque<CycleReadout>& points() const { return pts_; }
   QSize sizeHint() const override { return {800, 140}; }
 
  protected:

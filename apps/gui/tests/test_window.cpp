@@ -6,6 +6,7 @@
 #include "live_view.hpp"
 #include "main_window.hpp"
 #include "path_page.hpp"
+#include "plot_strip.hpp"
 
 #include <humanpt/pipeline.hpp>
 #include <humanpt/test/config_variant.hpp>
@@ -53,15 +54,12 @@ bool poll_until(MainWindow& w, Pred pred, int timeout_ms = 20000) {
   return false;
 }
 
-// The newest cycle the loop has published a point for (draining the plot points as the window does).
-struct CycleWatch {
-  std::uint64_t last = 0;
-  bool any = false;
-  std::vector<CycleReadout> all;
-  void drain(SessionRunner& r) {
-    for (const auto& p : r.view().drain_points()) last = p.cycle, any = true, all.push_back(p);
-  }
-};
+// Every cycle's point as the window got it (its plot strip keeps the last 20 s).
+std::vector<CycleReadout> points(MainWindow& w) {
+  w.poll();
+  const auto& d = w.plot()->points();
+  return {d.begin(), d.end()};
+}
 
 }  // namespace
 
@@ -116,25 +114,24 @@ void TestWindow::stop_within_one_cycle(bool use_escape) {
   MainWindow w(static_config(), out_dir(use_escape ? "esc" : "stop"));
   w.show();  // paced: one cycle per 28 ms, so the cycle a click falls in is known
   QTest::mouseClick(w.start_button(), Qt::LeftButton);
-  CycleWatch watch;
   QVERIFY(poll_until(w, [&] {
-    watch.drain(w.runner());
-    return watch.any && watch.last >= 20;
+    const auto p = points(w);
+    return !p.empty() && p.back().cycle >= 20;
   }));
-  // Click right after a cycle has published: the next one completes ~28 ms later.
-  const std::uint64_t before = watch.last;
-  while (watch.last == before) watch.drain(w.runner());
-  const std::uint64_t at_click = watch.last;
+  // Click right after a cycle has published (drained without waiting): the next completes ~28 ms later.
+  const std::uint64_t before = points(w).back().cycle;
+  std::uint64_t at_click = before;
+  while (at_click == before) at_click = points(w).back().cycle;
   if (use_escape) QTest::keyClick(w.start_button(), Qt::Key_Escape);  // focus anywhere: an application shortcut
   else QTest::mouseClick(w.stop_button(), Qt::LeftButton);
   QVERIFY(poll_until(w, [&] { return w.runner().finished(); }, 5000));
-  watch.drain(w.runner());
+  const std::uint64_t last_point = points(w).back().cycle;
   const SessionSummary& s = *w.runner().summary();
   QCOMPARE(s.end, EndReason::StopRequested);
   QVERIFY(s.robot_stopped);
   // Cycles 0..at_click had sent their command; at most the one under way (at_click + 1) may still have.
   QVERIFY2(s.cycles <= at_click + 2, qPrintable(QString("click after cycle %1, %2 cycles run").arg(at_click).arg(s.cycles)));
-  QVERIFY(watch.last <= at_click + 1);
+  QVERIFY(last_point <= at_click + 1);
 }
 
 void TestWindow::stop_button_stops_within_one_cycle() { stop_within_one_cycle(false); }
@@ -203,16 +200,15 @@ void TestWindow::lost_tob_stop_holds_the_arm() {
   w.show();
   w.on_loss_box()->setCurrentIndex(0);  // stop on the current location
   QTest::mouseClick(w.start_button(), Qt::LeftButton);
-  CycleWatch watch;
   QVERIFY(poll_until(w, [&] {
-    watch.drain(w.runner());
-    return watch.any && watch.all.back().t_s > 4.5;
+    const auto p = points(w);
+    return !p.empty() && p.back().t_s > 4.5;
   }));
-  QVERIFY(poll_until(w, [&] { return w.live_view()->snapshot() != nullptr; }));
   w.stop();
+  const std::vector<CycleReadout> all = points(w);
   QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
   int lost = 0;
-  for (const auto& p : watch.all) {
+  for (const auto& p : all) {
     if (p.t_s > 1.6 && p.t_s < 3.9) {  // inside the occlusion (one cycle of margin at each end)
       QCOMPARE(p.tracking, Tracking::Lost);
       QCOMPARE(p.cmd_linear_mm_s, 0.0);
@@ -220,8 +216,9 @@ void TestWindow::lost_tob_stop_holds_the_arm() {
       ++lost;
     }
   }
-  QVERIFY(lost > 50);
-  QVERIFY(watch.all.back().tracking == Tracking::Full);  // found again after the occlusion
+  QVERIFY2(lost > 50, qPrintable(QString("%1 lost cycles in 1.6..3.9 s; %2 points, t %3..%4 s")
+                                     .arg(lost).arg(all.size()).arg(all.front().t_s).arg(all.back().t_s)));
+  QVERIFY(all.back().tracking == Tracking::Full);  // found again after the occlusion
   QVERIFY(w.runner().summary()->tracking.lost_events >= 1);
 }
 
@@ -284,12 +281,16 @@ void TestWindow::overlay_sits_on_the_detected_blobs() {
     // centroid must lie on it (the cross is 9 px wide, drawn centred on the blob).
     const QPointF at = t.to_widget(b.centre_px.x(), b.centre_px.y());
     double sx = 0, sy = 0, n = 0;
-    for (int dy = -5; dy <= 5; ++dy)
-      for (int dx = -5; dx <= 5; ++dx) {
-        const int x = static_cast<int>(std::lround(at.x())) + dx, y = static_cast<int>(std::lround(at.y())) + dy;
+    // The arms reach 4 px from the centre, the ring 6-8 px: a 7 x 7 box sees the arms only. Pure green
+    // (red, blue < 40) is the cross alone: the v axis (80, 255, 80) and anything blended over the grey
+    // image have more red.
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) {
+        const int x = static_cast<int>(std::floor(at.x())) + dx, y = static_cast<int>(std::floor(at.y())) + dy;
         const QColor c = shot.pixelColor(x, y);
-        if (c.green() > 150 && c.red() < 120 && c.blue() < 120) sx += x + 0.5, sy += y + 0.5, n += 1;
+        if (c.green() > 150 && c.red() < 40 && c.blue() < 40) sx += x + 0.5, sy += y + 0.5, n += 1;
       }
+    if (n < 6 || std::hypot(sx / n - at.x(), sy / n - at.y()) >= 1.0) shot.save("overlay_failure.png");
     QVERIFY2(n >= 6, qPrintable(QString("no overlay cross at (%1, %2)").arg(at.x()).arg(at.y())));
     QVERIFY2(std::hypot(sx / n - at.x(), sy / n - at.y()) < 1.0,
              qPrintable(QString("cross centroid (%1, %2), blob at (%3, %4)").arg(sx / n).arg(sy / n).arg(at.x()).arg(at.y())));
