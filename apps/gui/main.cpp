@@ -5,6 +5,7 @@
 // holding what `humanpt run` writes; a run that failed exits with the run's code (docs/operator.md).
 #include "live_view.hpp"
 #include "main_window.hpp"
+#include "path_page.hpp"
 
 #include <humanpt/errors.hpp>
 
@@ -24,7 +25,7 @@
 namespace {
 
 struct Options {
-  std::string config, out, screenshot;
+  std::string config, out, screenshot, replay_config;
   bool start = false;
   double quit_after_s = 0;
 };
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("--config", o.config, "YAML config (the same as humanpt run)")->required();
   app.add_option("--out", o.out, "output folder (default: run.out or results/gui_<experiment>)");
+  app.add_option("--replay-config", o.replay_config, "config of the replay robot (default: --config)");
   app.add_flag("--start", o.start, "start the servo when the window opens");
   app.add_option("--screenshot", o.screenshot, "with --quit-after: save a PNG of the whole window before quitting");
   app.add_option("--quit-after", o.quit_after_s, "stop the robot and quit after SECONDS (headless self-test)")
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
     std::cerr << "humanpt gui: " << e.what() << "\n";
     return 2;
   }
+  w->path_page()->set_replay_config(QString::fromStdString(o.replay_config.empty() ? o.config : o.replay_config));
   w->show();
   if (o.start) QTimer::singleShot(0, w.get(), &humanpt::gui::MainWindow::start);
   int code = 0;

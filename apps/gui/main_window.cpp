@@ -52,6 +52,13 @@ MainWindow::MainWindow(const std::string& config_file, const std::string& out_di
   live_layout->addWidget(binary_);
   connect(binary_, &QCheckBox::toggled, view_, &LiveView::set_binary);
 
+  connect(path_page_, &PathPage::replay_started, this, [this] {
+    runner_->controls().set_servo_paused(pause_->isChecked());
+    plot_->clear();
+    was_running_ = true;
+    state_->setText("replaying");
+    set_message("replaying: the tool tip follows the path (Pause servo pauses it, STOP stops it)");
+  });
   tabs_ = new QTabWidget;
   tabs_->addTab(live_page, "Live");
   tabs_->addTab(path_page_, "Path");
@@ -266,9 +273,22 @@ void MainWindow::poll() {
     view_->show_snapshot(s);
     show_readout(*s);
   }
-  plot_->add(runner_->view().drain_points());
+  const std::vector<CycleReadout> pts = runner_->view().drain_points();
+  if (runner_->replaying() && !pts.empty()) show_replay(pts.back());
+  plot_->add(pts);
   if (was_running_ && runner_->finished()) on_finished();
   start_->setEnabled(!runner_->running());
+}
+
+void MainWindow::show_replay(const CycleReadout& r) {
+  state_->setText(QString("replay%1").arg(r.servo_paused ? " PAUSED" : ""));
+  readout_->setText(QString("path time %1 s, cycle %2<br>tool tip to path %3 mm<br>cmd %4 mm/s %5 deg/s<br>"
+                            "flange %6 mm/s %7 deg/s<br>limits %8 mm/s %9 deg/s<br>robot: %10 warnings")
+                        .arg(r.t_s, 0, 'f', 2).arg(r.cycle).arg(r.error_mm, 0, 'f', 2)
+                        .arg(r.cmd_linear_mm_s, 0, 'f', 1).arg(r.cmd_angular_deg_s, 0, 'f', 1)
+                        .arg(r.flange_linear_mm_s, 0, 'f', 1).arg(r.flange_angular_deg_s, 0, 'f', 1)
+                        .arg(r.limit_linear_mm_s, 0, 'f', 0).arg(r.limit_angular_deg_s, 0, 'f', 0)
+                        .arg(r.robot_warnings));
 }
 
 void MainWindow::show_readout(const LiveSnapshot& s) {
@@ -317,7 +337,7 @@ void MainWindow::on_finished() {
     return;
   }
   const SessionSummary& s = *runner_->summary();
-  state_->setText(QString("stopped: %1").arg(to_string(s.end)));
+  state_->setText(QString("%1 ended: %2").arg(runner_->replaying() ? "replay" : "run").arg(to_string(s.end)));
   set_message(QString("run ended (%1): %2; robot %3; %4 state vectors in %5")
                   .arg(to_string(s.end))
                   .arg(QString::fromStdString(s.end_detail))

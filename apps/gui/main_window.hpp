@@ -34,6 +34,7 @@ class MainWindow : public QMainWindow {
   SessionRunner& runner() { return *runner_; }
   LiveView* live_view() const { return view_; }
   PlotStrip* plot() const { return plot_; }
+  PathPage* path_page() const { return path_page_; }
   /// Polls the loop once (the timer does this every 30 ms): snapshot, plot points, end of the run.
   void poll();
   /// The last error shown in the status line ("" none).
@@ -62,6 +63,7 @@ class MainWindow : public QMainWindow {
   QWidget* make_jog();
   void send_segmentation();
   void show_readout(const LiveSnapshot& s);
+  void show_replay(const CycleReadout& r);
   void on_finished();
   void set_message(const QString& m);
 

@@ -6,7 +6,9 @@
 #include <humanpt/path/path_io.hpp>
 #include <humanpt/path/programs.hpp>
 
+#include <QDoubleSpinBox>
 #include <QHBoxLayout>
+#include <QLineEdit>
 #include <QLabel>
 #include <QPainter>
 #include <QPushButton>
@@ -19,6 +21,12 @@ namespace humanpt::gui {
 void PathPreview::set_paths(const path::RawPath* raw, const path::CleanResult* clean) {
   raw_ = raw;
   clean_ = clean;
+  update();
+}
+
+void PathPreview::set_warning(std::optional<Vec3> p_mm, QString text) {
+  warn_mm_ = p_mm;
+  warn_text_ = std::move(text);
   update();
 }
 
@@ -64,6 +72,16 @@ void PathPreview::paintEvent(QPaintEvent*) {
     for (const auto& sg : clean_->segments) p.drawEllipse(at(clean_->path[static_cast<std::size_t>(sg.first)].p_mm), 3, 3);
     p.setPen(QPen(Qt::red, 2));
     for (int o : clean_->outliers) p.drawEllipse(at(raw_->p_mm[static_cast<std::size_t>(o)]), 4, 4);
+    if (warn_mm_) {  // where the replay robot cannot follow
+      const QPointF c = at(*warn_mm_);
+      p.setPen(QPen(Qt::red, 3));
+      p.drawLine(c + QPointF(-8, -8), c + QPointF(8, 8));
+      p.drawLine(c + QPointF(-8, 8), c + QPointF(8, -8));
+    }
+  }
+  if (warn_mm_) {
+    p.setPen(Qt::red);
+    p.drawText(QPointF(10, 14), "not reachable: " + warn_text_);
   }
   p.setPen(Qt::black);
   p.drawText(QPointF(10, height() - 6), "grey: recorded; blue: line segments; orange: arcs; dots: segment starts; red: outliers");
@@ -84,6 +102,24 @@ PathPage::PathPage(SessionRunner& runner, QWidget* parent) : QWidget(parent), ru
   table_->setStyleSheet("font-family: monospace;");
   table_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   col->addWidget(table_);
+  auto* rrow = new QHBoxLayout;
+  replay_config_ = new QLineEdit;
+  replay_config_->setPlaceholderText("replay config (plugins.robot, robot, replay)");
+  speed_ = new QDoubleSpinBox;
+  speed_->setRange(1, 100);
+  speed_->setValue(15);
+  speed_->setSuffix(" mm/s");
+  dry_btn_ = new QPushButton("Dry run (reachability)");
+  replay_btn_ = new QPushButton("Replay");
+  replay_btn_->setToolTip("the session checks reachability again before anything moves; Pause servo pauses it, STOP stops it");
+  rrow->addWidget(new QLabel("replay:"));
+  rrow->addWidget(replay_config_, 1);
+  rrow->addWidget(speed_);
+  rrow->addWidget(dry_btn_);
+  rrow->addWidget(replay_btn_);
+  col->addLayout(rrow);
+  connect(dry_btn_, &QPushButton::clicked, this, [this] { dry_run(); });
+  connect(replay_btn_, &QPushButton::clicked, this, [this] { replay(); });
   status_ = new QLabel("record a run first");
   status_->setWordWrap(true);
   col->addWidget(status_);
@@ -98,6 +134,51 @@ void PathPage::recording_changed() {
   const bool have = !runner_.record_path().empty() && !runner_.running();
   clean_btn_->setEnabled(have);
   for (auto* b : {save_btn_, val2_btn_, ur_btn_}) b->setEnabled(clean_.has_value() && !runner_.running());
+  for (auto* b : {dry_btn_, replay_btn_}) b->setEnabled(!path_csv_.isEmpty() && !runner_.running());
+}
+
+void PathPage::set_replay_config(const QString& file) { replay_config_->setText(file); }
+
+bool PathPage::dry_run() {
+  if (path_csv_.isEmpty() || replay_config_->text().isEmpty()) {
+    say("save path.csv and name the replay config first");
+    return false;
+  }
+  std::size_t index = 0;
+  std::string bad;
+  try {
+    bad = runner_.dry_run(replay_config_->text().toStdString(), path_csv_.toStdString(), index);
+  } catch (const std::exception& e) {
+    say(QString("dry run not possible: %1").arg(e.what()));
+    return false;
+  }
+  if (bad.empty()) {
+    preview_->set_warning(std::nullopt, {});
+    say("dry run: every pose of the path is reachable within the joint margins, away from singularities");
+    return true;
+  }
+  std::optional<Vec3> at;
+  if (clean_ && index < clean_->path.size()) at = clean_->path[index].p_mm;
+  preview_->set_warning(at, QString::fromStdString(bad));
+  say(QString("dry run: NOT reachable: %1").arg(QString::fromStdString(bad)));
+  return false;
+}
+
+bool PathPage::replay() {
+  if (path_csv_.isEmpty() || replay_config_->text().isEmpty()) {
+    say("save path.csv and name the replay config first");
+    return false;
+  }
+  try {
+    runner_.start_replay(replay_config_->text().toStdString(), path_csv_.toStdString(), speed_->value());
+  } catch (const std::exception& e) {
+    say(QString("replay not started: %1").arg(e.what()));
+    return false;
+  }
+  say(QString("replaying %1 at %2 mm/s").arg(path_csv_).arg(speed_->value()));
+  emit replay_started();
+  recording_changed();
+  return true;
 }
 
 void PathPage::say(const QString& s) { status_->setText(s); }
@@ -147,7 +228,9 @@ QString PathPage::save_path_csv() {
     return {};
   }
   say(QString("wrote %1 and segments.json").arg(QString::fromStdString(f)));
-  return QString::fromStdString(f);
+  path_csv_ = QString::fromStdString(f);
+  recording_changed();
+  return path_csv_;
 }
 
 QString PathPage::export_val2() {

@@ -8,7 +8,9 @@
 
 #include <optional>
 
+class QDoubleSpinBox;
 class QLabel;
+class QLineEdit;
 class QPushButton;
 
 namespace humanpt::gui {
@@ -21,6 +23,8 @@ class PathPreview : public QWidget {
  public:
   using QWidget::QWidget;
   void set_paths(const path::RawPath* raw, const path::CleanResult* clean);
+  /// A reachability warning drawn on the path (a red cross and its text); nullopt clears it.
+  void set_warning(std::optional<Vec3> p_mm, QString text);
   QSize sizeHint() const override { return {640, 320}; }
 
  protected:
@@ -29,6 +33,8 @@ class PathPreview : public QWidget {
  private:
   const path::RawPath* raw_ = nullptr;
   const path::CleanResult* clean_ = nullptr;
+  std::optional<Vec3> warn_mm_;
+  QString warn_text_;
 };
 
 class PathPage : public QWidget {
@@ -46,6 +52,17 @@ class PathPage : public QWidget {
   QString export_urscript();
   const std::optional<path::CleanResult>& result() const { return clean_; }
   QString status() const;
+  /// The replay's config (plugins.robot, robot, replay sections).
+  void set_replay_config(const QString& file);
+  /// Checks the saved path.csv against the replay robot's kinematics; draws a failure on the preview.
+  /// @return true when reachable.
+  bool dry_run();
+  /// Starts the replay of path.csv (after the session's own dry run). @return false (says why) if not.
+  bool replay();
+  QDoubleSpinBox* replay_speed_box() const { return speed_; }
+
+ signals:
+  void replay_started();
 
  private:
   void say(const QString& s);
@@ -54,6 +71,10 @@ class PathPage : public QWidget {
   QLabel* status_ = nullptr;
   QLabel* table_ = nullptr;
   QPushButton *clean_btn_ = nullptr, *save_btn_ = nullptr, *val2_btn_ = nullptr, *ur_btn_ = nullptr;
+  QPushButton *dry_btn_ = nullptr, *replay_btn_ = nullptr;
+  QLineEdit* replay_config_ = nullptr;
+  QDoubleSpinBox* speed_ = nullptr;
+  QString path_csv_;  // the last saved path.csv
   std::optional<path::RawPath> raw_;
   std::optional<path::CleanResult> clean_;
   bool tip_ = false;

@@ -3,6 +3,9 @@
 #include <humanpt/detector_tuning.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/pipeline.hpp>
+#include <humanpt/session/replay_params.hpp>
+
+#include <stdexcept>
 
 #include <filesystem>
 
@@ -28,6 +31,50 @@ SessionRunner::~SessionRunner() {
 }
 
 void SessionRunner::start() {
+  replaying_ = false;
+  SessionOptions so;
+  so.out_dir = out_dir_;
+  so.pace_real_time = pace_;
+  launch_prepare(so);
+  session_ = std::make_unique<Session>(config_, SessionParts::teach(config_), so);
+  launch([](Session& s) { return s.run(); });
+}
+
+void SessionRunner::start_replay(const std::string& replay_config, const std::string& path_csv, double speed_mm_s) {
+  const Config rc = Config::load(replay_config);
+  ReplayParams p = ReplayParams::from_config(rc);
+  p.speed_mm_s = speed_mm_s;
+  auto follower = std::make_unique<PathFollower>(make_follower(p, path_csv));
+  SessionOptions so;
+  so.out_dir = (std::filesystem::path(out_dir_) / "replay").string();
+  so.record_name = "replay.csv";
+  so.pace_real_time = pace_;
+  launch_prepare(so);  // joins the last run: its follower is free now
+  follower_ = std::move(follower);
+  session_ = std::make_unique<Session>(rc, SessionParts::robot_only(rc), so);
+  FollowOptions fo;
+  fo.dry_run = true;  // the window always checks reachability before anything moves
+  fo.reach = p.reach;
+  fo.metadata = "replay of " + path_csv + "; x_mm.. = tool tip, true_x_mm.. = path";
+  replaying_ = true;
+  const PathFollower* f = follower_.get();
+  launch([f, fo](Session& s) { return s.follow(*f, fo); });
+}
+
+std::string SessionRunner::dry_run(const std::string& replay_config, const std::string& path_csv, std::size_t& index) {
+  const Config rc = Config::load(replay_config);
+  const ReplayParams p = ReplayParams::from_config(rc);
+  const PathFollower f = make_follower(p, path_csv);
+  const SessionParts parts = SessionParts::robot_only(rc);  // made, not started: nothing moves
+  const ArmKinematics* arm = parts.robot->arm_kinematics();
+  if (!arm) throw std::runtime_error(parts.robot_name + " offers no arm kinematics: the path cannot be checked");
+  const auto bad = calibration::dry_run(f.path(), f.fTt(), *arm, ArmKinematics::JointVector::Zero(arm->joint_count()), p.reach);
+  if (!bad) return "";
+  index = bad->index;
+  return calibration::describe(*bad);
+}
+
+void SessionRunner::launch_prepare(SessionOptions& so) {
   if (thread_.joinable()) join();
   finished_ = false;
   summary_.reset();
@@ -45,17 +92,15 @@ void SessionRunner::start() {
   if (v.segmentation) fresh->set_segmentation(*v.segmentation);
   controls_ = fresh;
   view_ = std::make_shared<SnapshotSlot>();
-
-  SessionOptions so;
-  so.out_dir = out_dir_;
   so.live = controls_;
   so.view = view_;
-  so.pace_real_time = pace_;
-  session_ = std::make_unique<Session>(config_, SessionParts::teach(config_), so);
+}
+
+void SessionRunner::launch(std::function<SessionSummary(Session&)> body) {
   Session* s = session_.get();
-  thread_ = std::thread([this, s] {
+  thread_ = std::thread([this, s, body] {
     try {
-      summary_ = s->run();
+      summary_ = body(*s);
     } catch (const std::exception& e) {  // before the robot started (output folder, placement)
       error_ = e.what();
     }
@@ -73,7 +118,6 @@ void SessionRunner::join() {
 }
 
 std::string SessionRunner::record_path() const {
-  if (summary_ && !summary_->csv_path.empty()) return summary_->csv_path;
   const auto p = std::filesystem::path(out_dir_) / "states.csv";
   return std::filesystem::exists(p) ? p.string() : std::string();
 }

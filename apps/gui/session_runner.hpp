@@ -5,7 +5,10 @@
 #include <humanpt/config.hpp>
 #include <humanpt/session/live_controls.hpp>
 #include <humanpt/session/live_view.hpp>
+#include <humanpt/session/path_follower.hpp>
 #include <humanpt/session/session.hpp>
+
+#include <functional>
 
 #include <atomic>
 #include <memory>
@@ -26,10 +29,20 @@ class SessionRunner {
   /// Loads the four components and starts the loop in a thread (servo as the controls say: paused or
   /// not). @throws ConfigError / PluginError / InputError when a component or the output cannot be made.
   void start();
+  /// The replay: the robot of `replay_config` (its `plugins.robot`, `robot`, `replay` sections) follows
+  /// `path_csv` at `speed_mm_s` (<= 100), after the session's own dry run; pausable with the servo
+  /// pause. Output (replay.csv, summary.json, ...) into <out>/replay. @throws like start().
+  void start_replay(const std::string& replay_config, const std::string& path_csv, double speed_mm_s);
+  /// The reachability check alone, without moving: the replay robot's kinematics along the path (joint
+  /// seed 0). @return "" when reachable, else the failure ("sample N (...): reason") and its index in
+  /// `index`. @throws ConfigError / PluginError / InputError, or std::runtime_error when the robot
+  /// offers no kinematics.
+  std::string dry_run(const std::string& replay_config, const std::string& path_csv, std::size_t& index);
   /// The operator's stop: no further command is sent, the robot is stopped (within one cycle).
   void stop();
   /// Waits for the loop's thread (after stop() or the run's own end).
   void join();
+  bool replaying() const { return replaying_; }
   bool running() const { return thread_.joinable() && !finished_.load(); }
   bool finished() const { return finished_.load(); }
   /// The summary of the last run, once finished (joined).
@@ -62,6 +75,10 @@ class SessionRunner {
   std::thread thread_;
   std::atomic<bool> finished_{false};
   bool pace_ = true;
+  bool replaying_ = false;
+  std::unique_ptr<PathFollower> follower_;
+  void launch_prepare(SessionOptions& so);
+  void launch(std::function<SessionSummary(Session&)> body);
   std::optional<SessionSummary> summary_;
   std::string error_;
 };

@@ -10,6 +10,7 @@
 #include <humanpt/errors.hpp>
 #include <humanpt/report/report.hpp>
 #include <humanpt/session/path_follower.hpp>
+#include <humanpt/session/replay_params.hpp>
 #include <humanpt/session/session.hpp>
 
 #include <cstdio>
@@ -18,41 +19,6 @@
 
 namespace humanpt::cli {
 namespace {
-using calibration::kMaxReplaySpeed_mm_s;
-
-/// The `replay` section.
-struct ReplayParams {
-  Pose fTt = Pose::Identity();   ///< tool_mm: the torch TCP ^F T_T [x, y, z, yaw, pitch, roll]
-  double speed_mm_s = 15, accel_mm_s2 = 40;
-  double gain_per_s = 5;         ///< K of the feedback on the flange pose error
-  double corner_deg = 20;        ///< the torch stops where the path turns more sharply (180: never)
-  calibration::ReachLimits reach;
-  bool dry_run = true;           ///< check reachability with the robot's kinematics before moving
-  std::string out_dir = "results/replay";
-
-  static ReplayParams from_config(const Config& c) {
-    ReplayParams p;
-    const ConfigNode s = c.section("replay");
-    if (s.defined()) {
-      s.check_keys({"tool_mm", "speed_mm_s", "accel_mm_s2", "gain_per_s", "joint_margin_deg",
-                    "min_manipulability", "corner_deg", "dry_run", "out"});
-      p.fTt = from_state(s.get<StateVector>("tool_mm", StateVector{}));
-      p.speed_mm_s = s.get<double>("speed_mm_s", p.speed_mm_s);
-      if (!(p.speed_mm_s > 0 && p.speed_mm_s <= kMaxReplaySpeed_mm_s)) s.child("speed_mm_s").fail("expected in (0, 100] mm/s");
-      p.accel_mm_s2 = s.get<double>("accel_mm_s2", p.accel_mm_s2);
-      if (!(p.accel_mm_s2 > 0)) s.child("accel_mm_s2").fail("expected > 0 mm/s^2");
-      p.gain_per_s = s.get<double>("gain_per_s", p.gain_per_s);
-      if (!(p.gain_per_s >= 0)) s.child("gain_per_s").fail("expected >= 0 1/s");
-      p.corner_deg = s.get<double>("corner_deg", p.corner_deg);
-      if (!(p.corner_deg > 0 && p.corner_deg <= 180)) s.child("corner_deg").fail("expected in (0, 180] deg");
-      p.reach.joint_margin_deg = s.get<double>("joint_margin_deg", p.reach.joint_margin_deg);
-      p.reach.min_manipulability = s.get<double>("min_manipulability", p.reach.min_manipulability);
-      p.dry_run = s.get<bool>("dry_run", p.dry_run);
-      if (s.has("out")) p.out_dir = c.resolve_path(s.require<std::string>("out"));
-    }
-    return p;
-  }
-};
 
 struct ReplayOptions {
   std::string config, path_csv, out_dir;
@@ -63,10 +29,9 @@ int replay(const ReplayOptions& o) {
   const Config cfg = Config::load(o.config);
   ReplayParams p = ReplayParams::from_config(cfg);
   if (!o.out_dir.empty()) p.out_dir = o.out_dir;
-  calibration::PathGeometry path(calibration::read_path_csv(o.path_csv));
-  // Stop at the corners: a speed profile alone would turn the velocity within one period there.
-  calibration::StopProfile prof(path.length_mm(), path.corners(p.corner_deg), p.speed_mm_s, p.accel_mm_s2);
-  const PathFollower follower(path, prof, p.fTt, p.gain_per_s);
+  const PathFollower follower = make_follower(p, o.path_csv);
+  const calibration::PathGeometry& path = follower.path();
+  const calibration::StopProfile& prof = follower.profile();
   std::printf("replay: %zu samples, %.1f mm, %.1f s at <= %.1f mm/s, <= %.1f mm/s^2, %zu corner stops\n", path.size(),
               path.length_mm(), prof.duration_s(), prof.speed_mm_s(), p.accel_mm_s2, prof.stops());
   std::fflush(stdout);

@@ -8,7 +8,8 @@ add_library(humanpt_session SHARED
   src/session_report.cpp
   src/live_controls.cpp
   src/live_view.cpp
-  src/session_live.cpp)
+  src/session_live.cpp
+  src/replay_params.cpp)
 target_include_directories(humanpt_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_session PUBLIC humanpt_core humanpt_servo humanpt_report humanpt_calibration
   PRIVATE nlohmann_json::nlohmann_json)

@@ -234,10 +234,15 @@ SessionSummary Session::follow(const PathFollower& follower, const FollowOptions
 
   const double dt = L.period_s;
   const int periods = static_cast<int>(std::ceil(follower.duration_s() / dt)) + static_cast<int>(1.0 / dt);
+  // The operator's window may pause the replay: the path's time then stands still and the arm holds.
+  const std::shared_ptr<LiveControls>& live = options_.live;
+  const bool pace = options_.pace_real_time && parts_.robot->simulated_robot();
   double t = 0;
-  for (int k = 0; !L.ended && k <= periods; ++k) {
+  int k = 0;
+  for (std::uint64_t cycle = 0; !L.ended && k <= periods; ++cycle) {
+    const auto cycle_start = Clock::now();
     t = k * dt;
-    const auto cycle = static_cast<std::uint64_t>(k);
+    const bool paused = live && live->values().servo_paused;
     if (!L.prologue(t, cycle) || !L.read(state)) break;
     const Pose wTt_path = follower.tip_target(t);
     report::RecordRow row;
@@ -248,16 +253,36 @@ SessionSummary Session::follow(const PathFollower& follower, const FollowOptions
     L.robot_flags(state.flags, row.flags);
     row.X_WG = to_state(state.wTf * follower.fTt());
     row.true_X_WG = to_state(wTt_path);
-    if (!L.record(row)) break;
-    const FlangeTwist cmd = follower.command(t, dt, state.wTf);
+    if (!paused && !L.record(row)) break;
+    const FlangeTwist cmd = paused ? FlangeTwist{} : follower.command(t, dt, state.wTf);
     const Detection none;
     const PoseResult no_pose;
     if (!L.hook(CycleView{t, cycle, state.wTf, state.wTf * cell_.fTc, none, no_pose, Tracking::Lost, SceneTruth{}}))
       break;
     if (!L.command(cmd, kMaxFollowLinear_mm_s, deg2rad(kMaxFollowAngular_deg_s))) break;
     L.sum.cycles = cycle + 1;
-    L.progress(t, cycle, 0, 0, follower.duration_s(),
-               ((state.wTf * follower.fTt()).translation() - wTt_path.translation()).norm());
+    const double tip_mm = ((state.wTf * follower.fTt()).translation() - wTt_path.translation()).norm();
+    L.progress(t, cycle, 0, 0, follower.duration_s(), tip_mm);
+    if (options_.view) {  // the window's plot and readouts: path time, tip error, speeds
+      CycleReadout r;
+      r.t_s = t;
+      r.cycle = cycle;
+      r.samples = L.sum.samples;
+      r.error_mm = tip_mm;
+      r.cmd_linear_mm_s = L.cmd_linear_mm_s;
+      r.cmd_angular_deg_s = L.cmd_angular_deg_s;
+      r.flange_linear_mm_s = L.flange_linear_mm_s;
+      r.flange_angular_deg_s = L.flange_angular_deg_s;
+      r.limit_linear_mm_s = kMaxFollowLinear_mm_s;
+      r.limit_angular_deg_s = kMaxFollowAngular_deg_s;
+      r.robot_flags = L.robot_flag_bits;
+      r.robot_warnings = L.sum.robot_warnings;
+      r.servo_paused = paused;
+      options_.view->add_point(r);
+    }
+    if (!paused) ++k;
+    if (pace) std::this_thread::sleep_until(cycle_start + std::chrono::duration_cast<Clock::duration>(
+                                                              std::chrono::duration<double>(L.period_s)));
   }
   if (!L.ended) L.end(EndReason::Completed, "the path was followed to its end");
   L.sum.simulated_s = t;
