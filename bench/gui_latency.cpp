@@ -1,8 +1,12 @@
 // What the operator's window costs the loop: the teach loop's cycle period on the simulator (sim_static,
-// unpaced, 800 cycles per run) without a window (baseline) and with the window's live controls, the
-// snapshot slot and a live view + plot strip repainted at full rate in the GUI thread (offscreen Qt).
-// Both run in the same process, alternately, so that they share the machine's load. Reported per run:
-// p50 / p99 / max cycle period (ms); the p99 added latency is window p99 - baseline p99.
+// 800 cycles per run) without a window (baseline) and with the window's live controls, the snapshot
+// slot and a live view + plot strip repainted at full rate in the GUI thread (offscreen Qt). Two modes:
+//   paced/1   the robot's real period (28 ms, as the window runs it): the figure is the lateness of
+//             each cycle, period - 28 ms (what the window adds to the 28 ms loop);
+//   paced/0   unpaced (the simulator as fast as it can): every cycle of CPU the GUI thread takes on a
+//             shared machine shows up in the loop's period (a worst case).
+// Both variants run in the same process, one after the other, so that they share the machine's load.
+// Reported: p50 / p99 / max (ms); the p99 added latency is window p99 - baseline p99 of the same mode.
 //   nice -n 19 ./build/bin/bench_gui_latency [--benchmark_repetitions=3]
 #include "live_view.hpp"
 #include "plot_strip.hpp"
@@ -46,12 +50,13 @@ struct Periods {
 };
 
 // One run: the loop in a thread (as the window runs it), the GUI thread painting when `window`.
-Periods run_once(bool window) {
+Periods run_once(bool window, bool paced) {
   const Config config = Config::load(config_file());
   SessionOptions so;
   so.out_dir = (std::filesystem::temp_directory_path() / (window ? "humanpt_bench_gui_w" : "humanpt_bench_gui_b")).string();
   so.write_figures = false;
   so.handle_signals = false;
+  so.pace_real_time = paced;
   std::vector<Clock::time_point> stamps;
   stamps.reserve(kCycles + 1);
   so.on_cycle = [&](const CycleView&) {
@@ -76,29 +81,36 @@ Periods run_once(bool window) {
     view.show();
     plot.show();
   }
+  std::uint64_t shown = 0;
   while (!done) {
+    // The GUI thread looks every millisecond; with a window it paints every new snapshot at once, so the
+    // view runs at the loop's full rate (the window itself polls every 30 ms).
     if (window) {
       if (auto s = so.view->take()) {
         view.show_snapshot(s);
-        view.repaint();  // paint now, at the loop's rate: the view is never behind by choice
+        view.repaint();
+        plot.add(so.view->drain_points());
+        plot.repaint();
+        ++shown;
       }
-      plot.add(so.view->drain_points());
-      plot.repaint();
     }
     QCoreApplication::processEvents();
-    if (!window) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  if (window) std::fprintf(stderr, "window: %llu of %zu cycles shown\n", static_cast<unsigned long long>(shown), stamps.size());
   loop.join();
   Periods p;
+  const double nominal_ms = paced ? 28.0 : 0.0;  // configs/sim_static.yaml: robot.period_s
   for (std::size_t i = 11; i < stamps.size(); ++i)  // the first cycles place the arm and warm caches
-    p.ms.push_back(1e3 * std::chrono::duration<double>(stamps[i] - stamps[i - 1]).count());
+    p.ms.push_back(1e3 * std::chrono::duration<double>(stamps[i] - stamps[i - 1]).count() - nominal_ms);
   return p;
 }
 
 void report(benchmark::State& state, bool window) {
   Periods all;
+  const bool paced = state.range(0) != 0;
   for (auto _ : state) {
-    Periods p = run_once(window);
+    Periods p = run_once(window, paced);
     all.ms.insert(all.ms.end(), p.ms.begin(), p.ms.end());
   }
   state.counters["p50_ms"] = all.quantile(0.5);
@@ -110,8 +122,9 @@ void report(benchmark::State& state, bool window) {
 void BM_LoopPeriod_NoWindow(benchmark::State& state) { report(state, false); }
 void BM_LoopPeriod_WindowLiveView(benchmark::State& state) { report(state, true); }
 
-BENCHMARK(BM_LoopPeriod_NoWindow)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_LoopPeriod_WindowLiveView)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Counters: for paced/1 the lateness over 28 ms, for paced/0 the period itself.
+BENCHMARK(BM_LoopPeriod_NoWindow)->ArgName("paced")->Arg(1)->Arg(0)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoopPeriod_WindowLiveView)->ArgName("paced")->Arg(1)->Arg(0)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

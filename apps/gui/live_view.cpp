@@ -1,5 +1,7 @@
 #include "live_view.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <QMouseEvent>
 #include <QPainter>
 #include <QToolTip>
@@ -91,16 +93,28 @@ void LiveView::show_snapshot(std::shared_ptr<const LiveSnapshot> s) {
   if (snap_ && !snap_->image.empty()) {
     const cv::Mat& m = snap_->image;
     // QImage over the snapshot's pixels, then a deep copy: the widget keeps its own.
-    grey_ = QImage(m.data, m.cols, m.rows, static_cast<qsizetype>(m.step), QImage::Format_Grayscale8).copy();
-    const cv::Mat b = binarise(m, snap_->thresholds);
-    bin_ = QImage(b.data, b.cols, b.rows, static_cast<qsizetype>(b.step), QImage::Format_Grayscale8).copy();
+    image_size_ = QSize(m.cols, m.rows);
+    grey_ = to_view(m);
+    bin_ = QImage();  // made when the binary view is drawn: most frames never need it
   }
   rebuild();
 }
 
 ViewTransform LiveView::transform() const {
-  if (grey_.isNull()) return {};
-  return ViewTransform::fit(grey_.width(), grey_.height(), width(), height());
+  if (image_size_.isEmpty()) return {};
+  return ViewTransform::fit(image_size_.width(), image_size_.height(), width(), height());
+}
+
+QImage LiveView::to_view(const cv::Mat& grey) const {
+  // Scaled once to the view's size (area average) and made 32-bit here, so that painting is a copy:
+  // Qt would otherwise convert and scale the full-size grey image on every paint.
+  const ViewTransform t = ViewTransform::fit(grey.cols, grey.rows, width(), height());
+  const cv::Size size(std::max(1, static_cast<int>(std::lround(t.scale * grey.cols))),
+                      std::max(1, static_cast<int>(std::lround(t.scale * grey.rows))));
+  cv::Mat small, bgra;
+  cv::resize(grey, small, size, 0, 0, t.scale < 1 ? cv::INTER_AREA : cv::INTER_NEAREST);
+  cv::cvtColor(small, bgra, cv::COLOR_GRAY2BGRA);
+  return QImage(bgra.data, bgra.cols, bgra.rows, static_cast<qsizetype>(bgra.step), QImage::Format_RGB32).copy();
 }
 
 void LiveView::rebuild() {
@@ -109,19 +123,23 @@ void LiveView::rebuild() {
   update();
 }
 
-void LiveView::resizeEvent(QResizeEvent*) { rebuild(); }
+void LiveView::resizeEvent(QResizeEvent*) {
+  if (snap_ && !snap_->image.empty()) grey_ = to_view(snap_->image), bin_ = QImage();
+  rebuild();
+}
 
 void LiveView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(40, 40, 40));
-  if (grey_.isNull()) {
+  if (grey_.isNull() || !snap_) {
     p.setPen(Qt::white);
     p.drawText(rect(), Qt::AlignCenter, "no image yet: Start runs the cell");
     return;
   }
   const ViewTransform t = transform();
-  const QRectF target(t.off_x, t.off_y, t.scale * grey_.width(), t.scale * grey_.height());
-  p.drawImage(target, binary_ ? bin_ : grey_);
+  if (binary_ && bin_.isNull()) bin_ = to_view(binarise(snap_->image, snap_->thresholds));
+  // The scaled image is within half a pixel of the exact transform the overlay uses.
+  p.drawImage(QPointF(t.off_x, t.off_y), binary_ ? bin_ : grey_);
   p.setRenderHint(QPainter::Antialiasing, true);
   for (const OverlayItem& it : items_) {
     switch (it.kind) {

@@ -68,8 +68,10 @@ class LiveView : public QWidget {
 
  private:
   void rebuild();
+  QImage to_view(const cv::Mat& grey) const;
   std::shared_ptr<const LiveSnapshot> snap_;
-  QImage grey_, bin_;
+  QSize image_size_;
+  QImage grey_, bin_;  // scaled to the view
   std::vector<OverlayItem> items_;
   std::optional<PsvsModel> model_;
   double axis_mm_ = 20;

@@ -60,8 +60,8 @@ void PlotStrip::paintEvent(QPaintEvent*) {
   series(bottom, max_v, [](const CycleReadout& q) { return q.cmd_linear_mm_s; }, QColor(80, 200, 255));
   series(bottom, max_v, [](const CycleReadout& q) { return q.flange_linear_mm_s; }, QColor(120, 255, 120));
   p.setPen(Qt::lightGray);
-  p.drawText(QPointF(top.right() - 220, top.top() + 12), QString("servo error, max %1 mm").arg(max_err, 0, 'f', 1));
-  p.drawText(QPointF(bottom.right() - 290, bottom.top() + 12),
+  p.drawText(QPointF(top.left() + 6, top.top() + 12), QString("servo error, max %1 mm").arg(max_err, 0, 'f', 1));
+  p.drawText(QPointF(bottom.left() + 6, bottom.top() + 12),
              QString("mm/s: cmd blue, measured green, limit red; max %1").arg(max_v, 0, 'f', 0));
 }
 

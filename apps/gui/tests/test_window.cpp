@@ -306,6 +306,17 @@ void TestWindow::overlay_sits_on_the_detected_blobs() {
   int labels = 0;
   for (const auto& it : w.live_view()->items()) labels += it.kind == OverlayItem::Kind::Label;
   QCOMPARE(labels, 6);  // A, B, C in both views
+  // The binary view: white where the threshold keeps the blobs (beside the cross, inside the disc),
+  // black far from them.
+  w.live_view()->set_binary(true);
+  const QImage bin = w.live_view()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  for (const Blob& b : ref.blobs) {
+    const QPointF at = t.to_widget(b.centre_px.x(), b.centre_px.y());
+    const QColor c = bin.pixelColor(static_cast<int>(std::floor(at.x())) + 1, static_cast<int>(std::floor(at.y())) + 1);
+    QVERIFY2(c.red() > 200 && c.green() > 200 && c.blue() > 200, qPrintable(c.name()));
+  }
+  const QPointF far = t.to_widget(20, 1000);
+  QCOMPARE(bin.pixelColor(far.toPoint()).red(), 0);
 }
 
 void TestWindow::path_page_cleans_and_exports() {
