@@ -16,6 +16,7 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QPushButton>
+#include <QSlider>
 #include <QSpinBox>
 #include <QTest>
 
@@ -75,6 +76,7 @@ class TestWindow : public QObject {
   void lost_tob_return_goes_back_to_the_start();
   void overlay_sits_on_the_detected_blobs();
   void path_page_cleans_and_exports();
+  void speed_limit_is_never_exceeded();
   void replay_dry_run_then_pausable_replay();
 
  private:
@@ -343,6 +345,34 @@ void TestWindow::path_page_cleans_and_exports() {
     QVERIFY2(!f.isEmpty(), qPrintable(page->status()));
     QVERIFY(std::filesystem::file_size(f.toStdString()) > 0);
   }
+}
+
+void TestWindow::speed_limit_is_never_exceeded() {
+  // 30 % of the configured 100 mm/s, 60 deg/s: the servo would ask more (it starts 33 mm off at a gain
+  // of 1.5/s, about 50 mm/s), and gets no more than 30 mm/s, 18 deg/s in any cycle.
+  MainWindow w(static_config(), out_dir("speed"));
+  w.runner().set_pace_real_time(false);
+  w.show();
+  QSlider* speed = w.findChild<QSlider*>();
+  QVERIFY(speed);
+  speed->setValue(30);
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] {
+    const auto p = points(w);
+    return !p.empty() && p.back().t_s > 3;
+  }));
+  w.stop();
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
+  double max_cmd = 0;
+  for (const auto& p : points(w)) {
+    QCOMPARE(p.limit_linear_mm_s, 30.0);
+    max_cmd = std::max(max_cmd, p.cmd_linear_mm_s);
+  }
+  const SessionSummary& s = *w.runner().summary();
+  QVERIFY2(s.max_cmd_linear_mm_s <= 30 * (1 + 1e-9), qPrintable(QString::number(s.max_cmd_linear_mm_s)));
+  QVERIFY2(s.max_cmd_angular_deg_s <= 18 * (1 + 1e-9), qPrintable(QString::number(s.max_cmd_angular_deg_s)));
+  QVERIFY2(max_cmd > 29, qPrintable(QString("the limit never bound: max %1 mm/s").arg(max_cmd)));
+  QCOMPARE(s.limit_violations, 0u);
 }
 
 void TestWindow::replay_dry_run_then_pausable_replay() {
