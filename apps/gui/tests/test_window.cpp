@@ -77,6 +77,7 @@ class TestWindow : public QObject {
   void overlay_sits_on_the_detected_blobs();
   void path_page_cleans_and_exports();
   void speed_limit_is_never_exceeded();
+  void jog_moves_while_held_and_only_then();
   void replay_dry_run_then_pausable_replay();
 
  private:
@@ -373,6 +374,41 @@ void TestWindow::speed_limit_is_never_exceeded() {
   QVERIFY2(s.max_cmd_angular_deg_s <= 18 * (1 + 1e-9), qPrintable(QString::number(s.max_cmd_angular_deg_s)));
   QVERIFY2(max_cmd > 29, qPrintable(QString("the limit never bound: max %1 mm/s").arg(max_cmd)));
   QCOMPARE(s.limit_violations, 0u);
+}
+
+void TestWindow::jog_moves_while_held_and_only_then() {
+  MainWindow w(static_config(), out_dir("jog"));
+  w.show();  // paced: the button is held for real time
+  QTest::mouseClick(w.pause_button(), Qt::LeftButton);
+  QTest::mouseClick(w.start_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] {
+    const auto* s = w.live_view()->snapshot();
+    return s && s->r.cycle > 10;
+  }));
+  const Pose before = w.live_view()->snapshot()->wTf;
+  QPushButton* plus_x = nullptr;
+  for (QPushButton* b : w.findChildren<QPushButton*>())
+    if (b->text() == "+x") plus_x = b;
+  QVERIFY(plus_x);
+  QTest::mousePress(plus_x, Qt::LeftButton);  // world frame (the default): +x of W
+  QTest::qWait(1000);
+  QTest::mouseRelease(plus_x, Qt::LeftButton);
+  QTest::qWait(400);  // past the dead man and any command under way
+  w.poll();
+  const std::vector<CycleReadout> p = points(w);
+  const Pose after = w.live_view()->snapshot()->wTf;
+  const Vec3 d = after.translation() - before.translation();
+  // About 1 s at the jog's 25 mm/s (25 % of 100 mm/s): along +x of W, nowhere else.
+  QVERIFY2(d.x() > 10 && d.x() < 30, qPrintable(QString("moved %1 %2 %3 mm").arg(d.x()).arg(d.y()).arg(d.z())));
+  QVERIFY2(std::hypot(d.y(), d.z()) < 0.1 * d.x(), qPrintable(QString("moved %1 %2 %3 mm").arg(d.x()).arg(d.y()).arg(d.z())));
+  double max_cmd = 0;
+  for (const auto& q : p) max_cmd = std::max(max_cmd, q.cmd_linear_mm_s);
+  QVERIFY2(max_cmd <= 25 * (1 + 1e-9), qPrintable(QString::number(max_cmd)));
+  // Released: the last cycles command nothing and the arm is at rest.
+  QCOMPARE(p.back().cmd_linear_mm_s, 0.0);
+  QVERIFY(!p.back().jogging);
+  w.stop();
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
 }
 
 void TestWindow::replay_dry_run_then_pausable_replay() {
