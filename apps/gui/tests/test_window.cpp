@@ -314,9 +314,15 @@ void TestWindow::overlay_sits_on_the_detected_blobs() {
   w.live_view()->set_binary(true);
   const QImage bin = w.live_view()->grab().toImage().convertToFormat(QImage::Format_RGB32);
   for (const Blob& b : ref.blobs) {
+    // The cross and the scan line cover some of the disc's pixels: count the white ones left.
     const QPointF at = t.to_widget(b.centre_px.x(), b.centre_px.y());
-    const QColor c = bin.pixelColor(static_cast<int>(std::floor(at.x())) + 1, static_cast<int>(std::floor(at.y())) + 1);
-    QVERIFY2(c.red() > 200 && c.green() > 200 && c.blue() > 200, qPrintable(c.name()));
+    int white = 0;
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const QColor c = bin.pixelColor(static_cast<int>(std::floor(at.x())) + dx, static_cast<int>(std::floor(at.y())) + dy);
+        white += c.red() > 200 && c.green() > 200 && c.blue() > 200 && std::abs(c.red() - c.blue()) < 20;
+      }
+    QVERIFY2(white >= 3, qPrintable(QString("%1 white pixels around (%2, %3)").arg(white).arg(at.x()).arg(at.y())));
   }
   const QPointF far = t.to_widget(20, 1000);
   QCOMPARE(bin.pixelColor(far.toPoint()).red(), 0);
