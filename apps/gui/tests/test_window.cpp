@@ -229,8 +229,7 @@ void TestWindow::lost_tob_stop_holds_the_arm() {
 
 void TestWindow::lost_tob_return_goes_back_to_the_start() {
   MainWindow w(lost_config(), out_dir("lost_return"));
-  w.runner().set_pace_real_time(false);
-  w.show();
+  w.show();  // paced: the window sees the snapshots of the whole return (unpaced it lasts 0.1-0.3 s)
   w.on_loss_box()->setCurrentIndex(1);  // return to the start
   QTest::mouseClick(w.start_button(), Qt::LeftButton);
   // The flange pose at the start (the first snapshot) and during the occlusion, from the snapshots.
