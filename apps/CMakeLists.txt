@@ -16,7 +16,7 @@ target_compile_definitions(humanpt PRIVATE HUMANPT_VERSION="${PROJECT_VERSION}" 
 add_dependencies(humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot)
 target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/calibrate_psvs_command.cpp
-  humanpt/check_mirrors_live.cpp humanpt/calibrate_handeye_command.cpp)
+  humanpt/check_mirrors_live.cpp humanpt/calibrate_handeye_command.cpp humanpt/gui_command.cpp)
 target_sources(humanpt PRIVATE humanpt/cell_command.cpp)
 target_link_libraries(humanpt PRIVATE humanpt_cell_calibration)
 target_link_libraries(humanpt PRIVATE humanpt_camera_calibration humanpt_handeye opencv_imgcodecs)

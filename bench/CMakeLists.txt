@@ -25,3 +25,12 @@ add_executable(bench_cell_calibration cell_calibration.cpp)
 target_link_libraries(bench_cell_calibration PRIVATE humanpt_cell_calibration CLI11::CLI11)
 add_dependencies(bench_cell_calibration humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
+
+# What the operator's window costs the loop (docs/operator.md); built with the window (Qt 6).
+if(TARGET humanpt_gui_lib)
+  add_executable(bench_gui_latency gui_latency.cpp)
+  target_link_libraries(bench_gui_latency PRIVATE humanpt_gui_lib benchmark::benchmark)
+  target_compile_definitions(bench_gui_latency PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(bench_gui_latency humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
+    humanpt_plugin_sim_world humanpt_plugin_sim_robot)
+endif()

@@ -8,6 +8,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev
   # tests: CSV files load in pandas and numpy with default arguments (SKIPPED without them)
   python3-pandas python3-numpy
+  # the operator's window (humanpt gui): Qt 6 Widgets and Qt Test; never Qt 5 (docs/operator.md)
+  qt6-base-dev
   # real footage and photographs for the detector and calibration tests (ViSP-images/mire-2, grid36;
   # OpenCV's left/right chessboards); the tests say SKIPPED without them
   opencv-doc visp-images-data

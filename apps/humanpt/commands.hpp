@@ -26,4 +26,6 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code);
 /// Registers `humanpt calibrate-cell` and `humanpt check-cell` (the cell from the TOB and the robot alone).
 void add_calibrate_cell_command(CLI::App& app, int& exit_code);
 void add_check_cell_command(CLI::App& app, int& exit_code);
+/// Registers `humanpt gui` (runs the sibling program humanpt-gui, the operator's window).
+void add_gui_command(CLI::App& app, int& exit_code);
 }  // namespace humanpt::cli
