@@ -13,7 +13,10 @@ seconds=${1:-60}
 [ $# -gt 0 ] && shift
 targets=${*:-"fuzz_config fuzz_csv fuzz_image fuzz_detector"}
 command -v clang++ >/dev/null || { echo "fuzz_inputs: clang++ not found (apt-get install -y clang)" >&2; exit 2; }
-CC=clang CXX=clang++ cmake -S . -B build-fuzz-inputs -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHUMANPT_BUILD_FUZZ=ON \
+launcher=""
+command -v ccache >/dev/null 2>&1 && launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache
+# shellcheck disable=SC2086  # $launcher is empty or one option
+CC=clang CXX=clang++ cmake -S . -B build-fuzz-inputs -G Ninja $launcher -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHUMANPT_BUILD_FUZZ=ON \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DHUMANPT_BUILD_TESTS=OFF -DHUMANPT_BUILD_BENCH=OFF >/dev/null

@@ -19,6 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 jobs=${JOBS:-2}
+test_jobs=${TEST_JOBS:-$jobs}  # ctest -j (TEST_JOBS=1: one test at a time, beside another job)
 what=${1:-all}
 launcher=()
 command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -53,7 +54,7 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
       "build-asan/bin/$t" --gtest_brief=1
     done
   else
-    ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
+    ctest --test-dir build-asan --output-on-failure -j "$test_jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
   fi
   t2=$(seconds)
   echo "sanitizers: ASan+UBSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
@@ -73,7 +74,7 @@ if [ "$what" = all ] || [ "$what" = tsan ]; then
   cmake --build build-tsan -j "$jobs" --target "${targets[@]}"
   t1=$(seconds)
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/scripts/sanitizer/tsan.supp"
-  ctest --test-dir build-tsan --output-on-failure -j "$jobs" --timeout 1200 -R "${TSAN_TESTS_REGEX:-[Rr]emote}"
+  ctest --test-dir build-tsan --output-on-failure -j "$test_jobs" --timeout 1200 -R "${TSAN_TESTS_REGEX:-[Rr]emote}"
   t2=$(seconds)
   echo "sanitizers: TSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
 fi
