@@ -49,6 +49,9 @@ class Segmenter {
   int cross_px() const { return cross_; }
   /// Threshold used in the last call (for the fixed and Otsu modes; an adaptive mode's middle block).
   int last_threshold() const { return last_threshold_; }
+  /// Block threshold at pixel (x, y) of the last call, inside the image: a grey level (after inversion)
+  /// above it is foreground; 255 where no threshold was prepared (for diagnostics and tests).
+  int threshold_at(int x, int y) const { return thr_at(x, y); }
 
  private:
   struct Run { int y, a, b; };  // foreground pixels a..b of row y
