@@ -100,7 +100,7 @@ TEST_F(PathCli, NonFiniteOrOutOfRangeOptionsAreRefusedByName) {
   };
   for (const auto& c : cases) {
     const CmdResult r = run(base() + " " + c.option + " " + c.value);
-    EXPECT_NE(r.exit_code, 0) << c.option << " " << c.value << ": " << r.out;
+    EXPECT_EQ(r.exit_code, 2) << "a usage error: " << c.option << " " << c.value << ": " << r.out;
     EXPECT_TRUE(contains(r.out, c.option)) << r.out;
     EXPECT_TRUE(contains(r.out, c.expected)) << r.out;
     EXPECT_FALSE(fs::exists(file("SEAM.PG"))) << c.option << " " << c.value;

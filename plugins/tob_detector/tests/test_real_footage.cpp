@@ -151,7 +151,7 @@ TEST(RealFootage, DefaultModeKeepsEveryDotOfTheMire2Sequence) {
   }
   ASSERT_EQ(frames, 500) << "frames missing in " << folder.string();
   print("mire-2, 500 frames", modes);
-  // Measured (docs/detector.md): 1891 observations, about four per frame.
+  // Measured (docs/detector.md): 1719 observations, about 3.4 per frame (the plate leaves the view).
   ASSERT_GT(modes[0].score.observations, 1500) << "the reference lost dots: check SimpleBlobDetector's parameters";
   EXPECT_EQ(modes[0].score.found, modes[0].score.observations) << "the default mode should keep every dot";
   EXPECT_LT(quantile(modes[0].score.offsets_px, 0.5), 0.1);
