@@ -51,7 +51,9 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
     # Only these targets were built: run each test binary itself (ctest would list the others as missing).
     for t in $SAN_TARGETS; do
       echo "sanitizers: $t"
+      s0=$(seconds)
       "build-asan/bin/$t" --gtest_brief=1
+      echo "sanitizers: $t passed in $(($(seconds) - s0)) s"
     done
   else
     ctest --test-dir build-asan --output-on-failure -j "$test_jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
