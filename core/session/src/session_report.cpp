@@ -150,7 +150,8 @@ SessionSummary Session::finish(Loop& L) {
       f();
       return true;
     } catch (const std::exception& e) {
-      sum.write_errors.push_back(what + ": " + e.what());
+      // A file's writer names its path in the message already; other steps are named here.
+      sum.write_errors.push_back(what.empty() ? std::string(e.what()) : what + ": " + e.what());
       return false;
     }
   };
@@ -181,7 +182,7 @@ SessionSummary Session::finish(Loop& L) {
                                {"simulated_s", sum.simulated_s},
                                {"wall_s", sum.wall_s},
                                {"cpu_s", sum.cpu_s}};
-    if (!attempt(sum.metrics_path, [&] {
+    if (!attempt("", [&] {  // the message names metrics.json
           report::write_metrics_json(sum.metrics_path, L.mode == Loop::Mode::Teach ? run_.experiment : "replay",
                                      *sum.score.table, sum.score.deviation, extra,
                                      {{"end_reason", to_string(sum.end)}, {"end_detail", sum.end_detail}});
@@ -195,7 +196,7 @@ SessionSummary Session::finish(Loop& L) {
   sum.exit_code = exit_code(sum.end, sum.signal_number);
   if (!sum.stop_error.empty() && sum.exit_code == 0) sum.exit_code = 3;  // the robot may not have stopped
   sum.summary_path = dir + "/summary.json";
-  if (!attempt(sum.summary_path, [&] { write_summary_json(sum.summary_path, sum); })) sum.summary_path.clear();
+  if (!attempt("", [&] { write_summary_json(sum.summary_path, sum); })) sum.summary_path.clear();
   return sum;
 }
 
