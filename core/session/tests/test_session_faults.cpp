@@ -163,4 +163,9 @@ TEST(SessionFullDisk, RecordingFailsCleanlyAndKeepsTheRows) {
   // The summary could not be written either: it is reported, not claimed.
   EXPECT_NE(e.err.find("not written"), std::string::npos) << e.err;
   EXPECT_EQ(e.out.find("summary.json"), std::string::npos) << e.out;
+  // ... and named once, with the reason (the writer's message holds the path; it was given twice).
+  const std::string summary = disk.dir() + "/summary.json";
+  const std::size_t first = e.err.find("not written: " + summary + ": cannot write");
+  ASSERT_NE(first, std::string::npos) << e.err;
+  EXPECT_EQ(e.err.find(summary, first + summary.size()), std::string::npos) << e.err;
 }
