@@ -40,7 +40,7 @@ struct Reference {
 };
 
 // Not light sources, at fixed places of mire-2's background (the camera does not move): the toy
-// figure's finger (7 px, 183 frames) and a face on a poster (7 px, 14 frames). Each is what the
+// figure's finger (7 px, 360 frames) and a face on a poster (7 px, 14 frames). Each is what the
 // default mode missed of SimpleBlobDetector's list, and each was looked at in the frames.
 bool is_background_object(const Vec2& c) {
   return (c - Vec2(315.4, 246.8)).norm() < 3 || (c - Vec2(153.0, 215.1)).norm() < 3;
