@@ -74,13 +74,14 @@ int finish(humanpt::gui::MainWindow& w) {
 
 int main(int argc, char** argv) {
   CLI::App app{"HumanPT operator window: live view, controls on the running loop, recording, path"};
+  app.option_defaults()->always_capture_default();  // defaults shown in --help, as humanpt's (docs/cli.md)
   Options o;
   app.add_option("--config", o.config, "YAML config (the same as humanpt run)")->required();
   app.add_option("--out", o.out, "output folder (default: run.out or results/gui_<experiment>)");
   app.add_option("--replay-config", o.replay_config, "config of the replay robot (default: --config)");
   app.add_flag("--start", o.start, "start the servo when the window opens");
   app.add_option("--screenshot", o.screenshot, "with --quit-after: save a PNG of the whole window before quitting");
-  app.add_option("--quit-after", o.quit_after_s, "stop the robot and quit after SECONDS (headless self-test)")
+  app.add_option("--quit-after", o.quit_after_s, "stop the robot and quit after SECONDS (headless self-test; 0: never)")
       ->check(CLI::Range(0.0, 86400.0));
   try {
     app.parse(argc, argv);

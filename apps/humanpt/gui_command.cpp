@@ -38,6 +38,7 @@ void add_gui_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "gui", "The operator's window (humanpt gui --config F [--out DIR --start --screenshot F.png --quit-after S])");
   cmd->prefix_command();  // every argument goes to humanpt-gui, which parses them
+  cmd->fallthrough(false);  // (main() makes subcommands fall through to --log-level; not this one)
   cmd->set_help_flag();   // so does --help
   cmd->callback([cmd, &exit_code] { exit_code = exec_gui(cmd->remaining()); });
 }
