@@ -1,5 +1,5 @@
 // The README's "Using it" block, exactly as written, in order, in a temporary copy of the checkout
-// (configs/ and scripts/ copied, build/ linked to this build): a command that fails on a fresh clone
+// (configs/, scripts/ and tests/data/ copied, build/ linked to this build): a command that fails on a fresh clone
 // fails this test, with the block's output up to the failure.
 #include <humanpt/test/process.hpp>
 
@@ -44,6 +44,8 @@ TEST(Readme, TheUsingItBlockRunsInOrderOnAFreshCopy) {
   fs::create_directories(dir);
   fs::copy(kSrc / "configs", dir / "configs", fs::copy_options::recursive);
   fs::copy(kSrc / "scripts", dir / "scripts", fs::copy_options::recursive);
+  fs::create_directories(dir / "tests");
+  fs::copy(kSrc / "tests" / "data", dir / "tests" / "data", fs::copy_options::recursive);  // the real hand-eye set
   fs::create_directory_symlink(kBuild, dir / "build");
   // -e: the first failing command ends the block; -x: the log shows which one it was.
   { std::ofstream(dir / "block.sh") << "set -e -o pipefail -x\n" << block; }
