@@ -4,6 +4,7 @@
 // Exit 0 calibrated, 3 too few usable views, 2 bad arguments (InputError, caught in main).
 #include "commands.hpp"
 
+#include <humanpt/log.hpp>
 #include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/camera_files.hpp>
 #include <humanpt/camera_calibration/plots.hpp>
@@ -41,7 +42,7 @@ int run_calibrate_camera(const CameraCalibrationArgs& a) {
   const std::vector<calib::ViewObservation> views = calib::detect_in_images(a.images, board, size);
   int found = 0;
   for (const auto& v : views) {
-    if (!v.problem.empty()) std::fprintf(stderr, "calibrate-camera: %s: %s (skipped)\n", v.name.c_str(), v.problem.c_str());
+    if (!v.problem.empty()) logging::writef(logging::Level::Warn, "calibrate-camera: %s: %s (skipped)", v.name.c_str(), v.problem.c_str());
     else ++found;
   }
   std::printf("calibrate-camera: board found in %d of %zu images\n", found, views.size());
@@ -50,7 +51,7 @@ int run_calibrate_camera(const CameraCalibrationArgs& a) {
   try {
     r = calib::calibrate_camera(views, size.area() ? size : cv::Size(1, 1));
   } catch (const calib::TooFewViews& e) {
-    std::fprintf(stderr, "calibrate-camera: too few usable views: %s\n", e.what());
+    logging::writef(logging::Level::Error, "calibrate-camera: too few usable views: %s", e.what());
     return 3;
   }
   const calib::CrossValidation xv = calib::cross_validate(views, r, size);

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "number_option.hpp"
 
+#include <humanpt/log.hpp>
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/cell_calibration/calibrate.hpp>
 #include <humanpt/config.hpp>
@@ -123,7 +124,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   for (std::size_t i = 0; i < pairing.images.size(); ++i) {
     if (!pairing.bTf[i]) {
       refused.push_back({pairing.images[i], "pose refused: " + pairing.pose_problem[i]});
-      std::fprintf(stderr, "calibrate-handeye: %s (station %s skipped)\n", pairing.pose_problem[i].c_str(), pairing.images[i].c_str());
+      logging::writef(logging::Level::Warn, "calibrate-handeye: %s (station %s skipped)", pairing.pose_problem[i].c_str(), pairing.images[i].c_str());
       continue;
     }
     to_detect.push_back(pairing.images[i]), index.push_back(static_cast<int>(i));
@@ -139,7 +140,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
     const auto& v = views[k];
     if (!v.problem.empty()) {
       refused.push_back({v.name, v.problem});
-      std::fprintf(stderr, "calibrate-handeye: %s: %s (station skipped)\n", v.name.c_str(), v.problem.c_str());
+      logging::writef(logging::Level::Warn, "calibrate-handeye: %s: %s (station skipped)", v.name.c_str(), v.problem.c_str());
       continue;
     }
     handeye::Station s;
@@ -161,7 +162,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   try {
     r = handeye::calibrate_hand_eye(stations, &camera, o);
   } catch (const handeye::DegenerateInput& e) {
-    std::fprintf(stderr, "calibrate-handeye: refused: %s\n", e.what());
+    logging::writef(logging::Level::Error, "calibrate-handeye: refused: %s", e.what());
     return 3;
   }
   const std::string header = "humanpt calibrate-handeye: camera " + a.camera + ", board " + calib::to_string(board.kind) + " " +
@@ -206,7 +207,7 @@ int run_live(const HandEyeArgs& a) {
   std::fflush(stdout);
   const cellcal::CalibrationRun run = cellcal::run_calibration(cfg, ro);
   if (!run.acquisition.completed()) {
-    std::fprintf(stderr, "calibrate-handeye: the acquisition ended early: %s\n", run.acquisition.end_detail.c_str());
+    logging::writef(logging::Level::Error, "calibrate-handeye: the acquisition ended early: %s", run.acquisition.end_detail.c_str());
     return run.acquisition.exit_code() ? run.acquisition.exit_code() : 3;
   }
   std::vector<handeye::RefusedInput> refused;
@@ -222,7 +223,7 @@ int run_live(const HandEyeArgs& a) {
   try {
     r = handeye::calibrate_hand_eye(stations, nullptr, o);
   } catch (const handeye::DegenerateInput& e) {
-    std::fprintf(stderr, "calibrate-handeye: refused: %s\n", e.what());
+    logging::writef(logging::Level::Error, "calibrate-handeye: refused: %s", e.what());
     return 3;
   }
   std::string header = "humanpt calibrate-handeye (live): config " + a.config + ", " + std::to_string(stations.size()) +

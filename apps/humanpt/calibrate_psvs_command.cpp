@@ -9,6 +9,7 @@
 #include "check_mirrors_live.hpp"
 #include "commands.hpp"
 
+#include <humanpt/log.hpp>
 #include <humanpt/camera_calibration/camera_files.hpp>
 #include <humanpt/camera_calibration/psvs_files.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
@@ -68,14 +69,14 @@ int run_calibrate_psvs(const PsvsArgs& a) {
   const auto left = calib::detect_in_images(a.left, board, size_l);
   for (const auto* set : {&right, &left})
     for (const auto& v : *set)
-      if (!v.problem.empty()) std::fprintf(stderr, "calibrate-psvs: %s: %s (skipped)\n", v.name.c_str(), v.problem.c_str());
+      if (!v.problem.empty()) logging::writef(logging::Level::Warn, "calibrate-psvs: %s: %s (skipped)", v.name.c_str(), v.problem.c_str());
   if (size_r.area() && size_l.area() && size_r != size_l)
     throw InputError("calibrate-psvs: the right and left images differ in size (one camera takes both)");
   calib::StereoResult s;
   try {
     s = calib::calibrate_stereo(right, left, size_r.area() ? size_r : cv::Size(1, 1));
   } catch (const calib::TooFewViews& e) {
-    std::fprintf(stderr, "calibrate-psvs: too few usable views: %s\n", e.what());
+    logging::writef(logging::Level::Error, "calibrate-psvs: too few usable views: %s", e.what());
     return 3;
   }
   const calib::MirrorCheck check =

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "number_option.hpp"
 
+#include <humanpt/log.hpp>
 #include <humanpt/cell_calibration/calibrate.hpp>
 #include <humanpt/cell_calibration/cell_files.hpp>
 #include <humanpt/config.hpp>
@@ -43,12 +44,12 @@ int calibrate_cell(const CellOptions& o) {
   try {
     written = cellcal::write_calibration(o.out_dir, run, o.config);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "humanpt: calibrate-cell: %s\n", e.what());
+    logging::writef(logging::Level::Error, "humanpt: calibrate-cell: %s", e.what());
     std::printf("%s", cellcal::calibration_report(run, o.config).c_str());
     return 3;
   }
   if (!o.quiet) std::printf("%s", cellcal::calibration_report(run, o.config).c_str());
-  if (!run.refusal.empty()) std::fprintf(stderr, "humanpt: calibrate-cell: %s\n", run.refusal.c_str());
+  if (!run.refusal.empty()) logging::writef(logging::Level::Error, "humanpt: calibrate-cell: %s", run.refusal.c_str());
   for (const auto& w : written) std::printf("wrote %s\n", w.c_str());
   return run.exit_code;
 }
@@ -65,7 +66,7 @@ int check_cell(const CellOptions& o) {
   std::fflush(stdout);
   const cellcal::CheckRun run = cellcal::run_check(cfg, ref, t, run_options(o));
   if (!run.refusal.empty()) {
-    std::fprintf(stderr, "humanpt: check-cell: %s\n", run.refusal.c_str());
+    logging::writef(logging::Level::Error, "humanpt: check-cell: %s", run.refusal.c_str());
     return run.exit_code;
   }
   const cellcal::CheckResult& c = *run.check;

@@ -2,6 +2,7 @@
 // The window is its own executable so that the CLI never loads Qt: it starts on a server without a
 // display or Qt libraries, and a GUI library cannot break `run`, `replay` or the robot server.
 #include "commands.hpp"
+#include <humanpt/log.hpp>
 
 #include <cerrno>
 #include <cstring>
@@ -18,7 +19,7 @@ int exec_gui(const std::vector<std::string>& args) {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) {
-    std::cerr << "humanpt gui: cannot find this program's folder (/proc/self/exe: " << ec.message() << ")\n";
+    logging::error("humanpt gui: cannot find this program's folder (/proc/self/exe: " + ec.message() + ")");
     return 2;
   }
   const std::string gui = (self.parent_path() / "humanpt-gui").string();
@@ -27,8 +28,8 @@ int exec_gui(const std::vector<std::string>& args) {
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   execv(gui.c_str(), argv.data());
-  std::cerr << "humanpt gui: cannot run " << gui << ": " << std::strerror(errno)
-            << (errno == ENOENT ? " (built without Qt 6? apt-get install qt6-base-dev, then rebuild)" : "") << "\n";
+  logging::error("humanpt gui: cannot run " + gui + ": " + std::strerror(errno) +
+                 (errno == ENOENT ? " (built without Qt 6? apt-get install qt6-base-dev, then rebuild)" : ""));
   return 2;
 }
 

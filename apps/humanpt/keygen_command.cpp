@@ -1,6 +1,7 @@
 // humanpt keygen: a CURVE key pair for robot-server or a remote_robot client (docs/remote.md).
 #include "commands.hpp"
 
+#include <humanpt/log.hpp>
 #include <humanpt/remote/curve_keys.hpp>
 
 #include <humanpt/errors.hpp>
@@ -27,8 +28,8 @@ void add_keygen_command(CLI::App& app, int& exit_code) {
     const std::filesystem::path pub = std::filesystem::path(o->out) / (o->name + ".pub");
     for (const auto& f : {secret, pub})
       if (std::filesystem::exists(f) && !o->force) {
-        std::cerr << "humanpt keygen: " << f.string() << " exists: refusing to replace a key pair in use "
-                  << "(--force replaces it, or choose another --name or --out)\n";
+        logging::error("humanpt keygen: " + f.string() + " exists: refusing to replace a key pair in use "
+                       "(--force replaces it, or choose another --name or --out)");
         exit_code = 4;
         return;
       }

@@ -34,11 +34,11 @@ bool refuse_unknown_command(const CLI::App& app, const std::string& word) {
   std::size_t best_d = 4;  // farther than 3 edits is no suggestion
   for (const auto& n : names)
     if (const std::size_t d = edit_distance(word, n); d < best_d) best_d = d, best = n;
-  std::cerr << "humanpt: unknown command '" << word << "'";
-  if (!best.empty()) std::cerr << " (did you mean '" << best << "'?)";
-  std::cerr << "\ncommands:";
-  for (const auto& n : names) std::cerr << " " << n;
-  std::cerr << "\n(humanpt --help for what each does)\n";
+  std::string msg = "humanpt: unknown command '" + word + "'";
+  if (!best.empty()) msg += " (did you mean '" + best + "'?)";
+  msg += "\ncommands:";
+  for (const auto& n : names) msg += " " + n;
+  humanpt::logging::error(msg + "\n(humanpt --help for what each does)");
   return true;
 }
 

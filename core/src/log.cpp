@@ -7,6 +7,8 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdarg>
+#include <cstdio>
 #include <memory>
 
 namespace humanpt::logging {
@@ -44,6 +46,23 @@ void write(Level level, const std::string& message) noexcept {
   } catch (...) {
     // A diagnostic that cannot be written must not end the program (or the robot's loop).
   }
+}
+
+void writef(Level level, const char* format, ...) noexcept {
+  if (!enabled(level)) return;
+  char small[512];
+  va_list args;
+  va_start(args, format);
+  const int n = std::vsnprintf(small, sizeof small, format, args);
+  va_end(args);
+  if (n < 0) return;
+  if (static_cast<size_t>(n) < sizeof small) return write(level, small);
+  std::string big(static_cast<size_t>(n) + 1, '\0');  // a long message: format again into its own size
+  va_start(args, format);
+  std::vsnprintf(big.data(), big.size(), format, args);
+  va_end(args);
+  big.resize(static_cast<size_t>(n));
+  write(level, big);
 }
 
 bool enabled(Level level) noexcept { return logger().should_log(to_spdlog(level)); }

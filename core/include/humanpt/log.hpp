@@ -16,6 +16,8 @@ inline void debug(const std::string& m) noexcept { write(Level::Debug, m); }
 inline void info(const std::string& m) noexcept { write(Level::Info, m); }
 inline void warn(const std::string& m) noexcept { write(Level::Warn, m); }
 inline void error(const std::string& m) noexcept { write(Level::Error, m); }
+/// printf-style, for messages built from C strings and numbers: writef(Level::Warn, "%s: %d", a, n). Never throws.
+void writef(Level level, const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
 /// True if a message at `level` would be written (to skip building an expensive one).
 bool enabled(Level level) noexcept;
 

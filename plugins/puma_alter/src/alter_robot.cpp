@@ -1,6 +1,7 @@
 // AlterRobot: the host side of the ALTER cycle.
 #include "alter_robot.hpp"
 
+#include <humanpt/log.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/plugin_api.hpp>
@@ -45,8 +46,8 @@ AlterRobot::~AlterRobot() {
     stop();
     if (!faulted_) pump(p_.report_timeout_ms, FrameType::Report);
   }
-  std::fprintf(stderr, "puma762_alter: %s closed after %llu reports: late answers %llu, missed reports %llu, "
-               "checksum errors %llu, resyncs %llu\n", p_.device.c_str(), static_cast<unsigned long long>(reports_),
+  logging::writef(logging::Level::Info, "puma762_alter: %s closed after %llu reports: late answers %llu, missed reports %llu, "
+               "checksum errors %llu, resyncs %llu", p_.device.c_str(), static_cast<unsigned long long>(reports_),
                static_cast<unsigned long long>(late_answers_), static_cast<unsigned long long>(missed_reports_),
                static_cast<unsigned long long>(checksum_errors()), static_cast<unsigned long long>(resyncs()));
   port_.close();  // the emulator sees the hang-up and exits
@@ -69,6 +70,7 @@ void AlterRobot::spawn_emulator() {
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     execv(argv[0], argv.data());
+    // In the forked child before _exit: a plain write, not the logger (its locks may be held by another thread).
     std::fprintf(stderr, "puma762_alter: cannot run the emulator %s: %s\n", argv[0], std::strerror(errno));
     _exit(127);
   }
@@ -138,7 +140,7 @@ bool AlterRobot::pump(int timeout_ms, FrameType want) {
 RobotStatus AlterRobot::fault(const std::string& why) {
   // Serial errors already start with the device path.
   last_error_ = why.rfind(p_.device, 0) == 0 ? why : p_.device + ": " + why;
-  if (!faulted_) std::fprintf(stderr, "puma762_alter: stopping: %s\n", last_error_.c_str());
+  if (!faulted_) logging::writef(logging::Level::Error, "puma762_alter: stopping: %s", last_error_.c_str());
   faulted_ = true;
   return RobotStatus::Fault;
 }
@@ -146,7 +148,7 @@ RobotStatus AlterRobot::fault(const std::string& why) {
 void AlterRobot::log_counters(const char* what) {
   // The first few and then every 100th, so a noisy line does not flood the terminal.
   if (++logged_errors_ > 5 && logged_errors_ % 100) return;
-  std::fprintf(stderr, "puma762_alter: %s on %s: late answers %llu, missed reports %llu, checksum errors %llu, resyncs %llu\n",
+  logging::writef(logging::Level::Warn, "puma762_alter: %s on %s: late answers %llu, missed reports %llu, checksum errors %llu, resyncs %llu",
                what, p_.device.c_str(), static_cast<unsigned long long>(late_answers_),
                static_cast<unsigned long long>(missed_reports_), static_cast<unsigned long long>(checksum_errors()),
                static_cast<unsigned long long>(resyncs()));

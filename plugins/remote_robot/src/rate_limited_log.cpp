@@ -1,3 +1,4 @@
+#include <humanpt/log.hpp>
 #include <humanpt/remote/rate_limited_log.hpp>
 
 #include <cstdio>
@@ -13,7 +14,7 @@ RateLimitedLog::RateLimitedLog(std::string prefix, std::string what, int burst, 
 void RateLimitedLog::emit(const std::string& line) {
   ++lines_;
   if (sink_) sink_(line);
-  else std::cerr << line << std::endl;
+  else logging::warn(line);
 }
 
 void RateLimitedLog::summarise(Clock::time_point now) {

@@ -1,5 +1,6 @@
 #include "remote_robot.hpp"
 
+#include <humanpt/log.hpp>
 #include <humanpt/remote/curve_keys.hpp>
 
 #include <humanpt/config.hpp>
@@ -60,7 +61,7 @@ void RemoteRobot::reset_socket(const std::string& why) {
   ++reconnects_;
   reconnecting_ = true;
   last_error_ = why;
-  std::cerr << "remote_robot: " << why << "; socket recreated, reconnecting (reconnect " << reconnects_ << ")\n";
+  logging::warn("remote_robot: " + why + "; socket recreated, reconnecting (reconnect " + std::to_string(reconnects_) + ")");
 }
 
 std::optional<Reply> RemoteRobot::call(Request q, int timeout_ms) {
@@ -105,7 +106,7 @@ std::optional<Reply> RemoteRobot::call(Request q, int timeout_ms) {
     }
     if (reconnecting_) {
       reconnecting_ = false;
-      std::cerr << "remote_robot: reconnected to " << p_.endpoint << " after " << reconnects_ << " reconnect(s)\n";
+      logging::info("remote_robot: reconnected to " + p_.endpoint + " after " + std::to_string(reconnects_) + " reconnect(s)");
     }
     if (d.value->status != RobotStatus::Ok) last_error_ = d.value->error;
     return d.value;

@@ -1,3 +1,4 @@
+#include <humanpt/log.hpp>
 #include <humanpt/remote/robot_server.hpp>
 
 #include <humanpt/remote/curve_keys.hpp>
@@ -23,7 +24,7 @@ namespace {
 constexpr int kLogBurst = 5;
 constexpr double kLogInterval_s = 10;
 
-void default_sink(const std::string& line) { std::cerr << line << std::endl; }
+void default_sink(const std::string& line) { logging::warn(line); }
 
 }  // namespace
 
