@@ -36,6 +36,23 @@ TEST(Cli, AMistypedCommandSuggestsTheNearestAndExits2) {
   EXPECT_NE(far.err.find("calibrate-tip"), std::string::npos) << far.err;  // the list of commands
 }
 
+TEST(Cli, AMistypedOptionSuggestsTheNearestOfThatCommand) {
+  const auto e = run_process({kBin, "detect", "--confg", "x.yaml"}, fresh_dir("confg"), 30);
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("unknown option --confg (did you mean --config?)"), std::string::npos) << e.err;
+  // An option of another command is not suggested for this one; a far word gets no suggestion.
+  const auto p = run_process({kBin, "path", "x.csv", "--smoth-mm", "3"}, fresh_dir("smoth"), 30);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_NE(p.err.find("(did you mean --smooth-mm?)"), std::string::npos) << p.err;
+  const auto c = run_process({kBin, "calibrate-camera", "--bord", "chessboard"}, fresh_dir("bord"), 30);
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("(did you mean --board?)"), std::string::npos) << c.err;
+  const auto far = run_process({kBin, "detect", "--config", "x.yaml", "--teleport"}, fresh_dir("tele"), 30);
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("unknown option --teleport"), std::string::npos) << far.err;
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+}
+
 TEST(Cli, UsageErrorsExit2) {
   const auto missing = run_process({kBin, "run"}, fresh_dir("usage"), 30);  // --config is required
   EXPECT_EQ(missing.exit_code, 2) << missing.err;

@@ -42,6 +42,31 @@ bool refuse_unknown_command(const CLI::App& app, const std::string& word) {
   return true;
 }
 
+// Each --word on the command line that the command (or humanpt itself) does not have: the nearest option
+// it does have, if one is within 3 edits. Printed before the usage error itself.
+void suggest_options(const CLI::App& app, int argc, char** argv) {
+  const CLI::App* cmd = nullptr;
+  for (int i = 1; i < argc && !cmd; ++i)
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (sub->get_name() == argv[i]) cmd = sub;
+  std::vector<std::string> known;
+  for (const CLI::App* a : {&app, cmd})
+    if (a)
+      for (const CLI::Option* o : a->get_options())
+        for (const auto& n : o->get_lnames()) known.push_back("--" + n);
+  for (int i = 1; i < argc; ++i) {
+    std::string word = argv[i];
+    if (word.rfind("--", 0) != 0 || word.size() < 3) continue;
+    word = word.substr(0, word.find('='));
+    if (std::find(known.begin(), known.end(), word) != known.end()) continue;
+    std::string best;
+    std::size_t best_d = 4;
+    for (const auto& k : known)
+      if (const std::size_t d = edit_distance(word, k); d < best_d) best_d = d, best = k;
+    humanpt::logging::error("humanpt: unknown option " + word + (best.empty() ? "" : " (did you mean " + best + "?)"));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,6 +103,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version end here with 0; every usage error is exit 2 (CLI11's own codes are not used).
+    if (e.get_exit_code() != 0) suggest_options(app, argc, argv);
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   } catch (const humanpt::ConfigError& e) {
@@ -87,6 +113,8 @@ int main(int argc, char** argv) {
     humanpt::logging::error(std::string("humanpt: ") + e.what());
     return 2;
   } catch (const humanpt::InputError& e) {
+    // The commands that take extras say "unknown argument" themselves.
+    if (std::strstr(e.what(), "unknown argument")) suggest_options(app, argc, argv);
     humanpt::logging::error(std::string("humanpt: ") + e.what());
     return 2;
   } catch (const std::exception& e) {
