@@ -23,6 +23,9 @@ test_jobs=${TEST_JOBS:-$jobs}  # ctest -j (TEST_JOBS=1: one test at a time, besi
 what=${1:-all}
 launcher=()
 command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# With -g ccache hashes the working folder, so another checkout's sanitizer objects never hit; the paths
+# in the debug information are relative to ccache's base_dir anyway.
+export CCACHE_NOHASHDIR=1
 
 configure() {  # <dir> <sanitizer flags>
   local dir=$1 flags=$2
