@@ -154,7 +154,14 @@ QWidget* MainWindow::make_controls() {
   auto* set = new QGroupBox("Teaching");
   auto* tl = new QFormLayout(set);
   dz_ = new QDoubleSpinBox;
-  dz_->setRange(100, 3000);
+  dz_->setObjectName("dz");
+  // Within the detector's working range (detector.range_mm, its default 300-1500 mm): a dz beyond it would
+  // lose the TOB as soon as the servo got there.
+  Vec2 range_mm(300, 1500);
+  const ConfigNode det_cfg = runner_->config().section("detector");
+  if (det_cfg.defined() && det_cfg.has("range_mm")) range_mm = det_cfg.require<Vec2>("range_mm");
+  dz_->setRange(range_mm.x(), range_mm.y());
+  dz_->setToolTip(QString("camera-to-TOB distance, within detector.range_mm [%1, %2] mm").arg(range_mm.x()).arg(range_mm.y()));
   dz_->setSuffix(" mm");
   dz_->setValue(sp.dz_mm);
   record_every_ = new QSpinBox;

@@ -79,6 +79,7 @@ class TestWindow : public QObject {
   void speed_limit_is_never_exceeded();
   void jog_moves_while_held_and_only_then();
   void replay_dry_run_then_pausable_replay();
+  void dz_stays_within_the_detectors_range();
 
  private:
   void stop_within_one_cycle(bool use_escape);
@@ -474,6 +475,21 @@ void TestWindow::replay_dry_run_then_pausable_replay() {
   QVERIFY2(s.end == EndReason::StopRequested || s.end == EndReason::Completed, to_string(s.end));
   QVERIFY(s.robot_stopped);
   QVERIFY(std::filesystem::exists(std::filesystem::path(out) / "replay" / "replay.csv"));
+}
+
+void TestWindow::dz_stays_within_the_detectors_range() {
+  // The box takes detector.range_mm from the config; a value typed beyond it is clamped by the box, so the
+  // servo is never asked for a distance at which the detector cannot see the TOB.
+  MainWindow w(static_config([](YAML::Node& r) {
+                 r["detector"]["range_mm"] = std::vector<double>{400, 900};
+               }),
+               out_dir("dz"));
+  auto* dz = w.findChild<QDoubleSpinBox*>("dz");
+  QVERIFY(dz);
+  QCOMPARE(dz->minimum(), 400.0);
+  QCOMPARE(dz->maximum(), 900.0);
+  dz->setValue(2000);
+  QCOMPARE(dz->value(), 900.0);
 }
 
 QTEST_MAIN(TestWindow)
