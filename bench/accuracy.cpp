@@ -74,16 +74,6 @@ void print_mode_row(const std::string& mode, const Row& r) {
               r.expected_complete, blobs, centre, median_max(r.ml.pts, "%.4f / %.3f").c_str());
 }
 
-const char* mode_name(ThresholdMode m) {
-  switch (m) {
-    case ThresholdMode::Fixed: return "fixed";
-    case ThresholdMode::Otsu: return "otsu";
-    case ThresholdMode::Adaptive: return "adaptive";
-    case ThresholdMode::BlockMedian: return "block_median";
-  }
-  return "?";
-}
-
 // One detection scored against the scene's truth.
 void score(const Scene& s, const std::vector<DiscTruth>& truth, const Detection& d, const PoseResult& pose,
            const PsvsModel& model, const std::array<Vec3, 3>& model_g, Row& row) {

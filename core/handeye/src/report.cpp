@@ -1,4 +1,6 @@
 // Report texts and plots (report.hpp).
+#include "format.hpp"
+
 #include <humanpt/handeye/report.hpp>
 
 #include <humanpt/handeye/pose_files.hpp>
@@ -14,18 +16,9 @@
 namespace humanpt::handeye {
 namespace {
 
-std::string f(const char* format, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, format);
-  std::vsnprintf(buf, sizeof buf, format, ap);
-  va_end(ap);
-  return buf;
-}
-
 std::string state_row(const Pose& p) {
   const auto s = to_state(p).as_array();
-  return f("%10.3f %10.3f %10.3f %10.4f %10.4f %10.4f", s[0], s[1], s[2], s[3], s[4], s[5]);
+  return detail::format("%10.3f %10.3f %10.3f %10.4f %10.4f %10.4f", s[0], s[1], s[2], s[3], s[4], s[5]);
 }
 
 }  // namespace
@@ -34,9 +27,9 @@ std::string hand_eye_yaml(const HandEyeResult& r) {
   const auto s = to_state(r.fTc).as_array();
   const auto& sd = r.sd.sd_state;
   std::string y = "# Hand-eye calibration (humanpt calibrate-handeye): the camera on the flange, ^F T_C.\n";
-  y += f("# standard deviations: x %.3f y %.3f z %.3f mm, yaw %.4f pitch %.4f roll %.4f deg; residual RMS %.3f %s\n",
+  y += detail::format("# standard deviations: x %.3f y %.3f z %.3f mm, yaw %.4f pitch %.4f roll %.4f deg; residual RMS %.3f %s\n",
          sd[0], sd[1], sd[2], sd[3], sd[4], sd[5], r.rms, r.pixels ? "px" : "mm");
-  y += f("cell:\n  fTc: [%.4f, %.4f, %.4f, %.5f, %.5f, %.5f]\n", s[0], s[1], s[2], s[3], s[4], s[5]);
+  y += detail::format("cell:\n  fTc: [%.4f, %.4f, %.4f, %.5f, %.5f, %.5f]\n", s[0], s[1], s[2], s[3], s[4], s[5]);
   return y;
 }
 
@@ -46,60 +39,60 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
   const auto s = to_state(r.fTc).as_array();
   const auto& sd = r.sd.sd_state;
   t += "\n== Result: fTc (camera on the flange), refined on every point from " + r.start_method + "\n";
-  t += f("  x %.3f +- %.3f mm   y %.3f +- %.3f mm   z %.3f +- %.3f mm\n", s[0], sd[0], s[1], sd[1], s[2], sd[2]);
-  t += f("  yaw %.4f +- %.4f deg   pitch %.4f +- %.4f deg   roll %.4f +- %.4f deg\n", s[3], sd[3], s[4], sd[4], s[5], sd[5]);
+  t += detail::format("  x %.3f +- %.3f mm   y %.3f +- %.3f mm   z %.3f +- %.3f mm\n", s[0], sd[0], s[1], sd[1], s[2], sd[2]);
+  t += detail::format("  yaw %.4f +- %.4f deg   pitch %.4f +- %.4f deg   roll %.4f +- %.4f deg\n", s[3], sd[3], s[4], sd[4], s[5], sd[5]);
   const auto& l = r.sd.sd_local;
-  t += f("  SD in the flange frame: translation %.3f %.3f %.3f mm, rotation about x y z %.4f %.4f %.4f deg\n", l[0], l[1], l[2], l[3], l[4], l[5]);
-  t += f("  residual RMS %.3f %s over %d points (sigma %.3f %s per coordinate)\n", r.rms, unit, r.points, r.sigma, unit);
-  t += f("  target in the base: %s (x y z mm, yaw pitch roll deg)\n", state_row(r.bTo).c_str());
-  if (r.pixels) t += f("  the corners' own noise (each station's PnP residual, pooled): %.3f px per coordinate\n", r.corner_sigma_px);
+  t += detail::format("  SD in the flange frame: translation %.3f %.3f %.3f mm, rotation about x y z %.4f %.4f %.4f deg\n", l[0], l[1], l[2], l[3], l[4], l[5]);
+  t += detail::format("  residual RMS %.3f %s over %d points (sigma %.3f %s per coordinate)\n", r.rms, unit, r.points, r.sigma, unit);
+  t += detail::format("  target in the base: %s (x y z mm, yaw pitch roll deg)\n", state_row(r.bTo).c_str());
+  if (r.pixels) t += detail::format("  the corners' own noise (each station's PnP residual, pooled): %.3f px per coordinate\n", r.corner_sigma_px);
   if (r.arm_model) t += "  the arm's pose error modelled (a correction per station with the given prior; column arm_mm, arm_deg)\n";
-  t += f("  target scale used %.5f; the scale the robot's motion fits: %.5f +- %.5f\n", r.scale, r.fitted_scale, r.fitted_scale_sd);
-  t += f("  motions: largest rotation between stations %.1f deg, motion axes within %.1f deg of the main one\n",
+  t += detail::format("  target scale used %.5f; the scale the robot's motion fits: %.5f +- %.5f\n", r.scale, r.fitted_scale, r.fitted_scale_sd);
+  t += detail::format("  motions: largest rotation between stations %.1f deg, motion axes within %.1f deg of the main one\n",
          r.largest_rotation_deg, r.axis_spread_deg);
 
   t += "\n== Every method (the target's pose in the base from each station: spread = RMS about the mean)\n";
-  t += f("  %-18s %10s %10s %10s %10s %10s %10s | %8s %8s | %9s %9s | %8s | %9s %9s\n", "method", "x_mm", "y_mm", "z_mm", "yaw_deg",
+  t += detail::format("  %-18s %10s %10s %10s %10s %10s %10s | %8s %8s | %9s %9s | %8s | %9s %9s\n", "method", "x_mm", "y_mm", "z_mm", "yaw_deg",
          "pitch_deg", "roll_deg", "d_mm", "d_deg", "spread_mm", "spr_deg", (std::string("rms_") + unit).c_str(), "shuf_mm", "shuf_deg");
   for (const auto& m : r.methods) {
     if (!m.solution.ok) {
-      t += f("  %-18s FAILED: %s\n", m.solution.method.c_str(), m.solution.failure.c_str());
+      t += detail::format("  %-18s FAILED: %s\n", m.solution.method.c_str(), m.solution.failure.c_str());
       continue;
     }
     const auto [dmm, ddeg] = pose_difference(m.solution.fTc, r.fTc);
-    t += f("  %-18s %s | %8.3f %8.4f | %9.3f %9.4f | %8.3f | %9.3f %9.4f\n", m.solution.method.c_str(), state_row(m.solution.fTc).c_str(),
+    t += detail::format("  %-18s %s | %8.3f %8.4f | %9.3f %9.4f | %8.3f | %9.3f %9.4f\n", m.solution.method.c_str(), state_row(m.solution.fTc).c_str(),
            dmm, ddeg, m.spread_mm, m.spread_deg, m.rms, m.shuffled_max_mm, m.shuffled_max_deg);
   }
-  t += f("  %-18s %s | %8.3f %8.4f | %9.3f %9.4f | %8.3f | %9.3f %9.4f\n", "refined (this)", state_row(r.fTc).c_str(), 0.0, 0.0,
+  t += detail::format("  %-18s %s | %8.3f %8.4f | %9.3f %9.4f | %8.3f | %9.3f %9.4f\n", "refined (this)", state_row(r.fTc).c_str(), 0.0, 0.0,
          r.refined_spread_mm, r.refined_spread_deg, r.rms, r.shuffled.max_mm, r.shuffled.max_deg);
   t += "  d_mm, d_deg: distance to the refined fTc; shuf: largest change over the shuffled-order runs\n";
 
   t += "\n== Stations (target offset: its position in the base seen from this station minus the refined one)\n";
-  t += f("  %-28s %-5s %-3s %8s %9s %9s %9s %9s %9s %8s %8s\n", "station", "used", "cf", (std::string("rms_") + unit).c_str(), "dx_mm",
+  t += detail::format("  %-28s %-5s %-3s %8s %9s %9s %9s %9s %9s %8s %8s\n", "station", "used", "cf", (std::string("rms_") + unit).c_str(), "dx_mm",
          "dy_mm", "dz_mm", "|d|_mm", "angle_deg", "loo_mm", "loo_deg");
   for (std::size_t i = 0; i < r.stations.size(); ++i) {
     const auto& st = r.stations[i];
     const std::string shown = std::filesystem::path(st.name).filename().string();  // the column; JSON has the whole name
     if (!st.used) {
-      t += f("  %-28s no    -   %s\n", shown.c_str(), st.problem.c_str());
+      t += detail::format("  %-28s no    -   %s\n", shown.c_str(), st.problem.c_str());
       continue;
     }
     const double lmm = r.leave_one_out.done ? r.leave_one_out.per_run_mm[i] : NAN;
     const double ldeg = r.leave_one_out.done ? r.leave_one_out.per_run_deg[i] : NAN;
-    t += f("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f%s\n", shown.c_str(), "yes",
+    t += detail::format("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f%s\n", shown.c_str(), "yes",
            st.used_by_closed_form ? "yes" : "no", st.rms, st.target_offset_mm.x(), st.target_offset_mm.y(), st.target_offset_mm.z(),
            st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, st.outlier ? "  OUTLIER" : "");
-    if (r.arm_model) t.insert(t.size() - 1, f("   arm_mm %.3f arm_deg %.4f", st.arm_correction_mm, st.arm_correction_deg));
+    if (r.arm_model) t.insert(t.size() - 1, detail::format("   arm_mm %.3f arm_deg %.4f", st.arm_correction_mm, st.arm_correction_deg));
   }
   t += "  cf: used by the closed forms (stations too close in rotation to an earlier one are left to the refinement)\n";
-  for (const auto& x : refused) t += f("  %-28s REFUSED: %s\n", x.name.c_str(), x.reason.c_str());
+  for (const auto& x : refused) t += detail::format("  %-28s REFUSED: %s\n", x.name.c_str(), x.reason.c_str());
 
   t += "\n== Stability\n";
   if (r.leave_one_out.done)
-    t += f("  leave-one-out: fTc moves by at most %.3f mm and %.4f deg when one station is left out\n", r.leave_one_out.max_mm, r.leave_one_out.max_deg);
+    t += detail::format("  leave-one-out: fTc moves by at most %.3f mm and %.4f deg when one station is left out\n", r.leave_one_out.max_mm, r.leave_one_out.max_deg);
   else t += "  leave-one-out not done: " + r.leave_one_out.reason + "\n";
   if (r.shuffled.done)
-    t += f("  shuffled order (%zu runs, closed forms included): fTc moves by at most %.4f mm and %.5f deg\n", r.shuffled.per_run_mm.size(),
+    t += detail::format("  shuffled order (%zu runs, closed forms included): fTc moves by at most %.4f mm and %.5f deg\n", r.shuffled.per_run_mm.size(),
            r.shuffled.max_mm, r.shuffled.max_deg);
   else t += "  shuffled order not done: " + r.shuffled.reason + "\n";
 

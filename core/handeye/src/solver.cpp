@@ -1,5 +1,7 @@
 // The hand-eye pipeline (solver.hpp): target poses per station, the motions' conditioning, the closed forms,
 // the refinement, and the numbers that say how far to trust the result.
+#include "format.hpp"
+
 #include <humanpt/handeye/solver.hpp>
 
 #include "refine.hpp"
@@ -18,15 +20,6 @@
 
 namespace humanpt::handeye {
 namespace {
-
-std::string fmt(const char* f, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(buf, sizeof buf, f, ap);
-  va_end(ap);
-  return buf;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -301,25 +294,25 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
   int pairs = 0;
   motion_geometry(P.bTf, P.used, o.min_pair_rotation_deg, R.largest_rotation_deg, R.axis_spread_deg, pairs);
   if (pairs == 0)
-    throw DegenerateInput(fmt("the flange barely rotates between stations (largest rotation %.2f deg, %.1f deg needed): "
+    throw DegenerateInput(detail::format("the flange barely rotates between stations (largest rotation %.2f deg, %.1f deg needed): "
                               "the camera's position on the flange cannot be found; tilt the flange 20-40 deg about two different axes",
                               R.largest_rotation_deg, o.min_pair_rotation_deg));
   if (R.axis_spread_deg < o.min_axis_spread_deg)
-    throw DegenerateInput(fmt("every motion between stations rotates about parallel axes (within %.2f deg): the camera's "
+    throw DegenerateInput(detail::format("every motion between stations rotates about parallel axes (within %.2f deg): the camera's "
                               "offset along that axis cannot be found; add stations tilted about a second, perpendicular axis",
                               R.axis_spread_deg));
   if (R.largest_rotation_deg < 30)
-    R.warnings.push_back({fmt("rotation spread too small: the largest rotation between two stations is %.1f deg", R.largest_rotation_deg),
+    R.warnings.push_back({detail::format("rotation spread too small: the largest rotation between two stations is %.1f deg", R.largest_rotation_deg),
                           "tilt the flange by 30-60 deg between stations (the error of fTc's position grows as the rotations shrink)"});
   if (R.axis_spread_deg < 20)
-    R.warnings.push_back({fmt("the motion axes are nearly parallel (all within %.1f deg of one axis)", R.axis_spread_deg),
+    R.warnings.push_back({detail::format("the motion axes are nearly parallel (all within %.1f deg of one axis)", R.axis_spread_deg),
                           "add stations rotated about the other two axes of the flange"});
   for (std::size_t a = 0; a < P.used.size(); ++a)
     for (std::size_t b = a + 1; b < P.used.size(); ++b) {
       const auto [mm, deg] = pose_difference(P.bTf[P.used[a]], P.bTf[P.used[b]]);
       if (mm < 5 && deg < 1)
         R.warnings.push_back({stations[P.used[a]].name + " and " + stations[P.used[b]].name +
-                                  fmt(": stations too similar (%.1f mm, %.2f deg apart)", mm, deg),
+                                  detail::format(": stations too similar (%.1f mm, %.2f deg apart)", mm, deg),
                               "replace one with a station rotated 20 deg or more from both"});
     }
 
@@ -346,8 +339,8 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     if (S.ok) R.fitted_scale = S.scale, R.fitted_scale_sd = S.scale_sd;
   }
   if (std::abs(R.fitted_scale - 1) > 0.01) {
-    std::string size = o.stated_size_mm > 0 ? fmt(" (stated %.3f mm, the size that fits: %.3f mm)", o.stated_size_mm, o.stated_size_mm * R.fitted_scale) : "";
-    R.warnings.push_back({fmt("the target's stated size disagrees with the robot's motion by %.2f%% (scale %.4f +- %.4f)",
+    std::string size = o.stated_size_mm > 0 ? detail::format(" (stated %.3f mm, the size that fits: %.3f mm)", o.stated_size_mm, o.stated_size_mm * R.fitted_scale) : "";
+    R.warnings.push_back({detail::format("the target's stated size disagrees with the robot's motion by %.2f%% (scale %.4f +- %.4f)",
                               100 * (R.fitted_scale - 1), R.fitted_scale, R.fitted_scale_sd) + size,
                           o.free_scale ? "the result uses the fitted scale; measure the printed board to confirm"
                                        : "measure the printed board with a ruler and give its real square size, or run with --free-scale"});
@@ -385,8 +378,8 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     const bool bad_off = s.target_offset_mm.norm() > 3 * med_off && s.target_offset_mm.norm() > 1.0;
     if (bad_rms || bad_off) {
       s.outlier = true;
-      R.warnings.push_back({s.name + ": outlier station: " + fmt("residual %.2f ", s.rms) + unit + fmt(" (median %.2f ", med_rms) + unit +
-                                fmt("), target seen %.2f mm from the others' (median %.2f mm)", s.target_offset_mm.norm(), med_off),
+      R.warnings.push_back({s.name + ": outlier station: " + detail::format("residual %.2f ", s.rms) + unit + detail::format(" (median %.2f ", med_rms) + unit +
+                                detail::format("), target seen %.2f mm from the others' (median %.2f mm)", s.target_offset_mm.norm(), med_off),
                             "look at this image's detection and the robot pose recorded with it; re-take the station or leave it out"});
     }
   }
@@ -411,7 +404,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     const double sd_mm = std::sqrt(R.sd.sd_local[0] * R.sd.sd_local[0] + R.sd.sd_local[1] * R.sd.sd_local[1] + R.sd.sd_local[2] * R.sd.sd_local[2]);
     const double sd_deg = std::sqrt(R.sd.sd_local[3] * R.sd.sd_local[3] + R.sd.sd_local[4] * R.sd.sd_local[4] + R.sd.sd_local[5] * R.sd.sd_local[5]);
     if (R.leave_one_out.max_mm > 3 * sd_mm + 0.05 || R.leave_one_out.max_deg > 3 * sd_deg + 0.005)
-      R.warnings.push_back({fmt("leaving one station out moves fTc by up to %.2f mm and %.3f deg, more than 3 standard deviations "
+      R.warnings.push_back({detail::format("leaving one station out moves fTc by up to %.2f mm and %.3f deg, more than 3 standard deviations "
                                 "(%.2f mm, %.3f deg): the errors are per station (the arm's pose accuracy, a bent board), not per corner",
                                 R.leave_one_out.max_mm, R.leave_one_out.max_deg, sd_mm, sd_deg),
                             "trust the leave-one-out figures rather than the SDs; check the stations the leave-one-out table flags, "
