@@ -40,6 +40,7 @@ include(cmake/HumanptPlugin.cmake)
 if(HUMANPT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  include(cmake/HumanptTest.cmake)
   enable_testing()
   # Header-only helpers shared by test suites in several folders (tests/support).
   add_library(humanpt_test_support INTERFACE)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -58,6 +59,17 @@ int data_lines(const std::string& csv, std::size_t* fields_bad) {
   return n;
 }
 
+// Waits until the run has written more than `rows` state vectors (a fixed sleep fails on a loaded
+// machine, where starting the simulator alone can take seconds); false after `timeout_s`.
+bool wait_for_rows(const fs::path& csv, int rows, double timeout_s) {
+  for (double t = 0; t < timeout_s; t += 0.05) {
+    std::size_t bad = 0;
+    if (fs::exists(csv) && data_lines(csv.string(), &bad) > rows) return true;
+    usleep(50 * 1000);
+  }
+  return false;
+}
+
 std::string long_static_config(const fs::path& dir) {
   std::string text = read(kConfigs + "sim_static.yaml");
   text.replace(text.find("  samples: 106\n"), 15, "");
@@ -77,10 +89,11 @@ fs::path temp_dir(const std::string& name) {
 TEST(RunCli, CtrlCStillPrintsTheReportAndKeepsEveryRow) {
   const fs::path dir = temp_dir("int");
   const Child c = start(dir, long_static_config(dir));
-  usleep(1500 * 1000);
+  const bool started = wait_for_rows(dir / "out/states.csv", 5, 120);
   kill(c.pid, SIGINT);
   int status = 0;
   waitpid(c.pid, &status, 0);
+  ASSERT_TRUE(started) << "no 6 rows in states.csv within 120 s";
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);  // 128 + SIGINT: not a complete run
   const std::string out = read(c.out_file);
@@ -98,10 +111,11 @@ TEST(RunCli, CtrlCStillPrintsTheReportAndKeepsEveryRow) {
 TEST(RunCli, KillLosesNoWrittenRow) {
   const fs::path dir = temp_dir("kill");
   const Child c = start(dir, long_static_config(dir));
-  usleep(1500 * 1000);
+  const bool started = wait_for_rows(dir / "out/states.csv", 5, 120);
   kill(c.pid, SIGKILL);
   int status = 0;
   waitpid(c.pid, &status, 0);
+  ASSERT_TRUE(started) << "no 6 rows in states.csv within 120 s";
   std::size_t bad = 0;
   const int rows = data_lines((dir / "out/states.csv").string(), &bad);
   EXPECT_GT(rows, 5);
