@@ -8,6 +8,11 @@
 
 namespace humanpt {
 
+bool is_finite_rigid(const Pose& p, double tolerance) {
+  if (!p.matrix().allFinite()) return false;
+  return (p.linear() * p.linear().transpose() - Mat3::Identity()).norm() < tolerance;
+}
+
 Mat3 rot_x(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
 Mat3 rot_y(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
 Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }

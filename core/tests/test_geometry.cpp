@@ -1,4 +1,7 @@
 #include <humanpt/geometry.hpp>
+#include <humanpt/features.hpp>
+
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -44,3 +47,33 @@ TEST(RotationFromVector, TurnsAboutTheAxisByTheVectorsLengthAndIsTheIdentityAtZe
 
 }  // namespace
 }  // namespace humanpt
+
+TEST(Geometry, FiniteRigidRefusesNonFiniteAndNonOrthonormalTransforms) {
+  Pose p = from_state({10, -20, 30, 40, -50, 60});
+  EXPECT_TRUE(is_finite_rigid(p));
+  Pose nan_t = p;
+  nan_t.translation().y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(is_finite_rigid(nan_t));
+  Pose inf_r = p;
+  inf_r.matrix()(0, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(is_finite_rigid(inf_r));
+  Pose scaled = p;
+  scaled.linear() *= 1.001;  // a scaled rotation: R R^T - I has norm ~0.0035
+  EXPECT_FALSE(is_finite_rigid(scaled));
+  EXPECT_TRUE(is_finite_rigid(scaled, 1e-2));
+}
+
+TEST(Geometry, DetectionAllFiniteChecksBlobsAndEveryPairPoint) {
+  Detection d;
+  d.blobs.resize(2);
+  d.pairs.resize(1);
+  EXPECT_TRUE(d.all_finite());
+  d.pairs[0].left_px.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(d.all_finite());
+  d.pairs[0].left_px.x() = 1;
+  d.blobs[1].centre_px.y() = -std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(d.all_finite());
+  d.blobs[1].centre_px.y() = 1;
+  d.pairs[0].point_mm.z() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(d.all_finite());
+}

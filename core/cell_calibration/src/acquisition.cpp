@@ -52,18 +52,6 @@ std::string num(double v) {
   return buf;
 }
 
-bool finite_rigid(const Pose& p) {
-  return p.matrix().allFinite() && (p.linear() * p.linear().transpose() - Mat3::Identity()).norm() < 1e-6;
-}
-
-bool finite_detection(const Detection& d) {
-  for (const auto& b : d.blobs)
-    if (!b.centre_px.allFinite()) return false;
-  for (const auto& p : d.pairs)
-    if (!p.point_mm.allFinite() || !p.right_px.allFinite() || !p.left_px.allFinite()) return false;
-  return true;
-}
-
 struct Loop {
   SessionParts& parts;
   const AcquisitionOptions& o;
@@ -124,7 +112,7 @@ struct Loop {
       end(EndReason::RobotFault, parts.robot_name + " read(): fault: " + robot_error());
       return false;
     }
-    if (!finite_rigid(state.wTf)) {
+    if (!is_finite_rigid(state.wTf)) {
       end(EndReason::InvalidOutput, parts.robot_name + " read(): a non-finite or non-rigid flange pose ^W T_F");
       return false;
     }
@@ -228,13 +216,13 @@ struct Loop {
     PoseResult pose;
     if (!parts.estimator) pose.error = "no pose estimator";
     if (!call(parts.detector_name + " detect()", [&] { det = parts.detector->detect(frame.image); })) return false;
-    if (!finite_detection(det)) {
+    if (!det.all_finite()) {
       end(EndReason::InvalidOutput, parts.detector_name + ": a non-finite point or blob centre");
       return false;
     }
     if (parts.estimator && !call(parts.estimator_name + " estimate()", [&] { pose = parts.estimator->estimate(det); }))
       return false;
-    if (pose.ok && !finite_rigid(pose.cTg)) {
+    if (pose.ok && !is_finite_rigid(pose.cTg)) {
       end(EndReason::InvalidOutput, parts.estimator_name + ": a non-finite or non-rigid pose ^C T_G");
       return false;
     }
@@ -254,7 +242,7 @@ struct Loop {
   // Before anything moves: every station finite, and reachable when the robot offers its kinematics.
   bool check_stations(const std::vector<Pose>& wTf, const RobotState& state) {
     for (std::size_t i = 0; i < wTf.size(); ++i)
-      if (!finite_rigid(wTf[i])) {
+      if (!is_finite_rigid(wTf[i])) {
         end(EndReason::Refused, "station " + std::to_string(i) + ": a non-finite or non-rigid flange pose");
         return false;
       }

@@ -36,6 +36,14 @@ struct Detection {
   bool partial() const { return !pairs.empty() && pairs.size() < 3; }
   bool used_tracking = false;     ///< true when the tracking windows sufficed (no full-frame search)
   std::string error;              ///< why fewer than three sources were found; empty when complete
+  /// Every blob centre and every triangulated point is finite (checked before the loop uses them).
+  bool all_finite() const {
+    for (const auto& b : blobs)
+      if (!b.centre_px.allFinite()) return false;
+    for (const auto& p : pairs)
+      if (!p.point_mm.allFinite() || !p.right_px.allFinite() || !p.left_px.allFinite()) return false;
+    return true;
+  }
 };
 
 /// The TOB pose in the camera frame.

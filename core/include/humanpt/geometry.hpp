@@ -34,6 +34,10 @@ constexpr double rad2deg(double rad) { return rad * 180.0 / kPi; }
 /// Rotation from a rotation vector (axis times angle, radians); the identity for the zero vector.
 Mat3 rotation_from_vector(const Vec3& axis_angle_rad);
 
+/// A finite rigid transform: every entry finite and the rotation orthonormal within `tolerance`
+/// (Frobenius norm of R R^T - I). What a plugin returns is checked with it before the loop uses it.
+bool is_finite_rigid(const Pose& p, double tolerance = 1e-6);
+
 /// Angle of the rotation between two orientations, degrees.
 double rotation_angle_deg(const Mat3& a, const Mat3& b);
 

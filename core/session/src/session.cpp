@@ -173,13 +173,13 @@ SessionSummary Session::run() {
       errors_in_row = 0;
       if (!L.call(parts_.detector_name + " detect()", L.sum.time_detect_s, [&] { det = parts_.detector->detect(frame.image); }))
         break;
-      if (!finite_detection(det)) {
+      if (!det.all_finite()) {
         L.end(EndReason::InvalidOutput, parts_.detector_name + ": a non-finite point or blob centre");
         break;
       }
       if (!L.call(parts_.estimator_name + " estimate()", L.sum.time_pose_s, [&] { pose = parts_.estimator->estimate(det); }))
         break;
-      if (pose.ok && !finite_pose(pose.cTg)) {
+      if (pose.ok && !is_finite_rigid(pose.cTg)) {
         L.end(EndReason::InvalidOutput, parts_.estimator_name + ": a non-finite or non-rigid pose ^C T_G");
         break;
       }

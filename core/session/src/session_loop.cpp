@@ -9,19 +9,6 @@
 
 namespace humanpt {
 
-bool finite_detection(const Detection& d) {
-  for (const auto& b : d.blobs)
-    if (!b.centre_px.allFinite()) return false;
-  for (const auto& p : d.pairs)
-    if (!p.point_mm.allFinite() || !p.right_px.allFinite() || !p.left_px.allFinite()) return false;
-  return true;
-}
-
-bool finite_pose(const Pose& p) {
-  if (!p.matrix().allFinite()) return false;
-  return (p.linear() * p.linear().transpose() - Mat3::Identity()).norm() < 1e-6;
-}
-
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -77,7 +64,7 @@ bool Session::Loop::read(RobotState& state) {
     ++sum.robot_warnings;
     sum.last_robot_warning = why;
   }
-  if (!finite_pose(state.wTf)) {
+  if (!is_finite_rigid(state.wTf)) {
     end(EndReason::InvalidOutput, who + " read(): a non-finite or non-rigid flange pose ^W T_F");
     return false;
   }

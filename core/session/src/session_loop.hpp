@@ -20,10 +20,6 @@ inline double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Every blob centre and every triangulated point is finite.
-bool finite_detection(const Detection& d);
-/// A finite rigid transform (orthonormal rotation within 1e-6).
-bool finite_pose(const Pose& p);
 /// "%.3g" of a number, for messages.
 std::string format_number(double v);
 

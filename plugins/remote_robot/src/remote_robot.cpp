@@ -123,7 +123,46 @@ RobotStatus RemoteRobot::start() {
   if (!r) return RobotStatus::Fault;
   period_s_ = r->period_s;
   simulated_ = r->simulated;
+  if (r->status == RobotStatus::Fault) return r->status;
+  Request k;  // does the served robot offer kinematics? (the host's dry runs and station checks need them)
+  k.type = MsgType::Kinematics;
+  k.kin_op = KinematicsOp::Info;
+  const auto info = call(k, p_.slow_timeout_ms);
+  if (!info || info->status == RobotStatus::Fault) return RobotStatus::Fault;
+  if (info->has_kinematics) kinematics_.emplace(*this, info->joint_count);
+  else kinematics_.reset();
   return r->status;
+}
+
+Reply RemoteRobot::kinematics_call(KinematicsOp op, const ArmKinematics::JointVector& q_rad, const Pose& wTf) {
+  Request q;
+  q.type = MsgType::Kinematics;
+  q.kin_op = op;
+  q.q_rad.assign(q_rad.data(), q_rad.data() + q_rad.size());
+  q.wTf = wTf;
+  const auto r = call(q, p_.timeout_ms);
+  if (!r || r->status == RobotStatus::Fault || r->kin_op != op)
+    throw InputError("remote_robot: kinematics from " + p_.endpoint + ": " +
+                     (last_error_.empty() ? std::string("no answer") : last_error_));
+  return *r;
+}
+
+Pose RemoteKinematics::forward(const JointVector& q_rad) const {
+  return robot_->kinematics_call(KinematicsOp::Forward, q_rad, Pose::Identity()).kin_wTf;
+}
+
+std::optional<ArmKinematics::JointVector> RemoteKinematics::inverse(const Pose& wTf, const JointVector& seed_rad) const {
+  const Reply r = robot_->kinematics_call(KinematicsOp::Inverse, seed_rad, wTf);
+  if (!r.reached) return std::nullopt;
+  return Eigen::Map<const JointVector>(r.q_rad.data(), static_cast<Eigen::Index>(r.q_rad.size()));
+}
+
+double RemoteKinematics::limit_margin_rad(const JointVector& q_rad) const {
+  return robot_->kinematics_call(KinematicsOp::LimitMargin, q_rad, Pose::Identity()).value;
+}
+
+double RemoteKinematics::manipulability(const JointVector& q_rad) const {
+  return robot_->kinematics_call(KinematicsOp::Manipulability, q_rad, Pose::Identity()).value;
 }
 
 RobotStatus RemoteRobot::read(RobotState& state) {

@@ -30,13 +30,33 @@ struct RemoteParams {
   static RemoteParams from_config(const Config& config);
 };
 
+class RemoteRobot;
+
+/// The served robot's ArmKinematics, asked over the link (one round trip a call, within timeout_ms).
+/// It never moves the arm. A call the link cannot answer throws InputError naming the endpoint: a lost
+/// link must not read as "unreachable" (nullopt) or as a joint far from its limit.
+class RemoteKinematics final : public ArmKinematics {
+ public:
+  RemoteKinematics(RemoteRobot& robot, int joints) : robot_(&robot), joints_(joints) {}
+  int joint_count() const override { return joints_; }
+  Pose forward(const JointVector& q_rad) const override;
+  std::optional<JointVector> inverse(const Pose& wTf, const JointVector& seed_rad) const override;
+  double limit_margin_rad(const JointVector& q_rad) const override;
+  double manipulability(const JointVector& q_rad) const override;
+
+ private:
+  RemoteRobot* robot_;
+  int joints_;
+};
+
 class RemoteRobot final : public RobotInterface, public SimulatedRobot {
  public:
   explicit RemoteRobot(const RemoteParams& params);
   explicit RemoteRobot(const ComponentContext& ctx);
   ~RemoteRobot() override;
 
-  /// Starts the served robot and learns its period and whether it is simulated.
+  /// Starts the served robot and learns its period, whether it is simulated and whether it offers
+  /// arm kinematics.
   RobotStatus start() override;
   /// The served robot's state (its kStaleState passed on). Also sets kStaleState when the round trip
   /// took longer than one period; when no state came back (timeout, bad reply, Fault), returns Fault
@@ -50,12 +70,17 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
   /// Non-null once start() reported a simulated served robot.
   SimulatedRobot* simulated_robot() override { return simulated_ ? this : nullptr; }
   bool place_flange(const Pose& wTf) override;
+  /// Non-null once start() learnt that the served robot offers ArmKinematics (RemoteKinematics).
+  const ArmKinematics* arm_kinematics() const override { return kinematics_ ? &*kinematics_ : nullptr; }
 
   /// How many times the socket was recreated after a timeout or a bad reply.
   std::uint64_t reconnects() const { return reconnects_; }
   const RemoteParams& params() const { return p_; }
 
  private:
+  friend class RemoteKinematics;
+  /// One kinematics round trip; @throws InputError when no Ok reply came back.
+  Reply kinematics_call(KinematicsOp op, const ArmKinematics::JointVector& q_rad, const Pose& wTf);
   std::optional<Reply> call(Request request, int timeout_ms);
   void reset_socket(const std::string& why);
 
@@ -69,6 +94,7 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
   std::uint64_t reconnects_ = 0;
   std::string last_error_;
   std::optional<RobotState> last_state_;  // the last state a read received
+  std::optional<RemoteKinematics> kinematics_;
 };
 
 }  // namespace humanpt::remote

@@ -164,6 +164,54 @@ ServerStats RobotServer::stats() const {
   return {m.requests, m.commands, m.clamped, m.bad, m.watchdog_stops, m.refused, m.resets};
 }
 
+namespace {
+
+// Answers a kinematics request from the served robot's ArmKinematics (which never moves it).
+void kinematics(const RobotInterface& robot, const Request& q, Reply& r) {
+  r.kin_op = q.kin_op;
+  const ArmKinematics* arm = robot.arm_kinematics();
+  if (q.kin_op == KinematicsOp::Info) {
+    r.has_kinematics = arm != nullptr;
+    r.joint_count = arm ? arm->joint_count() : 0;
+    return;
+  }
+  if (!arm) {
+    r.status = RobotStatus::Fault;
+    r.error = "kinematics: the served robot offers no arm kinematics";
+    return;
+  }
+  if (static_cast<int>(q.q_rad.size()) != arm->joint_count()) {
+    r.status = RobotStatus::Fault;
+    r.error = "kinematics: " + std::to_string(q.q_rad.size()) + " joints given, the served arm has " +
+              std::to_string(arm->joint_count());
+    return;
+  }
+  const Eigen::VectorXd qv = Eigen::Map<const Eigen::VectorXd>(q.q_rad.data(), static_cast<Eigen::Index>(q.q_rad.size()));
+  switch (q.kin_op) {
+    case KinematicsOp::Info: break;
+    case KinematicsOp::Forward: r.kin_wTf = arm->forward(qv); break;
+    case KinematicsOp::Inverse:
+      if (const auto sol = arm->inverse(q.wTf, qv)) {
+        r.reached = true;
+        r.q_rad.assign(sol->data(), sol->data() + sol->size());
+      }
+      break;
+    case KinematicsOp::LimitMargin: r.value = arm->limit_margin_rad(qv); break;
+    case KinematicsOp::Manipulability: r.value = arm->manipulability(qv); break;
+  }
+  // The reply must decode: a non-finite answer is the served robot's fault, said as such.
+  bool finite = r.kin_wTf.matrix().allFinite() && std::isfinite(r.value);
+  for (double v : r.q_rad) finite = finite && std::isfinite(v);
+  if (!finite) {
+    r = Reply{r.type, r.seq};
+    r.kin_op = q.kin_op;
+    r.status = RobotStatus::Fault;
+    r.error = "kinematics: the served arm returned a non-finite number";
+  }
+}
+
+}  // namespace
+
 Reply RobotServer::handle(const Request& q) {
   Impl& m = *impl_;
   RobotInterface& robot = *m.robot;
@@ -206,6 +254,9 @@ Reply RobotServer::handle(const Request& q) {
           r.status = RobotStatus::Fault;
           r.error = "place_flange: the served robot is not simulated";
         }
+        break;
+      case MsgType::Kinematics:
+        kinematics(robot, q, r);
         break;
     }
   } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 #include <humanpt/remote/schema.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -105,9 +106,9 @@ std::optional<Decoded<T>> check_header(Reader& r, std::size_t size, MsgKind want
     return fail<T>(DecodeError::WrongVersion, "schema_version " + std::to_string(version) + ", this build speaks " +
                                                   std::to_string(kSchemaVersion));
   const auto type = static_cast<std::uint8_t>(r.uint(1)), kind = static_cast<std::uint8_t>(r.uint(1));
-  if (type < 1 || type > 5)
-    return fail<T>(DecodeError::UnknownType, "type " + std::to_string(type) + ", expected 1..5 (start, read, "
-                                                 "command, stop, place_flange)");
+  if (type < 1 || type > kLastMsgType)
+    return fail<T>(DecodeError::UnknownType, "type " + std::to_string(type) + ", expected 1..6 (start, read, "
+                                                 "command, stop, place_flange, kinematics)");
   if (kind != static_cast<std::uint8_t>(want))
     return fail<T>(DecodeError::WrongKind, std::string("expected a ") + (want == MsgKind::Request ? "request" : "reply") +
                                                ", got kind " + std::to_string(kind));
@@ -125,6 +126,26 @@ std::optional<Decoded<T>> check_header(Reader& r, std::size_t size, MsgKind want
 }
 
 bool finite(const Vec3& v) { return v.allFinite(); }
+
+void joints(Writer& w, const std::vector<double>& q) {
+  const std::size_t n = std::min(q.size(), kMaxJoints);
+  w.u8(static_cast<std::uint8_t>(n));
+  for (std::size_t i = 0; i < n; ++i) w.f64(q[i]);
+}
+
+// Reads a joint count and the joints; false (r stays readable for the caller's message) on > kMaxJoints.
+bool joints(Reader& r, std::vector<double>& q) {
+  const std::size_t n = r.uint(1);
+  if (!r.ok() || n > kMaxJoints) return false;
+  for (std::size_t i = 0; i < n && r.ok(); ++i) q.push_back(r.f64());
+  return true;
+}
+
+bool all_finite(const std::vector<double>& q) {
+  for (double v : q)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
 
 }  // namespace
 
@@ -149,6 +170,7 @@ const char* to_string(MsgType t) {
     case MsgType::Command: return "command";
     case MsgType::Stop: return "stop";
     case MsgType::PlaceFlange: return "place_flange";
+    case MsgType::Kinematics: return "kinematics";
   }
   return "?";
 }
@@ -158,6 +180,11 @@ std::vector<std::uint8_t> encode(const Request& q) {
   header(w, q.type, MsgKind::Request, q.seq);
   if (q.type == MsgType::Command) w.vec3(q.twist.v_mm_s), w.vec3(q.twist.w_rad_s);
   if (q.type == MsgType::PlaceFlange) w.pose(q.wTf);
+  if (q.type == MsgType::Kinematics) {
+    w.u8(static_cast<std::uint8_t>(q.kin_op));
+    joints(w, q.q_rad);
+    if (q.kin_op == KinematicsOp::Inverse) w.pose(q.wTf);
+  }
   return finish(w);
 }
 
@@ -176,8 +203,42 @@ std::vector<std::uint8_t> encode(const Reply& p) {
     w.u8(static_cast<std::uint8_t>(n));
     for (std::size_t i = 0; i < n; ++i) w.f64(p.state.q_rad[i]);
   }
+  if (p.type == MsgType::Kinematics) {
+    w.u8(static_cast<std::uint8_t>(p.kin_op));
+    switch (p.kin_op) {
+      case KinematicsOp::Info: w.u8(p.has_kinematics ? 1 : 0), w.u8(static_cast<std::uint8_t>(p.joint_count)); break;
+      case KinematicsOp::Forward: w.pose(p.kin_wTf); break;
+      case KinematicsOp::Inverse: w.u8(p.reached ? 1 : 0), joints(w, p.q_rad); break;
+      case KinematicsOp::LimitMargin:
+      case KinematicsOp::Manipulability: w.f64(p.value); break;
+    }
+  }
   return finish(w);
 }
+
+namespace {
+
+// The kinematics request payload: op u8, joint count u8 (<= 16), the joints, and for Inverse the pose.
+Decoded<Request> decode_kinematics(Reader& r, Request& q) {
+  const auto op = r.uint(1);
+  if (r.ok() && (op < 1 || op > 5))
+    return fail<Request>(DecodeError::BadValue, "kinematics op " + std::to_string(op) + ", expected 1..5");
+  q.kin_op = static_cast<KinematicsOp>(op);
+  if (!joints(r, q.q_rad))
+    return fail<Request>(r.ok() ? DecodeError::BadValue : DecodeError::Truncated,
+                         "kinematics request: a joint count of at most 16 and the joints");
+  if (q.kin_op == KinematicsOp::Inverse) q.wTf = r.pose();
+  if (!r.ok()) return fail<Request>(DecodeError::Truncated, "kinematics request payload ends early");
+  if (r.left() != 0)
+    return fail<Request>(DecodeError::BadLength, std::to_string(r.left()) + " trailing bytes after the kinematics request");
+  if (!all_finite(q.q_rad)) return fail<Request>(DecodeError::BadValue, "kinematics joints are not finite");
+  if (!q.wTf.matrix().allFinite()) return fail<Request>(DecodeError::BadValue, "kinematics pose is not finite");
+  Decoded<Request> d;
+  d.value = q;
+  return d;
+}
+
+}  // namespace
 
 Decoded<Request> decode_request(const std::uint8_t* data, std::size_t size) {
   Reader r(data, size);
@@ -185,6 +246,7 @@ Decoded<Request> decode_request(const std::uint8_t* data, std::size_t size) {
   if (auto bad = check_header<Request>(r, size, MsgKind::Request, h)) return *bad;
   Request q;
   q.type = h.type, q.seq = h.seq;
+  if (q.type == MsgType::Kinematics) return decode_kinematics(r, q);
   const std::size_t want = q.type == MsgType::Command ? 48 : q.type == MsgType::PlaceFlange ? 96 : 0;
   if (r.left() != want)
     return fail<Request>(DecodeError::BadLength, std::string(to_string(q.type)) + " request payload of " +
@@ -221,10 +283,32 @@ Decoded<Reply> decode_reply(const std::uint8_t* data, std::size_t size) {
     if (r.ok() && n > kMaxJoints) return fail<Reply>(DecodeError::BadValue, std::to_string(n) + " joints, at most 16");
     for (std::size_t i = 0; i < n && r.ok(); ++i) p.state.q_rad.push_back(r.f64());
   }
+  if (p.type == MsgType::Kinematics) {
+    const auto op = r.uint(1);
+    if (r.ok() && (op < 1 || op > 5))
+      return fail<Reply>(DecodeError::BadValue, "kinematics op " + std::to_string(op) + ", expected 1..5");
+    p.kin_op = static_cast<KinematicsOp>(op);
+    switch (p.kin_op) {
+      case KinematicsOp::Info:
+        p.has_kinematics = r.uint(1) != 0, p.joint_count = static_cast<int>(r.uint(1));
+        if (r.ok() && p.joint_count > static_cast<int>(kMaxJoints))
+          return fail<Reply>(DecodeError::BadValue, std::to_string(p.joint_count) + " joints, at most 16");
+        break;
+      case KinematicsOp::Forward: p.kin_wTf = r.pose(); break;
+      case KinematicsOp::Inverse:
+        p.reached = r.uint(1) != 0;
+        if (!joints(r, p.q_rad) && r.ok()) return fail<Reply>(DecodeError::BadValue, "more than 16 joints");
+        break;
+      case KinematicsOp::LimitMargin:
+      case KinematicsOp::Manipulability: p.value = r.f64(); break;
+    }
+  }
   if (!r.ok()) return fail<Reply>(DecodeError::Truncated, std::string(to_string(p.type)) + " reply payload ends early");
   if (r.left() != 0)
     return fail<Reply>(DecodeError::BadLength, std::to_string(r.left()) + " trailing bytes after the " +
                                                    to_string(p.type) + " reply");
+  if (p.type == MsgType::Kinematics && (!all_finite(p.q_rad) || !p.kin_wTf.matrix().allFinite() || !std::isfinite(p.value)))
+    return fail<Reply>(DecodeError::BadValue, "kinematics reply holds a non-finite number");
   if (p.type == MsgType::Start && !(std::isfinite(p.period_s) && p.period_s > 0))
     return fail<Reply>(DecodeError::BadValue, "start reply period_s must be > 0");
   Decoded<Reply> d;

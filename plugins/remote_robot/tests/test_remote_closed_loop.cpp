@@ -5,6 +5,7 @@
 #include <humanpt/test/session_run.hpp>
 #include "test_remote_mock.hpp"
 
+#include <humanpt/calibration/replay_path.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/pipeline.hpp>
 
@@ -109,5 +110,71 @@ TEST(RemoteClosedLoop, CircleThroughTheServerAndTheAlterEmulator) {
   EXPECT_LE(remote.max_flange_linear_mm_s, 100.0 * 1.02);
   for (int k = 0; k < 6; ++k)
     EXPECT_LE(remote.score.table->mae[k], std::max(2 * direct.score.table->mae[k], direct.score.table->mae[k] + 0.01)) << "axis " << k;
+  fs::remove_all(kDir);
+}
+
+// The served arm's kinematics through the link: the host's dry run of a replay and the station checks
+// of calibrate-cell / check-cell use them before anything moves, so a remote cell can replay. Doubles
+// cross the wire bit-exactly, so every answer equals the served arm's own.
+TEST(RemoteClosedLoop, KinematicsThroughTheServerEqualTheServedArms) {
+  YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_sim.yaml");
+  server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
+  server_cfg["server"]["bind"] = "tcp://127.0.0.1:*";
+  const Config server_config = Config::load(write(server_cfg, "server_kin.yaml"));
+  const PluginSet server_plugins(server_config);
+  auto sim = server_plugins.robot();
+  ASSERT_EQ(sim->start(), RobotStatus::Ok);
+  const ArmKinematics* direct = sim->arm_kinematics();
+  ASSERT_NE(direct, nullptr);
+  RobotState home;
+  ASSERT_EQ(sim->read(home), RobotStatus::Ok);
+  test::ServerThread server(*sim, remote::ServerParams::from_config(server_config));
+
+  YAML::Node client_cfg = short_circle("remote_circle.yaml");
+  client_cfg["remote"]["endpoint"] = server.endpoint();
+  const Config client_config = Config::load(write(client_cfg, "remote_kin.yaml"));
+  const PluginSet client_plugins(client_config);
+  auto client = client_plugins.robot();
+  EXPECT_EQ(client->arm_kinematics(), nullptr);  // known only once start() asked the server
+  ASSERT_EQ(client->start(), RobotStatus::Ok) << client->last_error();
+  const ArmKinematics* remote = client->arm_kinematics();
+  ASSERT_NE(remote, nullptr);
+  ASSERT_EQ(remote->joint_count(), direct->joint_count());
+
+  std::srand(7);
+  const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(home.q_rad.data(), Eigen::Index(home.q_rad.size()));
+  ASSERT_EQ(q0.size(), direct->joint_count());
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::VectorXd q = q0 + 0.4 * Eigen::VectorXd::Random(q0.size());
+    EXPECT_TRUE(remote->forward(q).matrix() == direct->forward(q).matrix()) << i;
+    EXPECT_EQ(remote->limit_margin_rad(q), direct->limit_margin_rad(q)) << i;
+    EXPECT_EQ(remote->manipulability(q), direct->manipulability(q)) << i;
+    const Pose target = direct->forward(q);
+    const auto a = remote->inverse(target, q0), b = direct->inverse(target, q0);
+    ASSERT_EQ(a.has_value(), b.has_value()) << i;
+    if (a) EXPECT_TRUE(*a == *b) << i;
+  }
+  Pose far = home.wTf;
+  far.translation().x() += 10000;  // 10 m away: out of reach on both sides
+  EXPECT_FALSE(direct->inverse(far, q0).has_value());
+  EXPECT_FALSE(remote->inverse(far, q0).has_value());
+
+  // A replay's dry run through the link: 100 mm along x from the arm's pose, checked every 10 mm.
+  std::vector<calibration::PathSample> path;
+  for (int i = 0; i <= 10; ++i) {
+    Pose p = home.wTf;
+    p.translation().x() += 10.0 * i;
+    path.push_back({double(i), to_state(p)});
+  }
+  const calibration::PathGeometry g(path);
+  std::vector<ArmKinematics::JointVector> qa, qb;
+  const calibration::ReachLimits limits;
+  const auto fa = calibration::dry_run(g, Pose::Identity(), *remote, q0, limits, &qa);
+  const auto fb = calibration::dry_run(g, Pose::Identity(), *direct, q0, limits, &qb);
+  ASSERT_FALSE(fb.has_value()) << calibration::describe(*fb);
+  ASSERT_FALSE(fa.has_value()) << calibration::describe(*fa);
+  ASSERT_EQ(qa.size(), qb.size());
+  for (std::size_t i = 0; i < qa.size(); ++i) EXPECT_TRUE(qa[i] == qb[i]) << i;
+  client->stop();
   fs::remove_all(kDir);
 }

@@ -89,11 +89,11 @@ TEST(RemoteSchema, RepliesRoundTrip) {
 
 TEST(RemoteSchema, WrongVersionIsRefusedWithBothVersions) {
   auto b = command_bytes();
-  b[4] = 2;  // schema_version, little-endian u16 at offset 4
+  b[4] = 1;  // schema_version, little-endian u16 at offset 4: a peer of the version before kinematics
   const auto d = decode_req(b);
   EXPECT_FALSE(d.value);
   EXPECT_EQ(d.error, DecodeError::WrongVersion);
-  EXPECT_NE(d.message.find("schema_version 2, this build speaks 1"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("schema_version 1, this build speaks 2"), std::string::npos) << d.message;
 }
 
 TEST(RemoteSchema, EveryTruncationIsRefused) {
@@ -122,12 +122,12 @@ TEST(RemoteSchema, TruncatedReplyIsRefused) {
 }
 
 TEST(RemoteSchema, UnknownTypeIsRefused) {
-  for (std::uint8_t t : {0, 6, 255}) {
+  for (std::uint8_t t : {0, 7, 255}) {
     auto b = command_bytes();
     b[6] = t;
     const auto d = decode_req(b);
     EXPECT_EQ(d.error, DecodeError::UnknownType) << int(t);
-    EXPECT_NE(d.message.find("expected 1..5"), std::string::npos) << d.message;
+    EXPECT_NE(d.message.find("expected 1..6"), std::string::npos) << d.message;
   }
 }
 
@@ -174,4 +174,82 @@ TEST(RemoteSchema, NonFiniteValuesAreRefused) {
   auto b = encode(p);
   b[kHeaderBytes] = 9;  // status
   EXPECT_EQ(decode_rep(b).error, DecodeError::BadValue);
+}
+
+TEST(RemoteSchema, KinematicsRequestsAndRepliesRoundTrip) {
+  const std::vector<double> q = {0.1, -1.0472, -0.5236, 1e-300, 0.7854, -3.1};
+  for (KinematicsOp op : {KinematicsOp::Info, KinematicsOp::Forward, KinematicsOp::Inverse, KinematicsOp::LimitMargin,
+                          KinematicsOp::Manipulability}) {
+    Request rq;
+    rq.type = MsgType::Kinematics;
+    rq.seq = 9;
+    rq.kin_op = op;
+    rq.q_rad = q;
+    rq.wTf = test_pose();
+    const auto dq = decode_req(encode(rq));
+    ASSERT_TRUE(dq.value) << int(op) << ": " << dq.message;
+    EXPECT_EQ(dq.value->kin_op, op);
+    EXPECT_EQ(dq.value->q_rad, q);  // bit-exact
+    if (op == KinematicsOp::Inverse) EXPECT_TRUE(dq.value->wTf.matrix() == rq.wTf.matrix());
+    else EXPECT_TRUE(dq.value->wTf.matrix() == Pose::Identity().matrix());  // not on the wire
+
+    Reply rp;
+    rp.type = MsgType::Kinematics;
+    rp.seq = 9;
+    rp.kin_op = op;
+    rp.has_kinematics = true;
+    rp.joint_count = 6;
+    rp.reached = true;
+    rp.kin_wTf = test_pose();
+    rp.q_rad = q;
+    rp.value = -0.0123;
+    const auto dp = decode_rep(encode(rp));
+    ASSERT_TRUE(dp.value) << int(op) << ": " << dp.message;
+    EXPECT_EQ(dp.value->kin_op, op);
+    EXPECT_EQ(dp.value->has_kinematics, op == KinematicsOp::Info);
+    EXPECT_EQ(dp.value->joint_count, op == KinematicsOp::Info ? 6 : 0);
+    EXPECT_EQ(dp.value->reached, op == KinematicsOp::Inverse);
+    EXPECT_EQ(dp.value->q_rad, op == KinematicsOp::Inverse ? q : std::vector<double>{});
+    EXPECT_TRUE(dp.value->kin_wTf.matrix() == (op == KinematicsOp::Forward ? rp.kin_wTf : Pose::Identity()).matrix());
+    const bool scalar = op == KinematicsOp::LimitMargin || op == KinematicsOp::Manipulability;
+    EXPECT_EQ(dp.value->value, scalar ? -0.0123 : 0.0);
+  }
+}
+
+TEST(RemoteSchema, BadKinematicsMessagesAreRefused) {
+  Request rq;
+  rq.type = MsgType::Kinematics;
+  rq.kin_op = KinematicsOp::Forward;
+  rq.q_rad = {0, 0, std::numeric_limits<double>::quiet_NaN(), 0, 0, 0};
+  EXPECT_EQ(decode_req(encode(rq)).error, DecodeError::BadValue);  // a NaN joint never reaches the arm
+  rq.q_rad = {0, 0, 0, 0, 0, 0};
+  rq.kin_op = KinematicsOp::Inverse;
+  rq.wTf.translation().x() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(decode_req(encode(rq)).error, DecodeError::BadValue);
+  rq.wTf = Pose::Identity();
+  auto b = encode(rq);
+  b[kHeaderBytes] = 6;  // op
+  auto d = decode_req(b);
+  EXPECT_EQ(d.error, DecodeError::BadValue);
+  EXPECT_NE(d.message.find("kinematics op 6, expected 1..5"), std::string::npos) << d.message;
+  b = encode(rq);
+  b[kHeaderBytes + 1] = 17;  // joint count
+  EXPECT_NE(decode_req(b).error, DecodeError::None);
+  b = encode(rq);
+  for (std::size_t n = kHeaderBytes; n < b.size(); ++n) {  // every shortened payload, its length fixed up
+    std::vector<std::uint8_t> c(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n));
+    const auto len = static_cast<std::uint32_t>(n - kHeaderBytes);
+    for (int i = 0; i < 4; ++i) c[12 + i] = static_cast<std::uint8_t>(len >> (8 * i));
+    EXPECT_FALSE(decode_req(c).value) << n;
+  }
+  Reply rp;
+  rp.type = MsgType::Kinematics;
+  rp.kin_op = KinematicsOp::Manipulability;
+  rp.value = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(decode_rep(encode(rp)).error, DecodeError::BadValue);
+  rp.kin_op = KinematicsOp::Inverse;
+  rp.value = 0;
+  rp.reached = true;
+  rp.q_rad = {0, std::numeric_limits<double>::infinity(), 0, 0, 0, 0};
+  EXPECT_EQ(decode_rep(encode(rp)).error, DecodeError::BadValue);
 }

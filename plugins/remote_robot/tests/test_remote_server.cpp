@@ -102,7 +102,9 @@ TEST(RemoteServer, RefusesAWrongSchemaVersionWithAClearError) {
   const auto d = decode_reply(msg.data<std::uint8_t>(), msg.size());
   ASSERT_TRUE(d.value) << d.message;
   EXPECT_EQ(d.value->status, RobotStatus::Fault);
-  EXPECT_NE(d.value->error.find("wrong schema version: schema_version 9, this build speaks 1"), std::string::npos)
+  EXPECT_NE(d.value->error.find("wrong schema version: schema_version 9, this build speaks " +
+                                std::to_string(kSchemaVersion)),
+            std::string::npos)
       << d.value->error;
   EXPECT_EQ(robot.commands(), 0);
   EXPECT_EQ(st.server().stats().bad_requests, 1u);
@@ -223,4 +225,30 @@ TEST(RemoteServer, Ipv6LoopbackBindsAndServes) {
   ASSERT_TRUE(d.value) << d.message;
   EXPECT_EQ(d.value->status, RobotStatus::Ok);
   EXPECT_EQ(d.value->seq, 3u);
+}
+
+TEST(RemoteServer, ARobotWithoutKinematicsIsServedWithoutThem) {
+  MockRobot robot;  // offers no ArmKinematics
+  ServerThread st(robot, test::loopback_params());
+  RemoteRobot client(test::client_params(st.endpoint()));
+  ASSERT_EQ(client.start(), RobotStatus::Ok) << client.last_error();
+  EXPECT_EQ(client.arm_kinematics(), nullptr);  // the host then refuses a replay's dry run by name
+  // Asked anyway (a client of another build): a Fault with the reason, nothing moved.
+  zmq::context_t ctx;
+  zmq::socket_t s(ctx, zmq::socket_type::req);
+  s.set(zmq::sockopt::rcvtimeo, 2000);
+  s.set(zmq::sockopt::linger, 0);
+  s.connect(st.endpoint());
+  Request q;
+  q.type = MsgType::Kinematics;
+  q.kin_op = KinematicsOp::Forward;
+  q.q_rad = {0, 0, 0, 0, 0, 0};
+  ASSERT_TRUE(s.send(zmq::buffer(encode(q))));
+  zmq::message_t msg;
+  ASSERT_TRUE(s.recv(msg));
+  const auto d = decode_reply(msg.data<std::uint8_t>(), msg.size());
+  ASSERT_TRUE(d.value) << d.message;
+  EXPECT_EQ(d.value->status, RobotStatus::Fault);
+  EXPECT_NE(d.value->error.find("offers no arm kinematics"), std::string::npos) << d.value->error;
+  EXPECT_EQ(robot.commands(), 0);
 }

@@ -13,22 +13,35 @@
 namespace humanpt::remote {
 
 /// Bumped on any change of the layout below; a peer with another version is refused.
-constexpr std::uint16_t kSchemaVersion = 1;
+constexpr std::uint16_t kSchemaVersion = 2;  ///< 2: the kinematics message
 constexpr std::uint32_t kMagic = 0x52545048;      ///< "HPTR" as little-endian bytes
 constexpr std::size_t kHeaderBytes = 16;          ///< magic u32, version u16, type u8, kind u8, seq u32, len u32
 constexpr std::size_t kMaxPayloadBytes = 2048;    ///< longest valid payload is well below this
 constexpr std::size_t kMaxErrorChars = 1024;
 constexpr std::size_t kMaxJoints = 16;
 
-enum class MsgType : std::uint8_t { Start = 1, Read = 2, Command = 3, Stop = 4, PlaceFlange = 5 };
+enum class MsgType : std::uint8_t { Start = 1, Read = 2, Command = 3, Stop = 4, PlaceFlange = 5, Kinematics = 6 };
+constexpr std::uint8_t kLastMsgType = 6;
+
+/// What a kinematics request asks of the served robot's ArmKinematics (interfaces.hpp).
+enum class KinematicsOp : std::uint8_t {
+  Info = 1,            ///< does the served robot offer kinematics, and how many joints
+  Forward = 2,         ///< ^W T_F at q
+  Inverse = 3,         ///< q reaching ^W T_F from the seed q
+  LimitMargin = 4,     ///< smallest joint distance to a limit at q, rad
+  Manipulability = 5,  ///< manipulability at q
+};
 enum class MsgKind : std::uint8_t { Request = 0, Reply = 1 };
 
-/// Request payloads: Command carries a twist, PlaceFlange a pose; the others are empty.
+/// Request payloads: Command carries a twist, PlaceFlange a pose, Kinematics its op, joints and (Inverse)
+/// a pose; the others are empty.
 struct Request {
   MsgType type = MsgType::Read;
   std::uint32_t seq = 0;
   FlangeTwist twist;           ///< Command: mm/s, rad/s in F
-  Pose wTf = Pose::Identity(); ///< PlaceFlange: ^W T_F, mm
+  Pose wTf = Pose::Identity(); ///< PlaceFlange, Kinematics Inverse: ^W T_F, mm
+  KinematicsOp kin_op = KinematicsOp::Info;  ///< Kinematics
+  std::vector<double> q_rad;   ///< Kinematics: the joints (Inverse: the seed), at most kMaxJoints
 };
 
 /// Reply payloads: status and error for all; the rest depends on the type.
@@ -41,6 +54,13 @@ struct Reply {
   bool simulated = false;      ///< Start: the served robot has the SimulatedRobot capability
   RobotState state;            ///< Read
   bool placed = false;         ///< PlaceFlange
+  KinematicsOp kin_op = KinematicsOp::Info;  ///< Kinematics: the op answered
+  bool has_kinematics = false; ///< Kinematics Info: the served robot offers ArmKinematics
+  int joint_count = 0;         ///< Kinematics Info
+  bool reached = false;        ///< Kinematics Inverse: a solution within the limits was found (in q_rad)
+  Pose kin_wTf = Pose::Identity();  ///< Kinematics Forward
+  std::vector<double> q_rad;   ///< Kinematics Inverse
+  double value = 0;            ///< Kinematics LimitMargin (rad), Manipulability
 };
 
 enum class DecodeError {
