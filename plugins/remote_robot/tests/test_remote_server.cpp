@@ -19,6 +19,19 @@ using humanpt::test::MockRobot;
 using humanpt::test::ServerThread;
 using Clock = std::chrono::steady_clock;
 
+namespace {
+
+// A bare REQ socket, for requests the client would never send.
+zmq::socket_t raw_req(zmq::context_t& ctx, const std::string& endpoint) {
+  zmq::socket_t s(ctx, zmq::socket_type::req);
+  s.set(zmq::sockopt::rcvtimeo, 2000);
+  s.set(zmq::sockopt::linger, 0);
+  s.connect(endpoint);
+  return s;
+}
+
+}  // namespace
+
 TEST(RemoteServer, SaturatesEveryTwistToItsLimits) {
   MockRobot robot;
   ServerThread st(robot, test::loopback_params());
@@ -88,10 +101,7 @@ TEST(RemoteServer, RefusesAWrongSchemaVersionWithAClearError) {
   MockRobot robot;
   ServerThread st(robot, test::loopback_params());
   zmq::context_t ctx;
-  zmq::socket_t s(ctx, zmq::socket_type::req);
-  s.set(zmq::sockopt::rcvtimeo, 2000);
-  s.set(zmq::sockopt::linger, 0);
-  s.connect(st.endpoint());
+  zmq::socket_t s = raw_req(ctx, st.endpoint());
   Request q;
   q.type = MsgType::Command;
   auto bytes = encode(q);
@@ -235,10 +245,7 @@ TEST(RemoteServer, ARobotWithoutKinematicsIsServedWithoutThem) {
   EXPECT_EQ(client.arm_kinematics(), nullptr);  // the host then refuses a replay's dry run by name
   // Asked anyway (a client of another build): a Fault with the reason, nothing moved.
   zmq::context_t ctx;
-  zmq::socket_t s(ctx, zmq::socket_type::req);
-  s.set(zmq::sockopt::rcvtimeo, 2000);
-  s.set(zmq::sockopt::linger, 0);
-  s.connect(st.endpoint());
+  zmq::socket_t s = raw_req(ctx, st.endpoint());
   Request q;
   q.type = MsgType::Kinematics;
   q.kin_op = KinematicsOp::Forward;
