@@ -3,6 +3,7 @@
 #include "live_view.hpp"
 #include "path_page.hpp"
 #include "plot_strip.hpp"
+#include "tip_page.hpp"
 
 #include <humanpt/config.hpp>
 #include <humanpt/interfaces.hpp>
@@ -62,6 +63,15 @@ MainWindow::MainWindow(const std::string& config_file, const std::string& out_di
   tabs_ = new QTabWidget;
   tabs_->addTab(live_page, "Live");
   tabs_->addTab(path_page_, "Path");
+  tip_page_ = new TipPage(*runner_);
+  tabs_->addTab(tip_page_, "Tip calibration");
+  connect(tip_page_, &TipPage::started, this, [this] {
+    runner_->controls().set_servo_paused(pause_->isChecked());
+    plot_->clear();
+    was_running_ = true;
+    state_->setText("calibrating the tip");
+    set_message("tip calibration: the servo follows the TOB; each pause is one pose (Tip calibration page)");
+  });
 
   auto* left = new QSplitter(Qt::Vertical);
   left->addWidget(tabs_);
@@ -284,6 +294,7 @@ void MainWindow::poll() {
   if (runner_->replaying() && !pts.empty()) show_replay(pts.back());
   plot_->add(pts);
   if (was_running_ && runner_->finished()) on_finished();
+  tip_page_->poll();
   start_->setEnabled(!runner_->running());
 }
 

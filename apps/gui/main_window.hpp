@@ -23,6 +23,7 @@ namespace humanpt::gui {
 class LiveView;
 class PathPage;
 class PlotStrip;
+class TipPage;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -35,6 +36,7 @@ class MainWindow : public QMainWindow {
   LiveView* live_view() const { return view_; }
   PlotStrip* plot() const { return plot_; }
   PathPage* path_page() const { return path_page_; }
+  TipPage* tip_page() const { return tip_page_; }
   /// Polls the loop once (the timer does this every 30 ms): snapshot, plot points, end of the run.
   void poll();
   /// The last error shown in the status line ("" none).
@@ -71,6 +73,7 @@ class MainWindow : public QMainWindow {
   LiveView* view_ = nullptr;
   PlotStrip* plot_ = nullptr;
   PathPage* path_page_ = nullptr;
+  TipPage* tip_page_ = nullptr;
   QTabWidget* tabs_ = nullptr;
   QTimer* poll_timer_ = nullptr;
   QTimer* jog_timer_ = nullptr;

@@ -7,6 +7,8 @@
 #include <humanpt/path/programs.hpp>
 
 #include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLineEdit>
 #include <QLabel>
@@ -14,7 +16,11 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 namespace humanpt::gui {
 
@@ -94,7 +100,9 @@ PathPage::PathPage(SessionRunner& runner, QWidget* parent) : QWidget(parent), ru
   save_btn_ = new QPushButton("Save path.csv");
   val2_btn_ = new QPushButton("Export VAL II");
   ur_btn_ = new QPushButton("Export URScript");
-  for (auto* b : {clean_btn_, save_btn_, val2_btn_, ur_btn_}) row->addWidget(b);
+  save_as_btn_ = new QPushButton("Save path as...");
+  save_as_btn_->setToolTip("the cleaned path, the recording (states.csv), VAL II or URScript under a name you choose");
+  for (auto* b : {clean_btn_, save_btn_, val2_btn_, ur_btn_, save_as_btn_}) row->addWidget(b);
   col->addLayout(row);
   preview_ = new PathPreview;
   col->addWidget(preview_, 1);
@@ -111,9 +119,11 @@ PathPage::PathPage(SessionRunner& runner, QWidget* parent) : QWidget(parent), ru
   speed_->setSuffix(" mm/s");
   dry_btn_ = new QPushButton("Dry run (reachability)");
   replay_btn_ = new QPushButton("Replay");
+  open_cfg_btn_ = new QPushButton("Open replay config...");
   replay_btn_->setToolTip("the session checks reachability again before anything moves; Pause servo pauses it, STOP stops it");
   rrow->addWidget(new QLabel("replay:"));
   rrow->addWidget(replay_config_, 1);
+  rrow->addWidget(open_cfg_btn_);
   rrow->addWidget(speed_);
   rrow->addWidget(dry_btn_);
   rrow->addWidget(replay_btn_);
@@ -127,6 +137,8 @@ PathPage::PathPage(SessionRunner& runner, QWidget* parent) : QWidget(parent), ru
   connect(save_btn_, &QPushButton::clicked, this, [this] { save_path_csv(); });
   connect(val2_btn_, &QPushButton::clicked, this, [this] { export_val2(); });
   connect(ur_btn_, &QPushButton::clicked, this, [this] { export_urscript(); });
+  connect(save_as_btn_, &QPushButton::clicked, this, &PathPage::open_save_dialog);
+  connect(open_cfg_btn_, &QPushButton::clicked, this, &PathPage::open_replay_config_dialog);
   recording_changed();
 }
 
@@ -134,10 +146,12 @@ void PathPage::recording_changed() {
   const bool have = !runner_.record_path().empty() && !runner_.running();
   clean_btn_->setEnabled(have);
   for (auto* b : {save_btn_, val2_btn_, ur_btn_}) b->setEnabled(clean_.has_value() && !runner_.running());
+  save_as_btn_->setEnabled(have);
   for (auto* b : {dry_btn_, replay_btn_}) b->setEnabled(!path_csv_.isEmpty() && !runner_.running());
 }
 
 void PathPage::set_replay_config(const QString& file) { replay_config_->setText(file); }
+QString PathPage::replay_config() const { return replay_config_->text(); }
 
 bool PathPage::dry_run() {
   if (path_csv_.isEmpty() || replay_config_->text().isEmpty()) {
@@ -257,6 +271,90 @@ QString PathPage::export_urscript() {
   }
   say(QString("wrote %1").arg(QString::fromStdString(f)));
   return QString::fromStdString(f);
+}
+
+namespace {
+const char* const kSaveFilters[4] = {"cleaned path (*.csv)", "recording, states.csv (*.csv)", "VAL II program (*.PG)",
+                                     "URScript program (*.script)"};
+const char* const kSaveSuffix[4] = {"csv", "csv", "PG", "script"};
+
+std::string read_all(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file + ": cannot read");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+void PathPage::open_save_dialog() {
+  if (dialog_) dialog_->close();
+  auto* d = new QFileDialog(this, "Save path as", QString::fromStdString(runner_.out_dir()));
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  d->setOption(QFileDialog::DontUseNativeDialog);  // the same dialog everywhere, and testable
+  d->setAcceptMode(QFileDialog::AcceptSave);
+  QStringList filters;
+  for (const char* f : kSaveFilters) filters << f;
+  d->setNameFilters(filters);
+  d->selectNameFilter(filters[clean_ ? 0 : 1]);
+  connect(d, &QFileDialog::fileSelected, this, [this, d, filters](const QString& file) {
+    const auto k = std::max<qsizetype>(0, filters.indexOf(d->selectedNameFilter()));
+    // The filter's suffix when the name has none (a default suffix would not follow the filter).
+    save_as(QFileInfo(file).suffix().isEmpty() ? file + "." + kSaveSuffix[k] : file, static_cast<SaveAs>(k));
+  });
+  dialog_ = d;
+  d->open();
+}
+
+void PathPage::open_replay_config_dialog() {
+  if (dialog_) dialog_->close();
+  const QString now = replay_config_->text();
+  auto* d = new QFileDialog(this, "Open replay config",
+                            now.isEmpty() ? QString::fromStdString(runner_.out_dir()) : QFileInfo(now).absolutePath());
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  d->setOption(QFileDialog::DontUseNativeDialog);
+  d->setAcceptMode(QFileDialog::AcceptOpen);
+  d->setFileMode(QFileDialog::ExistingFile);
+  d->setNameFilters({"YAML config (*.yaml *.yml)", "any file (*)"});
+  connect(d, &QFileDialog::fileSelected, this, [this](const QString& file) {
+    set_replay_config(file);
+    say(QString("replay config: %1").arg(file));
+  });
+  dialog_ = d;
+  d->open();
+}
+
+QString PathPage::save_as(const QString& qfile, SaveAs kind) {
+  const std::string file = qfile.toStdString();
+  try {
+    if (kind == SaveAs::Recording) {
+      const std::string rec = runner_.record_path();
+      if (rec.empty()) throw std::runtime_error("no recording yet");
+      write_file_atomic(file, read_all(rec));
+      const std::string sidecar = rec + "-metadata.json";
+      if (std::filesystem::exists(sidecar)) write_file_atomic(file + "-metadata.json", read_all(sidecar));
+      say(QString("wrote %1 (a copy of %2)").arg(qfile, QString::fromStdString(rec)));
+      return qfile;
+    }
+    if (!clean_) throw std::runtime_error("clean up the recording first");
+    if (kind == SaveAs::CleanedPath) {
+      const std::filesystem::path p(file);
+      const std::string segments = (p.parent_path() / (p.stem().string() + "_segments.json")).string();
+      path::write_path_csv(file, clean_->path, tip_);
+      path::write_segments_json(segments, clean_->segments);
+      path_csv_ = qfile;
+      recording_changed();
+      say(QString("wrote %1 and %2; the dry run and the replay use it").arg(qfile, QString::fromStdString(segments)));
+      return qfile;
+    }
+    write_file_atomic(file, kind == SaveAs::Val2 ? path::write_val2(clean_->path, clean_->segments)
+                                                 : path::write_urscript(clean_->path, clean_->segments));
+  } catch (const std::exception& e) {
+    say(QString("%1 not written: %2").arg(qfile, e.what()));
+    return {};
+  }
+  say(QString("wrote %1").arg(qfile));
+  return qfile;
 }
 
 }  // namespace humanpt::gui

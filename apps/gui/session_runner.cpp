@@ -40,6 +40,18 @@ void SessionRunner::start() {
   launch([](Session& s) { return s.run(); });
 }
 
+void SessionRunner::start_client(std::function<bool(const CycleView&)> on_cycle, const std::string& out_dir) {
+  replaying_ = false;
+  SessionOptions so;
+  so.out_dir = out_dir;
+  so.pace_real_time = pace_;
+  so.write_figures = false;
+  so.on_cycle = std::move(on_cycle);
+  launch_prepare(so);
+  session_ = std::make_unique<Session>(config_, SessionParts::teach(config_), so);
+  launch([](Session& s) { return s.run(); });
+}
+
 void SessionRunner::start_replay(const std::string& replay_config, const std::string& path_csv, double speed_mm_s) {
   const Config rc = Config::load(replay_config);
   ReplayParams p = ReplayParams::from_config(rc);

@@ -33,6 +33,10 @@ class SessionRunner {
   /// `path_csv` at `speed_mm_s` (<= 100), after the session's own dry run; pausable with the servo
   /// pause. Output (replay.csv, summary.json, ...) into <out>/replay. @throws like start().
   void start_replay(const std::string& replay_config, const std::string& path_csv, double speed_mm_s);
+  /// A teach loop with a client's per-cycle hook (the tip calibration: `on_cycle` returning false ends
+  /// the run, EndReason::ClientStopped), its output (states.csv, summary.json, ...) into `out_dir`,
+  /// without the trajectory figures. `on_cycle` runs in the loop's thread. @throws like start().
+  void start_client(std::function<bool(const CycleView&)> on_cycle, const std::string& out_dir);
   /// The reachability check alone, without moving: the replay robot's kinematics along the path (joint
   /// seed 0). @return "" when reachable, else the failure ("sample N (...): reason") and its index in
   /// `index`. @throws ConfigError / PluginError / InputError, or std::runtime_error when the robot

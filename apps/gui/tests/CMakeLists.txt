@@ -11,6 +11,15 @@ add_dependencies(test_gui_window humanpt_plugin_psvs_camera humanpt_plugin_tob_d
 add_test(NAME gui.window COMMAND test_gui_window)
 set_tests_properties(gui.window PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
 
+# The tip calibration page against `humanpt calibrate-tip`, and the path page's file dialogs.
+add_executable(test_gui_tip test_tip_page.cpp)
+target_link_libraries(test_gui_tip PRIVATE humanpt_gui_lib humanpt_test_support Qt6::Test)
+target_compile_definitions(test_gui_tip PRIVATE ${GUI_TEST_DEFS})
+add_dependencies(test_gui_tip humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
+  humanpt_plugin_sim_world humanpt_plugin_sim_robot)
+add_test(NAME gui.tip COMMAND test_gui_tip)
+set_tests_properties(gui.tip PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
+
 add_executable(test_gui_process test_process.cpp)
 target_link_libraries(test_gui_process PRIVATE humanpt_gui_lib humanpt_test_support GTest::gtest_main
   nlohmann_json::nlohmann_json)
