@@ -1,6 +1,6 @@
 # Unit tests of the session's parts without the loop.
 add_executable(test_session_units test_supervisor.cpp test_safety.cpp test_recording.cpp
-  test_live_controls.cpp)
+  test_live_controls.cpp test_latest_slot.cpp)
 target_link_libraries(test_session_units PRIVATE humanpt_session GTest::gtest_main)
 gtest_discover_tests(test_session_units)
 
