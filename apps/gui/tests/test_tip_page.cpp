@@ -69,6 +69,7 @@ class TestTipPage : public QObject {
   Q_OBJECT
  private slots:
   void pivot_scene_converges_and_matches_the_cli();
+  void stop_midway_calibrates_the_poses_taken();
   void save_as_dialog_writes_the_chosen_kind();
   void replay_config_dialog_fills_the_field();
 };
@@ -155,6 +156,38 @@ void TestTipPage::pivot_scene_converges_and_matches_the_cli() {
     b << mine[key];
     QVERIFY2(std::string(a.c_str()) == b.c_str(), (key + ": CLI " + a.c_str() + ", window " + b.c_str()).c_str());
   }
+}
+
+void TestTipPage::stop_midway_calibrates_the_poses_taken() {
+  const std::string cfg = pivot_config();
+  const std::string out = out_dir("tip_stop");
+  MainWindow w(cfg, out);
+  w.runner().set_pace_real_time(false);
+  w.show();
+  TipPage* page = w.tip_page();
+  QVERIFY(page->start());
+  QVERIFY(!page->start());  // one run at a time
+  QVERIFY(page->status().contains("under way"));
+  QVERIFY(poll_until(w, [&] { return page->progress() && page->progress()->poses >= 6; }, 120000));
+  QTest::mouseClick(page->stop_button(), Qt::LeftButton);
+  QVERIFY(poll_until(w, [&] { return !page->calibrating(); }, 20000));
+  QCOMPARE(w.runner().summary()->end, EndReason::StopRequested);
+  QVERIFY(w.runner().summary()->robot_stopped);
+  const calibration::TipProgress& g = *page->progress();
+  QVERIFY(g.poses >= 6 && g.poses < 30);
+  const Vec3 truth = vec3(YAML::LoadFile(cfg)["world"]["tip_mm"]);
+  QVERIFY2((g.pivot->gTp_mm - truth).norm() < 0.5, qPrintable(page->readout()));
+  YAML::Node y = YAML::LoadFile(page->files().yaml);
+  QCOMPARE(y["poses"].as<std::size_t>(), g.poses);
+  QCOMPARE(y["method"].as<std::string>(), std::string("pivot_ls"));
+  QVERIFY(page->status().contains(QString("%1 of the 30 poses").arg(g.poses)));
+  // Save again with the paper's method (P' was measured from the mark): the file follows the choice.
+  QVERIFY(page->save_button()->isEnabled());
+  page->method_box()->setCurrentIndex(1);
+  QTest::mouseClick(page->save_button(), Qt::LeftButton);
+  y = YAML::LoadFile(page->files().yaml);
+  QCOMPARE(y["method"].as<std::string>(), std::string("paper_eq10_13"));
+  QVERIFY((vec3(y["tip"]) - g.paper->gTp_mm).norm() < 1e-4);
 }
 
 namespace {
