@@ -34,3 +34,7 @@ if(TARGET humanpt_gui_lib)
   add_dependencies(bench_gui_latency humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
     humanpt_plugin_sim_world humanpt_plugin_sim_robot)
 endif()
+
+# What the tip calibration's per-cycle hook costs the loop, the CLI's against the window's (docs/operator.md).
+add_executable(bench_tip_hook tip_hook.cpp)
+target_link_libraries(bench_tip_hook PRIVATE humanpt_session humanpt_calibration CLI11::CLI11)
