@@ -8,12 +8,14 @@ if(NOT Qt6_FOUND)
 endif()
 set(CMAKE_AUTOMOC ON)
 add_library(humanpt_gui_lib STATIC session_runner.cpp live_view.cpp plot_strip.cpp path_page.cpp main_window.cpp
-  session_runner.hpp live_view.hpp plot_strip.hpp path_page.hpp main_window.hpp
-  tip_page.cpp tip_page.hpp)
+  session_runner.hpp live_view.hpp plot_strip.hpp path_page.hpp main_window.hpp)
 target_include_directories(humanpt_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(humanpt_gui_lib PUBLIC humanpt_session humanpt_path humanpt_psvs_model Qt6::Widgets
   PRIVATE opencv_imgproc)
 set_target_properties(humanpt_gui_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The tip calibration page (core's LiveTipCalibration as a teach run's hook).
+target_sources(humanpt_gui_lib PRIVATE tip_page.cpp tip_page.hpp)
 
 add_executable(humanpt-gui main.cpp)
 target_link_libraries(humanpt-gui PRIVATE humanpt_gui_lib CLI11::CLI11)

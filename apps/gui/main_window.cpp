@@ -63,15 +63,6 @@ MainWindow::MainWindow(const std::string& config_file, const std::string& out_di
   tabs_ = new QTabWidget;
   tabs_->addTab(live_page, "Live");
   tabs_->addTab(path_page_, "Path");
-  tip_page_ = new TipPage(*runner_);
-  tabs_->addTab(tip_page_, "Tip calibration");
-  connect(tip_page_, &TipPage::started, this, [this] {
-    runner_->controls().set_servo_paused(pause_->isChecked());
-    plot_->clear();
-    was_running_ = true;
-    state_->setText("calibrating the tip");
-    set_message("tip calibration: the servo follows the TOB; each pause is one pose (Tip calibration page)");
-  });
 
   auto* left = new QSplitter(Qt::Vertical);
   left->addWidget(tabs_);
@@ -86,6 +77,16 @@ MainWindow::MainWindow(const std::string& config_file, const std::string& out_di
   central->setStretchFactor(1, 1);
   setCentralWidget(central);
   resize(1280, 860);
+  // The tip calibration page (tip_page.hpp): a teach run with the calibration as its per-cycle hook.
+  tip_page_ = new TipPage(*runner_);
+  tabs_->addTab(tip_page_, "Tip calibration");
+  connect(tip_page_, &TipPage::started, this, [this] {
+    runner_->controls().set_servo_paused(pause_->isChecked());
+    plot_->clear();
+    was_running_ = true;
+    state_->setText("calibrating the tip");
+    set_message("tip calibration: the servo follows the TOB; each pause is one pose (Tip calibration page)");
+  });
 
   // Esc stops the robot wherever the focus is.
   auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);

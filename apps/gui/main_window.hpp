@@ -36,11 +36,11 @@ class MainWindow : public QMainWindow {
   LiveView* live_view() const { return view_; }
   PlotStrip* plot() const { return plot_; }
   PathPage* path_page() const { return path_page_; }
-  TipPage* tip_page() const { return tip_page_; }
   /// Polls the loop once (the timer does this every 30 ms): snapshot, plot points, end of the run.
   void poll();
   /// The last error shown in the status line ("" none).
   QString last_message() const { return message_; }
+  TipPage* tip_page() const { return tip_page_; }
 
   // The controls, for the tests (they click them as an operator would).
   QPushButton* start_button() const { return start_; }
@@ -73,7 +73,6 @@ class MainWindow : public QMainWindow {
   LiveView* view_ = nullptr;
   PlotStrip* plot_ = nullptr;
   PathPage* path_page_ = nullptr;
-  TipPage* tip_page_ = nullptr;
   QTabWidget* tabs_ = nullptr;
   QTimer* poll_timer_ = nullptr;
   QTimer* jog_timer_ = nullptr;
@@ -94,6 +93,7 @@ class MainWindow : public QMainWindow {
   QString message_;
   int jog_axis_ = -1;  // 0..5: +x..+rz, 6..11: -x..-rz while a jog button is held
   bool was_running_ = false;
+  TipPage* tip_page_ = nullptr;
 };
 
 }  // namespace humanpt::gui
