@@ -14,6 +14,9 @@ target_link_libraries(humanpt_gui_lib PUBLIC humanpt_session humanpt_path humanp
   PRIVATE opencv_imgproc)
 set_target_properties(humanpt_gui_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The tip calibration page (core's LiveTipCalibration as a teach run's hook).
+target_sources(humanpt_gui_lib PRIVATE tip_page.cpp tip_page.hpp)
+
 add_executable(humanpt-gui main.cpp)
 target_link_libraries(humanpt-gui PRIVATE humanpt_gui_lib CLI11::CLI11)
 set_target_properties(humanpt-gui PROPERTIES BUILD_RPATH "$ORIGIN/../lib")

@@ -3,6 +3,7 @@
 #include "live_view.hpp"
 #include "path_page.hpp"
 #include "plot_strip.hpp"
+#include "tip_page.hpp"
 
 #include <humanpt/config.hpp>
 #include <humanpt/interfaces.hpp>
@@ -76,6 +77,16 @@ MainWindow::MainWindow(const std::string& config_file, const std::string& out_di
   central->setStretchFactor(1, 1);
   setCentralWidget(central);
   resize(1280, 860);
+  // The tip calibration page (tip_page.hpp): a teach run with the calibration as its per-cycle hook.
+  tip_page_ = new TipPage(*runner_);
+  tabs_->addTab(tip_page_, "Tip calibration");
+  connect(tip_page_, &TipPage::started, this, [this] {
+    runner_->controls().set_servo_paused(pause_->isChecked());
+    plot_->clear();
+    was_running_ = true;
+    state_->setText("calibrating the tip");
+    set_message("tip calibration: the servo follows the TOB; each pause is one pose (Tip calibration page)");
+  });
 
   // Esc stops the robot wherever the focus is.
   auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
@@ -284,6 +295,7 @@ void MainWindow::poll() {
   if (runner_->replaying() && !pts.empty()) show_replay(pts.back());
   plot_->add(pts);
   if (was_running_ && runner_->finished()) on_finished();
+  tip_page_->poll();
   start_->setEnabled(!runner_->running());
 }
 

@@ -23,6 +23,7 @@ namespace humanpt::gui {
 class LiveView;
 class PathPage;
 class PlotStrip;
+class TipPage;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -39,6 +40,7 @@ class MainWindow : public QMainWindow {
   void poll();
   /// The last error shown in the status line ("" none).
   QString last_message() const { return message_; }
+  TipPage* tip_page() const { return tip_page_; }
 
   // The controls, for the tests (they click them as an operator would).
   QPushButton* start_button() const { return start_; }
@@ -91,6 +93,7 @@ class MainWindow : public QMainWindow {
   QString message_;
   int jog_axis_ = -1;  // 0..5: +x..+rz, 6..11: -x..-rz while a jog button is held
   bool was_running_ = false;
+  TipPage* tip_page_ = nullptr;
 };
 
 }  // namespace humanpt::gui
