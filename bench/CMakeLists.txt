@@ -15,9 +15,9 @@ add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
 
 # Camera calibration figures (docs/calibration.md): accuracy and SDs over seeds, detector speed.
-add_executable(bench_calibration calibration.cpp handeye.cpp)
+add_executable(bench_calibration calibration.cpp corner_study.cpp psvs_study.cpp handeye.cpp)
 target_compile_definitions(bench_calibration PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_handeye humanpt_board_render opencv_calib3d
+target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_handeye humanpt_board_render humanpt_scenes humanpt_detector opencv_calib3d opencv_imgcodecs
   opencv_imgproc CLI11::CLI11)
 
 # The cell from the TOB and the robot alone (docs/calibration.md): accuracy against the simulator's truth.

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <functional>
+#include <random>
 #include <string>
 
 #include <algorithm>
@@ -37,9 +38,13 @@ double time_us(const std::function<void()>& f, int reps) {
 }  // namespace
 
 int run_handeye_bench(int argc, char** argv);  // handeye.cpp
+int run_corner_study(int argc, char** argv);   // corner_study.cpp
+int run_psvs_study(int argc, char** argv);     // psvs_study.cpp
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "handeye") return run_handeye_bench(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "corners") return run_corner_study(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "psvs") return run_psvs_study(argc - 1, argv + 1);
   CLI::App app{"bench_calibration: camera calibration accuracy, SD calibration and detector speed"};
   int seeds = 20, n_views = 20, reps = 20;
   app.add_option("--seeds", seeds, "calibrations (each from new views)");
@@ -48,6 +53,9 @@ int main(int argc, char** argv) {
   double background = 110, spread = 0.8;
   app.add_option("--spread", spread, "board centres over this middle fraction of the image");
   app.add_option("--background", background, "grey beyond the board in the speed test");
+  double oracle_sigma = 0;
+  app.add_option("--oracle-sigma", oracle_sigma,
+                 "also calibrate from the true corners plus this Gaussian noise (px), the detector left out");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,50 +71,96 @@ int main(int argc, char** argv) {
   t.width = cam.width, t.height = cam.height, t.fx = cam.fx, t.fy = cam.fy, t.cx = cam.cx, t.cy = cam.cy;
   for (size_t k = 0; k < 5; ++k) t.dist[k] = cam.distortion[k];
 
-  std::printf("1. %d calibrations, %d square-grid views each (7 x 5 squares, 800 x 600, blur 0.8 px, noise sigma 2,"
-              " board centres over the middle %.0f %% of the image)\n", seeds, n_views, 100 * spread);
-  std::printf("%5s %6s %9s %9s %8s %8s %9s %9s\n", "seed", "views", "fx_%", "fy_%", "cx_px", "cy_px", "maxproj",
-              "maxproj_r");
-  double sum_z2[9] = {};
-  std::vector<double> maxproj, maxproj_rot;
-  int done = 0;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    BoardRenderOptions ro;
-    ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = unsigned(seed);
-    const auto views = calibration_views(spec, cam, n_views, ro, unsigned(100 + seed), 520, spread);
-    std::vector<ViewObservation> obs;
-    for (size_t i = 0; i < views.size(); ++i) {
-      const BoardDetection d = detect_board(views[i].view.image, spec);
-      if (d.found) obs.push_back({"v" + std::to_string(i), spec.object_points(), d.image_px, ""});
+  std::printf("1. %d calibrations, %d square-grid views each (7 x 5 squares, 800 x 600, blur 0.8 px, noise sigma 2),"
+              " two capture plans on the same seeds:\n"
+              "   middle: board centres on a jittered 5 x 4 grid over the middle %.0f %% of the image (the bench before)\n"
+              "   edges:  the 5 x 4 grid spans the whole image, the outer boards against its edges and corners (the docs' plan)\n",
+              seeds, n_views, 100 * spread);
+  std::vector<std::string> plans{"middle", "edges"};
+  if (oracle_sigma > 0) plans.push_back("edges-oracle");
+  for (const std::string& plan_name : plans) {
+    const char* plan = plan_name.c_str();
+    const bool edges = plan_name != "middle", oracle = plan_name == "edges-oracle";
+    std::mt19937 oracle_rng(7);
+    std::normal_distribution<float> oracle_noise(0.f, float(oracle_sigma));
+    std::printf("\n  plan %s\n", plan);
+    std::printf("%5s %6s %9s %9s %8s %8s %9s %9s %8s\n", "seed", "views", "fx_%", "fy_%", "cx_px", "cy_px", "maxproj",
+                "maxproj_r", "corners");
+    double sum_z2[9] = {};
+    std::vector<double> maxproj, maxproj_rot, corner_err, fx_err, c_err;
+    Vec2 corner_bias = Vec2::Zero();
+    double radial_bias = 0;
+    int done = 0, n_corner = 0, within_c = 0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      BoardRenderOptions ro;
+      ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = unsigned(seed);
+      const auto views = edges ? edge_to_edge_views(spec, cam, n_views, ro, unsigned(100 + seed), 520)
+                               : calibration_views(spec, cam, n_views, ro, unsigned(100 + seed), 520, spread);
+      std::vector<ViewObservation> obs;
+      // The image's four corner regions (60 x 60 px) holding a board point, over the set.
+      bool corner_seen[4] = {};
+      for (size_t i = 0; i < views.size(); ++i) {
+        BoardDetection d = detect_board(views[i].view.image, spec);
+        if (oracle) {  // the truth plus noise: what an unbiased detector of that noise would give
+          d.found = true, d.image_px.clear();
+          for (const Vec2& p : views[i].view.feature_px)
+            d.image_px.emplace_back(float(p.x()) + oracle_noise(oracle_rng), float(p.y()) + oracle_noise(oracle_rng));
+        }
+        if (!d.found) continue;
+        obs.push_back({"v" + std::to_string(i), spec.object_points(), d.image_px, ""});
+        const auto& truth_px = views[i].view.feature_px;
+        for (size_t k = 0; k < truth_px.size() && k < d.image_px.size(); ++k) {
+          const Vec2 err(d.image_px[k].x - truth_px[k].x(), d.image_px[k].y - truth_px[k].y());
+          corner_err.push_back(err.norm());
+          corner_bias += err;
+          const Vec2 r = truth_px[k] - Vec2(cam.cx, cam.cy);
+          if (r.norm() > 1) radial_bias += err.dot(r.normalized());
+          ++n_corner;
+          const double u = truth_px[k].x(), v = truth_px[k].y();
+          const bool left = u < 60, right = u > cam.width - 61, top = v < 60, bottom = v > cam.height - 61;
+          corner_seen[0] |= left && top, corner_seen[1] |= right && top, corner_seen[2] |= right && bottom,
+              corner_seen[3] |= left && bottom;
+        }
+      }
+      CalibrationResult r;
+      try {
+        r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+      } catch (const std::exception& e) {
+        std::printf("%5d calibration failed: %s\n", seed, e.what());
+        continue;
+      }
+      const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
+                             r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
+      for (int k = 0; k < 9; ++k) sum_z2[k] += std::pow((est[k] - truth[k]) / r.sd[size_t(k)], 2);
+      maxproj.push_back(max_projection_difference_px(t, r.camera));
+      // mrcal's comparison: after the small rotation that best aligns the two camera frames (a cx, cy error is
+      // mostly such a rotation, absorbed downstream by the extrinsics / hand-eye).
+      maxproj_rot.push_back(max_projection_difference_px(t, r.camera, 8.0, nullptr, true));
+      fx_err.push_back(std::max(std::abs(est[0] / truth[0] - 1), std::abs(est[1] / truth[1] - 1)));
+      c_err.push_back(std::max(std::abs(est[2] - truth[2]), std::abs(est[3] - truth[3])));
+      within_c += c_err.back() <= 0.3;
+      ++done;
+      std::printf("%5d %6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f %9.4f %8d\n", seed, r.used_views(),
+                  100 * (est[0] / truth[0] - 1), 100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3],
+                  maxproj.back(), maxproj_rot.back(), corner_seen[0] + corner_seen[1] + corner_seen[2] + corner_seen[3]);
     }
-    CalibrationResult r;
-    try {
-      r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
-    } catch (const std::exception& e) {
-      std::printf("%5d calibration failed: %s\n", seed, e.what());
-      continue;
+    if (done) {
+      std::sort(maxproj.begin(), maxproj.end());
+      std::sort(maxproj_rot.begin(), maxproj_rot.end());
+      std::printf("  plan %s: fx, fy error worst %.4f %% (target 0.1); cx, cy within 0.3 px in %d of %d, worst %.3f px\n",
+                  plan, 100 * *std::max_element(fx_err.begin(), fx_err.end()), within_c, done,
+                  *std::max_element(c_err.begin(), c_err.end()));
+      std::printf("  largest projection error over the image: median %.4f px, worst %.4f px (target 0.1)\n",
+                  maxproj[maxproj.size() / 2], maxproj.back());
+      std::printf("  after the best-fitting rotation of the camera frame (mrcal's projection difference): median %.4f px,"
+                  " worst %.4f px\n", maxproj_rot[maxproj_rot.size() / 2], maxproj_rot.back());
+      std::printf("  corner error against truth: median %.4f px over %d corners, mean (%+.4f, %+.4f) px, mean radial"
+                  " (outward from cx, cy) %+.4f px\n", median(corner_err), n_corner, corner_bias.x() / n_corner,
+                  corner_bias.y() / n_corner, radial_bias / n_corner);
+      std::printf("  RMS(actual error / reported SD) over %d calibrations (1 = SDs right; target 0.5-2):\n", done);
+      for (int k = 0; k < 9; ++k) std::printf("  %s %.2f", kParameterNames[size_t(k)], std::sqrt(sum_z2[k] / done));
+      std::printf("\n");
     }
-    const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
-                           r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
-    for (int k = 0; k < 9; ++k) sum_z2[k] += std::pow((est[k] - truth[k]) / r.sd[size_t(k)], 2);
-    maxproj.push_back(max_projection_difference_px(t, r.camera));
-    // mrcal's comparison: after the small rotation that best aligns the two camera frames (a cx, cy error is
-    // mostly such a rotation, absorbed downstream by the extrinsics / hand-eye).
-    maxproj_rot.push_back(max_projection_difference_px(t, r.camera, 8.0, nullptr, true));
-    ++done;
-    std::printf("%5d %6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f %9.4f\n", seed, r.used_views(), 100 * (est[0] / truth[0] - 1),
-                100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3], maxproj.back(), maxproj_rot.back());
-  }
-  if (done) {
-    std::sort(maxproj.begin(), maxproj.end());
-    std::sort(maxproj_rot.begin(), maxproj_rot.end());
-    std::printf("largest projection error over the image: median %.4f px, worst %.4f px (target 0.1)\n",
-                maxproj[maxproj.size() / 2], maxproj.back());
-    std::printf("  after the best-fitting rotation of the camera frame (mrcal's projection difference): median %.4f px,"
-                " worst %.4f px\n", maxproj_rot[maxproj_rot.size() / 2], maxproj_rot.back());
-    std::printf("RMS(actual error / reported SD) over %d calibrations (1 = SDs right; target 0.5-2):\n", done);
-    for (int k = 0; k < 9; ++k) std::printf("  %s %.2f", kParameterNames[size_t(k)], std::sqrt(sum_z2[k] / done));
-    std::printf("\n");
   }
 
   std::printf("\n2. detection speed, 800 x 600, board tilted 35 deg, 140 corners, blur 0.8, noise 2, background grey %.0f"

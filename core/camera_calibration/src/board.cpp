@@ -6,6 +6,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -86,25 +87,58 @@ std::vector<cv::Point3f> BoardSpec::object_points() const {
   return pts;
 }
 
+int chessboard_window_half_px(const std::vector<cv::Point2f>& corners, int cols, int rows, int index,
+                              double window_factor, int max_half_px) {
+  const int i = index % cols, j = index / cols;
+  auto at = [&](int a, int b) { return cv::Point2d(corners[size_t(b * cols + a)]); };
+  auto unit = [](cv::Point2d p) { return p * (1.0 / std::max(1e-9, std::hypot(p.x, p.y))); };
+  // The grid lines through this corner (directions from the neighbours, one-sided at the border) ...
+  const cv::Point2d u = unit(at(std::min(i + 1, cols - 1), j) - at(std::max(i - 1, 0), j));
+  const cv::Point2d v = unit(at(i, std::min(j + 1, rows - 1)) - at(i, std::max(j - 1, 0)));
+  auto cross = [](cv::Point2d a, cv::Point2d b) { return std::abs(a.x * b.y - a.y * b.x); };
+  // ... and how far the next parallel lines are (through the neighbouring corners), perpendicularly.
+  double d = 1e9;
+  const cv::Point2d c = at(i, j);
+  for (int dj : {-1, 1})
+    if (j + dj >= 0 && j + dj < rows) d = std::min(d, cross(u, at(i, j + dj) - c));
+  for (int di : {-1, 1})
+    if (i + di >= 0 && i + di < cols) d = std::min(d, cross(v, at(i + di, j) - c));
+  return std::clamp(int(window_factor * d), 2, max_half_px);
+}
+
+void refine_chessboard_corners(const cv::Mat& grey, int cols, int rows, std::vector<cv::Point2f>& corners,
+                               double window_factor, int max_half_px) {
+  if (int(corners.size()) != cols * rows || cols < 2 || rows < 2) return;
+  const std::vector<cv::Point2f> found = corners;
+  std::vector<std::vector<int>> by_half(size_t(max_half_px) + 1);
+  for (int k = 0; k < cols * rows; ++k)
+    by_half[size_t(chessboard_window_half_px(found, cols, rows, k, window_factor, max_half_px))].push_back(k);
+  for (size_t h = 2; h < by_half.size(); ++h) {
+    if (by_half[h].empty()) continue;
+    std::vector<cv::Point2f> pts;
+    for (int k : by_half[h]) pts.push_back(found[size_t(k)]);
+    cv::cornerSubPix(grey, pts, cv::Size(int(h), int(h)), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 30, 0.0001));
+    for (size_t n = 0; n < pts.size(); ++n) corners[size_t(by_half[h][n])] = pts[n];
+  }
+}
+
 namespace {
 
 BoardDetection detect_chessboard(const cv::Mat& grey, const BoardSpec& spec) {
   BoardDetection d;
   const cv::Size size(spec.cols, spec.rows);
   std::vector<cv::Point2f> corners;
-  if (cv::findChessboardCornersSB(grey, size, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE |
-                                                           cv::CALIB_CB_ACCURACY)) {
-    d.found = true;
-  } else if (cv::findChessboardCorners(grey, size, corners,
-                                       cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
-    cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 50, 0.001));
-    d.found = true;
-  }
+  // Found and ordered by the sector-based detector (the more robust finder), then every corner refined by
+  // cornerSubPix in a window fitted to its own squares: on rendered truth that is 2-4x closer than SB's own
+  // sub-pixel corners at tilts of 45-60 deg, whose bias moves fx (docs/calibration.md, bench_calibration corners).
+  d.found = cv::findChessboardCornersSB(grey, size, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE) ||
+            cv::findChessboardCorners(grey, size, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
   if (!d.found) {
     d.reason = "no " + std::to_string(spec.cols) + " x " + std::to_string(spec.rows) + " chessboard found";
     return d;
   }
+  refine_chessboard_corners(grey, spec.cols, spec.rows, corners);
   d.image_px = std::move(corners);
   return d;
 }

@@ -93,6 +93,73 @@ inline std::vector<RenderedView> calibration_views(const BoardSpec& spec, const 
   return out;
 }
 
+/// The capture plan docs/calibration.md gives a technician: `n` views whose board positions step over a 5 x 4
+/// grid spanning the whole image, the outer ones pushed against the image's edges and corners (the board,
+/// its quiet zone mostly, wholly inside), at 0.85-1.15 x `z_mm`, tilted 25-50 deg about axes that turn from
+/// view to view. Deterministic for a seed. Boards must also be wholly inside every camera of `also_inside`
+/// (a PSVS's other virtual camera: the n-th right and left views show the board in the same place).
+inline std::vector<RenderedView> edge_to_edge_views(const BoardSpec& spec, const BoardCamera& cam, int n,
+                                                    const BoardRenderOptions& opt, unsigned seed, double z_mm = 520,
+                                                    const std::vector<BoardCamera>& also_inside = {}) {
+  std::vector<const BoardCamera*> cams{&cam};
+  for (const auto& c : also_inside) cams.push_back(&c);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const BoardPattern pat = pattern_of(spec);
+  auto e = pat.extent_mm();
+  const double quiet = 0.6 * (pat.kind == BoardPattern::Kind::squares ? pat.pitch_mm : pat.square_mm);
+  e[0] += quiet, e[1] -= quiet, e[2] += quiet, e[3] -= quiet;  // part of the margin may leave the image
+  // The outline, sampled (a distorted edge bows: its middle may be the extreme).
+  std::vector<Vec3> outline;
+  for (int k = 0; k <= 16; ++k) {
+    const double a = k / 16.0;
+    outline.emplace_back(e[0] + a * (e[1] - e[0]), e[2], 0), outline.emplace_back(e[0] + a * (e[1] - e[0]), e[3], 0);
+    outline.emplace_back(e[0], e[2] + a * (e[3] - e[2]), 0), outline.emplace_back(e[1], e[2] + a * (e[3] - e[2]), 0);
+  }
+  const double margin = 6;
+  std::vector<RenderedView> out;
+  int attempts = 0;
+  while (int(out.size()) < n && attempts++ < 50 * n) {
+    const int k = int(out.size());
+    const double gu = (k % 5) / 4.0, gv = ((k / 5) % 4) / 3.0;
+    const double z = z_mm * (1 + 0.15 * U(rng));
+    const Vec2 ideal = cam.undistort(Vec2(margin + gu * (cam.width - 1 - 2 * margin), margin + gv * (cam.height - 1 - 2 * margin)));
+    Vec3 c((ideal.x() - cam.cx) / cam.fx * z, (ideal.y() - cam.cy) / cam.fy * z, z);
+    const double tilt = 25 + 25 * (0.5 + 0.5 * U(rng));
+    // The four corner views square to the image (little roll), so that the board's corner reaches the image's.
+    const bool corner_view = (k % 5 == 0 || k % 5 == 4) && ((k / 5) % 4 == 0 || (k / 5) % 4 == 3);
+    const double axis = 67.5 * k + 20 * U(rng), roll = (corner_view ? 3 : 20) * U(rng);
+    // Slide the board parallel to the image until its outline is inside (the outer views then touch the
+    // edges): the step is the overshoot in px at the board's distance.
+    Pose cTb = board_pose(pat, c, tilt, axis, roll);
+    bool inside = false;
+    for (int it = 0; it < 40 && !inside; ++it) {
+      // The overshoot over the image's edges, the worst over the cameras (all have cam's size).
+      double lo_u = 1e9, hi_u = -1e9, lo_v = 1e9, hi_v = -1e9;
+      for (const BoardCamera* k : cams)
+        for (const Vec3& X : outline) {
+          const Vec2 px = k->distort(k->project_ideal(cTb * X));
+          lo_u = std::min(lo_u, px.x()), hi_u = std::max(hi_u, px.x()), lo_v = std::min(lo_v, px.y()), hi_v = std::max(hi_v, px.y());
+        }
+      const double W = cam.width - 1 - margin, H = cam.height - 1 - margin;
+      if (hi_u - lo_u > W - margin || hi_v - lo_v > H - margin) break;  // cannot fit at this distance and tilt
+      const double du = lo_u < margin ? margin - lo_u : (hi_u > W ? W - hi_u : 0.0);
+      const double dv = lo_v < margin ? margin - lo_v : (hi_v > H ? H - hi_v : 0.0);
+      if (du == 0 && dv == 0) inside = true;
+      // 1.2 x the overshoot (the lens compresses the image's rim), never past the fit.
+      c += Vec3(1.2 * du / cam.fx * z, 1.2 * dv / cam.fy * z, 0) + Vec3(du > 0 ? 0.05 : du < 0 ? -0.05 : 0, dv > 0 ? 0.05 : dv < 0 ? -0.05 : 0, 0);
+      cTb = board_pose(pat, c, tilt, axis, roll);
+    }
+    if (!inside) continue;
+    BoardRenderOptions o = opt;
+    o.seed = opt.seed * 1000003u + seed * 7919u + unsigned(out.size());
+    BoardView v = render_board(pat, cam, cTb, o);
+    if (!v.all_inside) continue;
+    out.push_back({std::move(v), cTb});
+  }
+  return out;
+}
+
 /// Index map of the board's 180 deg turn (a symmetry of every pattern; detectors may report either).
 inline std::vector<int> half_turn(const BoardSpec& s) {
   std::vector<int> m;

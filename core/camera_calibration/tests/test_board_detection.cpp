@@ -4,6 +4,7 @@
 #include <humanpt/camera_calibration/square_grid.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 
 #include <algorithm>
 
@@ -91,17 +92,53 @@ TEST(SquareGrid, ReportsAWrongSquareCount) {
   EXPECT_FALSE(blank.reason.empty());
 }
 
-TEST(Chessboard, CornersWithinATenthOfAPixel) {
+// Chessboards: found by findChessboardCornersSB, refined by cornerSubPix in a window fitted to each corner's
+// squares. Against the renderer's truth at tilts to 60 deg (distortion, blur 1, noise 2): median corner error at
+// most 0.05 px, and closer than findChessboardCornersSB's own sub-pixel corners (CALIB_CB_ACCURACY), the
+// detector before, on the same images.
+TEST(Chessboard, CornersWithinFiveHundredthsOfAPixelToSixtyDegrees) {
   BoardSpec s;
   s.kind = BoardKind::chessboard, s.cols = 9, s.rows = 6, s.square_mm = 25;
   const BoardPattern pat = pattern_of(s);
-  for (double tilt : {0.0, 35.0}) {
-    const BoardView v = render_board(pat, test_camera(), board_pose(pat, Vec3(0, 0, 650), tilt, 30, 5), nuisances(1.0, 2.0, 3));
-    const BoardDetection d = detect_board(v.image, s);
-    ASSERT_TRUE(d.found) << d.reason;
-    const auto e = corner_errors(s, d.image_px, v.feature_px);
-    EXPECT_LT(median(e), 0.1) << "tilt " << tilt;
+  std::vector<double> ours, sb;
+  for (double tilt : {0.0, 30.0, 45.0, 60.0}) {
+    for (double axis : {0.0, 60.0, 135.0}) {
+      const BoardView v = render_board(pat, test_camera(), board_pose(pat, Vec3(20, -10, 560), tilt, axis, 5),
+                                       nuisances(1.0, 2.0, unsigned(3 + tilt + axis)));
+      const BoardDetection d = detect_board(v.image, s);
+      ASSERT_TRUE(d.found) << "tilt " << tilt << " axis " << axis << ": " << d.reason;
+      const auto e = corner_errors(s, d.image_px, v.feature_px);
+      ours.insert(ours.end(), e.begin(), e.end());
+      std::vector<cv::Point2f> p;
+      ASSERT_TRUE(cv::findChessboardCornersSB(v.image, {s.cols, s.rows}, p, cv::CALIB_CB_NORMALIZE_IMAGE |
+                                                                              cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY));
+      const auto f = corner_errors(s, p, v.feature_px);
+      sb.insert(sb.end(), f.begin(), f.end());
+    }
   }
+  std::printf("chessboard, 12 views at tilts 0-60 deg: median corner error %.4f px (SB with CALIB_CB_ACCURACY %.4f px)\n",
+              median(ours), median(sb));
+  EXPECT_LE(median(ours), 0.05);
+  EXPECT_LT(median(ours), median(sb));
+}
+
+// The refinement window: 0.35 x the perpendicular distance to the next grid lines, 2 to 11 px (a sheared grid:
+// the rows 20 px apart perpendicularly, the columns 30 px apart along the rows, slanted by 45 deg).
+TEST(Chessboard, RefinementWindowFitsTheSquares) {
+  std::vector<cv::Point2f> grid;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 4; ++i) grid.emplace_back(float(100 + 30 * i + 20 * j), float(100 + 20 * j));
+  // Column lines run along (20, 20)/sqrt(2): a neighbour in the row is 30 / sqrt(2) = 21.2 px from it.
+  EXPECT_EQ(chessboard_window_half_px(grid, 4, 3, 5), int(0.35 * 20));
+  EXPECT_EQ(chessboard_window_half_px(grid, 4, 3, 5, 0.5), int(0.5 * 20));
+  std::vector<cv::Point2f> wide;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) wide.emplace_back(float(200 * i), float(200 * j));
+  EXPECT_EQ(chessboard_window_half_px(wide, 2, 2, 0), 11);
+  std::vector<cv::Point2f> tiny;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) tiny.emplace_back(float(4 * i), float(4 * j));
+  EXPECT_EQ(chessboard_window_half_px(tiny, 2, 2, 3), 2);
 }
 
 TEST(CircleGrid, DarkAndLightDiscs) {

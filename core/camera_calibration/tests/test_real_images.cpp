@@ -28,8 +28,10 @@ struct OpenCvResult {
   std::vector<ViewObservation> views;  ///< the corners OpenCV's pipeline found
 };
 
-// OpenCV's reference: detection as its calibration sample does, then calibrateCamera with the same model.
-OpenCvResult opencv_reference(const std::vector<std::string>& files, const BoardSpec& spec, cv::Size& size) {
+// OpenCV's reference: detection as its calibration sample does (cornerSubPix's half window `half_window`,
+// 11 in the sample), then calibrateCamera with the same model.
+OpenCvResult opencv_reference(const std::vector<std::string>& files, const BoardSpec& spec, cv::Size& size,
+                              int half_window = 11) {
   std::vector<std::vector<cv::Point3f>> obj;
   std::vector<std::vector<cv::Point2f>> img;
   OpenCvResult r;
@@ -41,7 +43,9 @@ OpenCvResult opencv_reference(const std::vector<std::string>& files, const Board
     if (spec.kind == BoardKind::chessboard) {
       ok = cv::findChessboardCorners(g, {spec.cols, spec.rows}, pts,
                                      cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-      if (ok) cv::cornerSubPix(g, pts, {11, 11}, {-1, -1}, {cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.0001});
+      if (ok)
+        cv::cornerSubPix(g, pts, {half_window, half_window}, {-1, -1},
+                         {cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.0001});
     } else {
       ok = cv::findCirclesGrid(g, {spec.cols, spec.rows}, pts, cv::CALIB_CB_SYMMETRIC_GRID);
     }
@@ -68,7 +72,10 @@ void print_fit(const char* who, const double* v, double rms) {
 
 // (a) the solver: our calibration on OpenCV's own corners against calibrateCamera: within max(0.5 %, 2 SD)
 // (they minimise the same cost, so far closer), RMS at most 5 % worse. (b) the whole pipeline (our detector
-// too) against OpenCV's: printed, RMS at most 5 % worse, intrinsics within `pipeline_tol` (relative).
+// too) against OpenCV's sample pipeline: printed, RMS at most 5 % worse, intrinsics within `pipeline_tol`
+// (relative). (c) chessboards: against OpenCV's pipeline with a cornerSubPix window that fits these photographs'
+// squares (half window 5, 11 x 11 px; the sample's 23 x 23 px reaches the next grid lines on their 21-30 px
+// squares, docs/calibration.md): within max(0.5 %, 2 SD).
 void compare(const std::vector<std::string>& files, const BoardSpec& spec, const char* label, double pipeline_tol) {
   cv::Size size;
   const OpenCvResult ref = opencv_reference(files, spec, size);
@@ -94,6 +101,16 @@ void compare(const std::vector<std::string>& files, const BoardSpec& spec, const
   }
   EXPECT_LE(same.rms_px, 1.05 * ref.rms) << label;
   EXPECT_LE(ours.rms_px, 1.05 * ref.rms) << label;
+  if (spec.kind != BoardKind::chessboard) return;
+  const OpenCvResult fitted = opencv_reference(files, spec, size, 5);
+  const double f[4] = {fitted.K.at<double>(0, 0), fitted.K.at<double>(1, 1), fitted.K.at<double>(0, 2),
+                       fitted.K.at<double>(1, 2)};
+  print_fit("OpenCV, cornerSubPix 11 x 11", f, fitted.rms);
+  for (int k = 0; k < 4; ++k) {
+    const double tol = std::max(0.005 * f[k < 2 ? k : 0], 2 * std::max(ours.sd[size_t(k)], fitted.sd.at<double>(k)));
+    EXPECT_NEAR(mine[k], f[k], tol) << label << " against OpenCV with the fitting window, " << kParameterNames[size_t(k)];
+  }
+  EXPECT_LE(ours.rms_px, 1.05 * fitted.rms) << label;
 }
 
 std::vector<std::string> existing(const std::string& dir, const std::string& prefix, const std::string& ext, int n) {
@@ -112,9 +129,10 @@ TEST(RealImages, OpenCvSampleChessboardsMatchOpenCvsCalibration) {
     if (files.size() < 10) GTEST_SKIP() << "SKIPPED: OpenCV's sample images (package opencv-doc) not in " << kOpenCvData;
     BoardSpec spec;
     spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
-    // findChessboardCornersSB's corners fit these images far better (RMS ~0.25 against ~0.43 px) and move
-    // fx by up to 1.4 % against cornerSubPix's: the pipelines are held to 2 %.
-    compare(files, spec, side, 0.02);
+    // The sample's 23 x 23 px cornerSubPix window is too large for these squares (RMS 0.41-0.46 px against
+    // 0.18 px with a window that fits): its fx is 0.5-0.9 % above ours; the rendered truth says which is right
+    // (docs/calibration.md). The sample pipeline is held to 1.2 %.
+    compare(files, spec, side, 0.012);
   }
 }
 

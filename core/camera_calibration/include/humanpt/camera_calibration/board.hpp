@@ -51,8 +51,18 @@ struct BoardDetection {
   std::vector<cv::Point2f> image_px;  ///< in the order of BoardSpec::object_points(), pixel centres at integers
 };
 
-/// Finds the board in a grey (CV_8UC1) image. Chessboards: findChessboardCornersSB, falling back to
-/// findChessboardCorners + cornerSubPix; circle grids: findCirclesGrid (dark discs, then light discs on the
+/// Refines a chessboard's inner corners (cols x rows, row-major as found, px) in place with cornerSubPix,
+/// each corner in its own window: half-size `window_factor` x the perpendicular distance from the corner to
+/// the next parallel grid lines (through its neighbours), 2 to `max_half_px`. A window that reaches the next
+/// lines biases the corner; one much smaller than the squares is noisier (docs/calibration.md).
+void refine_chessboard_corners(const cv::Mat& grey, int cols, int rows, std::vector<cv::Point2f>& corners,
+                               double window_factor = 0.35, int max_half_px = 11);
+/// The half window refine_chessboard_corners gives corner `index`.
+int chessboard_window_half_px(const std::vector<cv::Point2f>& corners, int cols, int rows, int index,
+                              double window_factor = 0.35, int max_half_px = 11);
+
+/// Finds the board in a grey (CV_8UC1) image. Chessboards: found by findChessboardCornersSB (falling back to
+/// findChessboardCorners), every corner then refined by refine_chessboard_corners; circle grids: findCirclesGrid (dark discs, then light discs on the
 /// inverted image); squares: the paper's template detector (square_grid.hpp).
 BoardDetection detect_board(const cv::Mat& grey, const BoardSpec& spec);
 

@@ -1,0 +1,137 @@
+// bench_calibration psvs: the PSVS calibration's TOB triangulation against the true model's, by capture plan and
+// number of pairs (docs/calibration.md). Rendered square-grid pairs through PsvsModel's two virtual cameras
+// (the rig of test_stereo: 1280 x 1024, au 1400, b 100 mm; blur 0.8, noise 2), calibrate_stereo, psvs.yaml read
+// back, then 24 rendered complex TOB scenes at 550-650 mm detected and triangulated with the true and the
+// recovered model: median point error ratio in the camera frame and after the best rigid motion.
+#include "../core/camera_calibration/tests/board_scenes.hpp"
+
+#include <humanpt/camera_calibration/psvs_files.hpp>
+#include <humanpt/camera_calibration/stereo.hpp>
+#include <humanpt/config.hpp>
+#include <humanpt/detector/tob_detector.hpp>
+#include <humanpt/psvs/renderer.hpp>
+#include <humanpt/psvs/scenes.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace humanpt;
+using namespace humanpt::calib;
+using namespace humanpt::calib::testing;
+
+namespace {
+
+struct Outcome {
+  int pairs = 0;
+  double du0R = 0, dv0R = 0, du0L = 0, dv0L = 0, sd_cx = 0;
+  double med_true = 0, med_rec = 0, med_rigid = 0;
+};
+
+Outcome run_one(const PsvsModel& model, bool edges, int n, unsigned seed) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera rc = BoardCamera::psvs_view(model, false), lc = BoardCamera::psvs_view(model, true);
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  const auto views = edges ? edge_to_edge_views(spec, rc, n, ro, seed, 750, {lc}) : calibration_views(spec, rc, n, ro, seed, 750);
+  std::vector<ViewObservation> right, left;
+  const BoardPattern pat = pattern_of(spec);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BoardView lv = render_board(pat, lc, views[i].cTb, ro);
+    if (!lv.all_inside) continue;
+    const BoardDetection dr = detect_board(views[i].view.image, spec), dl = detect_board(lv.image, spec);
+    if (!dr.found || !dl.found) continue;
+    right.push_back({"r" + std::to_string(i), spec.object_points(), dr.image_px, ""});
+    left.push_back({"l" + std::to_string(i), spec.object_points(), dl.image_px, ""});
+  }
+  Outcome o;
+  o.pairs = int(right.size());
+  const StereoResult s = calibrate_stereo(right, left, cv::Size(rc.width, rc.height));
+  const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
+  const PsvsParams q = PsvsParams::from_config(Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml").section("psvs"));
+  const PsvsParams& t = model.params();
+  o.du0R = q.u0R - t.u0R, o.dv0R = q.v0R - t.v0R, o.du0L = q.u0L - t.u0L, o.dv0L = q.v0L - t.v0L;
+  o.sd_cx = s.right.sd[2];
+  const PsvsModel back(q);
+  const TobLayout layout;
+  TobDetector with_truth(model, layout, DetectorParams{}), with_recovered(back, layout, DetectorParams{});
+  std::vector<double> d_true, d_rec;
+  std::vector<Vec3> p_rec, p_truth;
+  for (int i = 0; i < 24; ++i) {
+    const Scene sc = make_scene(SceneCondition::Nominal, model, layout, RenderOptions{}, 606, i);
+    cv::Mat img;
+    PsvsRenderer(model, sc.render).render(sc.discs, img, 0);
+    const Detection a = with_truth.detect(img), b = with_recovered.detect(img);
+    with_truth.reset_tracking(), with_recovered.reset_tracking();
+    if (!a.complete() || !b.complete()) continue;
+    for (int k = 0; k < 3; ++k) {
+      d_true.push_back((a.pairs[size_t(k)].point_mm - sc.discs[size_t(a.pairs[size_t(k)].label)].centre_mm).norm());
+      const Vec3& X = sc.discs[size_t(b.pairs[size_t(k)].label)].centre_mm;
+      d_rec.push_back((b.pairs[size_t(k)].point_mm - X).norm());
+      p_rec.push_back(b.pairs[size_t(k)].point_mm), p_truth.push_back(X);
+    }
+  }
+  // The best rigid motion (Kabsch) of the recovered camera frame onto the true one.
+  Vec3 cr = Vec3::Zero(), ct = Vec3::Zero();
+  for (size_t i = 0; i < p_rec.size(); ++i) cr += p_rec[i] / double(p_rec.size()), ct += p_truth[i] / double(p_rec.size());
+  Mat3 M = Mat3::Zero();
+  for (size_t i = 0; i < p_rec.size(); ++i) M += (p_truth[i] - ct) * (p_rec[i] - cr).transpose();
+  const Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 R = svd.matrixU() * svd.matrixV().transpose();
+  if (R.determinant() < 0) R = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
+  std::vector<double> d_rot;
+  for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((R * (p_rec[i] - cr) + ct - p_truth[i]).norm());
+  o.med_true = median(d_true), o.med_rec = median(d_rec), o.med_rigid = median(d_rot);
+  return o;
+}
+
+std::vector<int> parse_list(const std::string& text) {
+  std::vector<int> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) v.push_back(std::stoi(item));
+  return v;
+}
+
+}  // namespace
+
+int run_psvs_study(int argc, char** argv) {
+  CLI::App app{"bench_calibration psvs: TOB triangulation of the calibrated PSVS by capture plan and number of pairs"};
+  std::string pairs_text = "16,24,32", plans_text = "middle,edges";
+  int seeds = 3;
+  app.add_option("--pairs", pairs_text, "comma-separated numbers of board pairs");
+  app.add_option("--plans", plans_text, "middle (the test's plan before), edges (the docs' plan)");
+  app.add_option("--seeds", seeds, "calibrations per case (each from new views)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  const PsvsModel model{PsvsParams{}};
+  std::printf("PSVS calibration from rendered square-grid pairs (1280 x 1024, au 1400, b 100 mm, board at 640-860 mm),"
+              " then 24 rendered TOB scenes at 550-650 mm through the detector\n");
+  std::printf("%7s %6s %5s %6s %8s %8s %8s %8s %7s %9s %9s %7s %9s %7s\n", "plan", "pairs", "seed", "used", "du0R", "dv0R",
+              "du0L", "dv0L", "SD_cx", "true_mm", "rec_mm", "ratio", "rigid_mm", "ratio");
+  std::stringstream plans(plans_text);
+  std::string plan;
+  while (std::getline(plans, plan, ',')) {
+    for (int n : parse_list(pairs_text)) {
+      double sum_ratio = 0, worst = 0, sum_rigid = 0;
+      for (int seed = 1; seed <= seeds; ++seed) {
+        const Outcome o = run_one(model, plan == "edges", n, unsigned(20 + seed));
+        const double ratio = o.med_rec / o.med_true, rigid = o.med_rigid / o.med_true;
+        sum_ratio += ratio, sum_rigid += rigid, worst = std::max(worst, ratio);
+        std::printf("%7s %6d %5d %6d %+8.3f %+8.3f %+8.3f %+8.3f %7.3f %9.4f %9.4f %7.2f %9.4f %7.2f\n", plan.c_str(), n,
+                    seed, o.pairs, o.du0R, o.dv0R, o.du0L, o.dv0L, o.sd_cx, o.med_true, o.med_rec, ratio, o.med_rigid, rigid);
+      }
+      std::printf("  %s, %d pairs: ratio to the true model mean %.2f, worst %.2f (target 1.2); after the rigid motion mean %.2f\n",
+                  plan.c_str(), n, sum_ratio / seeds, worst, sum_rigid / seeds);
+    }
+  }
+  return 0;
+}
