@@ -178,17 +178,14 @@ int main(int argc, char** argv) {
   const double t_sq = time_us([&] { ok_sq = detect_square_grid(sq_img, so).found; }, reps);
   std::vector<cv::Point2f> pts;
   const double t_sb = time_us([&] { ok_sb = cv::findChessboardCornersSB(cb_img, {14, 10}, pts, 0); }, reps);
-  const double t_sb_acc = time_us([&] {
-    ok_sb = cv::findChessboardCornersSB(cb_img, {14, 10}, pts, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE |
-                                                                  cv::CALIB_CB_ACCURACY);
-  }, reps);
+  const double t_sb_acc = time_us([&] { ok_sb = detect_board(cb_img, chess).found; }, reps);
   const double t_cl = time_us([&] {
     ok_cl = cv::findChessboardCorners(cb_img, {14, 10}, pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
     if (ok_cl) cv::cornerSubPix(cb_img, pts, {5, 5}, {-1, -1}, {cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001});
   }, reps);
   std::printf("  square grid (paper)                         %9.0f us  found %d\n", t_sq, ok_sq);
   std::printf("  findChessboardCornersSB (default flags)     %9.0f us  found %d  (%.1fx the square grid)\n", t_sb, ok_sb, t_sb / t_sq);
-  std::printf("  findChessboardCornersSB (as detect_board)   %9.0f us  (%.1fx)\n", t_sb_acc, t_sb_acc / t_sq);
+  std::printf("  detect_board (SB exhaustive + fitted cornerSubPix) %4.0f us  (%.1fx)\n", t_sb_acc, t_sb_acc / t_sq);
   std::printf("  findChessboardCorners + cornerSubPix        %9.0f us  found %d  (%.1fx)\n", t_cl, ok_cl, t_cl / t_sq);
   return 0;
 }

@@ -272,7 +272,7 @@ int run_corner_study(int argc, char** argv) {
   std::string parts = "123";
   app.add_option("--seeds", seeds, "calibrations per camera in part 2");
   app.add_option("--views", views, "views per calibration");
-  app.add_option("--parts", parts, "which parts to run (1 corner errors, 2 rendered calibrations, 3 photographs)");
+  app.add_option("--parts", parts, "which parts to run (1 corner errors, 2 rendered calibrations, 3 photographs, 4 part 2 for the photographs' camera only)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -281,8 +281,9 @@ int run_corner_study(int argc, char** argv) {
   const auto ps = pipelines();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows in a redirected log
   if (parts.find('1') != std::string::npos) corner_errors_by_condition(ps);
-  if (parts.find('2') != std::string::npos) {
-  rendered_calibrations(ps, test_camera(), 560, 0.6, seeds, views, 1.0, "the test camera, 800 x 600, squares ~37 px");
+  if (parts.find('2') != std::string::npos)
+    rendered_calibrations(ps, test_camera(), 560, 0.6, seeds, views, 1.0, "the test camera, 800 x 600, squares ~37 px");
+  if (parts.find('2') != std::string::npos || parts.find('4') != std::string::npos) {
   // The photographs' board: smallest squares ~20 px, typical ~27 px (part 3 prints them): 25 mm at ~480 mm.
   // findChessboardCornersSB with CALIB_CB_ACCURACY takes seconds per image on a loaded machine: left out here.
   const std::vector<Pipeline> fast(ps.begin() + 1, ps.end());

@@ -39,10 +39,10 @@ struct Case {
 
 class RenderedCalibration : public ::testing::TestWithParam<int> {};
 
-// The targets, 20 views, noise sigma 2: fx, fy within 0.1 %, cx, cy within 0.3 px (asserted for the
-// paper's square grid); the largest projection error of the recovered model over the image below 0.1 px is
-// NOT reached (about 0.15 px, at the image corners): asserted below 0.3 px, printed.
-// Chessboards (findChessboardCornersSB, RMS 2.5x the square grid's) get 0.5 %. Every parameter within 4 SD.
+// The targets, 20 views, noise sigma 2: fx, fy within 0.1 %, cx, cy within 0.3 px (both boards); the
+// largest projection error of the recovered model over the image below 0.1 px is NOT reached (0.14 px square
+// grid, 0.29 px chessboard, at the image corners, which these views do not reach): asserted below 0.3 / 0.5 px,
+// printed. Every parameter within 4 SD.
 TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   BoardSpec spec;
   if (GetParam() == 1) spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
@@ -66,12 +66,12 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
       std::printf("  view %zu: rms %.3f px, largest corner error %.2f px %s\n", i, r.views[i].rms_px,
                   *std::max_element(e.begin(), e.end()), r.views[i].reason.c_str());
   }
-  EXPECT_NEAR(r.camera.fx / t.fx, 1.0, squares ? 1e-3 : 5e-3);
-  EXPECT_NEAR(r.camera.fy / t.fy, 1.0, squares ? 1e-3 : 5e-3);
-  EXPECT_NEAR(r.camera.cx, t.cx, squares ? 0.3 : 3.0);
-  EXPECT_NEAR(r.camera.cy, t.cy, squares ? 0.3 : 3.0);
+  EXPECT_NEAR(r.camera.fx / t.fx, 1.0, 1e-3);
+  EXPECT_NEAR(r.camera.fy / t.fy, 1.0, 1e-3);
+  EXPECT_NEAR(r.camera.cx, t.cx, 0.3);
+  EXPECT_NEAR(r.camera.cy, t.cy, 0.3);
   const double max_err = max_projection_difference_px(t, r.camera, 8.0);
-  EXPECT_LT(max_err, squares ? 0.3 : 5.0);
+  EXPECT_LT(max_err, squares ? 0.3 : 0.5);
   const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
                          r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
   const double tru[9] = {t.fx, t.fy, t.cx, t.cy, t.dist[0], t.dist[1], t.dist[2], t.dist[3], t.dist[4]};
@@ -88,7 +88,7 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   EXPECT_GE(xv.views_a, 9);
   std::printf("  cross-validation: halves differ by at most %.3f px (median %.3f)\n", xv.max_difference_px,
               xv.median_difference_px);
-  EXPECT_LT(xv.max_difference_px, squares ? 1.0 : 10.0);
+  EXPECT_LT(xv.max_difference_px, squares ? 1.0 : 2.0);
 }
 INSTANTIATE_TEST_SUITE_P(Boards, RenderedCalibration, ::testing::Values(0, 1));
 
