@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "handeye") return run_handeye_bench(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "corners") return run_corner_study(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "psvs") return run_psvs_study(argc - 1, argv + 1);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows in a redirected log
   CLI::App app{"bench_calibration: camera calibration accuracy, SD calibration and detector speed"};
   int seeds = 20, n_views = 20, reps = 20;
   app.add_option("--seeds", seeds, "calibrations (each from new views)");
