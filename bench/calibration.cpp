@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
   double background = 110, spread = 0.8;
   app.add_option("--spread", spread, "board centres over this middle fraction of the image");
   app.add_option("--background", background, "grey beyond the board in the speed test");
+  std::string plans_text = "middle,edges";
+  app.add_option("--plans", plans_text, "capture plans: middle (the former), edges (the docs')");
   double oracle_sigma = 0;
   app.add_option("--oracle-sigma", oracle_sigma,
                  "also calibrate from the true corners plus this Gaussian noise (px), the detector left out");
@@ -77,7 +79,9 @@ int main(int argc, char** argv) {
               "   middle: board centres on a jittered 5 x 4 grid over the middle %.0f %% of the image (the bench before)\n"
               "   edges:  the 5 x 4 grid spans the whole image, the outer boards against its edges and corners (the docs' plan)\n",
               seeds, n_views, 100 * spread);
-  std::vector<std::string> plans{"middle", "edges"};
+  std::vector<std::string> plans;
+  if (plans_text.find("middle") != std::string::npos) plans.push_back("middle");
+  if (plans_text.find("edges") != std::string::npos) plans.push_back("edges");
   if (oracle_sigma > 0) plans.push_back("edges-oracle");
   for (const std::string& plan_name : plans) {
     const char* plan = plan_name.c_str();
