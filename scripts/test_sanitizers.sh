@@ -37,13 +37,19 @@ configure() {  # <dir> <sanitizer flags>
 }
 
 seconds() { date +%s; }
+# CPU seconds (user + sys) of every finished child so far: less sensitive to a shared machine's load than
+# the wall time; a stage's cost is the difference, and its 2-core wall time about half of it.
+cpu_seconds() {  # <variable>: `times` in this shell (a subshell would count only its own children)
+  local f; f=$(mktemp); times > "$f"
+  printf -v "$1" '%s' "$(sed -n 2p "$f" | awk '{ split($1, u, "m"); split($2, s, "m");
+    printf "%.0f", u[1] * 60 + u[2] + s[1] * 60 + s[2] }')"; rm -f "$f"; }
 
 if [ "$what" = all ] || [ "$what" = asan ]; then
-  t0=$(seconds)
+  t0=$(seconds); cpu_seconds c0
   configure build-asan "-fsanitize=address,undefined -fno-sanitize-recover=undefined"
   # shellcheck disable=SC2086  # SAN_TARGETS is a list of target names
   cmake --build build-asan -j "$jobs" ${SAN_TARGETS:+--target $SAN_TARGETS}
-  t1=$(seconds)
+  t1=$(seconds); cpu_seconds c1
   # detect_leaks=1 is ASan's default on Linux, stated here so that nobody turns it off by accident.
   # fast_unwind_on_malloc=0: leak stacks go on through libraries built without frame pointers, so that
   # a leak can be attributed (and a library's leak suppressed by its real caller).
@@ -61,12 +67,12 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
   else
     ctest --test-dir build-asan --output-on-failure -j "$test_jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
   fi
-  t2=$(seconds)
-  echo "sanitizers: ASan+UBSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
+  t2=$(seconds); cpu_seconds c2
+  echo "sanitizers: ASan+UBSan build $((t1 - t0)) s ($((c1 - c0)) CPU s), tests $((t2 - t1)) s ($((c2 - c1)) CPU s)"
 fi
 
 if [ "$what" = all ] || [ "$what" = tsan ]; then
-  t0=$(seconds)
+  t0=$(seconds); cpu_seconds c0
   configure build-tsan "-fsanitize=thread"
   # Only what the threaded tests need: the matching targets (they depend on humanpt and the plugins).
   target_re=${TSAN_TARGETS_REGEX:-[Rr]emote}
@@ -77,9 +83,9 @@ if [ "$what" = all ] || [ "$what" = tsan ]; then
     exit 1
   fi
   cmake --build build-tsan -j "$jobs" --target "${targets[@]}"
-  t1=$(seconds)
+  t1=$(seconds); cpu_seconds c1
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/scripts/sanitizer/tsan.supp"
   ctest --test-dir build-tsan --output-on-failure -j "$test_jobs" --timeout 1200 -R "${TSAN_TESTS_REGEX:-[Rr]emote}"
-  t2=$(seconds)
-  echo "sanitizers: TSan build $((t1 - t0)) s, tests $((t2 - t1)) s"
+  t2=$(seconds); cpu_seconds c2
+  echo "sanitizers: TSan build $((t1 - t0)) s ($((c1 - c0)) CPU s), tests $((t2 - t1)) s ($((c2 - c1)) CPU s)"
 fi
