@@ -50,14 +50,21 @@ TEST(RemoteServer, WatchdogStopsTheRobotOnceAndUntilCommanded) {
   ASSERT_EQ(client.start(), RobotStatus::Ok);
   FlangeTwist fV;
   fV.v_mm_s = Vec3(20, 0, 0);
+  // The server receives the command between these two times; its watchdog counts from the receipt.
+  // Bound it from both sides: on a loaded machine (or under a sanitizer) the reply can reach the client
+  // tens of ms after the server has it, so a time taken after the reply is no lower bound.
+  const auto t_sent = Clock::now();
   ASSERT_EQ(client.command(fV), RobotStatus::Ok);
-  const auto t_command = Clock::now();
+  const auto t_answered = Clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(robot.stops(), 1);
-  const double after_ms = std::chrono::duration<double, std::milli>(robot.stop_time() - t_command).count();
-  std::printf("watchdog: robot stopped %.1f ms after the last command (limit 5 x 10 ms)\n", after_ms);
-  EXPECT_GE(after_ms, 50.0 - 1);   // not before watchdog_cycles * period
-  EXPECT_LE(after_ms, 50.0 + 40);  // within a poll period or so (measured about 60 ms)
+  const auto ms_since = [&](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(robot.stop_time() - t).count();
+  };
+  std::printf("watchdog: robot stopped %.1f-%.1f ms after the last command (limit 5 x 10 ms)\n",
+              ms_since(t_answered), ms_since(t_sent));
+  EXPECT_GE(ms_since(t_sent), 50.0 - 1);       // not before watchdog_cycles * period
+  EXPECT_LE(ms_since(t_answered), 50.0 + 40);  // within a poll period or so (measured about 60 ms)
   EXPECT_FALSE(robot.moving());
   RobotState s;  // reads do not feed the watchdog, and a stopped robot is not stopped again
   for (int i = 0; i < 10; ++i) ASSERT_EQ(client.read(s), RobotStatus::Ok);
