@@ -57,13 +57,23 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
   export LSAN_OPTIONS="suppressions=$root/scripts/sanitizer/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   if [ -n "${SAN_TARGETS:-}" ] && [ -z "${SAN_TESTS:-}" ]; then
-    # Only these targets were built: run each test binary itself (ctest would list the others as missing).
-    for t in $SAN_TARGETS; do
-      echo "sanitizers: $t"
-      s0=$(seconds)
-      "build-asan/bin/$t" --gtest_brief=1
-      echo "sanitizers: $t passed in $(($(seconds) - s0)) s"
-    done
+    # Only these targets were built: run each test binary itself (ctest would list the others as missing),
+    # TEST_JOBS of them at a time (one process per binary, not per test as under ctest: each ASan process
+    # start and exit leak scan costs CPU). A binary's output is shown when it fails, and kept in
+    # build-asan/sanitizer-logs/.
+    mkdir -p build-asan/sanitizer-logs
+    run_binary() {
+      local t=$1 s0 log=build-asan/sanitizer-logs/$1.log
+      s0=$(date +%s)
+      if "build-asan/bin/$t" --gtest_brief=1 > "$log" 2>&1; then
+        echo "sanitizers: $t passed in $(($(date +%s) - s0)) s"
+      else
+        echo "sanitizers: $t FAILED after $(($(date +%s) - s0)) s:"; cat "$log"; return 1
+      fi
+    }
+    export -f run_binary
+    # shellcheck disable=SC2086  # SAN_TARGETS is a list of target names
+    printf '%s\n' $SAN_TARGETS | xargs -P "$test_jobs" -I{} bash -c 'run_binary "$1"' _ {}
   else
     ctest --test-dir build-asan --output-on-failure -j "$test_jobs" --timeout 1200 ${SAN_TESTS:+-R "$SAN_TESTS"}
   fi
