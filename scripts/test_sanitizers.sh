@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
-# The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, leak detection
-# ON), then ThreadSanitizer on the tests that use threads (build-tsan/, the robot server and client:
-# build targets matching TSAN_TARGETS_REGEX, ctest names matching TSAN_TESTS_REGEX, both "[Rr]emote" by
-# default: test_remote_* and the Remote* suites). Benchmarks are not built. Uses ccache when installed.
+# The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, -O1 -g1, leak
+# detection ON, ctest -j TEST_JOBS), then ThreadSanitizer on the tests that use threads (build-tsan/, the
+# robot server and client: build targets matching TSAN_TARGETS_REGEX, ctest names matching
+# TSAN_TESTS_REGEX, both "[Rr]emote" by default: test_remote_* and the Remote* suites). Benchmarks are
+# not built. Uses ccache when installed. Each stage prints its wall time and CPU seconds.
 #
 #   ./scripts/test_sanitizers.sh          # both
 #   ./scripts/test_sanitizers.sh asan     # only ASan+UBSan
 #   ./scripts/test_sanitizers.sh tsan     # only TSan
+#   SAN_TARGETS="test_core test_path" ./scripts/test_sanitizers.sh asan
+#                                         # a part: build these targets, run these binaries (2 at a time)
 #   SAN_TARGETS="test_core test_path" SAN_TESTS="^(Config|Path)" ./scripts/test_sanitizers.sh asan
-#                                         # a part: build these targets, run the ctest names matching
+#                                         # build these targets, run the ctest names matching
+#
+# Cost (measured cold, ccache misses, in CPU seconds; a 2-core machine's wall time is about half):
+# an ASan object takes 1.9-2.6 times its Release build (servo.cpp: 8.4 Release, 19.2 at -O1 -g, 13.8
+# at -O1 -g1); the whole ASan build is 226 objects, about 2 200 CPU s at -g1 (estimated from 51
+# objects measured); TSan for test_remote_server, 24 objects, 163 CPU s. Details: docs/bad_input.md.
 #
 # Leaks that belong to a library, not to HumanPT, are suppressed in scripts/sanitizer/lsan.supp, and races
 # inside uninstrumented libraries (libzmq, libsodium) in scripts/sanitizer/tsan.supp (each entry says
@@ -23,15 +31,17 @@ test_jobs=${TEST_JOBS:-$jobs}  # ctest -j (TEST_JOBS=1: one test at a time, besi
 what=${1:-all}
 launcher=()
 command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-# With -g ccache hashes the working folder, so another checkout's sanitizer objects never hit; the paths
-# in the debug information are relative to ccache's base_dir anyway.
+# -g1 (line tables) is enough for file:line and inlined frames in every report and compiles 15-28 %
+# faster than -g (four objects measured). With any -g, ccache hashes the working folder, so another
+# checkout's sanitizer objects never hit; the paths in the debug information are relative to ccache's
+# base_dir anyway.
 export CCACHE_NOHASHDIR=1
 
 configure() {  # <dir> <sanitizer flags>
   local dir=$1 flags=$2
   cmake -S . -B "$dir" -G Ninja "${launcher[@]}" \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -fno-omit-frame-pointer $flags" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -fno-omit-frame-pointer $flags" \
     -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DCMAKE_MODULE_LINKER_FLAGS="$flags" \
     -DHUMANPT_BUILD_BENCH=OFF >/dev/null
 }
