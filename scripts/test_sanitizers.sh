@@ -15,7 +15,7 @@
 #
 # Cost (measured cold, ccache misses, in CPU seconds; a 2-core machine's wall time is about half):
 # an ASan object takes 1.9-2.6 times its Release build (servo.cpp: 8.4 Release, 19.2 at -O1 -g, 13.8
-# at -O1 -g1); the whole ASan build is 226 objects, about 2 600 CPU s at -g1 (estimated from 80
+# at -O1 -g1); the whole ASan build is 226 objects, about 2 700 CPU s at -g1 (estimated from 87
 # objects measured); TSan for test_remote_server, 24 objects, 163 CPU s. Details: docs/bad_input.md.
 #
 # Leaks that belong to a library, not to HumanPT, are suppressed in scripts/sanitizer/lsan.supp, and races
