@@ -43,8 +43,11 @@ configure() {  # <dir> <sanitizer flags>
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -fno-omit-frame-pointer $flags" \
     -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DCMAKE_MODULE_LINKER_FLAGS="$flags" \
-    -DHUMANPT_BUILD_BENCH=OFF >/dev/null
+    -DHUMANPT_BUILD_BENCH=OFF -DCMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE=PRE_TEST >/dev/null
 }
+# PRE_TEST: gtest_discover_tests lists a binary's tests when ctest runs, not after its link. At link
+# time its 5 s limit failed the build here (test_servo's ASan binary took longer to list its tests on a
+# loaded machine, and ninja stopped); with SAN_TARGETS the binaries run themselves and are never listed.
 
 seconds() { date +%s; }
 # CPU seconds (user + sys) of every finished child so far: less sensitive to a shared machine's load than
