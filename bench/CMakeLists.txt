@@ -17,7 +17,7 @@ add_dependencies(bench_simulation humanpt_plugin_psvs_camera humanpt_plugin_tob_
 # Camera calibration figures (docs/calibration.md): accuracy and SDs over seeds, detector speed.
 add_executable(bench_calibration calibration.cpp handeye.cpp)
 target_compile_definitions(bench_calibration PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_handeye humanpt_board_render opencv_calib3d
+target_link_libraries(bench_calibration PRIVATE humanpt_camera_calibration humanpt_handeye humanpt_cell_calibration humanpt_board_render opencv_calib3d
   opencv_imgproc CLI11::CLI11)
 
 # The cell from the TOB and the robot alone (docs/calibration.md): accuracy against the simulator's truth.

@@ -1,10 +1,15 @@
 // bench_calibration handeye: the hand-eye calibration's figures (docs/calibration.md).
-//  1. Simulated cells with known fTc (core/handeye/tests/handeye_scenes.hpp): N stations, corner noise sigma px;
-//     the error of every closed-form method and of the refinement on the same data, over seeds, and how well
-//     the stated SDs match the errors.
+//  0. The target set-up: rendered stations (core/handeye/tests/rendered_stations.hpp): the board
+//     rendered at each of N generated stations through a camera with lens distortion, blur 0.8 px and image
+//     noise sigma 2 grey levels, its corners found by the project's detector, the intrinsics known or from a
+//     calibrate-camera run on separate views; every closed form and the refinement against the truth, over
+//     seeds, and the errors against the reported SDs.
+//  1. Robustness: Gaussian noise of sigma px added to ideal corners (core/handeye/tests/handeye_scenes.hpp),
+//     the same comparison, and a sweep of that corner noise.
 //  2. Real data (ViSP's Franka eye-in-hand set, tests/data): the board's pose in the base as seen from each
 //     station, its spread with each method's fTc and with ours.
 #include "../core/handeye/tests/handeye_scenes.hpp"
+#include "../core/handeye/tests/rendered_stations.hpp"
 
 #include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
@@ -30,8 +35,162 @@ double percentile(std::vector<double> v, double q) {
   return v.empty() ? NAN : v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
 }
 
+// Errors of one method over seeds, and how often the refinement beat it in both translation and rotation.
+struct MethodErrors {
+  std::vector<double> mm, deg;
+  int beaten = 0;
+};
+
+struct RenderedTally {
+  std::vector<std::string> order;
+  std::map<std::string, MethodErrors> by_method;
+  std::vector<double> z2;                 // (error / SD)^2 per state component, refined
+  std::vector<double> ratio_mm, ratio_deg;  // |error| / |SD| (translation, rotation in F), refined
+  std::vector<double> corner_sigma;       // the solver's pooled PnP residual, px
+
+  void add(const HandEyeResult& r, const Pose& truth, bool first) {
+    const auto [rmm, rdeg] = pose_difference(r.fTc, truth);
+    for (const auto& m : r.methods) {
+      const std::string& name = m.solution.method;
+      if (first) order.push_back(name);
+      MethodErrors& e = by_method[name];
+      if (!m.solution.ok) {
+        e.mm.push_back(INFINITY), e.deg.push_back(INFINITY), ++e.beaten;
+        continue;
+      }
+      const auto [mm, deg] = pose_difference(m.solution.fTc, truth);
+      e.mm.push_back(mm), e.deg.push_back(deg);
+      if (rmm < mm && rdeg < deg) ++e.beaten;
+    }
+    if (first) order.push_back("refined");
+    by_method["refined"].mm.push_back(rmm), by_method["refined"].deg.push_back(rdeg);
+    const auto e = to_state(r.fTc).as_array(), t = to_state(truth).as_array();
+    for (int k = 0; k < 6; ++k) z2.push_back(std::pow((e[k] - t[k]) / r.sd.sd_state[k], 2));
+    const auto& l = r.sd.sd_local;
+    ratio_mm.push_back(rmm / std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]));
+    ratio_deg.push_back(rdeg / std::sqrt(l[3] * l[3] + l[4] * l[4] + l[5] * l[5]));
+    corner_sigma.push_back(r.corner_sigma_px);
+  }
+
+  void print(int seeds) const {
+    std::printf("   %-18s %10s %10s | %10s %10s | %s\n", "method", "mm_median", "mm_max", "deg_median", "deg_max", "refined better (both) in");
+    for (const auto& name : order) {
+      const MethodErrors& e = by_method.at(name);
+      std::printf("   %-18s %10.4f %10.4f | %10.5f %10.5f |", name.c_str(), percentile(e.mm, 0.5), percentile(e.mm, 1.0),
+                  percentile(e.deg, 0.5), percentile(e.deg, 1.0));
+      if (name != "refined") std::printf(" %d of %d seeds", e.beaten, seeds);
+      std::printf("\n");
+    }
+    double mz = 0;
+    for (double v : z2) mz += v;
+    std::printf("   refined against its SDs: RMS(error / SD) over the 6 state components and the seeds %.2f (1 = right);"
+                " |error| / |SD|: translation median %.2f max %.2f, rotation median %.2f max %.2f\n",
+                std::sqrt(mz / std::max<std::size_t>(1, z2.size())), percentile(ratio_mm, 0.5), percentile(ratio_mm, 1.0),
+                percentile(ratio_deg, 0.5), percentile(ratio_deg, 1.0));
+    const MethodErrors& ref = by_method.at("refined");
+    bool better = true;
+    for (const auto& name : order) {
+      if (name == "refined") continue;
+      const MethodErrors& e = by_method.at(name);
+      better = better && percentile(ref.mm, 0.5) < percentile(e.mm, 0.5) && percentile(ref.deg, 0.5) < percentile(e.deg, 0.5) &&
+               percentile(ref.mm, 1.0) < percentile(e.mm, 1.0) && percentile(ref.deg, 1.0) < percentile(e.deg, 1.0);
+    }
+    const bool within = percentile(ref.mm, 1.0) <= 0.2 && percentile(ref.deg, 1.0) <= 0.02;
+    const bool within_median = percentile(ref.mm, 0.5) <= 0.2 && percentile(ref.deg, 0.5) <= 0.02;
+    std::printf("   target (within 0.2 mm and 0.02 deg, better than every closed form): median %s, worst %s; better than every closed"
+                " form in median and worst: %s\n", within_median ? "met" : "NOT met", within ? "met" : "NOT met", better ? "yes" : "NO");
+  }
+};
+
+// The target set-up: rendered boards at generated stations, image noise in grey levels.
+void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int seeds, int n, double noise_grey, bool calibrate,
+              bool lens = true) {
+  testing::RenderedCell cell = testing::rendered_cell(psvs_camera, kind);
+  cell.stations.count = n;
+  if (!lens) cell.camera.distortion.clear();
+  const auto& c = cell.camera;
+  std::printf("%s: %d seeds x %d stations, %s %d x %d (%.1f mm), %d x %d camera (fx %.0f px, k1 %.2f), blur 0.8 px, image noise "
+              "sigma %.1f grey levels; stations: camera %.0f +- %.0f mm from the board, tilts up to %.0f deg, spins up to +-%.0f deg\n",
+              title, seeds, n, calib::to_string(kind), cell.board.cols, cell.board.rows, cell.board.square_mm, c.width, c.height, c.fx,
+              c.distortion.empty() ? 0.0 : c.distortion[0], noise_grey, cell.stations.dz_mm, cell.stations.depth_spread_mm,
+              cell.stations.tilt_deg, cell.stations.spin_deg);
+  RenderedTally plain, known, control, calibrated;
+  std::vector<double> corner_plain, corner_lens, fx_err, cx_err, cy_err, maxproj;
+  int detected_plain = 0, detected = 0, half_turns = 0, calib_failed = 0, calibrated_seeds = 0;
+  std::vector<std::string> refusals;
+  double t_render_ms = 0;
+  const calib::CameraModel truth_model = testing::model_of(c);
+  SolverOptions o;
+  o.shuffles = 0, o.leave_one_out = false;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    BoardRenderOptions ro;
+    ro.blur_sigma_px = 0.8, ro.noise_sigma = noise_grey, ro.seed = unsigned(seed);
+    const auto t0 = std::chrono::steady_clock::now();
+    const testing::RenderedViews views = testing::render_stations(cell, ro, 3000 + unsigned(seed));
+    t_render_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // a) the corners found in the image as it is; b) through the known lens.
+    const testing::RenderedStations rp = testing::detect_stations(views, cell.board, nullptr);
+    const testing::RenderedStations rs = testing::detect_stations(views, cell.board, &truth_model);
+    detected_plain += int(rp.stations.size()), detected += int(rs.stations.size()), half_turns += rs.half_turns + rp.half_turns;
+    corner_plain.insert(corner_plain.end(), rp.corner_error_px.begin(), rp.corner_error_px.end());
+    corner_lens.insert(corner_lens.end(), rs.corner_error_px.begin(), rs.corner_error_px.end());
+    for (const auto& why : rs.refused) refusals.push_back("seed " + std::to_string(seed) + " " + why);
+    plain.add(calibrate_hand_eye(rp.stations, &truth_model, o), cell.fTc, seed == 1);
+    const HandEyeResult rk = calibrate_hand_eye(rs.stations, &truth_model, o);
+    known.add(rk, cell.fTc, seed == 1);
+    {
+      // Control: the renderer's true corners with Gaussian noise of the detector's residual SD, the same
+      // stations: what the solver gives without any systematic error of the corners.
+      std::vector<Station> ideal = rs.stations;
+      std::mt19937 rng(9000 + unsigned(seed));
+      std::normal_distribution<double> N(0, rk.corner_sigma_px);
+      for (std::size_t i = 0; i < ideal.size(); ++i)
+        for (std::size_t j = 0; j < ideal[i].image_px.size(); ++j) ideal[i].image_px[j] = rs.truth_px[i][j] + Vec2(N(rng), N(rng));
+      control.add(calibrate_hand_eye(ideal, &truth_model, o), cell.fTc, seed == 1);
+    }
+    if (!calibrate) continue;
+    try {
+      const calib::CalibrationResult cr = testing::calibrated_intrinsics(c, 20, ro, 500 + unsigned(seed));
+      fx_err.push_back(100 * (cr.camera.fx / c.fx - 1)), cx_err.push_back(cr.camera.cx - c.cx), cy_err.push_back(cr.camera.cy - c.cy);
+      maxproj.push_back(calib::max_projection_difference_px(truth_model, cr.camera));
+      const testing::RenderedStations rc = testing::detect_stations(views, cell.board, &cr.camera);
+      calibrated.add(calibrate_hand_eye(rc.stations, &cr.camera, o), cell.fTc, calibrated.order.empty());
+      ++calibrated_seeds;
+    } catch (const std::exception& e) {
+      ++calib_failed;
+      std::printf("   seed %d: camera calibration failed: %s\n", seed, e.what());
+    }
+  }
+  std::printf("   boards detected at %d of %d stations in the image as it is, %d through the known lens (%d detections in the half-turned"
+              " order, put back); rendering %.0f ms per station\n", detected_plain, seeds * n, detected, half_turns,
+              t_render_ms / std::max(1, seeds * n));
+  std::printf("   corner error against the renderer's truth: as it is median %.4f px, p90 %.4f px, max %.4f px; through the lens median %.4f px,"
+              " p90 %.4f px, max %.4f px\n", percentile(corner_plain, 0.5), percentile(corner_plain, 0.9), percentile(corner_plain, 1.0),
+              percentile(corner_lens, 0.5), percentile(corner_lens, 0.9), percentile(corner_lens, 1.0));
+  for (std::size_t k = 0; k < refusals.size() && k < 5; ++k) std::printf("   refused: %s\n", refusals[k].c_str());
+  std::printf("   a) intrinsics known, corners found in the image as it is (detect_board); corner SD the solver saw: median %.4f px\n",
+              percentile(plain.corner_sigma, 0.5));
+  plain.print(seeds);
+  std::printf("   b) intrinsics known, corners found through the known lens (detect_board_through_lens, what calibrate-handeye does);"
+              " corner SD the solver saw: median %.4f px\n", percentile(known.corner_sigma, 0.5));
+  known.print(seeds);
+  std::printf("   control: the true corners plus Gaussian noise of b)'s SD (no corner bias), intrinsics known\n");
+  control.print(seeds);
+  if (calibrate && calibrated_seeds > 0) {
+    auto absv = [](std::vector<double> v) { for (double& x : v) x = std::abs(x); return v; };
+    std::printf("   c) intrinsics from calibrate-camera on 20 separate square-grid views (same renderer, same noise), corners through that lens:"
+                " |fx error| median %.4f %% max %.4f %%, |cx error| median %.3f max %.3f px, |cy error| median %.3f max %.3f px, largest"
+                " projection error over the image median %.3f px%s\n", percentile(absv(fx_err), 0.5), percentile(absv(fx_err), 1.0),
+                percentile(absv(cx_err), 0.5), percentile(absv(cx_err), 1.0), percentile(absv(cy_err), 0.5), percentile(absv(cy_err), 1.0),
+                percentile(maxproj, 0.5), calib_failed ? " (some calibrations failed, above)" : "");
+    calibrated.print(calibrated_seeds);
+  }
+  std::printf("\n");
+}
+
 void simulated(const char* title, const testing::Cell& c, double distance_mm, int seeds, int n, double sigma) {
-  std::printf("%s: %d cells x %d stations, chessboard 9 x 6 x 23.6 mm, %d x %d camera (fx %.0f px), corner noise sigma %.1f px, "
+  std::printf("%s: %d cells x %d stations, chessboard 9 x 6 x 23.6 mm, %d x %d camera (fx %.0f px), Gaussian CORNER noise sigma %.1f px"
+              " added to the ideal corners (no image), "
               "camera %.0f-%.0f mm from the board, tilts 20-40 deg\n", title, seeds, n, c.camera.width, c.camera.height, c.camera.fx, sigma,
               0.85 * distance_mm, 1.15 * distance_mm);
   std::map<std::string, std::vector<double>> e_mm, e_deg;
@@ -82,7 +241,8 @@ void simulated(const char* title, const testing::Cell& c, double distance_mm, in
 // above) on the same data: how the error scales, and what noise the 0.2 mm / 0.02 deg target needs.
 void noise_sweep(int seeds, int n) {
   const testing::Cell c = testing::psvs_camera_cell();
-  std::printf("1c. Noise sweep, the PSVS's camera, %d cells x %d stations: median (p90) error of fTc\n", seeds, n);
+  std::printf("1c. Corner-noise sweep (Gaussian noise in px on ideal corners, no image), the PSVS's camera, %d cells x %d stations:"
+              " median (p90) error of fTc\n", seeds, n);
   std::printf("%8s | %18s %20s | %18s %20s | %s\n", "sigma_px", "refined_mm", "refined_deg", "park_mm", "park_deg", "median stated SD (mm, deg)");
   for (double sigma : {0.1, 0.25, 0.5, 1.0, 2.0}) {
     std::vector<double> rmm, rdeg, pmm, pdeg, sdmm, sddeg;
@@ -108,7 +268,7 @@ void noise_sweep(int seeds, int n) {
   std::printf("\n");
 }
 
-void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg) {
+void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg, bool estimate = false) {
   namespace fs = std::filesystem;
   std::printf("2. Real data: %s (ViSP's Franka eye-in-hand set, 8 stations, chessboard 9 x 6 x 23.6 mm, GPL-2.0+)\n", dir.c_str());
   if (!fs::exists(fs::path(dir) / "franka_camera.xml")) {
@@ -140,9 +300,15 @@ void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg) 
   }
   SolverOptions o;
   o.stated_size_mm = 23.6;
-  o.robot_sd_mm = robot_sd_mm, o.robot_sd_deg = robot_sd_deg;
+  o.robot_sd_mm = robot_sd_mm, o.robot_sd_deg = robot_sd_deg, o.estimate_variances = estimate;
   const HandEyeResult r = calibrate_hand_eye(st, &cam, o);
-  if (robot_sd_mm > 0) std::printf("   the arm's pose error modelled: prior %.1f mm, %.2f deg per station\n", robot_sd_mm, robot_sd_deg);
+  if (estimate)
+    std::printf("   the SDs estimated from the residuals (variance components, started at %.1f mm, %.2f deg): corners %.4f px, the arm %.3f mm and"
+                " %.4f deg per axis, %d iterations%s (redundancy %.1f, %.1f, %.1f)%s%s\n", robot_sd_mm, robot_sd_deg, r.variances.observation_sd,
+                r.variances.robot_sd_mm, r.variances.robot_sd_deg, r.variances.iterations, r.variances.converged ? "" : ", NOT settled",
+                r.variances.redundancy[0], r.variances.redundancy[1], r.variances.redundancy[2], r.variances.note.empty() ? "" : "; ",
+                r.variances.note.c_str());
+  else if (robot_sd_mm > 0) std::printf("   the arm's pose error modelled: prior %.1f mm, %.2f deg per station\n", robot_sd_mm, robot_sd_deg);
   std::printf("   board found in %zu of 8 images; the board's pose in the base seen from each station (spread = RMS about the mean):\n", st.size());
   std::printf("   %-18s %10s %10s %10s %10s %10s %10s | %10s %10s | %8s\n", "method", "x_mm", "y_mm", "z_mm", "yaw_deg", "pitch_deg", "roll_deg",
               "spread_mm", "spread_deg", "rms_px");
@@ -177,16 +343,44 @@ int run_handeye_bench(int argc, char** argv) {
   int seeds = 20, stations = 15;
   double sigma = 2.0;
   std::string real = HUMANPT_SOURCE_DIR "/tests/data/visp_franka_eye_in_hand";
+  double noise_grey = 2.0;
+  std::vector<std::string> parts{"squares", "chessboard", "corner", "real"};
   app.add_option("--seeds", seeds, "simulated cells");
   app.add_option("--stations", stations, "stations per cell");
-  app.add_option("--sigma", sigma, "corner noise, px");
+  app.add_option("--sigma", sigma, "corner noise of the robustness part, px");
+  app.add_option("--noise-grey", noise_grey, "image noise of the rendered part, grey levels");
   app.add_option("--real", real, "folder of ViSP's Franka eye-in-hand data");
-  CLI11_PARSE(app, argc, argv);
-  simulated("1a. Simulated, the test camera", testing::default_cell(), 420, seeds, stations, sigma);
-  simulated("1b. Simulated, the PSVS's camera", testing::psvs_camera_cell(), 330, seeds, stations, sigma);
-  noise_sweep(seeds, stations);
-  real_data(real, 0, 0);
-  real_data(real, 5.0, 0.2);
-  real_data(real, 1.0, 0.05);
+  app.add_option("--parts", parts, "squares, chessboard (rendered; the chessboard's SB detector is slow), corner, real (default all); "
+                 "nolens: the rendered test camera without its lens (a diagnosis)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  auto want = [&](const char* p) { return std::find(parts.begin(), parts.end(), p) != parts.end(); };
+  if (want("nolens")) {
+    rendered("0x. Rendered without lens distortion, the test camera, square grid", false, calib::BoardKind::squares, seeds, stations, noise_grey,
+             false, false);
+  }
+  if (want("squares")) {
+    rendered("0a. Rendered, the test camera, the paper's square grid", false, calib::BoardKind::squares, seeds, stations, noise_grey, true);
+    rendered("0b. Rendered, the PSVS's camera, the paper's square grid", true, calib::BoardKind::squares, seeds, stations, noise_grey, true);
+  }
+  if (want("chessboard")) {
+    rendered("0c. Rendered, the test camera, chessboard", false, calib::BoardKind::chessboard, seeds, stations, noise_grey, true);
+    rendered("0d. Rendered, the PSVS's camera, chessboard", true, calib::BoardKind::chessboard, seeds, stations, noise_grey, true);
+  }
+  if (want("corner")) {
+    simulated("1a. Robustness, corner noise in px, the test camera", testing::default_cell(), 420, seeds, stations, sigma);
+    simulated("1b. Robustness, corner noise in px, the PSVS's camera", testing::psvs_camera_cell(), 330, seeds, stations, sigma);
+    noise_sweep(seeds, stations);
+  }
+  if (want("real")) {
+    real_data(real, 0, 0);
+    real_data(real, 5.0, 0.2);
+    real_data(real, 1.0, 0.05);
+    real_data(real, 1.0, 0.1, true);
+    real_data(real, 5.0, 0.5, true);  // another start: the estimate must not depend on it
+  }
   return 0;
 }

@@ -19,10 +19,12 @@
 #include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/handeye/board_views.hpp>
 #include <humanpt/handeye/pose_files.hpp>
 #include <humanpt/handeye/report.hpp>
 #include <humanpt/handeye/solver.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -39,6 +41,7 @@ struct HandEyeArgs {
   double min_rotation_deg = 3.0;
   int shuffles = 5;
   double robot_sd_mm = 0, robot_sd_deg = 0;
+  bool estimate_sd = false;
   std::string config;  // live mode
   int stations = 0;    // live: 0 = the config's cell_calibration.stations.count
 };
@@ -129,11 +132,14 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
     }
     to_detect.push_back(pairing.images[i]), index.push_back(static_cast<int>(i));
   }
-  cv::Size size;
-  const std::vector<calib::ViewObservation> views = calib::detect_in_images(to_detect, board, size);
-  if (camera.width > 0 && size.area() > 0 && (size.width != camera.width || size.height != camera.height))
-    throw InputError("calibrate-handeye: the images are " + std::to_string(size.width) + " x " + std::to_string(size.height) + " but " +
-                     a.camera + " is for " + std::to_string(camera.width) + " x " + std::to_string(camera.height));
+  // Through the camera's lens: the detectors' straight-edge fits are biased on curved edges (board_views.hpp).
+  const std::vector<calib::ViewObservation> views = handeye::detect_in_images_through_lens(to_detect, board, camera);
+  const bool every_size_wrong = !views.empty() && std::all_of(views.begin(), views.end(), [](const calib::ViewObservation& v) {
+    return v.problem.rfind("size ", 0) == 0;
+  });
+  if (every_size_wrong)
+    throw InputError("calibrate-handeye: every image is of another size than " + a.camera + "'s " + std::to_string(camera.width) + " x " +
+                     std::to_string(camera.height) + " (" + views.front().name + ": " + views.front().problem + ")");
   std::vector<handeye::Station> stations;
   const std::vector<cv::Point3f> object = board.object_points();
   for (std::size_t k = 0; k < views.size(); ++k) {
@@ -157,7 +163,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   handeye::SolverOptions o;
   o.free_scale = a.free_scale, o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
   o.stated_size_mm = board.square_mm;
-  o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg;
+  o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;
   handeye::HandEyeResult r;
   try {
     r = handeye::calibrate_hand_eye(stations, &camera, o);
@@ -218,7 +224,7 @@ int run_live(const HandEyeArgs& a) {
                                                          run.campaign.station_wTf[i], run.campaign.station_cTg[i], tob_g));
   handeye::SolverOptions o;
   o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
-  o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg;
+  o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;
   handeye::HandEyeResult r;
   try {
     r = handeye::calibrate_hand_eye(stations, nullptr, o);
@@ -264,6 +270,8 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   sub->add_option("--robot-sd-mm", args->robot_sd_mm, "the arm's pose accuracy, translation (with --robot-sd-deg: modelled per station)")
       ->check(NumberIn(NumberRange::non_negative(100)));
   sub->add_option("--robot-sd-deg", args->robot_sd_deg, "the arm's pose accuracy, rotation")->check(NumberIn(NumberRange::non_negative(10)));
+  sub->add_flag("--estimate-sd", args->estimate_sd,
+                "estimate the corners' and the arm's SDs from the residuals (variance components; --robot-sd-* only start it)");
   sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
   sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB (cell_calibration section)");
   sub->add_option("--stations", args->stations, "live: number of stations (default: cell_calibration.stations.count)")->check(CLI::Range(3, 200));

@@ -43,9 +43,18 @@ namespace {
 
 double frac(double x) { return x - std::floor(x); }
 
-// Candidate k's camera pose relative to the target. The first `count` candidates cover the tilt cone
-// evenly (area-uniform radii on a golden-angle spiral); later ones (replacing unreachable candidates)
-// come from the same low-discrepancy sequences, shifted.
+std::string fmt(double v, int decimals = 1) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(decimals);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+// The first `count` candidates cover the tilt cone evenly (area-uniform radii on a golden-angle spiral);
+// later ones (replacing unreachable candidates) come from the same low-discrepancy sequences, shifted.
 Pose candidate_tTc(const StationSpec& s, int k) {
   const double golden = 2.399963229728653;  // rad, 137.5 deg
   const double phi = k * golden;
@@ -62,16 +71,6 @@ Pose candidate_tTc(const StationSpec& s, int k) {
   tTc.translate(Vec3(0, 0, -dz));  // the camera looks along its +z at the aimed point
   return tTc;
 }
-
-std::string fmt(double v, int decimals = 1) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(decimals);
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 StationSet generate_stations(const StationSpec& spec, const Pose& wTt, const Pose& fTc, const ArmKinematics& arm,
                              const ArmKinematics::JointVector& seed_rad) {

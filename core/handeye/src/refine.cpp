@@ -6,6 +6,8 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 
 namespace humanpt::handeye::detail {
@@ -169,13 +171,15 @@ RefineResult refine(const RefineProblem& p) {
   int m = 0;
   const bool robot = p.robot_sd_mm > 0 && p.robot_sd_deg > 0;
   std::vector<std::array<double, 6>> delta(p.use.size(), std::array<double, 6>{0, 0, 0, 0, 0, 0});
+  std::vector<ceres::ResidualBlockId> observation_blocks, prior_blocks;  // for the variance components
   for (std::size_t k = 0; k < p.use.size(); ++k) {
     const int idx = p.use[k];
     const Station& st = (*p.stations)[idx];
     const Pose fTb = st.bTf.inverse();
     if (robot)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RobotPrior, 6, 6>(new RobotPrior{1.0 / p.robot_sd_mm, 1.0 / deg2rad(p.robot_sd_deg)}),
-                               nullptr, delta[k].data());
+      prior_blocks.push_back(problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<RobotPrior, 6, 6>(new RobotPrior{1.0 / p.robot_sd_mm, 1.0 / deg2rad(p.robot_sd_deg)}), nullptr,
+          delta[k].data()));
     for (std::size_t i = 0; i < st.target_mm.size(); ++i) {
       Chain ch{fTb.linear(), fTb.translation(), Rf0.transpose(), Ro0, st.target_mm[i]};
       ceres::CostFunction* cost;
@@ -188,7 +192,7 @@ RefineResult refine(const RefineProblem& p) {
           cost = new ceres::AutoDiffCostFunction<PointCostRobot, 3, 3, 3, 3, 3, 1, 6>(new PointCostRobot{ch, st.camera_mm[i], 1.0 / p.sigma_3d_mm});
           m += 3;
         }
-        problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s, delta[k].data());
+        observation_blocks.push_back(problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s, delta[k].data()));
         continue;
       }
       if (p.pixels) {
@@ -236,6 +240,35 @@ RefineResult refine(const RefineProblem& p) {
     }
   }
   out.corrections = delta;
+  if (robot && p.variance_components) {
+    // The whitened Jacobian J of every free parameter at the solution (the loss applied, as the last
+    // iteration weighted it); h_ii = J_i (J'J)^-1 J_i' is residual i's share of the parameters, 1 - h_ii its
+    // redundancy. Dense: 12 + 6 n parameters.
+    ceres::Problem::EvaluateOptions eo;
+    eo.residual_blocks = observation_blocks;
+    eo.residual_blocks.insert(eo.residual_blocks.end(), prior_blocks.begin(), prior_blocks.end());
+    eo.parameter_blocks = {wf, tf, wo, to};
+    if (p.free_scale) eo.parameter_blocks.push_back(s);
+    for (auto& d : delta) eo.parameter_blocks.push_back(d.data());
+    std::vector<double> res;
+    ceres::CRSMatrix crs;
+    if (problem.Evaluate(eo, nullptr, &res, nullptr, &crs)) {
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+      for (int r = 0; r < crs.num_rows; ++r)
+        for (int i = crs.rows[r]; i < crs.rows[r + 1]; ++i) J(r, crs.cols[i]) = crs.values[i];
+      const Eigen::LDLT<Eigen::MatrixXd> N(J.transpose() * J);
+      const Eigen::MatrixXd X = N.solve(J.transpose());
+      const int n_obs = crs.num_rows - 6 * static_cast<int>(prior_blocks.size());
+      VarianceGroups& g = out.components;
+      for (int r = 0; r < crs.num_rows; ++r) {
+        const int group = r < n_obs ? 0 : ((r - n_obs) % 6 < 3 ? 1 : 2);
+        g.vtpv[group] += res[r] * res[r];
+        g.redundancy[group] += 1.0 - J.row(r).dot(X.col(r));
+        ++g.count[group];
+      }
+      g.done = N.info() == Eigen::Success && std::isfinite(g.redundancy[0] + g.redundancy[1] + g.redundancy[2]);
+    }
+  }
   const int n_par = 12 + (p.free_scale ? 1 : 0);
   out.rms = std::sqrt(ss / std::max(1, m / (p.pixels ? 2 : 3)));
   if (!p.pixels) out.rms *= p.sigma_3d_mm;  // back to mm

@@ -25,6 +25,19 @@ struct RefineProblem {
   /// two error sources say.
   double robot_sd_mm = 0, robot_sd_deg = 0;
   double pixel_sigma = 1.0;
+  /// With the robot model: also compute each variance component's weighted square sum and redundancy
+  /// (RefineResult::components), for the variance component estimation.
+  bool variance_components = false;
+};
+
+/// Förstner's variance components at the solution: per group (0 the observations: pixels or 3D points,
+/// 1 the arm's translation priors, 2 its rotation priors) the whitened square sum v'Pv and the redundancy
+/// r = sum over the group's residuals of 1 - h_ii (h: the hat matrix of the linearised, whitened fit). The
+/// group's variance factor is v'Pv / r (1: the SD it was given is right).
+struct VarianceGroups {
+  bool done = false;
+  std::array<double, 3> vtpv{}, redundancy{};
+  std::array<int, 3> count{};  ///< residuals in each group
 };
 
 struct RefineResult {
@@ -37,6 +50,7 @@ struct RefineResult {
   double rms = 0, sigma = 0;
   int points = 0;
   std::vector<std::array<double, 6>> corrections;  ///< per used station (robot model): delta t (mm), delta w (rad)
+  VarianceGroups components;                       ///< when asked for (variance_components)
 };
 
 RefineResult refine(const RefineProblem& p);

@@ -47,6 +47,12 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
   t += detail::format("  target in the base: %s (x y z mm, yaw pitch roll deg)\n", state_row(r.bTo).c_str());
   if (r.pixels) t += detail::format("  the corners' own noise (each station's PnP residual, pooled): %.3f px per coordinate\n", r.corner_sigma_px);
   if (r.arm_model) t += "  the arm's pose error modelled (a correction per station with the given prior; column arm_mm, arm_deg)\n";
+  if (r.variances.done)
+    t += detail::format("  SDs estimated from the residuals (variance components, %d iterations%s): observations %.4f %s, the arm %.3f mm"
+                        " and %.4f deg per axis (redundancy %.1f, %.1f, %.1f)%s\n", r.variances.iterations,
+                        r.variances.converged ? "" : ", NOT settled", r.variances.observation_sd, unit, r.variances.robot_sd_mm,
+                        r.variances.robot_sd_deg, r.variances.redundancy[0], r.variances.redundancy[1], r.variances.redundancy[2],
+                        r.variances.note.empty() ? "" : ("; " + r.variances.note).c_str());
   t += detail::format("  target scale used %.5f; the scale the robot's motion fits: %.5f +- %.5f\n", r.scale, r.fitted_scale, r.fitted_scale_sd);
   t += detail::format("  motions: largest rotation between stations %.1f deg, motion axes within %.1f deg of the main one\n",
          r.largest_rotation_deg, r.axis_spread_deg);
@@ -112,6 +118,10 @@ std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>&
   j["fTc_sd_flange"] = r.sd.sd_local;
   j["bTo"] = state(r.bTo);
   j["corner_sigma_px"] = r.corner_sigma_px, j["arm_model"] = r.arm_model;
+  if (r.variances.done)
+    j["variance_components"] = {{"converged", r.variances.converged}, {"iterations", r.variances.iterations},
+                                {"observation_sd", r.variances.observation_sd}, {"robot_sd_mm", r.variances.robot_sd_mm},
+                                {"robot_sd_deg", r.variances.robot_sd_deg}, {"redundancy", r.variances.redundancy}, {"note", r.variances.note}};
   j["rms"] = r.rms, j["sigma"] = r.sigma, j["points"] = r.points, j["start_method"] = r.start_method;
   j["scale"] = r.scale, j["fitted_scale"] = r.fitted_scale, j["fitted_scale_sd"] = r.fitted_scale_sd;
   j["largest_rotation_deg"] = r.largest_rotation_deg, j["axis_spread_deg"] = r.axis_spread_deg;

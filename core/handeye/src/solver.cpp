@@ -115,7 +115,7 @@ double huber_scale(const Prepared& P, const SolverOptions& o, const std::vector<
 }
 
 detail::RefineResult run_refine(const Prepared& P, const SolverOptions& o, const std::vector<int>& use, const Pose& fTc,
-                                const Pose& bTo, double scale, bool free_scale, bool covariance) {
+                                const Pose& bTo, double scale, bool free_scale, bool covariance, bool components = false) {
   detail::RefineProblem rp;
   rp.stations = P.stations, rp.use = use, rp.camera = P.camera, rp.pixels = P.pixels, rp.sigma_3d_mm = o.sigma_3d_mm;
   rp.free_scale = free_scale, rp.scale = scale, rp.fTc = fTc, rp.bTo = bTo;
@@ -126,7 +126,7 @@ detail::RefineResult run_refine(const Prepared& P, const SolverOptions& o, const
   rp.huber = huber_scale(P, o, use, fTc, bTo, scale) / (arm ? rp.pixel_sigma : 1.0);
   detail::RefineResult r = detail::refine(rp);
   if (!r.ok) return r;
-  rp.fTc = r.fTc, rp.bTo = r.bTo, rp.scale = r.scale, rp.covariance = covariance;
+  rp.fTc = r.fTc, rp.bTo = r.bTo, rp.scale = r.scale, rp.covariance = covariance, rp.variance_components = components;
   // With the arm modelled the residuals are whitened and the fixed-arm residuals no longer say their scale.
   rp.huber = arm ? 3.0 : huber_scale(P, o, use, r.fTc, r.bTo, r.scale);
   return detail::refine(rp);
@@ -140,7 +140,8 @@ struct CoreResult {
   detail::RefineResult refined;
 };
 
-CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vector<int>& order, bool covariance) {
+CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vector<int>& order, bool covariance,
+                      bool components = false) {
   CoreResult c;
   std::vector<Pose> bTf, cTo;
   for (int i : order) bTf.push_back(P.bTf[i]), cTo.push_back(P.cTo[i]);
@@ -177,7 +178,7 @@ CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vect
   Pose bTo;
   double mm, deg;
   target_spread(P.bTf, P.cTo, order, c.methods[best].solution.fTc, bTo, mm, deg);
-  c.refined = run_refine(P, o, order, c.methods[best].solution.fTc, bTo, 1.0, o.free_scale, covariance);
+  c.refined = run_refine(P, o, order, c.methods[best].solution.fTc, bTo, 1.0, o.free_scale, covariance, components);
   if (!c.refined.ok) throw DegenerateInput("the refinement failed: " + c.refined.message);
   return c;
 }
@@ -224,6 +225,51 @@ PoseUncertainty state_uncertainty(const Pose& fTc, const Eigen::Matrix<double, 6
   return u;
 }
 
+// Förstner's variance component estimation: three groups (the observations, the arm's translation priors,
+// its rotation priors), each SD multiplied by sqrt(v'Pv / r) of its group, the fit redone, until the factors
+// settle. The groups are separable because a station's points fix its camera pose in 6 dof many times over
+// (their redundancy is the pixel group's), while the arm's priors carry the disagreement between stations
+// (about 6 n - 12 of redundancy), and the flange's rotation error turns the target's orientation in the base
+// while its translation error does not.
+VarianceEstimate estimate_variances(Prepared& P, SolverOptions& o) {
+  VarianceEstimate v;
+  v.done = true;
+  if (!(o.robot_sd_mm > 0 && o.robot_sd_deg > 0)) o.robot_sd_mm = 1.0, o.robot_sd_deg = 0.1;
+  const double floor_mm = 1e-4, floor_deg = 1e-5;  // a component at its floor: the data show no such error
+  double& obs_sd = P.pixels ? P.pixel_sigma : o.sigma_3d_mm;
+  constexpr int kMaxIterations = 50;
+  for (v.iterations = 1; v.iterations <= kMaxIterations; ++v.iterations) {
+    const CoreResult c = solve_core(P, o, P.used, false, true);
+    const detail::VarianceGroups& g = c.refined.components;
+    if (!g.done) {
+      v.note = "the variance components could not be computed (singular normal equations); the start values were kept";
+      break;
+    }
+    std::array<double, 3> f{};
+    for (int k = 0; k < 3; ++k) {
+      v.redundancy[k] = g.redundancy[k];
+      if (g.redundancy[k] < 1.0) {  // a group the other parameters absorb: nothing to estimate it from
+        f[k] = 1.0;
+        v.note = detail::format("component %d has a redundancy of %.2f (below 1): kept at its start value", k, g.redundancy[k]);
+        continue;
+      }
+      f[k] = g.vtpv[k] / g.redundancy[k];
+    }
+    obs_sd *= std::sqrt(f[0]);
+    const double mm = std::max(floor_mm, o.robot_sd_mm * std::sqrt(f[1])), deg = std::max(floor_deg, o.robot_sd_deg * std::sqrt(f[2]));
+    const bool settled = std::abs(f[0] - 1) < 1e-3 && (std::abs(f[1] - 1) < 1e-3 || mm == floor_mm) && (std::abs(f[2] - 1) < 1e-3 || deg == floor_deg);
+    o.robot_sd_mm = mm, o.robot_sd_deg = deg;
+    if (settled) {
+      v.converged = true;
+      break;
+    }
+  }
+  v.iterations = std::min(v.iterations, kMaxIterations);
+  if (!v.converged && v.note.empty()) v.note = detail::format("not settled after %d iterations", kMaxIterations);
+  v.observation_sd = obs_sd, v.robot_sd_mm = o.robot_sd_mm, v.robot_sd_deg = o.robot_sd_deg;
+  return v;
+}
+
 }  // namespace
 
 std::pair<double, double> pose_difference(const Pose& a, const Pose& b) {
@@ -237,7 +283,8 @@ Station station_from_target_pose(const std::string& name, const Pose& bTf, const
   return s;
 }
 
-HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const calib::CameraModel* camera, const SolverOptions& o) {
+HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const calib::CameraModel* camera, const SolverOptions& options) {
+  SolverOptions o = options;  // the variance estimation replaces the SDs
   if (stations.size() < 3)
     throw DegenerateInput("only " + std::to_string(stations.size()) + " station(s): a hand-eye calibration needs at least 3 "
                           "(two motions about different axes); take 10-20");
@@ -289,7 +336,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     P.pixel_sigma = std::max(0.01, std::sqrt(ss / std::max(1, dof)));
     R.corner_sigma_px = P.pixel_sigma;
   }
-  R.arm_model = o.robot_sd_mm > 0 && o.robot_sd_deg > 0;
+  R.arm_model = (o.robot_sd_mm > 0 && o.robot_sd_deg > 0) || o.estimate_variances;
 
   int pairs = 0;
   motion_geometry(P.bTf, P.used, o.min_pair_rotation_deg, R.largest_rotation_deg, R.axis_spread_deg, pairs);
@@ -315,6 +362,12 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
                                   detail::format(": stations too similar (%.1f mm, %.2f deg apart)", mm, deg),
                               "replace one with a station rotated 20 deg or more from both"});
     }
+
+  if (o.estimate_variances) {
+    R.variances = estimate_variances(P, o);
+    if (!R.variances.note.empty())
+      R.warnings.push_back({"variance estimation: " + R.variances.note, "add stations (each adds 6 to the arm's redundancy)"});
+  }
 
   // The main solution, with the covariance.
   const CoreResult core = solve_core(P, o, P.used, true);

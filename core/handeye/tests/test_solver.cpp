@@ -225,6 +225,74 @@ TEST(HandEyeSolver, ModellingTheArmsPoseErrorBeatsTakingThePosesAsExact) {
   EXPECT_LT(z2 / n, 3.0);
 }
 
+// Variance component estimation on cells whose three error sources are known: corners with sigma_px per
+// coordinate, arm poses with sd_mm per axis and sd_deg per axis (in F). Started 3-10x off, it must find them.
+TEST(HandEyeSolver, VarianceComponentsRecoverTheCornerAndArmSigmas) {
+  const Cell c = default_cell();
+  const double sigma_px = 0.3, sd_mm = 0.8, sd_deg = 0.04;
+  double sum_px = 0, sum_mm = 0, sum_deg = 0, err_fixed = 0, err_vce = 0;
+  const int cells = 4;
+  for (int seed = 1; seed <= cells; ++seed) {
+    auto st = pixel_stations(c, 20, sigma_px, 60 + seed);
+    std::mt19937 rng(100 + seed);
+    std::normal_distribution<double> N(0, 1);
+    for (auto& s : st) {
+      Pose d = Pose::Identity();
+      d.linear() = rotation_from_vector(Vec3(N(rng), N(rng), N(rng)) * deg2rad(sd_deg));
+      d.translation() = Vec3(N(rng), N(rng), N(rng)) * sd_mm;
+      s.bTf = s.bTf * d;
+    }
+    SolverOptions o;
+    o.shuffles = 0, o.leave_one_out = false;
+    o.robot_sd_mm = 5.0, o.robot_sd_deg = 0.5;  // far off: only the start
+    const HandEyeResult fixed = calibrate_hand_eye(st, &c.camera, o);
+    o.estimate_variances = true;
+    const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+    ASSERT_TRUE(r.variances.done);
+    EXPECT_TRUE(r.variances.converged) << r.variances.note;
+    std::printf("cell %d: estimated %.4f px, %.3f mm, %.4f deg (%d iterations; redundancy %.1f %.1f %.1f)\n", seed, r.variances.observation_sd,
+                r.variances.robot_sd_mm, r.variances.robot_sd_deg, r.variances.iterations, r.variances.redundancy[0], r.variances.redundancy[1],
+                r.variances.redundancy[2]);
+    // One cell: the pixel SD from ~2000 redundant coordinates (a few %), the arm's from ~50 each (+-20 %, 2 SD).
+    EXPECT_NEAR(r.variances.observation_sd, sigma_px, 0.1 * sigma_px);
+    EXPECT_NEAR(r.variances.robot_sd_mm, sd_mm, 0.4 * sd_mm);
+    EXPECT_NEAR(r.variances.robot_sd_deg, sd_deg, 0.4 * sd_deg);
+    // The redundancies add up to the fit's: observations + priors - parameters.
+    const double total = r.variances.redundancy[0] + r.variances.redundancy[1] + r.variances.redundancy[2];
+    EXPECT_NEAR(total, 2.0 * r.points + 6.0 * st.size() - (12 + 6.0 * st.size()), 0.5);
+    sum_px += r.variances.observation_sd, sum_mm += r.variances.robot_sd_mm, sum_deg += r.variances.robot_sd_deg;
+    err_fixed += pose_difference(fixed.fTc, c.fTc).first, err_vce += pose_difference(r.fTc, c.fTc).first;
+  }
+  std::printf("mean over %d cells: %.4f px (true %.2f), %.3f mm (true %.2f), %.4f deg (true %.3f); fTc error %.3f mm (prior 5 mm, 0.5 deg) "
+              "against %.3f mm (estimated)\n", cells, sum_px / cells, sigma_px, sum_mm / cells, sd_mm, sum_deg / cells, sd_deg, err_fixed / cells,
+              err_vce / cells);
+  // The mean of 4: +-20 % is about 2.5 SD of the arm's estimates.
+  EXPECT_NEAR(sum_px / cells, sigma_px, 0.03 * sigma_px);
+  EXPECT_NEAR(sum_mm / cells, sd_mm, 0.2 * sd_mm);
+  EXPECT_NEAR(sum_deg / cells, sd_deg, 0.2 * sd_deg);
+}
+
+// Exact robot poses: the arm's SDs are estimated near zero and the result is the one without the arm model.
+TEST(HandEyeSolver, VarianceComponentsOfAnExactArmFallToTheFloor) {
+  const Cell c = default_cell();
+  const auto st = pixel_stations(c, 15, 0.5, 9);
+  SolverOptions o;
+  o.shuffles = 0, o.leave_one_out = false;
+  const HandEyeResult exact = calibrate_hand_eye(st, &c.camera, o);
+  o.estimate_variances = true;
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+  ASSERT_TRUE(r.variances.done);
+  std::printf("exact arm: estimated %.4f px, %.5f mm, %.6f deg in %d iterations (%s)\n", r.variances.observation_sd, r.variances.robot_sd_mm,
+              r.variances.robot_sd_deg, r.variances.iterations, r.variances.note.c_str());
+  EXPECT_NEAR(r.variances.observation_sd, 0.5, 0.05);
+  // The arm's SDs against what this data could show: 0.5 px at 420 mm is ~0.26 mm across and 0.03 deg.
+  EXPECT_LT(r.variances.robot_sd_mm, 0.1);
+  EXPECT_LT(r.variances.robot_sd_deg, 0.005);
+  const auto [mm, deg] = pose_difference(r.fTc, exact.fTc);
+  EXPECT_LT(mm, 0.1);
+  EXPECT_LT(deg, 0.01);
+}
+
 TEST(ClosedForm, StationsTooCloseInRotationAreLeftOut) {
   std::vector<Pose> bTf(4, Pose::Identity());
   bTf[1].linear() = rotation_from_vector(Vec3(0, 0, deg2rad(1)));

@@ -57,6 +57,11 @@ struct StationSet {
   std::vector<std::string> rejected;
 };
 
+/// Candidate k's camera pose in the target's frame, ^T T_C (mm), before any reach check: candidates
+/// 0 .. spec.count - 1 are the designed set that generate_stations takes when every one is reachable (also
+/// for simulations without an arm, e.g. the hand-eye benchmark's rendered stations).
+Pose candidate_tTc(const StationSpec& spec, int k);
+
 /// Generates spec.count well-spread stations around the target ^W T_T (deterministic: the same inputs give
 /// the same stations). Tilt directions follow a golden-angle spiral, so consecutive relative motions turn
 /// about different axes; the spin alternates sign. Candidates out of reach, too close to a joint limit or

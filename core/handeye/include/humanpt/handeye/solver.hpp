@@ -56,6 +56,11 @@ struct SolverOptions {
   /// their own noise (the pooled residual of each station's PnP), and the fit weighs rotation against position
   /// as the two error sources say (errors in variables).
   double robot_sd_mm = 0, robot_sd_deg = 0;
+  /// Variance component estimation (Förstner): the corners' SD (or sigma_3d_mm) and the arm's translation
+  /// and rotation SDs are estimated from the residuals, each as its group's weighted square sum over its
+  /// redundancy, the fit redone with them until they settle; robot_sd_mm / robot_sd_deg (1 mm, 0.1 deg when
+  /// 0) are only the start. Everything after (SDs, leave-one-out, shuffles) uses the estimated values.
+  bool estimate_variances = false;
   int shuffles = 5;                    ///< shuffled-order runs (0: none)
   bool leave_one_out = true;
   std::uint64_t seed = 1;
@@ -106,6 +111,17 @@ struct Stability {
   std::vector<double> per_run_mm, per_run_deg;  ///< leave-one-out: index = left-out station
 };
 
+/// What the variance component estimation found (SolverOptions::estimate_variances).
+struct VarianceEstimate {
+  bool done = false;
+  bool converged = false;     ///< every factor within 1 +- 0.001 (or its SD at the floor)
+  int iterations = 0;
+  std::string note;           ///< a component that could not be estimated, and why
+  double observation_sd = 0;  ///< px (pixels) or mm (3D points), per coordinate
+  double robot_sd_mm = 0, robot_sd_deg = 0;  ///< per axis, in F
+  std::array<double, 3> redundancy{};        ///< observations, arm translation, arm rotation
+};
+
 struct HandEyeResult {
   bool pixels = true;          ///< the residual unit is px (else mm)
   Pose fTc = Pose::Identity();
@@ -121,7 +137,8 @@ struct HandEyeResult {
   /// The scale the robot's motion implies for the target (always fitted, whatever free_scale): 1 = as stated.
   double fitted_scale = 1.0, fitted_scale_sd = 0;
   double corner_sigma_px = 0;       ///< the corners' own noise: pooled residual SD of the stations' PnP fits
-  bool arm_model = false;           ///< robot_sd was set: the arm's pose error was modelled
+  bool arm_model = false;           ///< robot_sd was set (or estimated): the arm's pose error was modelled
+  VarianceEstimate variances;       ///< estimate_variances
   double largest_rotation_deg = 0;  ///< largest rotation between two stations
   double axis_spread_deg = 0;       ///< largest angle of a motion axis to the main one
   Stability leave_one_out, shuffled;
