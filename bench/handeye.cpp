@@ -73,6 +73,10 @@ struct RenderedTally {
   }
 
   void print(int seeds) const {
+    if (order.empty()) {
+      std::printf("   (no result)\n");
+      return;
+    }
     std::printf("   %-18s %10s %10s | %10s %10s | %s\n", "method", "mm_median", "mm_max", "deg_median", "deg_max", "refined better (both) in");
     for (const auto& name : order) {
       const MethodErrors& e = by_method.at(name);
@@ -114,8 +118,8 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
               title, seeds, n, calib::to_string(kind), cell.board.cols, cell.board.rows, cell.board.square_mm, c.width, c.height, c.fx,
               c.distortion.empty() ? 0.0 : c.distortion[0], noise_grey, cell.stations.dz_mm, cell.stations.depth_spread_mm,
               cell.stations.tilt_deg, cell.stations.spin_deg);
-  RenderedTally plain, known, control, calibrated;
-  std::vector<double> corner_plain, corner_lens, fx_err, cx_err, cy_err, maxproj;
+  RenderedTally plain, known, control, calibrated, recalibrated;
+  std::vector<double> corner_plain, corner_lens, fx_err, cx_err, cy_err, maxproj, fx_err2, cx_err2, cy_err2, maxproj2;
   int detected_plain = 0, detected = 0, half_turns = 0, calib_failed = 0, calibrated_seeds = 0;
   std::vector<std::string> refusals;
   double t_render_ms = 0;
@@ -150,11 +154,16 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
     }
     if (!calibrate) continue;
     try {
-      const calib::CalibrationResult cr = testing::calibrated_intrinsics(c, 20, ro, 500 + unsigned(seed));
+      calib::CalibrationResult second;
+      const calib::CalibrationResult cr = testing::calibrated_intrinsics(c, 20, ro, 500 + unsigned(seed), &second);
       fx_err.push_back(100 * (cr.camera.fx / c.fx - 1)), cx_err.push_back(cr.camera.cx - c.cx), cy_err.push_back(cr.camera.cy - c.cy);
       maxproj.push_back(calib::max_projection_difference_px(truth_model, cr.camera));
       const testing::RenderedStations rc = testing::detect_stations(views, cell.board, &cr.camera);
       calibrated.add(calibrate_hand_eye(rc.stations, &cr.camera, o), cell.fTc, calibrated.order.empty());
+      fx_err2.push_back(100 * (second.camera.fx / c.fx - 1)), cx_err2.push_back(second.camera.cx - c.cx), cy_err2.push_back(second.camera.cy - c.cy);
+      maxproj2.push_back(calib::max_projection_difference_px(truth_model, second.camera));
+      const testing::RenderedStations rc2 = testing::detect_stations(views, cell.board, &second.camera);
+      recalibrated.add(calibrate_hand_eye(rc2.stations, &second.camera, o), cell.fTc, recalibrated.order.empty());
       ++calibrated_seeds;
     } catch (const std::exception& e) {
       ++calib_failed;
@@ -184,6 +193,12 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
                 percentile(absv(cx_err), 0.5), percentile(absv(cx_err), 1.0), percentile(absv(cy_err), 0.5), percentile(absv(cy_err), 1.0),
                 percentile(maxproj, 0.5), calib_failed ? " (some calibrations failed, above)" : "");
     calibrated.print(calibrated_seeds);
+    std::printf("   d) as c), the calibration views' corners found again through c)'s lens and the camera calibrated once more (a second pass"
+                " that calibrate-camera does not make): |fx error| median %.4f %% max %.4f %%, |cx error| median %.3f max %.3f px, |cy error|"
+                " median %.3f max %.3f px, largest projection error over the image median %.3f px\n", percentile(absv(fx_err2), 0.5),
+                percentile(absv(fx_err2), 1.0), percentile(absv(cx_err2), 0.5), percentile(absv(cx_err2), 1.0), percentile(absv(cy_err2), 0.5),
+                percentile(absv(cy_err2), 1.0), percentile(maxproj2, 0.5));
+    recalibrated.print(calibrated_seeds);
   }
   std::printf("\n");
 }
@@ -339,16 +354,18 @@ void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg, 
 }  // namespace
 
 int run_handeye_bench(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // long runs: each line as it comes, also into a file
   CLI::App app{"bench_calibration handeye: hand-eye calibration accuracy against every closed-form method"};
   int seeds = 20, stations = 15;
   double sigma = 2.0;
   std::string real = HUMANPT_SOURCE_DIR "/tests/data/visp_franka_eye_in_hand";
   double noise_grey = 2.0;
-  std::vector<std::string> parts{"squares", "chessboard", "corner", "real"};
+  std::vector<std::string> parts, cameras;  // empty: all (CLI11 appends to a default, so none is set)
   app.add_option("--seeds", seeds, "simulated cells");
   app.add_option("--stations", stations, "stations per cell");
   app.add_option("--sigma", sigma, "corner noise of the robustness part, px");
   app.add_option("--noise-grey", noise_grey, "image noise of the rendered part, grey levels");
+  app.add_option("--cameras", cameras, "rendered parts: test (800 x 600), psvs (1280 x 1024); default both");
   app.add_option("--real", real, "folder of ViSP's Franka eye-in-hand data");
   app.add_option("--parts", parts, "squares, chessboard (rendered; the chessboard's SB detector is slow), corner, real (default all); "
                  "nolens: the rendered test camera without its lens (a diagnosis)");
@@ -357,19 +374,22 @@ int run_handeye_bench(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (parts.empty()) parts = {"squares", "chessboard", "corner", "real"};
+  if (cameras.empty()) cameras = {"test", "psvs"};
   auto want = [&](const char* p) { return std::find(parts.begin(), parts.end(), p) != parts.end(); };
   if (want("nolens")) {
     rendered("0x. Rendered without lens distortion, the test camera, square grid", false, calib::BoardKind::squares, seeds, stations, noise_grey,
              false, false);
   }
-  if (want("squares")) {
+  auto cam = [&](const char* c) { return std::find(cameras.begin(), cameras.end(), c) != cameras.end(); };
+  if (want("squares") && cam("test"))
     rendered("0a. Rendered, the test camera, the paper's square grid", false, calib::BoardKind::squares, seeds, stations, noise_grey, true);
+  if (want("squares") && cam("psvs"))
     rendered("0b. Rendered, the PSVS's camera, the paper's square grid", true, calib::BoardKind::squares, seeds, stations, noise_grey, true);
-  }
-  if (want("chessboard")) {
+  if (want("chessboard") && cam("test"))
     rendered("0c. Rendered, the test camera, chessboard", false, calib::BoardKind::chessboard, seeds, stations, noise_grey, true);
+  if (want("chessboard") && cam("psvs"))
     rendered("0d. Rendered, the PSVS's camera, chessboard", true, calib::BoardKind::chessboard, seeds, stations, noise_grey, true);
-  }
   if (want("corner")) {
     simulated("1a. Robustness, corner noise in px, the test camera", testing::default_cell(), 420, seeds, stations, sigma);
     simulated("1b. Robustness, corner noise in px, the PSVS's camera", testing::psvs_camera_cell(), 330, seeds, stations, sigma);

@@ -250,7 +250,9 @@ VarianceEstimate estimate_variances(Prepared& P, SolverOptions& o) {
       v.redundancy[k] = g.redundancy[k];
       if (g.redundancy[k] < 1.0) {  // a group the other parameters absorb: nothing to estimate it from
         f[k] = 1.0;
-        v.note = detail::format("component %d has a redundancy of %.2f (below 1): kept at its start value", k, g.redundancy[k]);
+        static const char* const kGroup[3] = {"the observations' SD", "the arm's translation SD", "the arm's rotation SD"};
+        v.note = detail::format("%s has a redundancy of %.2f (below 1: the data hardly show it) and was left at its last value", kGroup[k],
+                                g.redundancy[k]);
         continue;
       }
       f[k] = g.vtpv[k] / g.redundancy[k];

@@ -156,9 +156,10 @@ inline RenderedStations detect_stations(const RenderedViews& views, const calib:
 
 /// The camera's intrinsics as a user would have them: calibrate_camera on `views` separate rendered views of
 /// the paper's square grid (bench_calibration's camera set-up, at a distance that fills the image alike).
-/// @throws what calibrate_camera throws.
-inline calib::CalibrationResult calibrated_intrinsics(const BoardCamera& cam, int views, const BoardRenderOptions& render,
-                                                      unsigned seed) {
+/// `second`: also a second pass, the same views' corners found through the first result's lens
+/// (detect_board_through_lens) and calibrated again. @throws what calibrate_camera throws.
+inline calib::CalibrationResult calibrated_intrinsics(const BoardCamera& cam, int views, const BoardRenderOptions& render, unsigned seed,
+                                                      calib::CalibrationResult* second = nullptr) {
   const calib::BoardSpec spec = handeye_board(calib::BoardKind::squares);
   const double z_mm = 520 * (cam.fx / 820.0) * (800.0 / cam.width);
   const auto set = calib::testing::calibration_views(spec, cam, views, render, seed, z_mm, 0.8);
@@ -167,7 +168,16 @@ inline calib::CalibrationResult calibrated_intrinsics(const BoardCamera& cam, in
     const calib::BoardDetection d = calib::detect_board(set[i].view.image, spec);
     if (d.found) obs.push_back({"v" + std::to_string(i), spec.object_points(), d.image_px, ""});
   }
-  return calib::calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  const calib::CalibrationResult first = calib::calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  if (second) {
+    std::vector<calib::ViewObservation> again;
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const calib::BoardDetection d = detect_board_through_lens(set[i].view.image, spec, first.camera);
+      if (d.found) again.push_back({"v" + std::to_string(i), spec.object_points(), d.image_px, ""});
+    }
+    *second = calib::calibrate_camera(again, cv::Size(cam.width, cam.height));
+  }
+  return first;
 }
 
 }  // namespace humanpt::handeye::testing
