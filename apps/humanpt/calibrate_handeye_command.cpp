@@ -271,7 +271,7 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
       ->check(NumberIn(NumberRange::non_negative(100)));
   sub->add_option("--robot-sd-deg", args->robot_sd_deg, "the arm's pose accuracy, rotation")->check(NumberIn(NumberRange::non_negative(10)));
   sub->add_flag("--estimate-sd", args->estimate_sd,
-                "estimate the corners' and the arm's SDs from the residuals (variance components; --robot-sd-* only start it)");
+                "estimate the corners' and the arm's SDs from the residuals (variance components; --robot-sd-mm and --robot-sd-deg only start it)");
   sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
   sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB (cell_calibration section)");
   sub->add_option("--stations", args->stations, "live: number of stations (default: cell_calibration.stations.count)")->check(CLI::Range(3, 200));
