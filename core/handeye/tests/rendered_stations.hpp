@@ -51,7 +51,7 @@ inline calib::BoardSpec handeye_board(calib::BoardKind kind) {
 }
 
 /// The 800 x 600 test camera (fx 820 px, a barrel lens: k1 -0.28) at 420 mm from the board, or the PSVS's
-/// camera (configs/psvs_example.yaml's right virtual camera: 1280 x 1024, 1400 px, mild lens) at 400 mm.
+/// camera (configs/psvs_example.yaml's right virtual camera: 1280 x 1024, 1400 px, mild lens) at 440 mm.
 /// Stations: tilts up to 35 deg about the board's centre, spins up to +-35 deg, depth +-12 %, the aimed point
 /// within 15 mm of the centre (every corner stays in the image).
 inline RenderedCell rendered_cell(bool psvs_camera, calib::BoardKind kind) {
@@ -62,7 +62,7 @@ inline RenderedCell rendered_cell(bool psvs_camera, calib::BoardKind kind) {
     c.camera.width = 1280, c.camera.height = 1024;
     c.camera.fx = 1400, c.camera.fy = 1400, c.camera.cx = 636.2, c.camera.cy = 512.4;
     c.camera.distortion = {-0.08, 0.05, 0, 0, 0};
-    c.stations.dz_mm = 400;
+    c.stations.dz_mm = 440;
   } else {
     c.camera = calib::testing::test_camera();
     c.stations.dz_mm = 420;
