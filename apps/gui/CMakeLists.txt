@@ -8,10 +8,11 @@ if(NOT Qt6_FOUND)
 endif()
 set(CMAKE_AUTOMOC ON)
 add_library(humanpt_gui_lib STATIC session_runner.cpp live_view.cpp plot_strip.cpp path_page.cpp main_window.cpp
-  session_runner.hpp live_view.hpp plot_strip.hpp path_page.hpp main_window.hpp)
+  session_runner.hpp live_view.hpp plot_strip.hpp path_page.hpp main_window.hpp
+  link_readout.cpp link_readout.hpp command_page.cpp command_page.hpp calibration_pages.cpp calibration_pages.hpp)
 target_include_directories(humanpt_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(humanpt_gui_lib PUBLIC humanpt_session humanpt_path humanpt_psvs_model Qt6::Widgets
-  PRIVATE opencv_imgproc)
+  PRIVATE opencv_imgproc opencv_core)
 set_target_properties(humanpt_gui_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(humanpt-gui main.cpp)

@@ -1,5 +1,7 @@
 #include "main_window.hpp"
 
+#include "calibration_pages.hpp"
+#include "link_readout.hpp"
 #include "live_view.hpp"
 #include "path_page.hpp"
 #include "plot_strip.hpp"
@@ -62,6 +64,11 @@ MainWindow::MainWindow(const std::string& config_file, const std::string& out_di
   tabs_ = new QTabWidget;
   tabs_->addTab(live_page, "Live");
   tabs_->addTab(path_page_, "Path");
+  // The calibration commands run beside the session; neither takes the cell while the other holds it.
+  calibration_ = new CalibrationPages([this] { return runner_->running() ? QString("the window's session is running") : QString(); },
+                                      QString::fromStdString(config_file), QString::fromStdString(runner_->out_dir()));
+  runner_->set_cell_guard([this] { return calibration_->holding_cell().toStdString(); });
+  tabs_->addTab(calibration_, "Calibration");
 
   auto* left = new QSplitter(Qt::Vertical);
   left->addWidget(tabs_);
@@ -218,6 +225,8 @@ QWidget* MainWindow::make_controls() {
   readout_->setStyleSheet("font-family: monospace;");
   rl->addWidget(state_);
   rl->addWidget(readout_);
+  link_ = new LinkReadout;
+  rl->addWidget(link_);
   col->addWidget(ro, 1);
   return panel;
 }
@@ -332,6 +341,7 @@ void MainWindow::show_readout(const LiveSnapshot& s) {
            .arg(to_string(r.segmentation.mode)).arg(r.segmentation.invert ? ", inverted" : "");
   if (!s.tuning_error.empty()) t += "<br><b>detector refused:</b> " + QString::fromStdString(s.tuning_error).toHtmlEscaped();
   readout_->setText(t);
+  link_->show_live(s.link);
 }
 
 void MainWindow::on_finished() {
@@ -344,6 +354,7 @@ void MainWindow::on_finished() {
     return;
   }
   const SessionSummary& s = *runner_->summary();
+  link_->show_ended(s.link);
   state_->setText(QString("%1 ended: %2").arg(runner_->replaying() ? "replay" : "run").arg(to_string(s.end)));
   set_message(QString("run ended (%1): %2; robot %3; %4 state vectors in %5")
                   .arg(to_string(s.end))

@@ -20,6 +20,8 @@ class QTimer;
 
 namespace humanpt::gui {
 
+class CalibrationPages;
+class LinkReadout;
 class LiveView;
 class PathPage;
 class PlotStrip;
@@ -35,6 +37,7 @@ class MainWindow : public QMainWindow {
   LiveView* live_view() const { return view_; }
   PlotStrip* plot() const { return plot_; }
   PathPage* path_page() const { return path_page_; }
+  CalibrationPages* calibration_pages() const { return calibration_; }
   /// Polls the loop once (the timer does this every 30 ms): snapshot, plot points, end of the run.
   void poll();
   /// The last error shown in the status line ("" none).
@@ -50,6 +53,7 @@ class MainWindow : public QMainWindow {
   QComboBox* on_loss_box() const { return on_loss_; }
   QCheckBox* record_box() const { return record_; }
   QLabel* state_label() const { return state_; }
+  LinkReadout* link_readout() const { return link_; }
 
  public slots:
   void start();
@@ -71,6 +75,7 @@ class MainWindow : public QMainWindow {
   LiveView* view_ = nullptr;
   PlotStrip* plot_ = nullptr;
   PathPage* path_page_ = nullptr;
+  CalibrationPages* calibration_ = nullptr;
   QTabWidget* tabs_ = nullptr;
   QTimer* poll_timer_ = nullptr;
   QTimer* jog_timer_ = nullptr;
@@ -88,6 +93,7 @@ class MainWindow : public QMainWindow {
   QComboBox* jog_frame_ = nullptr;
   QLabel* state_ = nullptr;
   QLabel* readout_ = nullptr;
+  LinkReadout* link_ = nullptr;
   QString message_;
   int jog_axis_ = -1;  // 0..5: +x..+rz, 6..11: -x..-rz while a jog button is held
   bool was_running_ = false;

@@ -30,7 +30,14 @@ SessionRunner::~SessionRunner() {
   join();
 }
 
+void SessionRunner::check_cell_free() const {
+  if (!cell_guard_) return;
+  if (const std::string busy = cell_guard_(); !busy.empty())
+    throw std::runtime_error(busy + ": the cell's robot and camera are in use (wait for it or cancel it)");
+}
+
 void SessionRunner::start() {
+  check_cell_free();
   replaying_ = false;
   SessionOptions so;
   so.out_dir = out_dir_;
@@ -41,6 +48,7 @@ void SessionRunner::start() {
 }
 
 void SessionRunner::start_replay(const std::string& replay_config, const std::string& path_csv, double speed_mm_s) {
+  check_cell_free();
   const Config rc = Config::load(replay_config);
   ReplayParams p = ReplayParams::from_config(rc);
   p.speed_mm_s = speed_mm_s;
@@ -62,6 +70,7 @@ void SessionRunner::start_replay(const std::string& replay_config, const std::st
 }
 
 std::string SessionRunner::dry_run(const std::string& replay_config, const std::string& path_csv, std::size_t& index) {
+  check_cell_free();  // making the robot opens its device (the serial line, the emulator)
   const Config rc = Config::load(replay_config);
   const ReplayParams p = ReplayParams::from_config(rc);
   const PathFollower f = make_follower(p, path_csv);

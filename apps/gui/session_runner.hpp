@@ -62,6 +62,9 @@ class SessionRunner {
   void set_pace_real_time(bool on) { pace_ = on; }
   /// The states.csv of the last run ("" none yet).
   std::string record_path() const;
+  /// Asked before start(), start_replay() and dry_run(): "" when the cell is free, else what holds it
+  /// (a calibration command the window runs); those then throw std::runtime_error saying so.
+  void set_cell_guard(std::function<std::string()> guard) { cell_guard_ = std::move(guard); }
 
  private:
   Config config_;
@@ -81,6 +84,8 @@ class SessionRunner {
   void launch(std::function<SessionSummary(Session&)> body);
   std::optional<SessionSummary> summary_;
   std::string error_;
+  std::function<std::string()> cell_guard_;
+  void check_cell_free() const;
 };
 
 }  // namespace humanpt::gui

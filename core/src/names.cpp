@@ -1,5 +1,6 @@
 #include <humanpt/features.hpp>
 #include <humanpt/plugin_api.hpp>
+#include <humanpt/robot_link.hpp>
 
 namespace humanpt {
 
@@ -20,6 +21,14 @@ const char* to_string(Role role) {
     case Role::Robot: return "robot";
   }
   return "unknown role";
+}
+
+const char* to_string(LinkKind k) {
+  switch (k) {
+    case LinkKind::Serial: return "serial";
+    case LinkKind::Network: return "network";
+  }
+  return "unknown link";
 }
 
 }  // namespace humanpt

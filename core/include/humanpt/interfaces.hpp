@@ -28,6 +28,7 @@ class SimulatedScene;
 class SimulatedRobot;
 class ArmKinematics;
 class DetectorTuning;
+class RobotLink;
 
 /// One complex image: 8-bit grey, CV_8UC1, of the configured size.
 struct Frame {
@@ -108,6 +109,9 @@ class RobotInterface : public NonCopyable {
   /// Non-null for robots that offer their arm's kinematics (capability interface): the host checks a
   /// path's reachability with it before anything moves. A robot without it returns nullptr.
   virtual const ArmKinematics* arm_kinematics() const { return nullptr; }
+  /// Non-null for robots reached over a link (capability interface, robot_link.hpp: the serial line's
+  /// or the socket's counters for the operator's window). An in-process robot returns nullptr.
+  virtual const RobotLink* link() const { return nullptr; }
 };
 
 /// Capability of a robot whose kinematics the host may use without moving it (the dry run of a replay).

@@ -12,7 +12,7 @@ namespace humanpt {
 class Config;
 
 /// Bumped whenever an interface, the descriptor or Config changes in a way old plugins cannot follow.
-constexpr std::uint32_t kPluginApiVersion = 4;  // 2: RobotState, SimulatedScene; 3: ArmKinematics; 4: DetectorTuning
+constexpr std::uint32_t kPluginApiVersion = 5;  // 2: RobotState, SimulatedScene; 3: ArmKinematics; 4: DetectorTuning; 5: RobotLink
 
 enum class Role : std::uint32_t { ImageSource = 1, FeatureDetector = 2, PoseEstimator = 3, Robot = 4 };
 const char* to_string(Role role);

@@ -8,6 +8,7 @@
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/robot_link.hpp>
 #include <humanpt/session/path_follower.hpp>
 
 #include <filesystem>
@@ -81,6 +82,11 @@ SessionSummary Session::run() {
         if (tuning) seg0 = tuning->segmentation();
       }) == false)
     tuning = nullptr;
+  // The robot's link (ALTER's line, the server's socket), copied into each snapshot the window takes.
+  const RobotLink* link = nullptr;
+  if (!L.ended && options_.view &&
+      !L.call(parts_.robot_name + " link()", L.sum.time_robot_s, [&] { link = parts_.robot->link(); }))
+    link = nullptr;
   LiveLink live(options_.live, options_.view, *servo_, *supervisor_, run_.record_every, true, seg0 ? &*seg0 : nullptr);
   // The window's copy of this cycle: the readout every cycle, the image and the detection only when
   // the window took the last one (it is slow: frames are dropped, the loop does not wait).
@@ -119,6 +125,9 @@ SessionSummary Session::run() {
           tuning->last_thresholds(snap->thresholds);
           tuning->last_rejected(snap->rejected);
         }))
+      return false;
+    if (link && !L.call(parts_.robot_name + " link_state()", L.sum.time_robot_s,
+                        [&] { link->link_state(snap->link.emplace()); }))
       return false;
     live.publish(std::move(snap));
     return true;

@@ -3,6 +3,7 @@
 #include "session_loop.hpp"
 
 #include <humanpt/config.hpp>
+#include <humanpt/log.hpp>
 #include <humanpt/pipeline.hpp>
 #include <humanpt/report/plot.hpp>
 #include <humanpt/report/report.hpp>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +90,22 @@ SessionSummary run_config(const std::string& config_file, SessionOptions options
 
 namespace {
 
+nlohmann::json seconds_or_null(double s) { return std::isfinite(s) ? nlohmann::json(s) : nlohmann::json(); }
+
+nlohmann::json link_json(const RobotLinkState& k) {
+  nlohmann::json j{{"kind", to_string(k.kind)}, {"endpoint", k.endpoint}, {"connected", k.connected},
+                   {"last_report_age_s", seconds_or_null(k.last_report_age_s)},
+                   {"round_trip_s", seconds_or_null(k.round_trip_s)}, {"sent", k.sent}, {"received", k.received}};
+  if (k.kind == LinkKind::Serial) {
+    j["late"] = k.late, j["missed"] = k.missed, j["bad_checksum"] = k.bad_checksum, j["resyncs"] = k.resyncs;
+  } else {
+    j["timeouts"] = k.timeouts, j["bad_replies"] = k.bad_replies, j["stale_replies"] = k.stale_replies;
+    j["reconnects"] = k.reconnects;
+  }
+  if (!k.last_error.empty()) j["last_error"] = k.last_error;
+  return j;
+}
+
 // The summary as JSON, written to a temporary name and renamed: complete or absent.
 void write_summary_json(const std::string& path, const SessionSummary& s) {
   nlohmann::json j;
@@ -107,6 +125,7 @@ void write_summary_json(const std::string& path, const SessionSummary& s) {
   if (!s.last_source_error.empty()) j["last_source_error"] = s.last_source_error;
   j["robot_warnings"] = s.robot_warnings;
   if (!s.last_robot_warning.empty()) j["last_robot_warning"] = s.last_robot_warning;
+  if (s.link) j["robot_link"] = link_json(*s.link);
   j["max_cmd_linear_mm_s"] = s.max_cmd_linear_mm_s;
   j["max_cmd_angular_deg_s"] = s.max_cmd_angular_deg_s;
   j["max_flange_linear_mm_s"] = s.max_flange_linear_mm_s;
@@ -145,6 +164,13 @@ SessionSummary Session::finish(Loop& L) {
   sum.wall_s = seconds_since(L.wall0);
   sum.cpu_s = static_cast<double>(std::clock() - L.cpu0) / CLOCKS_PER_SEC;
   const std::string dir = out_dir_;
+  // The link as the run left it (the robot is stopped by now): what a dropped line or server looked like.
+  try {
+    if (const RobotLink* k = parts_.robot->link()) k->link_state(sum.link.emplace());
+  } catch (const std::exception& e) {
+    sum.link.reset();
+    logging::warn(parts_.robot_name + " link_state(): " + e.what());
+  }
   auto attempt = [&](const std::string& what, auto&& f) {
     try {
       f();

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/wait.h>
@@ -96,9 +97,27 @@ void AlterRobot::spawn_emulator() {
 
 bool AlterRobot::send(FrameType type, const std::vector<std::uint8_t>& payload, std::uint8_t seq) {
   const auto bytes = encode_frame(type, seq, payload);
+  ++sent_;
   if (port_.write_all(bytes.data(), bytes.size())) return true;
   fault(port_.error());
   return false;
+}
+
+void AlterRobot::link_state(RobotLinkState& out) const {
+  out.kind = LinkKind::Serial;
+  out.endpoint = p_.device;
+  out.connected = started_ && !faulted_;
+  out.last_report_age_s = have_report_ ? std::chrono::duration<double>(Clock::now() - report_time_).count()
+                                       : std::numeric_limits<double>::quiet_NaN();
+  out.round_trip_s = std::numeric_limits<double>::quiet_NaN();
+  out.sent = sent_;
+  out.received = reports_;
+  out.late = late_answers_;
+  out.missed = missed_reports_;
+  out.bad_checksum = reader_.checksum_errors();
+  out.resyncs = reader_.resyncs();
+  out.timeouts = out.bad_replies = out.stale_replies = out.reconnects = 0;
+  out.last_error = last_error_;
 }
 
 void AlterRobot::handle(const Frame& f) {

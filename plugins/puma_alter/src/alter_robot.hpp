@@ -6,6 +6,7 @@
 #include "serial_port.hpp"
 
 #include <humanpt/interfaces.hpp>
+#include <humanpt/robot_link.hpp>
 #include <humanpt/sim_robot/puma_arm.hpp>
 
 #include <chrono>
@@ -46,7 +47,7 @@ struct AlterParams {
 /// @param wRf used for the world frame. @param clamped set when a limit scaled it down.
 Correction twist_to_correction(const FlangeTwist& fV, const Mat3& wRf, const AlterParams& p, bool& clamped);
 
-class AlterRobot final : public RobotInterface, public SimulatedRobot {
+class AlterRobot final : public RobotInterface, public SimulatedRobot, public RobotLink {
  public:
   /// Opens the device (or spawns the emulator). @throws ConfigError, InputError with the device/baud.
   explicit AlterRobot(const AlterParams& params);
@@ -71,6 +72,10 @@ class AlterRobot final : public RobotInterface, public SimulatedRobot {
   bool place_flange(const Pose& wTf) override;
   /// The PUMA 762's kinematics in W (robot.base), for the host's dry runs.
   const ArmKinematics* arm_kinematics() const override { return &arm_; }
+  /// The serial line's counters (RobotLink): frames sent, reports received, late answers, missed
+  /// reports, checksum errors, resyncs, the age of the newest report, the device.
+  const RobotLink* link() const override { return this; }
+  void link_state(RobotLinkState& out) const override;
 
   // Link counters (also logged to stderr as they change).
   std::uint64_t late_answers() const { return late_answers_; }      ///< cycles the controller got no answer in time
@@ -100,7 +105,7 @@ class AlterRobot final : public RobotInterface, public SimulatedRobot {
   std::uint8_t latest_seq_ = 0;
   FrameType want_ = FrameType::Start;
   bool have_report_ = false, got_want_ = false, place_ok_ = false;
-  std::uint64_t reports_ = 0, late_answers_ = 0, missed_reports_ = 0, logged_errors_ = 0;
+  std::uint64_t reports_ = 0, sent_ = 0, late_answers_ = 0, missed_reports_ = 0, logged_errors_ = 0;
   int silent_cycles_ = 0;
   bool faulted_ = false, clamped_ = false, started_ = false;
   std::chrono::steady_clock::time_point report_time_{};  // when the latest report arrived

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <limits>
 
 namespace humanpt::remote {
 
@@ -67,6 +68,8 @@ void RemoteRobot::reset_socket(const std::string& why) {
 std::optional<Reply> RemoteRobot::call(Request q, int timeout_ms) {
   q.seq = ++seq_;
   const std::string what = std::string(to_string(q.type)) + " #" + std::to_string(q.seq);
+  answered_ = false;
+  const auto t0 = std::chrono::steady_clock::now();
   try {
     if (!zmq_->socket) {
       zmq::socket_t s(zmq_->ctx, zmq::socket_type::req);
@@ -86,24 +89,33 @@ std::optional<Reply> RemoteRobot::call(Request q, int timeout_ms) {
     s.set(zmq::sockopt::sndtimeo, timeout_ms);
     s.set(zmq::sockopt::rcvtimeo, timeout_ms);
     const auto bytes = encode(q);
+    ++requests_;
     if (!s.send(zmq::buffer(bytes), zmq::send_flags::none)) {
+      ++timeouts_;
       reset_socket("cannot send " + what + " to " + p_.endpoint + " within " + std::to_string(timeout_ms) + " ms");
       return std::nullopt;
     }
     zmq::message_t msg;
     if (!s.recv(msg)) {
+      ++timeouts_;
       reset_socket("no reply from " + p_.endpoint + " to " + what + " within " + std::to_string(timeout_ms) + " ms");
       return std::nullopt;
     }
+    ++replies_;
     const auto d = decode_reply(msg.data<std::uint8_t>(), msg.size());
     if (!d.value) {
+      ++bad_replies_;
       reset_socket("bad reply from " + p_.endpoint + " to " + what + ": " + d.message);
       return std::nullopt;
     }
     if (d.value->seq != q.seq || d.value->type != q.type) {
+      ++stale_replies_;
       last_error_ = d.value->error.empty() ? "reply from " + p_.endpoint + " does not match " + what : d.value->error;
       return std::nullopt;
     }
+    answered_ = true;
+    reply_time_ = std::chrono::steady_clock::now();
+    round_trip_s_ = std::chrono::duration<double>(reply_time_ - t0).count();
     if (reconnecting_) {
       reconnecting_ = false;
       logging::info("remote_robot: reconnected to " + p_.endpoint + " after " + std::to_string(reconnects_) + " reconnect(s)");
@@ -114,6 +126,24 @@ std::optional<Reply> RemoteRobot::call(Request q, int timeout_ms) {
     reset_socket(p_.endpoint + ": " + what + ": " + e.what());
     return std::nullopt;
   }
+}
+
+void RemoteRobot::link_state(RobotLinkState& out) const {
+  out.kind = LinkKind::Network;
+  out.endpoint = p_.endpoint;
+  out.connected = answered_;
+  const bool any = round_trip_s_ >= 0;
+  out.last_report_age_s = any ? std::chrono::duration<double>(std::chrono::steady_clock::now() - reply_time_).count()
+                              : std::numeric_limits<double>::quiet_NaN();
+  out.round_trip_s = any ? round_trip_s_ : std::numeric_limits<double>::quiet_NaN();
+  out.sent = requests_;
+  out.received = replies_;
+  out.late = out.missed = out.bad_checksum = out.resyncs = 0;
+  out.timeouts = timeouts_;
+  out.bad_replies = bad_replies_;
+  out.stale_replies = stale_replies_;
+  out.reconnects = reconnects_;
+  out.last_error = last_error_;
 }
 
 RobotStatus RemoteRobot::start() {

@@ -5,6 +5,9 @@
 #include <humanpt/remote/schema.hpp>
 
 #include <humanpt/interfaces.hpp>
+#include <humanpt/robot_link.hpp>
+
+#include <chrono>
 
 #include <cstdint>
 #include <memory>
@@ -30,7 +33,7 @@ struct RemoteParams {
   static RemoteParams from_config(const Config& config);
 };
 
-class RemoteRobot final : public RobotInterface, public SimulatedRobot {
+class RemoteRobot final : public RobotInterface, public SimulatedRobot, public RobotLink {
  public:
   explicit RemoteRobot(const RemoteParams& params);
   explicit RemoteRobot(const ComponentContext& ctx);
@@ -50,6 +53,10 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
   /// Non-null once start() reported a simulated served robot.
   SimulatedRobot* simulated_robot() override { return simulated_ ? this : nullptr; }
   bool place_flange(const Pose& wTf) override;
+  /// The socket's state (RobotLink): endpoint, answered or not, round trip, requests, replies,
+  /// timeouts, bad and stale replies, reconnects.
+  const RobotLink* link() const override { return this; }
+  void link_state(RobotLinkState& out) const override;
 
   /// How many times the socket was recreated after a timeout or a bad reply.
   std::uint64_t reconnects() const { return reconnects_; }
@@ -67,6 +74,10 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
   bool simulated_ = false;
   bool reconnecting_ = false;
   std::uint64_t reconnects_ = 0;
+  std::uint64_t requests_ = 0, replies_ = 0, timeouts_ = 0, bad_replies_ = 0, stale_replies_ = 0;
+  bool answered_ = false;                                // the last call got its own reply
+  double round_trip_s_ = -1;                             // of the last answered call (< 0: none yet)
+  std::chrono::steady_clock::time_point reply_time_{};  // when it came
   std::string last_error_;
   std::optional<RobotState> last_state_;  // the last state a read received
 };

@@ -5,6 +5,7 @@
 // view is slow), and the history drops its oldest points when nobody drains it.
 #include <humanpt/detector_tuning.hpp>
 #include <humanpt/features.hpp>
+#include <humanpt/robot_link.hpp>
 #include <humanpt/servo.hpp>
 #include <humanpt/supervisor.hpp>
 
@@ -14,6 +15,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,9 @@ struct LiveSnapshot {
   ThresholdMap thresholds;
   Pose wTf = Pose::Identity(), wTc = Pose::Identity();
   std::string last_robot_warning, last_source_error, tuning_error;
+  /// The robot's link after this cycle's command (RobotLink), copied with the snapshot; nullopt when
+  /// the robot has none (the in-process simulator).
+  std::optional<RobotLinkState> link;
 };
 
 class SnapshotSlot {

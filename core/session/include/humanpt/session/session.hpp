@@ -13,6 +13,7 @@
 #include <humanpt/interfaces.hpp>
 #include <humanpt/plugin_loader.hpp>
 #include <humanpt/report/recording.hpp>
+#include <humanpt/robot_link.hpp>
 #include <humanpt/servo.hpp>
 #include <humanpt/session/params.hpp>
 #include <humanpt/supervisor.hpp>
@@ -145,6 +146,9 @@ struct SessionSummary {
   report::RunScore score;
   bool robot_stopped = false;   ///< stop() was called (exactly once)
   std::string stop_error;       ///< what stop() reported, if anything
+  /// The robot's link as the run left it (after stop()), when the robot has one (RobotLink): the
+  /// serial line's or the socket's counters; summary.json `robot_link`.
+  std::optional<RobotLinkState> link;
   std::string csv_path, metrics_path, summary_path;
   std::vector<std::string> plots;
   std::vector<std::string> write_errors;  ///< outputs that could not be written, with the reason
