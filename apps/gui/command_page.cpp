@@ -9,6 +9,8 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QHeaderView>
+#include <QTableWidget>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPixmap>
@@ -110,13 +112,14 @@ CommandPage::CommandPage(QString command, std::function<QString()> cell_owner, Q
   auto* top = new QHBoxLayout(this);
   top->addWidget(split);
 
-  // Left: the inputs, the buttons, the status and the figures.
-  auto* left = new QWidget;
-  auto* ll = new QVBoxLayout(left);
+  // Left, top: the inputs and the buttons (scrolling when the window is short).
+  auto* left = new QSplitter(Qt::Vertical);
+  auto* inputs = new QWidget;
+  auto* il = new QVBoxLayout(inputs);
   form_ = new QFormLayout;
   out_ = new PathField(PathField::Kind::Folder, "Output folder");
   form_->addRow("output folder", out_);
-  ll->addLayout(form_);
+  il->addLayout(form_);
   auto* buttons = new QHBoxLayout;
   run_ = new QPushButton(QString("Run %1").arg(command_));
   cancel_ = new QPushButton("Cancel");
@@ -124,23 +127,33 @@ CommandPage::CommandPage(QString command, std::function<QString()> cell_owner, Q
   cancel_->setToolTip("SIGTERM to the command (a command that moves the robot stops it)");
   buttons->addWidget(run_);
   buttons->addWidget(cancel_);
-  ll->addLayout(buttons);
+  il->addLayout(buttons);
+  il->addStretch(1);
+  auto* input_scroll = new QScrollArea;
+  input_scroll->setWidget(inputs);
+  input_scroll->setWidgetResizable(true);
+  left->addWidget(input_scroll);
+  // Left, bottom: the status, a page's live figures, the result's figures.
+  auto* results = new QWidget;
+  auto* rl = new QVBoxLayout(results);
+  rl->setContentsMargins(0, 0, 0, 0);
   status_ = new QLabel("not run yet");
   status_->setWordWrap(true);
   status_->setTextFormat(Qt::PlainText);
-  ll->addWidget(status_);
+  rl->addWidget(status_);
   live_ = new QVBoxLayout;
-  ll->addLayout(live_);
-  figures_label_ = new QLabel;
-  figures_label_->setTextFormat(Qt::RichText);
-  figures_label_->setWordWrap(true);
-  figures_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  ll->addWidget(figures_label_);
-  ll->addStretch(1);
-  auto* left_scroll = new QScrollArea;
-  left_scroll->setWidget(left);
-  left_scroll->setWidgetResizable(true);
-  split->addWidget(left_scroll);
+  rl->addLayout(live_);
+  figures_table_ = new QTableWidget(0, 2);
+  figures_table_->setHorizontalHeaderLabels({"figure", "value"});
+  figures_table_->verticalHeader()->setVisible(false);
+  figures_table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  figures_table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
+  figures_table_->setWordWrap(true);
+  figures_table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  rl->addWidget(figures_table_, 1);
+  left->addWidget(results);
+  left->setSizes({360, 340});
+  split->addWidget(left);
 
   // Right: the command's output, and the plots it drew.
   auto* right = new QSplitter(Qt::Vertical);
@@ -155,11 +168,9 @@ CommandPage::CommandPage(QString command, std::function<QString()> cell_owner, Q
   plot_scroll->setWidget(plots_);
   plot_scroll->setWidgetResizable(true);
   right->addWidget(plot_scroll);
-  right->setStretchFactor(0, 1);
-  right->setStretchFactor(1, 2);
   split->addWidget(right);
-  split->setStretchFactor(0, 2);
-  split->setStretchFactor(1, 3);
+  right->setSizes({240, 460});
+  split->setSizes({560, 700});
 
   connect(run_, &QPushButton::clicked, this, &CommandPage::run);
   connect(cancel_, &QPushButton::clicked, this, &CommandPage::cancel);
@@ -209,18 +220,21 @@ void CommandPage::run() {
     return set_status("not run: " + program_ + " is not an executable (humanpt is expected next to humanpt-gui)", "#c0392b");
   args.prepend(command_);
   last_args_ = args;
-  output_.clear(), partial_.clear(), figures_.clear(), plot_files_.clear();
+  output_.clear(), errors_.clear(), printed_.clear(), partial_.clear(), partial_err_.clear(), figures_.clear(), plot_files_.clear();
   for (QLabel* l : plot_labels_) l->deleteLater();
   plot_labels_.clear();
-  figures_label_->clear();
+  figures_table_->setRowCount(0);
   log_->clear();
   log_->appendPlainText("$ " + QFileInfo(program_).fileName() + " " + args.join(' '));
   exit_code_ = -1;
   on_start();
   delete proc_;
   proc_ = new QProcess(this);
-  proc_->setProcessChannelMode(QProcess::MergedChannels);  // messages and figures in the order they came
-  connect(proc_, &QProcess::readyReadStandardOutput, this, &CommandPage::on_output);
+  // Two channels, read as they come: stdout is block-buffered in a pipe, so a failing command's stderr
+  // message may arrive before the stdout it printed earlier; the status takes its reason from stderr.
+  proc_->setProcessChannelMode(QProcess::SeparateChannels);
+  connect(proc_, &QProcess::readyReadStandardOutput, this, [this] { on_output(QProcess::StandardOutput); });
+  connect(proc_, &QProcess::readyReadStandardError, this, [this] { on_output(QProcess::StandardError); });
   connect(proc_, &QProcess::finished, this, &CommandPage::on_finished);
   connect(proc_, &QProcess::errorOccurred, this, [this](QProcess::ProcessError e) {
     if (e != QProcess::FailedToStart) return;
@@ -239,31 +253,47 @@ void CommandPage::cancel() {
   if (running()) proc_->terminate();
 }
 
-void CommandPage::on_output() {
-  const QString chunk = QString::fromLocal8Bit(proc_->readAllStandardOutput());
+void CommandPage::on_output(QProcess::ProcessChannel channel) {
+  proc_->setReadChannel(channel);
+  const QString chunk = QString::fromLocal8Bit(proc_->readAll());
+  const bool err = channel == QProcess::StandardError;
   output_ += chunk;
-  partial_ += chunk;
+  (err ? errors_ : printed_) += chunk;
+  QString& partial = err ? partial_err_ : partial_;
+  partial += chunk;
   // Whole lines only: a figure is never parsed from half a line.
-  for (int nl; (nl = partial_.indexOf('\n')) >= 0;) {
-    const QString line = partial_.left(nl);
-    partial_.remove(0, nl + 1);
+  for (int nl; (nl = partial.indexOf('\n')) >= 0;) {
+    const QString line = partial.left(nl);
+    partial.remove(0, nl + 1);
     log_->appendPlainText(line);
-    on_line(line);
+    if (!err) on_line(line);
   }
 }
 
+namespace {
+// The last line of `text` that is not a "wrote FILE" line ("" none).
+QString last_message(const QString& text) {
+  const QStringList lines = text.split('\n', Qt::SkipEmptyParts);
+  for (auto it = lines.rbegin(); it != lines.rend(); ++it)
+    if (!it->startsWith("wrote ") && !it->trimmed().isEmpty()) return it->trimmed();
+  return {};
+}
+}  // namespace
+
 void CommandPage::on_finished(int code, QProcess::ExitStatus st) {
-  on_output();
+  on_output(QProcess::StandardOutput);
+  on_output(QProcess::StandardError);
   if (!partial_.isEmpty()) log_->appendPlainText(partial_), on_line(partial_), partial_.clear();
+  if (!partial_err_.isEmpty()) log_->appendPlainText(partial_err_), partial_err_.clear();
   run_->setEnabled(true), cancel_->setEnabled(false);
   running_uses_cell_ = false;
-  QString last;  // the command's last message: on a failure, why
-  const QStringList lines = output_.split('\n', Qt::SkipEmptyParts);
-  for (auto it = lines.rbegin(); it != lines.rend(); ++it)
-    if (!it->startsWith("wrote ")) {
-      last = it->trimmed();
-      break;
-    }
+  const bool failed = st == QProcess::CrashExit || code != 0;
+  // A failure's reason is the command's last message on stderr (else on stdout); a success needs none:
+  // its figures are below, read from what it wrote.
+  QString last;
+  if (failed) last = last_message(errors_);
+  if (failed && last.isEmpty()) last = last_message(printed_);
+  if (!failed) last = out_->isEnabled() ? "done; the figures below are read from " + output_dir() : "done";
   if (st == QProcess::CrashExit) {
     exit_code_ = -1;
     set_status(QString("%1 ended by a signal (cancelled or crashed)%2").arg(command_, last.isEmpty() ? "" : ": " + last),
@@ -278,10 +308,16 @@ void CommandPage::on_finished(int code, QProcess::ExitStatus st) {
 }
 
 void CommandPage::show_results() {
-  QString t = "<table>";
-  for (const Figure& f : figures_)
-    t += QString("<tr><td>%1</td><td style='padding-left:8px'><b>%2</b></td></tr>").arg(f.name.toHtmlEscaped(), f.value.toHtmlEscaped());
-  figures_label_->setText(figures_.empty() ? QString() : t + "</table>");
+  figures_table_->setRowCount(static_cast<int>(figures_.size()));
+  for (int i = 0; i < static_cast<int>(figures_.size()); ++i) {
+    figures_table_->setItem(i, 0, new QTableWidgetItem(figures_[i].name));
+    auto* v = new QTableWidgetItem(figures_[i].value);
+    QFont bold = v->font();
+    bold.setBold(true);
+    v->setFont(bold);
+    figures_table_->setItem(i, 1, v);
+  }
+  figures_table_->resizeRowsToContents();
   for (const QString& png : plot_files_) {
     auto* caption = new QLabel(QFileInfo(png).fileName());
     auto* img = new QLabel;

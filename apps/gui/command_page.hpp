@@ -22,6 +22,7 @@ class QLineEdit;
 class QPlainTextEdit;
 class QPushButton;
 class QSpinBox;
+class QTableWidget;
 class QVBoxLayout;
 
 namespace humanpt::gui {
@@ -96,7 +97,7 @@ class CommandPage : public QWidget {
   QPushButton* cancel_button() const { return cancel_; }
   QLabel* status_label() const { return status_; }
   QPlainTextEdit* log() const { return log_; }
-  /// The command's whole output so far (stdout and stderr, in order).
+  /// The command's whole output so far (stdout and stderr, each in order, interleaved as they arrived).
   const QString& output() const { return output_; }
 
  public slots:
@@ -132,7 +133,7 @@ class CommandPage : public QWidget {
   void hide_output_dir();
 
  private:
-  void on_output();
+  void on_output(QProcess::ProcessChannel channel);
   void on_finished(int code, QProcess::ExitStatus st);
   void show_results();
 
@@ -145,12 +146,12 @@ class CommandPage : public QWidget {
   PathField* out_ = nullptr;
   QPushButton *run_ = nullptr, *cancel_ = nullptr;
   QLabel* status_ = nullptr;
-  QLabel* figures_label_ = nullptr;
+  QTableWidget* figures_table_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QWidget* plots_ = nullptr;
   QVBoxLayout* plots_layout_ = nullptr;
   QStringList last_args_;
-  QString output_, partial_;
+  QString output_, errors_, printed_, partial_, partial_err_;  // all, stderr, stdout, unfinished lines
   int exit_code_ = -1;
   bool running_uses_cell_ = false;
   std::vector<Figure> figures_;

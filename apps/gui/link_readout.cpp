@@ -20,22 +20,22 @@ QString link_text(const std::optional<RobotLinkState>& link, bool ended) {
                   .arg(k.connected ? "UP" : "DOWN");
   if (ended) t += " (run ended)";
   t += "<br>";
+  // Short lines: the panel is narrow (about 45 monospace characters) and the label does not wrap.
   if (k.kind == LinkKind::Serial) {
-    t += QString("last report %1 ago<br>").arg(ms(k.last_report_age_s));
-    t += QString("sent %1, reports %2<br>late %3, missed %4, bad checksum %5, resyncs %6")
-             .arg(n(k.sent), n(k.received), n(k.late), n(k.missed), n(k.bad_checksum), n(k.resyncs));
+    t += QString("last report %1 ago<br>sent %2, reports %3<br>").arg(ms(k.last_report_age_s), n(k.sent), n(k.received));
+    t += QString("late %1, missed %2<br>bad checksum %3, resyncs %4").arg(n(k.late), n(k.missed), n(k.bad_checksum), n(k.resyncs));
   } else {
-    t += QString("round trip %1, last reply %2 ago<br>").arg(ms(k.round_trip_s), ms(k.last_report_age_s));
-    t += QString("requests %1, replies %2<br>timeouts %3, bad %4, stale %5, reconnects %6")
+    t += QString("round trip %1<br>last reply %2 ago<br>").arg(ms(k.round_trip_s), ms(k.last_report_age_s));
+    t += QString("requests %1, replies %2<br>timeouts %3, bad %4, stale %5<br>reconnects %6")
              .arg(n(k.sent), n(k.received), n(k.timeouts), n(k.bad_replies), n(k.stale_replies), n(k.reconnects));
   }
-  if (!k.last_error.empty()) t += "<br>last error: " + QString::fromStdString(k.last_error).toHtmlEscaped();
+  if (!k.last_error.empty()) t += "<br>last error:<br>" + QString::fromStdString(k.last_error).toHtmlEscaped();
   return t;
 }
 
 LinkReadout::LinkReadout(QWidget* parent) : QLabel(parent) {
   setTextFormat(Qt::RichText);
-  setWordWrap(true);
+  setWordWrap(false);
   setStyleSheet("font-family: monospace;");
   setText("link: (not started)");
 }

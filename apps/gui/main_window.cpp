@@ -21,6 +21,7 @@
 #include <QKeySequence>
 #include <QLabel>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QShortcut>
 #include <QSlider>
 #include <QSpinBox>
@@ -221,12 +222,22 @@ QWidget* MainWindow::make_controls() {
   state_->setStyleSheet("font-weight: bold; font-size: 14px;");
   readout_ = new QLabel;
   readout_->setTextFormat(Qt::RichText);
-  readout_->setWordWrap(true);
+  readout_->setWordWrap(false);  // short lines; unwrapped, the scroll area below scrolls instead of clipping
   readout_->setStyleSheet("font-family: monospace;");
   rl->addWidget(state_);
-  rl->addWidget(readout_);
+  // The readouts and the link scroll when the window is too short for them (the state line stays).
+  auto* readouts = new QWidget;
+  auto* rol = new QVBoxLayout(readouts);
+  rol->setContentsMargins(0, 0, 0, 0);
+  rol->addWidget(readout_);
   link_ = new LinkReadout;
-  rl->addWidget(link_);
+  rol->addWidget(link_);
+  rol->addStretch(1);
+  auto* readout_scroll = new QScrollArea;
+  readout_scroll->setWidget(readouts);
+  readout_scroll->setWidgetResizable(true);
+  readout_scroll->setFrameShape(QFrame::NoFrame);
+  rl->addWidget(readout_scroll, 1);
   col->addWidget(ro, 1);
   return panel;
 }

@@ -15,6 +15,8 @@
 #include <humanpt/test/process.hpp>
 
 #include <QComboBox>
+#include <QDir>
+#include <QFileInfo>
 #include <QTabWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -184,12 +186,21 @@ void TestCalibration::handeye_page_on_the_franka_set() {
   w.calibration_pages()->setCurrentWidget(w.calibration_pages()->handeye);
   w.show();
   HandEyeCalibrationPage& page = *w.calibration_pages()->handeye;
-  page.camera->set_path(kFranka + "/franka_camera.xml");
+  // Paths as an operator in the data folder types them (relative to the window's working directory,
+  // which the command inherits); the screenshot then shows no machine's folders.
+  const QString cwd = QDir::currentPath();
+  QVERIFY(QDir::setCurrent(kFranka));
+  page.camera->set_path("franka_camera.xml");
   set_board(*page.board, "chessboard", 9, 6, 23.6);
-  page.images->set_files(franka("image", "png"));
-  page.poses->set_files(franka_poses());
+  QStringList images, poses;
+  for (const QString& f : franka("image", "png")) images << QFileInfo(f).fileName();
+  for (const QString& f : franka_poses()) poses << QFileInfo(f).fileName();
+  page.images->set_files(images);
+  page.poses->set_files(poses);
   page.set_output_dir(QString::fromStdString((d / "out").string()));
-  QVERIFY(run_and_wait(page));
+  const bool ran = run_and_wait(page);
+  QDir::setCurrent(cwd);
+  QVERIFY(ran);
   QCOMPARE(page.last_exit_code(), 0);
   std::ifstream in(d / "out" / "report.json");
   const nlohmann::json j = nlohmann::json::parse(in);

@@ -234,7 +234,10 @@ void TestLink::alter_closed_line_shows_down() {
   const QString text = w.link_readout()->text();
   QVERIFY2(text.contains("DOWN") && text.contains("run ended") && text.contains("closed"), qPrintable(text));
   QCOMPARE(summary_json(out)["robot_link"]["connected"].get<bool>(), false);
+  w.resize(1280, 1000);
+  QTest::qWait(50);
   QVERIFY(w.grab().save(QString::fromStdString((dir / "alter_down.png").string())));
+  std::printf("screenshot: %s\n", (dir / "alter_down.png").c_str());
 }
 
 void TestLink::robot_server_counters_and_a_dead_server() {
@@ -278,7 +281,11 @@ void TestLink::robot_server_counters_and_a_dead_server() {
            qPrintable(w.link_readout()->text()));
   std::printf("robot server link: %llu requests over %.0f cycles, round trip %.3f ms\n",
               static_cast<unsigned long long>(kb.sent - ka.sent), dcycles, 1e3 * kb.round_trip_s);
+  w.resize(1280, 1150);  // tall enough for every readout and the link (docs/operator_link.png)
+  QTest::qWait(50);
+  w.poll();
   QVERIFY(w.grab().save(QString::fromStdString((dir / "remote_up.png").string())));
+  std::printf("screenshot: %s\n", (dir / "remote_up.png").c_str());
 
   server.signal(SIGKILL);  // the server dies: the next call gets no reply within timeout_ms
   QVERIFY(poll_until(w, [&] { return w.runner().finished(); }));
