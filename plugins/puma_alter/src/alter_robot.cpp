@@ -97,8 +97,7 @@ void AlterRobot::spawn_emulator() {
 
 bool AlterRobot::send(FrameType type, const std::vector<std::uint8_t>& payload, std::uint8_t seq) {
   const auto bytes = encode_frame(type, seq, payload);
-  ++sent_;
-  if (port_.write_all(bytes.data(), bytes.size())) return true;
+  if (port_.write_all(bytes.data(), bytes.size())) return ++sent_, true;
   fault(port_.error());
   return false;
 }
