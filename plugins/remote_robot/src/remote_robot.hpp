@@ -5,6 +5,9 @@
 #include <humanpt/remote/schema.hpp>
 
 #include <humanpt/interfaces.hpp>
+#include <humanpt/robot_link.hpp>
+
+#include <chrono>
 
 #include <cstdint>
 #include <memory>
@@ -49,7 +52,7 @@ class RemoteKinematics final : public ArmKinematics {
   int joints_;
 };
 
-class RemoteRobot final : public RobotInterface, public SimulatedRobot {
+class RemoteRobot final : public RobotInterface, public SimulatedRobot, public RobotLink {
  public:
   explicit RemoteRobot(const RemoteParams& params);
   explicit RemoteRobot(const ComponentContext& ctx);
@@ -72,6 +75,10 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
   bool place_flange(const Pose& wTf) override;
   /// Non-null once start() learnt that the served robot offers ArmKinematics (RemoteKinematics).
   const ArmKinematics* arm_kinematics() const override { return kinematics_ ? &*kinematics_ : nullptr; }
+  /// The socket's state (RobotLink): endpoint, answered or not, round trip, requests, replies,
+  /// timeouts, bad and stale replies, reconnects.
+  const RobotLink* link() const override { return this; }
+  void link_state(RobotLinkState& out) const override;
 
   /// How many times the socket was recreated after a timeout or a bad reply.
   std::uint64_t reconnects() const { return reconnects_; }
@@ -92,6 +99,10 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot {
   bool simulated_ = false;
   bool reconnecting_ = false;
   std::uint64_t reconnects_ = 0;
+  std::uint64_t requests_ = 0, replies_ = 0, timeouts_ = 0, bad_replies_ = 0, stale_replies_ = 0;
+  bool answered_ = false;                                // the last call got its own reply
+  double round_trip_s_ = -1;                             // of the last answered call (< 0: none yet)
+  std::chrono::steady_clock::time_point reply_time_{};  // when it came
   std::string last_error_;
   std::optional<RobotState> last_state_;  // the last state a read received
   std::optional<RemoteKinematics> kinematics_;
