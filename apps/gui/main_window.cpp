@@ -396,6 +396,9 @@ void MainWindow::set_message(const QString& m) {
 void MainWindow::closeEvent(QCloseEvent* e) {
   runner_->stop();
   runner_->join();
+  // A tip calibration under way is calibrated from the poses taken so far and written, as calibrate-tip
+  // does on Ctrl-C: closing the window loses nothing recorded.
+  if (tip_page_) tip_page_->poll();
   e->accept();
 }
 

@@ -70,6 +70,7 @@ class TestTipPage : public QObject {
  private slots:
   void pivot_scene_converges_and_matches_the_cli();
   void stop_midway_calibrates_the_poses_taken();
+  void closing_the_window_midway_writes_the_calibration();
   void save_as_dialog_writes_the_chosen_kind();
   void replay_config_dialog_fills_the_field();
 };
@@ -188,6 +189,27 @@ void TestTipPage::stop_midway_calibrates_the_poses_taken() {
   y = YAML::LoadFile(page->files().yaml);
   QCOMPARE(y["method"].as<std::string>(), std::string("paper_eq10_13"));
   QVERIFY((vec3(y["tip"]) - g.paper->gTp_mm).norm() < 1e-4);
+}
+
+void TestTipPage::closing_the_window_midway_writes_the_calibration() {
+  const std::string cfg = pivot_config();
+  const std::string out = out_dir("tip_close");
+  MainWindow w(cfg, out);
+  w.runner().set_pace_real_time(false);
+  w.show();
+  TipPage* page = w.tip_page();
+  QVERIFY(page->start());
+  QVERIFY(poll_until(w, [&] { return page->progress() && page->progress()->poses >= 4; }, 120000));
+  QVERIFY(w.close());  // the operator closes the window mid-run
+  QVERIFY(!page->calibrating());
+  QVERIFY(w.runner().summary() && w.runner().summary()->robot_stopped);
+  const std::size_t poses = page->progress()->poses;
+  QVERIFY(poses >= 4 && poses < 30);
+  QVERIFY2(std::filesystem::exists(page->files().yaml), qPrintable(page->status()));
+  YAML::Node y = YAML::LoadFile(page->files().yaml);
+  QCOMPARE(y["poses"].as<std::size_t>(), poses);
+  const Vec3 truth = vec3(YAML::LoadFile(cfg)["world"]["tip_mm"]);
+  QVERIFY2((vec3(y["tip"]) - truth).norm() < 0.5, qPrintable(page->readout()));
 }
 
 namespace {
