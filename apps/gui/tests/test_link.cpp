@@ -5,6 +5,7 @@
 #include "link_readout.hpp"
 #include "live_view.hpp"
 #include "main_window.hpp"
+#include "poll_window.hpp"
 
 #include <humanpt/test/config_variant.hpp>
 #include <humanpt/test/process.hpp>
@@ -57,17 +58,7 @@ std::string alter_config(const fs::path& stats, const std::vector<std::string>& 
   });
 }
 
-template <class Pred>
-bool poll_until(MainWindow& w, Pred pred, int timeout_ms = 30000) {
-  QElapsedTimer t;
-  t.start();
-  while (t.elapsed() < timeout_ms) {
-    w.poll();
-    if (pred()) return true;
-    QTest::qWait(5);
-  }
-  return false;
-}
+using humanpt::gui_test::poll_until;
 
 // The next snapshot the window shows with a link state, at least `after_cycle`.
 const LiveSnapshot* link_snapshot(MainWindow& w, std::uint64_t after_cycle) {

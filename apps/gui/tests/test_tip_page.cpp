@@ -5,6 +5,7 @@
 // setting their file name (no modal dialog).
 #include "live_view.hpp"
 #include "main_window.hpp"
+#include "poll_window.hpp"
 #include "path_page.hpp"
 #include "tip_page.hpp"
 
@@ -38,17 +39,7 @@ std::string out_dir(const char* name) {
   return d.string();
 }
 
-template <class Pred>
-bool poll_until(MainWindow& w, Pred pred, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  while (t.elapsed() < timeout_ms) {
-    w.poll();
-    if (pred()) return true;
-    QTest::qWait(5);
-  }
-  return false;
-}
+using humanpt::gui_test::poll_until;
 
 // The shipped pivot scene as calibrate-tip's tests run it (30 tilts, P' shown alone first), with the
 // build's plugin folder.

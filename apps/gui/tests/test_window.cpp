@@ -5,6 +5,7 @@
 // path page cleans the recording and exports it.
 #include "live_view.hpp"
 #include "main_window.hpp"
+#include "poll_window.hpp"
 #include "path_page.hpp"
 #include "plot_strip.hpp"
 
@@ -43,18 +44,7 @@ std::string out_dir(const char* name) {
   return d.string();
 }
 
-// Polls the window until `pred` holds or `timeout_ms` passes (the loop runs in its own thread).
-template <class Pred>
-bool poll_until(MainWindow& w, Pred pred, int timeout_ms = 20000) {
-  QElapsedTimer t;
-  t.start();
-  while (t.elapsed() < timeout_ms) {
-    w.poll();
-    if (pred()) return true;
-    QTest::qWait(5);
-  }
-  return false;
-}
+using humanpt::gui_test::poll_until;
 
 // Every cycle's point as the window got it (its plot strip keeps the last 20 s).
 std::vector<CycleReadout> points(MainWindow& w) {
