@@ -154,14 +154,26 @@ RobotStatus RemoteRobot::start() {
   period_s_ = r->period_s;
   simulated_ = r->simulated;
   if (r->status == RobotStatus::Fault) return r->status;
+  if (!ask_kinematics()) return RobotStatus::Fault;
+  return r->status;
+}
+
+bool RemoteRobot::ask_kinematics() {
   Request k;  // does the served robot offer kinematics? (the host's dry runs and station checks need them)
   k.type = MsgType::Kinematics;
   k.kin_op = KinematicsOp::Info;
   const auto info = call(k, p_.slow_timeout_ms);
-  if (!info || info->status == RobotStatus::Fault) return RobotStatus::Fault;
+  if (!info || info->status == RobotStatus::Fault) return false;
   if (info->has_kinematics) kinematics_.emplace(*this, info->joint_count);
   else kinematics_.reset();
-  return r->status;
+  kinematics_known_ = true;
+  return true;
+}
+
+const ArmKinematics* RemoteRobot::arm_kinematics() const {
+  // Asking does not change the robot, only what this client knows of it.
+  if (!kinematics_known_) const_cast<RemoteRobot*>(this)->ask_kinematics();
+  return kinematics_ ? &*kinematics_ : nullptr;
 }
 
 Reply RemoteRobot::kinematics_call(KinematicsOp op, const ArmKinematics::JointVector& q_rad, const Pose& wTf) {

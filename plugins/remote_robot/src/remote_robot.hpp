@@ -73,8 +73,10 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot, public R
   /// Non-null once start() reported a simulated served robot.
   SimulatedRobot* simulated_robot() override { return simulated_ ? this : nullptr; }
   bool place_flange(const Pose& wTf) override;
-  /// Non-null once start() learnt that the served robot offers ArmKinematics (RemoteKinematics).
-  const ArmKinematics* arm_kinematics() const override { return kinematics_ ? &*kinematics_ : nullptr; }
+  /// Non-null when the served robot offers ArmKinematics (RemoteKinematics). Asked of the server on the
+  /// first call (hosts check a station set's reach before start()) and again by start(); null while the
+  /// server cannot be reached (the host then refuses to move the robot).
+  const ArmKinematics* arm_kinematics() const override;
   /// The socket's state (RobotLink): endpoint, answered or not, round trip, requests, replies,
   /// timeouts, bad and stale replies, reconnects.
   const RobotLink* link() const override { return this; }
@@ -105,7 +107,9 @@ class RemoteRobot final : public RobotInterface, public SimulatedRobot, public R
   std::chrono::steady_clock::time_point reply_time_{};  // when it came
   std::string last_error_;
   std::optional<RobotState> last_state_;  // the last state a read received
+  bool ask_kinematics();  // the info request; false when unanswered
   std::optional<RemoteKinematics> kinematics_;
+  bool kinematics_known_ = false;
 };
 
 }  // namespace humanpt::remote

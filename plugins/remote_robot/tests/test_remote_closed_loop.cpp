@@ -135,7 +135,8 @@ TEST(RemoteClosedLoop, KinematicsThroughTheServerEqualTheServedArms) {
   const Config client_config = Config::load(write(client_cfg, "remote_kin.yaml"));
   const PluginSet client_plugins(client_config);
   auto client = client_plugins.robot();
-  EXPECT_EQ(client->arm_kinematics(), nullptr);  // known only once start() asked the server
+  // Known before start(): calibrate-cell checks the stations' reach before it starts the robot.
+  ASSERT_NE(client->arm_kinematics(), nullptr);
   ASSERT_EQ(client->start(), RobotStatus::Ok) << client->last_error();
   const ArmKinematics* remote = client->arm_kinematics();
   ASSERT_NE(remote, nullptr);
