@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <sstream>
 #include <array>
 #include <cstdio>
@@ -221,6 +222,49 @@ TEST(Replay, ShortTrapeziumThroughTheAlterProtocolBeatsTable3) {
   const auto& paper = humanpt::report::paper_table("trapezium");
   for (std::size_t i = 0; i < 6; ++i) EXPECT_LT(table.mae[i], paper.mae[i]) << humanpt::report::kAxisNames[i];
   for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_LT(tool_speed_mm_s(rows, k), 15.5) << "period " << k;
+}
+
+// The two-machine split: the replay's robot behind `humanpt robot-server` (the simulator served on a
+// loopback port), so the dry run asks the served arm's kinematics over the link (schema 2) before the arm
+// moves, and the commands go through the server's limits and watchdog.
+TEST(Replay, ShortTrapeziumThroughTheRobotServerBeatsTable3) {
+  const std::string out = temp("replay_remote");
+  write_trapezium(out + "/path.csv");
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(21000 + getpid() % 20000);
+  std::string server = read_text(kSrc + "/configs/robot_server_sim.yaml");
+  const std::string bind = "bind: tcp://127.0.0.1:5555";
+  ASSERT_NE(server.find(bind), std::string::npos);
+  server.replace(server.find(bind), bind.size(), "bind: " + endpoint);
+  std::ofstream(out + "/server.yaml") << server;
+  std::string replay = read_text(kSrc + "/configs/sim_replay.yaml");
+  const std::string robot = "robot: sim_robot:puma762";
+  ASSERT_NE(replay.find(robot), std::string::npos);
+  replay.replace(replay.find(robot), robot.size(), "robot: remote_robot:remote");
+  const std::size_t section = replay.find("\nrobot:\n");  // the served robot's section is the server's
+  ASSERT_NE(section, std::string::npos);
+  replay.erase(section + 1, replay.find("\n\n", section) - section);
+  replay += "\nremote:\n  endpoint: " + endpoint + "\n  timeout_ms: 2000\n  slow_timeout_ms: 10000\n";
+  std::ofstream(out + "/replay.yaml") << replay;
+
+  humanpt::test::Process srv({kBin, "robot-server", "--config", out + "/server.yaml"}, out, "server");
+  ASSERT_TRUE(srv.wait_until([&] { return read_text(out + "/server.err").find("serving") != std::string::npos ||
+                                          read_text(out + "/server.out").find("serving") != std::string::npos; },
+                             30))
+      << read_text(out + "/server.err");
+  const Result r = run("replay --quiet --config " + out + "/replay.yaml " + out + "/path.csv --out " + out);
+  srv.signal(SIGINT);
+  const auto ended = srv.wait(20);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = humanpt::report::read_records(out + "/replay.csv");
+  ASSERT_GT(rows.size(), 100u);
+  const auto table = humanpt::report::compute_errors(rows);
+  const auto& paper = humanpt::report::paper_table("trapezium");
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_LT(table.mae[i], paper.mae[i]) << humanpt::report::kAxisNames[i];
+  for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_LT(tool_speed_mm_s(rows, k), 15.5) << "period " << k;
+  EXPECT_FALSE(ended.timed_out);
+  const std::string log = ended.out + ended.err;
+  EXPECT_NE(log.find("0 watchdog stops"), std::string::npos) << log;
+  EXPECT_NE(log.find("0 refused"), std::string::npos) << log;
 }
 
 TEST(Replay, RefusesAnUnreachablePathNamingTheSample) {
