@@ -211,17 +211,23 @@ TEST(Replay, ShortTrapeziumBeatsTable3) {
   for (int c = 0; c < 3; ++c) EXPECT_LT(slowest_at_corner[c], 1.2) << "corner " << c;
 }
 
-TEST(Replay, ShortTrapeziumThroughTheAlterProtocolBeatsTable3) {
-  const std::string out = temp("replay_alter");
-  write_trapezium(out + "/path.csv");
-  const Result r = run("replay --quiet --config " + kSrc + "/configs/alter_replay.yaml " + out + "/path.csv --out " + out);
-  ASSERT_EQ(r.code, 0) << r.out;
-  const auto rows = humanpt::report::read_records(out + "/replay.csv");
+// A replay of the short trapezium through another robot link: every axis's MAE below the paper's Table 3
+// and the tool never faster than the replay's 15 mm/s plus feedback slack.
+void expect_beats_table3_at_15_mm_s(const std::string& replay_csv) {
+  const auto rows = humanpt::report::read_records(replay_csv);
   ASSERT_GT(rows.size(), 100u);
   const auto table = humanpt::report::compute_errors(rows);
   const auto& paper = humanpt::report::paper_table("trapezium");
   for (std::size_t i = 0; i < 6; ++i) EXPECT_LT(table.mae[i], paper.mae[i]) << humanpt::report::kAxisNames[i];
   for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_LT(tool_speed_mm_s(rows, k), 15.5) << "period " << k;
+}
+
+TEST(Replay, ShortTrapeziumThroughTheAlterProtocolBeatsTable3) {
+  const std::string out = temp("replay_alter");
+  write_trapezium(out + "/path.csv");
+  const Result r = run("replay --quiet --config " + kSrc + "/configs/alter_replay.yaml " + out + "/path.csv --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  expect_beats_table3_at_15_mm_s(out + "/replay.csv");
 }
 
 // The two-machine split: the replay's robot behind `humanpt robot-server` (the simulator served on a
@@ -255,12 +261,7 @@ TEST(Replay, ShortTrapeziumThroughTheRobotServerBeatsTable3) {
   srv.signal(SIGINT);
   const auto ended = srv.wait(20);
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto rows = humanpt::report::read_records(out + "/replay.csv");
-  ASSERT_GT(rows.size(), 100u);
-  const auto table = humanpt::report::compute_errors(rows);
-  const auto& paper = humanpt::report::paper_table("trapezium");
-  for (std::size_t i = 0; i < 6; ++i) EXPECT_LT(table.mae[i], paper.mae[i]) << humanpt::report::kAxisNames[i];
-  for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_LT(tool_speed_mm_s(rows, k), 15.5) << "period " << k;
+  expect_beats_table3_at_15_mm_s(out + "/replay.csv");
   EXPECT_FALSE(ended.timed_out);
   const std::string log = ended.out + ended.err;
   EXPECT_NE(log.find("0 watchdog stops"), std::string::npos) << log;
