@@ -108,26 +108,27 @@ void TestWindow::start_records_states() {
 
 void TestWindow::stop_within_one_cycle(bool use_escape) {
   MainWindow w(static_config(), out_dir(use_escape ? "esc" : "stop"));
-  w.show();  // paced: one cycle per 28 ms, so the cycle a click falls in is known
+  w.show();
   QTest::mouseClick(w.start_button(), Qt::LeftButton);
   QVERIFY(poll_until(w, [&] {
     const auto p = points(w);
     return !p.empty() && p.back().cycle >= 20;
   }));
-  // Click right after a cycle has published (drained without waiting): the next completes ~28 ms later.
-  const std::uint64_t before = points(w).back().cycle;
-  std::uint64_t at_click = before;
-  while (at_click == before) at_click = points(w).back().cycle;
   if (use_escape) QTest::keyClick(w.start_button(), Qt::Key_Escape);  // focus anywhere: an application shortcut
   else QTest::mouseClick(w.stop_button(), Qt::LeftButton);
   QVERIFY(poll_until(w, [&] { return w.runner().finished(); }, 5000));
-  const std::uint64_t last_point = points(w).back().cycle;
   const SessionSummary& s = *w.runner().summary();
   QCOMPARE(s.end, EndReason::StopRequested);
   QVERIFY(s.robot_stopped);
-  // Cycles 0..at_click had sent their command; at most the one under way (at_click + 1) may still have.
-  QVERIFY2(s.cycles <= at_click + 2, qPrintable(QString("click after cycle %1, %2 cycles run").arg(at_click).arg(s.cycles)));
-  QVERIFY(last_point <= at_click + 1);
+  // Judged in the loop's own count of robot commands, not in what the window had drawn when it was
+  // clicked (the GUI thread can be descheduled for several cycles on a loaded machine): at the click,
+  // n commands had gone; at most the one whose stop check came before the click may follow.
+  const LiveControls& c = w.runner().controls();
+  QVERIFY(c.commands_sent_at_stop().has_value());
+  const std::uint64_t at_click = *c.commands_sent_at_stop();
+  QVERIFY2(at_click >= 20, qPrintable(QString("%1 commands before the click").arg(at_click)));
+  QVERIFY2(c.commands_sent() <= at_click + 1,
+           qPrintable(QString("%1 commands at the click, %2 sent in all").arg(at_click).arg(c.commands_sent())));
 }
 
 void TestWindow::stop_button_stops_within_one_cycle() { stop_within_one_cycle(false); }

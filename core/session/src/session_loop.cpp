@@ -2,6 +2,7 @@
 
 #include <humanpt/report/csv_sidecar.hpp>
 
+#include <humanpt/session/live_controls.hpp>
 #include <humanpt/session/path_follower.hpp>
 
 #include <cstdio>
@@ -100,7 +101,9 @@ bool Session::Loop::command(const FlangeTwist& fV, double max_linear_mm_s, doubl
   if (v > max_linear_mm_s * (1 + 1e-9) || w > max_angular_rad_s * (1 + 1e-9)) ++sum.limit_violations;
   RobotStatus st = RobotStatus::Fault;
   const std::string who = s.parts_.robot_name;
-  if (!call(who + " command()", sum.time_robot_s, [&] { st = s.parts_.robot->command(fV); })) return false;
+  const bool called = call(who + " command()", sum.time_robot_s, [&] { st = s.parts_.robot->command(fV); });
+  if (s.options_.live) s.options_.live->note_command_sent();  // sent, whatever the robot answered
+  if (!called) return false;
   if (st == RobotStatus::Ok) return true;
   std::string why;
   call(who + " last_error()", sum.time_robot_s, [&] { why = s.parts_.robot->last_error(); });

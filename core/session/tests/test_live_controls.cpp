@@ -141,8 +141,14 @@ TEST(LiveControls, JogNeedsThePauseAndDiesWithoutRefresh) {
 TEST(LiveControls, StopIsSticky) {
   LiveControls c;
   EXPECT_FALSE(c.stop_requested());
+  EXPECT_FALSE(c.commands_sent_at_stop().has_value());
+  c.note_command_sent(), c.note_command_sent(), c.note_command_sent();
   c.request_stop();
   EXPECT_TRUE(c.stop_requested());
+  c.note_command_sent();  // the command under way when the stop came
+  c.request_stop();       // a second press: the first one's count stays
+  EXPECT_EQ(c.commands_sent_at_stop(), std::optional<std::uint64_t>(3));
+  EXPECT_EQ(c.commands_sent(), 4u);
 }
 
 TEST(SnapshotSlot, KeepsOnlyTheLatestAndAsksOnlyWhenTaken) {

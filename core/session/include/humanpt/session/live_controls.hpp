@@ -70,8 +70,24 @@ class LiveControls {
   void stop_jog();
 
   /// The operator's stop: the loop sends no further command and stops the robot (thread-safe, lock-free).
-  void request_stop() { stop_.store(true); }
+  /// It also notes how many commands the loop had sent then (the flag is set first, so at most one
+  /// command, the one whose check came before it, can follow: commands_sent() <= that + 1).
+  void request_stop() {
+    stop_.store(true);
+    std::uint64_t none = kNoStop;
+    sent_at_stop_.compare_exchange_strong(none, sent_.load());
+  }
   bool stop_requested() const { return stop_.load(); }
+
+  /// Counted by the loop after each robot command; read by whoever wants to judge a stop in the loop's
+  /// own cycles rather than in what a window has drawn.
+  void note_command_sent() { sent_.fetch_add(1); }
+  std::uint64_t commands_sent() const { return sent_.load(); }
+  /// commands_sent() at the first request_stop(); empty before one.
+  std::optional<std::uint64_t> commands_sent_at_stop() const {
+    const std::uint64_t n = sent_at_stop_.load();
+    return n == kNoStop ? std::nullopt : std::optional<std::uint64_t>(n);
+  }
 
   Values values() const;
   Jog jog_at(Clock::time_point now) const;
@@ -82,6 +98,8 @@ class LiveControls {
   Jog jog_;
   Clock::time_point jog_stamp_{};
   std::atomic<bool> stop_{false};
+  static constexpr std::uint64_t kNoStop = ~std::uint64_t{0};
+  std::atomic<std::uint64_t> sent_{0}, sent_at_stop_{kNoStop};
 };
 
 /// The flange twist the loop sends this cycle (frame F), from the servo's command, the controls and the
