@@ -48,22 +48,39 @@ SessionSummary run(const std::string& config, const std::string& out) {
   return humanpt::test::run_session(config, (kDir / out).string());
 }
 
+// The robot of a shipped robot-server config, loaded here, with the server's settings on a free loopback
+// port. The test starts the server thread itself: it may first use the robot directly.
+struct ServedRobot {
+  ServedRobot(const std::string& shipped, const std::string& name)
+      : config(Config::load(write(loopback(shipped), name))), plugins(config), robot(plugins.robot()) {}
+  remote::ServerParams params() const { return remote::ServerParams::from_config(config); }
+
+  static YAML::Node loopback(const std::string& shipped) {
+    YAML::Node root = YAML::LoadFile(kConfigs + shipped);
+    root["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
+    root["server"]["bind"] = "tcp://127.0.0.1:*";
+    return root;
+  }
+  Config config;
+  PluginSet plugins;
+  Owned<RobotInterface> robot;
+};
+
+// The short circle through remote_robot, connected to `endpoint`.
+YAML::Node remote_circle(const std::string& endpoint) {
+  YAML::Node root = short_circle("remote_circle.yaml");
+  root["remote"]["endpoint"] = endpoint;
+  return root;
+}
+
 }  // namespace
 
 TEST(RemoteClosedLoop, CircleThroughTheServerMatchesTheDirectRun) {
   const SessionSummary direct = run(write(short_circle("sim_circle.yaml"), "direct.yaml"), "direct");
 
-  YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_sim.yaml");
-  server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
-  server_cfg["server"]["bind"] = "tcp://127.0.0.1:*";
-  const Config server_config = Config::load(write(server_cfg, "server.yaml"));
-  const PluginSet plugins(server_config);
-  auto sim = plugins.robot();
-  test::ServerThread server(*sim, remote::ServerParams::from_config(server_config));
-
-  YAML::Node client_cfg = short_circle("remote_circle.yaml");
-  client_cfg["remote"]["endpoint"] = server.endpoint();
-  const SessionSummary remote = run(write(client_cfg, "remote.yaml"), "remote");
+  ServedRobot sim("robot_server_sim.yaml", "server.yaml");
+  test::ServerThread server(*sim.robot, sim.params());
+  const SessionSummary remote = run(write(remote_circle(server.endpoint()), "remote.yaml"), "remote");
 
   ASSERT_EQ(remote.samples, 25u);
   ASSERT_EQ(remote.cycles, direct.cycles);
@@ -92,17 +109,9 @@ TEST(RemoteClosedLoop, CircleThroughTheServerMatchesTheDirectRun) {
 TEST(RemoteClosedLoop, CircleThroughTheServerAndTheAlterEmulator) {
   const SessionSummary direct = run(write(short_circle("sim_circle.yaml"), "direct2.yaml"), "direct2");
 
-  YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_alter.yaml");
-  server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
-  server_cfg["server"]["bind"] = "tcp://127.0.0.1:*";
-  const Config server_config = Config::load(write(server_cfg, "server_alter.yaml"));
-  const PluginSet plugins(server_config);
-  auto alter = plugins.robot();
-  test::ServerThread server(*alter, remote::ServerParams::from_config(server_config));
-
-  YAML::Node client_cfg = short_circle("remote_circle.yaml");
-  client_cfg["remote"]["endpoint"] = server.endpoint();
-  const SessionSummary remote = run(write(client_cfg, "remote_alter.yaml"), "remote_alter");
+  ServedRobot alter("robot_server_alter.yaml", "server_alter.yaml");
+  test::ServerThread server(*alter.robot, alter.params());
+  const SessionSummary remote = run(write(remote_circle(server.endpoint()), "remote_alter.yaml"), "remote_alter");
 
   ASSERT_EQ(remote.samples, 25u);
   EXPECT_EQ(remote.tracking.lost_cycles, 0u);
@@ -117,22 +126,16 @@ TEST(RemoteClosedLoop, CircleThroughTheServerAndTheAlterEmulator) {
 // of calibrate-cell / check-cell use them before anything moves, so a remote cell can replay. Doubles
 // cross the wire bit-exactly, so every answer equals the served arm's own.
 TEST(RemoteClosedLoop, KinematicsThroughTheServerEqualTheServedArms) {
-  YAML::Node server_cfg = YAML::LoadFile(kConfigs + "robot_server_sim.yaml");
-  server_cfg["plugins"]["search_path"].push_back(HUMANPT_PLUGIN_DIR);
-  server_cfg["server"]["bind"] = "tcp://127.0.0.1:*";
-  const Config server_config = Config::load(write(server_cfg, "server_kin.yaml"));
-  const PluginSet server_plugins(server_config);
-  auto sim = server_plugins.robot();
+  ServedRobot served("robot_server_sim.yaml", "server_kin.yaml");
+  RobotInterface* sim = served.robot.get();
   ASSERT_EQ(sim->start(), RobotStatus::Ok);
   const ArmKinematics* direct = sim->arm_kinematics();
   ASSERT_NE(direct, nullptr);
   RobotState home;
   ASSERT_EQ(sim->read(home), RobotStatus::Ok);
-  test::ServerThread server(*sim, remote::ServerParams::from_config(server_config));
+  test::ServerThread server(*sim, served.params());
 
-  YAML::Node client_cfg = short_circle("remote_circle.yaml");
-  client_cfg["remote"]["endpoint"] = server.endpoint();
-  const Config client_config = Config::load(write(client_cfg, "remote_kin.yaml"));
+  const Config client_config = Config::load(write(remote_circle(server.endpoint()), "remote_kin.yaml"));
   const PluginSet client_plugins(client_config);
   auto client = client_plugins.robot();
   // Known before start(): calibrate-cell checks the stations' reach before it starts the robot.
