@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -68,6 +69,24 @@ const LiveSnapshot* link_snapshot(MainWindow& w, std::uint64_t after_cycle) {
     return s && s->link && s->r.cycle >= after_cycle;
   });
   return s && s->link && s->r.cycle >= after_cycle ? s : nullptr;
+}
+
+// The link's counters at two snapshots: the first after cycle 20, the second 60 cycles later.
+struct LinkSpan {
+  RobotLinkState a, b;
+  double cycles = 0;  ///< cycles between the two snapshots
+};
+std::optional<LinkSpan> link_span(MainWindow& w) {
+  const LiveSnapshot* first = link_snapshot(w, 20);
+  if (!first) return std::nullopt;
+  LinkSpan span;
+  span.a = *first->link;
+  const std::uint64_t from = first->r.cycle;
+  const LiveSnapshot* second = link_snapshot(w, from + 60);
+  if (!second) return std::nullopt;
+  span.b = *second->link;
+  span.cycles = static_cast<double>(second->r.cycle - from);
+  return span;
 }
 
 std::map<std::string, double> read_stats(const fs::path& file) {
@@ -122,19 +141,14 @@ void TestLink::alter_counters_move_with_the_cycles() {
     MainWindow w(alter_config(stats, {}), out);
     w.runner().set_pace_real_time(false);
     w.start();
-    const LiveSnapshot* a = link_snapshot(w, 20);
-    QVERIFY(a);
-    const RobotLinkState ka = *a->link;
-    const std::uint64_t ca = a->r.cycle;
-    const LiveSnapshot* b = link_snapshot(w, ca + 60);
-    QVERIFY(b);
-    const RobotLinkState kb = *b->link;
-    const std::uint64_t cb = b->r.cycle;
+    const std::optional<LinkSpan> span = link_span(w);
+    QVERIFY(span);
+    const RobotLinkState &ka = span->a, &kb = span->b;
     QCOMPARE(kb.kind, LinkKind::Serial);
     QVERIFY2(QString::fromStdString(kb.endpoint).startsWith("/dev/pts/"), kb.endpoint.c_str());
     QVERIFY(kb.connected);
     // One report in and one correction out per cycle (the snapshot is taken after the cycle's command).
-    const double dcycles = static_cast<double>(cb - ca);
+    const double dcycles = span->cycles;
     QVERIFY2(std::abs(static_cast<double>(kb.received - ka.received) - dcycles) <= 2,
              qPrintable(QString("reports +%1 over %2 cycles").arg(kb.received - ka.received).arg(dcycles)));
     QVERIFY2(std::abs(static_cast<double>(kb.sent - ka.sent) - dcycles) <= 2,
@@ -250,14 +264,10 @@ void TestLink::robot_server_counters_and_a_dead_server() {
                out);
   w.runner().set_pace_real_time(false);
   w.start();
-  const LiveSnapshot* a = link_snapshot(w, 20);
-  QVERIFY(a);
-  const RobotLinkState ka = *a->link;
-  const std::uint64_t ca = a->r.cycle;
-  const LiveSnapshot* b = link_snapshot(w, ca + 60);
-  QVERIFY(b);
-  const RobotLinkState kb = *b->link;
-  const double dcycles = static_cast<double>(b->r.cycle - ca);
+  const std::optional<LinkSpan> span = link_span(w);
+  QVERIFY(span);
+  const RobotLinkState &ka = span->a, &kb = span->b;
+  const double dcycles = span->cycles;
   QCOMPARE(kb.kind, LinkKind::Network);
   QCOMPARE(kb.endpoint, endpoint);
   QVERIFY(kb.connected);
