@@ -7,6 +7,7 @@
 // one after the other in the same process, --runs times each. Figures per cycle, microseconds.
 #include <humanpt/calibration/live_tip.hpp>
 #include <humanpt/session/latest_slot.hpp>
+#include "../core/calibration/tests/pivot_scene.hpp"  // the pivot truth (test helpers)
 
 #include <CLI/CLI.hpp>
 
@@ -23,25 +24,15 @@ using namespace humanpt;
 using namespace humanpt::calibration;
 
 namespace {
-const Vec3 kTip(3, -4, 60), kPivot(150, 1378, 448);
-
-Pose tilted(double ax_deg, double ay_deg) {
-  Pose T = Pose::Identity();
-  T.linear() = rot_z(deg2rad(-90)) * rot_x(deg2rad(ax_deg)) * rot_y(deg2rad(ay_deg));
-  T.translation() = kPivot - T.linear() * kTip;
-  return T;
-}
+using pivot_scene::tilted;
 
 std::vector<TipObservation> operator_stream() {
   std::vector<TipObservation> s;
   const Pose fTc = from_state({0, 0, 120, 0, 0, 0});
   for (int k = 0; k < 70; ++k) {  // the mark alone
-    TipObservation o;
-    o.pairs = 1;
-    o.wTf.translation() = kPivot + Vec3(0.1 * k, 0, 720);
-    o.wTc = o.wTf * fTc;
-    o.first_pair_cP_mm = o.wTc.inverse() * kPivot;
-    s.push_back(o);
+    Pose wTf = Pose::Identity();
+    wTf.translation() = pivot_scene::kPivot_mm + Vec3(0.1 * k, 0, 720);
+    s.push_back(pivot_scene::mark(wTf, fTc));
   }
   double ax0 = 0, ay0 = 0;
   for (int t = 0; t < 30; ++t) {

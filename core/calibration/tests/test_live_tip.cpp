@@ -1,6 +1,7 @@
 // LiveTipCalibration (the per-cycle logic of calibrate-tip and the window's tip page) on a synthetic
 // operator whose tip ^G t_P and pivot P' are known: the mark on P' alone, then pauses at tilts about P'.
 #include <humanpt/calibration/live_tip.hpp>
+#include "pivot_scene.hpp"
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
@@ -17,15 +18,9 @@ using namespace humanpt;
 using namespace humanpt::calibration;
 
 namespace {
-const Vec3 kTip(3, -4, 60), kPivot(150, 1378, 448);
-
-// ^W T_G with the tip on P' at a tilt (ax, ay) about the middle orientation.
-Pose tilted(double ax_deg, double ay_deg) {
-  Pose T = Pose::Identity();
-  T.linear() = rot_z(deg2rad(-90)) * rot_x(deg2rad(ax_deg)) * rot_y(deg2rad(ay_deg));
-  T.translation() = kPivot - T.linear() * kTip;
-  return T;
-}
+using pivot_scene::tilted, pivot_scene::mark;
+const Vec3& kTip = pivot_scene::kTip_mm;
+const Vec3& kPivot = pivot_scene::kPivot_mm;
 
 TipObservation seen(const Pose& wTg) {
   TipObservation o;
@@ -34,16 +29,6 @@ TipObservation seen(const Pose& wTg) {
   o.pairs = 3;
   o.true_gTp_mm = kTip;
   o.true_wPprime_mm = kPivot;
-  return o;
-}
-
-// The mark on P' alone, seen from a camera at `wTf` ^F T_C.
-TipObservation mark(const Pose& wTf, const Pose& fTc) {
-  TipObservation o;
-  o.pairs = 1;
-  o.wTf = wTf;
-  o.wTc = wTf * fTc;
-  o.first_pair_cP_mm = o.wTc.inverse() * kPivot;
   return o;
 }
 
