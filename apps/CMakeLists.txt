@@ -23,6 +23,7 @@ target_link_libraries(humanpt PRIVATE humanpt_camera_calibration humanpt_handeye
 install(TARGETS humanpt RUNTIME DESTINATION bin)
 
 # psvs_render: writes rendered complex images and their ground truth (for samples, tests, benchmarks).
-add_executable(psvs_render psvs_render/main.cpp)
-target_link_libraries(psvs_render PRIVATE humanpt_scenes CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgcodecs)
+add_executable(psvs_render psvs_render/main.cpp psvs_render/board_views.cpp)
+target_link_libraries(psvs_render PRIVATE humanpt_scenes humanpt_board_render humanpt_camera_calibration CLI11::CLI11
+  nlohmann_json::nlohmann_json opencv_imgcodecs)
 install(TARGETS psvs_render RUNTIME DESTINATION bin)

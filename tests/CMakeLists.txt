@@ -44,3 +44,6 @@ humanpt_add_test(test_readme LIBS humanpt_test_support DEPENDS humanpt psvs_rend
 # --log-level, --log-file, the plugins' messages, progress lines into a file.
 humanpt_add_test(test_logging LIBS humanpt_test_support opencv_videoio opencv_imgcodecs
   DEPENDS humanpt psvs_render TIMEOUT 300)
+
+# psvs_render --board: board pairs through the PSVS's virtual cameras, then calibrate-psvs on the files.
+humanpt_add_test(test_render_boards LIBS humanpt_test_support nlohmann_json::nlohmann_json DEPENDS humanpt psvs_render)

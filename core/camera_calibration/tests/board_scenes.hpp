@@ -33,19 +33,6 @@ inline BoardPattern pattern_of(const BoardSpec& s) {
   return p;
 }
 
-/// Board pose: the board centre at `centre_c` (mm, C), tilted by `tilt_deg` about an in-plane axis at
-/// `axis_deg`, rolled by `roll_deg` about the optical axis.
-inline Pose board_pose(const BoardPattern& p, const Vec3& centre_c, double tilt_deg, double axis_deg, double roll_deg) {
-  const auto e = p.extent_mm();
-  const Vec3 mid(0.5 * (e[0] + e[1]), 0.5 * (e[2] + e[3]), 0);
-  const Vec3 axis(std::cos(deg2rad(axis_deg)), std::sin(deg2rad(axis_deg)), 0);
-  const Mat3 R = rotation_from_vector(deg2rad(roll_deg) * Vec3::UnitZ()) * rotation_from_vector(deg2rad(tilt_deg) * axis);
-  Pose cTb = Pose::Identity();
-  cTb.linear() = R;
-  cTb.translation() = centre_c - R * mid;
-  return cTb;
-}
-
 /// A calibration set: `n` views spread over the image (board centres over the middle `spread` of it), tilted 15-50 deg in varied directions, all features
 /// inside the image. Deterministic for a seed.
 struct RenderedView {

@@ -126,6 +126,17 @@ BoardCamera BoardCamera::psvs_view(const PsvsModel& model, bool left) {
   return c;
 }
 
+Pose board_pose(const BoardPattern& p, const Vec3& centre_c, double tilt_deg, double axis_deg, double roll_deg) {
+  const auto e = p.extent_mm();
+  const Vec3 mid(0.5 * (e[0] + e[1]), 0.5 * (e[2] + e[3]), 0);
+  const Vec3 axis(std::cos(deg2rad(axis_deg)), std::sin(deg2rad(axis_deg)), 0);
+  const Mat3 R = rotation_from_vector(deg2rad(roll_deg) * Vec3::UnitZ()) * rotation_from_vector(deg2rad(tilt_deg) * axis);
+  Pose cTb = Pose::Identity();
+  cTb.linear() = R;
+  cTb.translation() = centre_c - R * mid;
+  return cTb;
+}
+
 BoardView render_board(const BoardPattern& pattern, const BoardCamera& cam, const Pose& cTb,
                        const BoardRenderOptions& opt) {
   if (cam.width < 8 || cam.height < 8 || !(cam.fx > 0 && cam.fy > 0) || !std::isfinite(cam.cx + cam.cy))

@@ -74,6 +74,10 @@ struct BoardView {
   bool all_inside = false;
 };
 
+/// The board pose cTb that puts the board's centre at `centre_c` (mm, C), tilted by `tilt_deg` about an
+/// in-plane axis at `axis_deg` from x, then rolled by `roll_deg` about the optical axis.
+Pose board_pose(const BoardPattern& pattern, const Vec3& centre_c, double tilt_deg, double axis_deg, double roll_deg);
+
 /// Renders the board at pose cTb. @throws std::invalid_argument when the board is not wholly in front of the
 /// camera or the camera's parameters are not finite and positive.
 BoardView render_board(const BoardPattern& pattern, const BoardCamera& camera, const Pose& cTb,
