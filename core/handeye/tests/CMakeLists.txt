@@ -11,5 +11,6 @@ target_link_libraries(test_calibrate_handeye_command PRIVATE humanpt_test_suppor
   humanpt_board_render opencv_imgcodecs nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_calibrate_handeye_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_calibrate_handeye_command humanpt)
+add_dependencies(test_calibrate_handeye_command humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector
+  humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_puma_alter alter_emulator)
 gtest_discover_tests(test_calibrate_handeye_command PROPERTIES TIMEOUT 300)

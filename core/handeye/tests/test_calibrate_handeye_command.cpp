@@ -218,6 +218,42 @@ TEST(CalibrateHandEyeLive, TheSimulatedArmThroughGeneratedStationsFindsTheMountA
   EXPECT_NE(r.out.find("from the truth"), std::string::npos);
 }
 
+// The PUMA's path: the same stations through the ALTER serial protocol (puma_alter <-> pty <-> alter_emulator
+// <-> ODE), configs/alter_calibrate_handeye.yaml. Measured: 0.023 mm and 0.0025 deg from the truth, 3006
+// reports, none late or bad (the simulator's direct run: 0.023 mm, 0.0027 deg).
+TEST(CalibrateHandEyeLive, ThroughAlterTheEmulatedPumaFindsTheMountAsBuilt) {
+  const fs::path d = temp("live_alter");
+  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/alter_calibrate_handeye.yaml --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node y = YAML::LoadFile((d / "out" / "hand_eye.yaml").string());
+  const auto v = y["cell"]["fTc"];
+  ASSERT_EQ(v.size(), 6u);
+  const Pose fTc = from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
+  const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
+  EXPECT_LT(pose_difference(fTc, truth).first, 0.2) << r.out;
+  EXPECT_LT(pose_difference(fTc, truth).second, 0.02) << r.out;
+  EXPECT_NE(r.out.find("late answers 0, missed reports 0, checksum errors 0"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("station 14: three sources"), r.out.rfind("station 14: three sources")) << r.out;
+}
+
+// The line dies at the emulator's cycle 800 (station 4 of 15): a fault, exit 3 naming the port, no result
+// file written from a part of the stations.
+TEST(CalibrateHandEyeLive, ALineLostMidwayIsAFaultAndWritesNothing) {
+  const fs::path d = temp("live_alter_closed");
+  std::string cfg = humanpt::test::read_text(HUMANPT_SOURCE_DIR "/configs/alter_calibrate_handeye.yaml");
+  const std::string args = R"(emulator_args: ["--time-scale", "0"])";
+  const auto at = cfg.find(args);
+  ASSERT_NE(at, std::string::npos);
+  cfg.replace(at, args.size(), R"(emulator_args: ["--time-scale", "0", "--close-at-cycle", "800"])");
+  const fs::path file = d / "closed.yaml";
+  std::ofstream(file) << cfg;
+  const auto r = run("calibrate-handeye --config " + file.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("line closed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ended early"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out" / "hand_eye.yaml"));
+}
+
 TEST(CalibrateHandEyeLive, TheLiveModeRefusesOfflineInputs) {
   const fs::path d = temp("live_mixed");
   const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye.yaml --images a.png --poses a.yaml --out " +
