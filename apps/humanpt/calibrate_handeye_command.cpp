@@ -5,7 +5,8 @@
 //   humanpt calibrate-handeye --config F [--stations N] --out DIR
 // Live: the arm (simulated, or the PUMA through ALTER) moves the PSVS through generated stations around the TOB
 // (core/cell_calibration's generator and acquisition), the TOB's pose at each is the observation (3D-3D), and
-// the same solver runs.
+// the same solver runs; with a `cell_calibration.board` section, a plain flange camera's frames of a fixed board
+// (pixel stations, as offline).
 // Exit 0 calibrated, 3 degenerate input (too few stations, parallel axes, ...), 2 bad arguments or files;
 // live: the acquisition's codes (3 fault, 4 refused, 128 + signal).
 #include "commands.hpp"
@@ -13,6 +14,7 @@
 
 #include <humanpt/log.hpp>
 #include <humanpt/atomic_file.hpp>
+#include <humanpt/cell_calibration/board_run.hpp>
 #include <humanpt/cell_calibration/calibrate.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/tob_layout.hpp>
@@ -193,13 +195,69 @@ void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, 
   std::fputs(report.c_str(), stdout);
 }
 
+std::string figures(const char* format, double x, double y) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, x, y);
+  return buf;
+}
+
+// Live on a board (cell_calibration.board): the flange camera's frame at each station, the board found in it
+// through the camera's lens (cell_calibration's board_run), the pixel stations to the same solver as offline.
+int run_live_board(const HandEyeArgs& a, const Config& cfg) {
+  cellcal::RunOptions ro;
+  if (a.stations > 0) ro.stations = a.stations;
+  ro.on_station = [](const cellcal::StationCapture& c) {
+    std::printf("  station %2d: %s\n", c.index + 1, c.captured ? "frame captured" : c.problem.c_str());
+    std::fflush(stdout);
+  };
+  std::printf("calibrate-handeye: moving the arm through the stations around the board (the robot is stopped at the end or on any fault)\n");
+  std::fflush(stdout);
+  const cellcal::BoardRun run = cellcal::run_board_acquisition(cfg, ro);
+  if (run.exit_code != 0) {
+    logging::writef(logging::Level::Error, "calibrate-handeye: %s", run.refusal.c_str());
+    return run.exit_code;
+  }
+  for (const auto& r : run.observed.refused)
+    logging::writef(logging::Level::Warn, "calibrate-handeye: %s: %s (station skipped)", r.name.c_str(), r.reason.c_str());
+  std::printf("calibrate-handeye: %zu stations with the board, %zu refused\n", run.observed.stations.size(), run.observed.refused.size());
+  const calib::BoardSpec& board = run.target.board;
+  handeye::SolverOptions o;
+  o.free_scale = a.free_scale, o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
+  o.stated_size_mm = board.square_mm;
+  o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;
+  handeye::HandEyeResult r;
+  try {
+    r = handeye::calibrate_hand_eye(run.observed.stations, &run.target.camera, o);
+  } catch (const handeye::DegenerateInput& e) {
+    logging::writef(logging::Level::Error, "calibrate-handeye: refused: %s", e.what());
+    return 3;
+  }
+  const auto& acq = run.acquisition;
+  std::string header = "humanpt calibrate-handeye (live, board): config " + a.config + ", camera " + run.target.camera_file + ", board " +
+                       calib::to_string(board.kind) + " " + std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " +
+                       figures("%g mm", board.square_mm, 0) + "\n" + std::to_string(acq.captures.size()) + " stations visited, " +
+                       std::to_string(run.observed.stations.size()) + " with the board; the fastest flange motion measured " +
+                       figures("%.1f mm/s, %.1f deg/s", acq.max_flange_linear_mm_s, acq.max_flange_angular_deg_s) + "; the robot " +
+                       (acq.robot_stopped ? "stopped" : "NOT stopped: " + acq.stop_error) + "\n";
+  if (run.observed.half_turns > 0)
+    header += std::to_string(run.observed.half_turns) + " detection(s) came half-turned and were put back in the board's order\n";
+  if (run.truth_fTc) {
+    const auto [mm, deg] = handeye::pose_difference(r.fTc, *run.truth_fTc);
+    header += figures("simulated cell: fTc is %.4f mm and %.5f deg from the truth (cell_calibration.truth.fTc)\n", mm, deg);
+  }
+  write_outputs(a.out_dir, r, run.observed.refused, header);
+  return 0;
+}
+
 // Live: stations generated around the TOB, the arm moved through them (cell_calibration's acquisition, the
-// robot stopped on every exit), the pose estimator's ^C T_G at each as a camera-frame target observation.
+// robot stopped on every exit), the pose estimator's ^C T_G at each as a camera-frame target observation; or,
+// with cell_calibration.board, the board seen by a plain flange camera (run_live_board).
 int run_live(const HandEyeArgs& a) {
   if (!a.images.empty() || !a.poses.empty() || !a.camera.empty())
     throw InputError("calibrate-handeye: --config (live) takes no --images, --poses or --camera (those are the offline mode)");
   if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
   const Config cfg = Config::load(a.config);
+  if (cfg.section("cell_calibration").has("board")) return run_live_board(a, cfg);
   const TobLayout layout = TobLayout::from_config(cfg.section("tob"));
   const auto src = layout.sources_in_g();
   const std::vector<Vec3> tob_g(src.begin(), src.end());
@@ -273,7 +331,7 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--estimate-sd", args->estimate_sd,
                 "estimate the corners' and the arm's SDs from the residuals (variance components; --robot-sd-mm and --robot-sd-deg only start it)");
   sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
-  sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB (cell_calibration section)");
+  sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB, or the board of cell_calibration.board (cell_calibration section)");
   sub->add_option("--stations", args->stations, "live: number of stations (default: cell_calibration.stations.count)")->check(CLI::Range(3, 200));
   sub->allow_extras();
   sub->callback([args, sub, &exit_code] {

@@ -10,9 +10,11 @@ add_library(humanpt_cell_calibration SHARED
   src/calibrate.cpp
   src/cell_files.cpp
   src/cell_plots.cpp
-  src/handeye_init.cpp)
+  src/handeye_init.cpp
+  src/board_target.cpp
+  src/board_run.cpp)
 target_include_directories(humanpt_cell_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(humanpt_cell_calibration PUBLIC humanpt_core humanpt_session humanpt_psvs_model humanpt_report
+target_link_libraries(humanpt_cell_calibration PUBLIC humanpt_core humanpt_session humanpt_psvs_model humanpt_report humanpt_handeye
   PRIVATE Ceres::ceres visp_core visp_vision)
 target_include_directories(humanpt_cell_calibration SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 install(TARGETS humanpt_cell_calibration LIBRARY DESTINATION lib)

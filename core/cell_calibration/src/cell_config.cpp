@@ -10,7 +10,7 @@ CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
   CellCalibrationConfig c;
   const ConfigNode s = config.section("cell_calibration");
   if (!s.defined()) return c;
-  s.check_keys({"stations", "check_stations", "target", "huber_px", "truth", "max_linear_mm_s", "max_angular_deg_s",
+  s.check_keys({"stations", "check_stations", "target", "huber_px", "truth", "board", "max_linear_mm_s", "max_angular_deg_s",
                 "gain_per_s", "arrive_mm", "arrive_deg", "settle_s", "max_move_s", "frames"});
   c.stations = StationSpec::from_config(s.child("stations"));
   c.check_stations = s.get<int>("check_stations", c.check_stations);

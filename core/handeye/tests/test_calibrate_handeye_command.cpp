@@ -13,7 +13,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 namespace humanpt::handeye {
 namespace {
@@ -216,6 +218,51 @@ TEST(CalibrateHandEyeLive, TheSimulatedArmThroughGeneratedStationsFindsTheMountA
   EXPECT_LT(pose_difference(fTc, truth).first, 0.2) << r.out;
   EXPECT_LT(pose_difference(fTc, truth).second, 0.02) << r.out;
   EXPECT_NE(r.out.find("from the truth"), std::string::npos);
+}
+
+Pose fTc_of(const fs::path& hand_eye_yaml) {
+  const YAML::Node y = YAML::LoadFile(hand_eye_yaml.string());
+  const auto v = y["cell"]["fTc"];
+  if (v.size() != 6) throw std::runtime_error(hand_eye_yaml.string() + ": no cell.fTc of 6 numbers");
+  return from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
+}
+
+TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
+  // configs/sim_calibrate_handeye_board.yaml: the paper's square grid where sim_calibrate_handeye.yaml has the TOB,
+  // a plain flange camera (800 x 600, k1 -0.28) rendering it; the same nominal and as-built mounts as the TOB's.
+  const fs::path d = temp("live_board");
+  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
+  const auto [mm, deg] = pose_difference(fTc_of(d / "out" / "hand_eye.yaml"), truth);
+  // The rendered benchmark's set-up b) (intrinsics known, corners through the lens): 0.002-0.003 mm, 0.0006 deg.
+  EXPECT_LT(mm, 0.02) << r.out;
+  EXPECT_LT(deg, 0.005) << r.out;
+  std::printf("[ figures ] live board: fTc %.4f mm, %.5f deg from the truth\n", mm, deg);
+  EXPECT_NE(r.out.find("15 stations visited, 15 with the board"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the robot stopped"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("from the truth"), std::string::npos) << r.out;
+  for (const char* f : {"hand_eye.yaml", "eMc.yaml", "report.txt", "report.json", "stations.png"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  EXPECT_EQ(j["stations"].size(), 15u) << j.dump().substr(0, 400);
+}
+
+TEST(CalibrateHandEyeLive, ABadBoardSectionIsRefusedWithTheFileLineAndKey) {
+  const fs::path d = temp("live_board_bad");
+  std::ifstream in(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  text.replace(text.find("rows: 5"), 7, "rows: five");
+  text.replace(text.find("camera: sim_board_camera.yaml"), 29, "camera: " HUMANPT_SOURCE_DIR "/configs/sim_board_camera.yaml");
+  const int line = 1 + int(std::count(text.begin(), text.begin() + long(text.find("rows: five")), '\n'));
+  const fs::path cfg = d / "board.yaml";
+  std::ofstream(cfg) << text;
+  const auto r = run("calibrate-handeye --config " + cfg.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(cfg.string() + ":" + std::to_string(line) + ": cell_calibration.board.rows: expected"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out" / "hand_eye.yaml"));
 }
 
 TEST(CalibrateHandEyeLive, TheLiveModeRefusesOfflineInputs) {

@@ -1,6 +1,9 @@
 // sim_world plugin: the simulated cell as an image source. Before each grab the host says where the
 // camera is (^W T_C); the source moves the TOB along the operator's path, renders the complex image
-// the PSVS would see, and keeps the ground truth for scoring.
+// the PSVS would see, and keeps the ground truth for scoring. Component `board` (board_scene.hpp): a calibration
+// board seen by a plain camera on the flange, for the live hand-eye calibration.
+#include "board_scene.hpp"
+
 #include <humanpt/config.hpp>
 #include <humanpt/plugin_api.hpp>
 #include <humanpt/psvs/renderer.hpp>
@@ -70,6 +73,7 @@ class SceneSource final : public ImageSource, public SimulatedScene {
 
 const ComponentDescriptor kComponents[] = {
     {"scene", Role::ImageSource, &make_component<ImageSource, SceneSource>},
+    {"board", Role::ImageSource, &make_component<ImageSource, sim::BoardSceneSource>},
 };
 
 }  // namespace

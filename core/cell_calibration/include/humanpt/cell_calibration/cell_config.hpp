@@ -9,6 +9,8 @@
 //                                           # simulator's default is world.state)
 //     settle_s: 0.3  frames: 1  arrive_mm: 0.2 ...           # AcquisitionOptions
 //     huber_px: auto               # the bundle adjustment's robust loss scale (px, 0: none)
+//     board: {kind, cols, rows, square_mm, pitch_mm, camera}   # the live hand-eye on a board instead of the
+//                                  # TOB (board_target.hpp; read by BoardTarget::from_config)
 //     truth:                       # simulator only: the cell as built, which the calibration must find
 //       psvs: {b: 100.25, u0L: 647.1}       # keys replacing those of `psvs` for the rendering
 //       tob: {sources: {A: [...], B: [...], C: [...]}}   # replacing those of `tob` for the rendering

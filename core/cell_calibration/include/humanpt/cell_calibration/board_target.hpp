@@ -1,0 +1,49 @@
+#pragma once
+// A calibration board as the live hand-eye calibration's target (`humanpt calibrate-handeye --config F` with a
+// `cell_calibration.board` section), instead of the TOB: the board fixed in the cell and a plain camera on the
+// flange (one view, one lens: what calib::CameraModel expresses). The config section:
+//
+//   cell_calibration:
+//     board: {kind: squares, cols: 7, rows: 5, square_mm: 20, pitch_mm: 30, camera: board_camera.yaml}
+//     target: [x, y, z, yaw, pitch, roll]   # the board's rough pose in W: its centre frame (below)
+//
+// kind chessboard | circles | squares with cols, rows, square_mm, pitch_mm as calibrate-camera's options
+// (calib::BoardSpec); camera a camera.yaml (OpenCV) or camera.xml (ViSP) file, relative to the config's folder.
+//
+// Frames: B the board frame (calib::BoardSpec: origin at the first feature point, x along a row, y down the
+// columns, z into the board: the printed face looks along -z); T the board's centre frame, B moved to the
+// middle of the feature points, the stations' target (stations.hpp: the camera looks along +z_T). mm.
+#include <humanpt/camera_calibration/board.hpp>
+#include <humanpt/camera_calibration/camera_model.hpp>
+#include <humanpt/geometry.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace humanpt {
+class Config;
+}
+
+namespace humanpt::cellcal {
+
+struct BoardTarget {
+  calib::BoardSpec board;
+  std::string camera_file;    ///< as resolved against the config's folder
+  calib::CameraModel camera;  ///< read from camera_file
+
+  /// `cell_calibration.board`, or nullopt when the section has no `board` key (the TOB is the target).
+  /// @throws ConfigError "file:line: cell_calibration.board.key: expected ..." for a missing, unknown or bad
+  ///         key, and for a camera file that cannot be read (with that file's own message).
+  static std::optional<BoardTarget> from_config(const Config& config);
+
+  /// ^T T_B: the board frame in its centre frame (a translation in the board's plane).
+  Pose tTb() const;
+  /// The feature points in B (BoardSpec::object_points), mm.
+  std::vector<Vec3> points_b_mm() const;
+  /// The permutation of the feature points under a half turn of the board about its centre: the order a
+  /// detector returns when it takes the board's last point for its first (the 180 deg ambiguity).
+  std::vector<int> half_turn() const;
+};
+
+}  // namespace humanpt::cellcal

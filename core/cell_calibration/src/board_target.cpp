@@ -1,0 +1,84 @@
+#include <humanpt/cell_calibration/board_target.hpp>
+
+#include <humanpt/config.hpp>
+#include <humanpt/errors.hpp>
+#include <humanpt/handeye/pose_files.hpp>
+#include <humanpt/numbers.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace humanpt::cellcal {
+
+std::optional<BoardTarget> BoardTarget::from_config(const Config& config) {
+  const ConfigNode s = config.section("cell_calibration").child("board");
+  if (!s.defined()) return std::nullopt;
+  if (!s.yaml().IsMap()) s.fail("expected a map {kind, cols, rows, square_mm, pitch_mm, camera}");
+  s.check_keys({"kind", "cols", "rows", "square_mm", "pitch_mm", "camera"});
+  BoardTarget t;
+  const ConfigNode kind = s.require_child("kind", "chessboard | circles | squares");
+  try {
+    t.board.kind = calib::parse_board_kind(kind.as<std::string>());
+  } catch (const std::invalid_argument& e) {
+    kind.fail(e.what());
+  }
+  const bool squares = t.board.kind == calib::BoardKind::squares;
+  const int min_count = squares ? 1 : 2;
+  const char* count_meaning = t.board.kind == calib::BoardKind::chessboard ? "inner corners" : squares ? "squares" : "discs";
+  for (const char* key : {"cols", "rows"}) {
+    const ConfigNode n = s.require_child(key, std::string("the board's ") + count_meaning + (key[0] == 'c' ? " per row" : " per column"));
+    const int v = n.as<int>();
+    if (v < min_count || v > 200) n.fail("expected an integer in [" + std::to_string(min_count) + ", 200] (" + count_meaning + "), got " + std::to_string(v));
+    (key[0] == 'c' ? t.board.cols : t.board.rows) = v;
+  }
+  if (squares && t.board.cols * t.board.rows < 2) s.child("cols").fail("a square grid needs at least two squares");
+  t.board.square_mm = s.require_number("square_mm", NumberRange::positive(2000));
+  if (squares) {
+    s.require_child("pitch_mm", "the square grid's centre-to-centre pitch, mm (larger than square_mm)");
+    t.board.pitch_mm = s.require_number("pitch_mm", NumberRange::positive(2000));
+    if (!(t.board.pitch_mm > t.board.square_mm))
+      s.child("pitch_mm").fail("expected a centre pitch larger than square_mm (" + std::to_string(t.board.square_mm) + " mm)");
+  } else if (s.has("pitch_mm")) {
+    s.child("pitch_mm").fail("only a square grid (kind: squares) has a pitch");
+  }
+  const ConfigNode cam = s.require_child("camera", "the flange camera's file: camera.yaml (OpenCV) or camera.xml (ViSP)");
+  t.camera_file = config.resolve_path(cam.as<std::string>());
+  try {
+    t.camera = handeye::read_camera(t.camera_file);
+  } catch (const std::exception& e) {
+    cam.fail(std::string("cannot read the camera: ") + e.what());
+  }
+  if (!(t.camera.width > 0 && t.camera.height > 0))
+    cam.fail(t.camera_file + ": the camera file gives no image size (image_width, image_height)");
+  return t;
+}
+
+std::vector<Vec3> BoardTarget::points_b_mm() const {
+  std::vector<Vec3> out;
+  for (const cv::Point3f& p : board.object_points()) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
+Pose BoardTarget::tTb() const {
+  const std::vector<Vec3> p = points_b_mm();
+  Vec3 lo = p.front(), hi = p.front();
+  for (const Vec3& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  Pose t = Pose::Identity();
+  t.translation() = -0.5 * (lo + hi);
+  return t;
+}
+
+std::vector<int> BoardTarget::half_turn() const {
+  std::vector<int> m;
+  for (int j = 0; j < board.rows; ++j)
+    for (int i = 0; i < board.cols; ++i) {
+      const int o = (board.rows - 1 - j) * board.cols + (board.cols - 1 - i);
+      if (board.kind == calib::BoardKind::squares)
+        for (int c = 0; c < 4; ++c) m.push_back(4 * o + (c + 2) % 4);  // TL TR BR BL turn into BR BL TL TR
+      else
+        m.push_back(o);
+    }
+  return m;
+}
+
+}  // namespace humanpt::cellcal

@@ -1,0 +1,205 @@
+// The live hand-eye calibration's board acquisition on the simulator (configs/sim_calibrate_handeye_board.yaml:
+// the arm, sim_world:board rendering the board through the flange camera): the stations' corners against the
+// renderer's geometry, a station whose view of the board is blocked refused with the reason while the others go
+// on, the detectors' half-turn put back, and the `cell_calibration.board` section's refusals.
+#include <humanpt/cell_calibration/board_run.hpp>
+
+#include <humanpt/errors.hpp>
+#include <humanpt/session/params.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <sstream>
+
+namespace humanpt::cellcal {
+namespace {
+
+const std::string kConfig = std::string(HUMANPT_SOURCE_DIR) + "/configs/sim_calibrate_handeye_board.yaml";
+
+// The shipped config's text with the plugins from the build tree, one piece replaced.
+std::string board_text(const std::string& from = "", const std::string& to = "") {
+  std::ifstream in(kConfig);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string key = "plugins:\n";
+  text.replace(text.find(key), key.size(), key + "  search_path: [" + std::string(HUMANPT_PLUGIN_DIR) + "]\n");
+  if (!from.empty()) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) throw std::logic_error("board_text: no '" + from + "' in the config");
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+// As a config named as the shipped file (so that the camera file resolves).
+Config board_config(const std::string& from = "", const std::string& to = "") { return Config::from_string(board_text(from, to), kConfig); }
+
+// The line (from 1) of the first line holding `needle`.
+int line_of(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  return at == std::string::npos ? -1 : 1 + int(std::count(text.begin(), text.begin() + long(at), '\n'));
+}
+
+const std::string kNoPitch = "kind: squares\n    cols: 7\n    rows: 5\n    square_mm: 20\n    pitch_mm: 30";
+
+// A hand in front of the board: the frames of the listed grabs come out as a plain grey image.
+class Blocked final : public ImageSource {
+ public:
+  Blocked(Owned<ImageSource> inner, std::vector<std::uint64_t> grabs) : inner_(std::move(inner)), grabs_(std::move(grabs)) {}
+  GrabStatus grab(Frame& frame) override {
+    const GrabStatus s = inner_->grab(frame);
+    if (s == GrabStatus::Ok && std::find(grabs_.begin(), grabs_.end(), n_) != grabs_.end()) frame.image.setTo(120);
+    ++n_;
+    return s;
+  }
+  std::string last_error() const override { return inner_->last_error(); }
+  SimulatedScene* simulated_scene() override { return inner_->simulated_scene(); }
+
+ private:
+  Owned<ImageSource> inner_;
+  std::vector<std::uint64_t> grabs_;
+  std::uint64_t n_ = 0;
+};
+
+TEST(BoardRun, AStationWithoutTheBoardIsRefusedAndTheOthersGoOn) {
+  const Config c = board_config();
+  SessionParts parts = make_board_parts(c);
+  parts.source = Owned<ImageSource>(new Blocked(std::move(parts.source), {2}), [](ImageSource* p) { delete p; });
+  RunOptions o;
+  o.stations = 5;
+  o.handle_signals = false;
+  const BoardRun run = run_board_acquisition(c, std::move(parts), o);
+  ASSERT_EQ(run.exit_code, 0) << run.refusal;
+  EXPECT_TRUE(run.acquisition.robot_stopped);
+  ASSERT_EQ(run.acquisition.captures.size(), 5u);
+  ASSERT_EQ(run.observed.refused.size(), 1u);
+  EXPECT_EQ(run.observed.refused[0].name, "station-3");
+  EXPECT_NE(run.observed.refused[0].reason.find("board not found"), std::string::npos) << run.observed.refused[0].reason;
+  ASSERT_EQ(run.observed.stations.size(), 4u);
+  EXPECT_EQ(run.observed.station_index, (std::vector<int>{0, 1, 3, 4}));
+  ASSERT_TRUE(run.truth_fTc);
+  // Every corner of the others where the truth puts it: the flange pose the robot reported, the mount as built,
+  // the board as the scene placed it, through the camera file's lens.
+  const Pose wTb = from_state(c.section("image_source").require<StateVector>("board_pose")) * run.target.tTb();
+  double worst_px = 0;
+  for (const handeye::Station& s : run.observed.stations) {
+    ASSERT_EQ(s.image_px.size(), 140u);
+    const Pose cTb = (s.bTf * *run.truth_fTc).inverse() * wTb;
+    for (std::size_t k = 0; k < s.image_px.size(); ++k) {
+      const Vec3 q = cTb * s.target_mm[k];
+      const cv::Point2d p = run.target.camera.project_normalised(q.x() / q.z(), q.y() / q.z());
+      worst_px = std::max(worst_px, std::hypot(s.image_px[k].x() - p.x, s.image_px[k].y() - p.y));
+    }
+  }
+  EXPECT_LT(worst_px, 0.3);  // the detector's error on the rendered board (median about 0.02 px)
+  std::printf("[ figures ] 4 stations x 140 corners: worst %.3f px from the truth\n", worst_px);
+}
+
+TEST(BoardRun, AHalfTurnedDetectionIsPutBackInTheBoardsOrder) {
+  // One station; the same frame read with a nominal board pose turned by 180 deg about its normal: the corners
+  // come out in the half-turned order (what a detector's 180 deg ambiguity gives, seen from the other side).
+  const Config c = board_config();
+  RunOptions o;
+  o.stations = 3;
+  o.handle_signals = false;
+  const BoardRun run = run_board_acquisition(c, o);
+  ASSERT_EQ(run.exit_code, 0) << run.refusal;
+  ASSERT_EQ(run.observed.stations.size(), 3u);
+  EXPECT_EQ(run.observed.half_turns, 0);
+  Pose turn = Pose::Identity();
+  turn.linear() = rotation_from_vector(Vec3(0, 0, deg2rad(180)));
+  const BoardStations turned = board_stations(run.acquisition, run.target, run.wTt_nominal * turn, run.fTc_nominal);
+  ASSERT_EQ(turned.stations.size(), 3u);
+  EXPECT_EQ(turned.half_turns, 3);
+  const std::vector<int> m = run.target.half_turn();
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t k = 0; k < m.size(); ++k)
+      ASSERT_LT((turned.stations[i].image_px[std::size_t(m[k])] - run.observed.stations[i].image_px[k]).norm(), 1e-9) << i << " " << k;
+}
+
+TEST(BoardRun, HalfTurnIsAPermutationThatUndoesItself) {
+  for (const char* kind : {"chessboard", "squares", "circles"}) {
+    const std::string word = kind;
+    const BoardTarget t = *BoardTarget::from_config(
+        word == "squares" ? board_config() : board_config(kNoPitch, "kind: " + word + "\n    cols: 7\n    rows: 5\n    square_mm: 20"));
+    const std::vector<int> m = t.half_turn();
+    const std::vector<Vec3> p = t.points_b_mm();
+    ASSERT_EQ(m.size(), p.size()) << kind;
+    const Vec3 centre = -t.tTb().translation();
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      EXPECT_EQ(m[std::size_t(m[k])], int(k)) << kind;
+      // Point k turned by 180 deg about the centre lands on point m[k].
+      const Vec3 q = 2 * centre - p[k];
+      EXPECT_LT((Vec3(q.x(), q.y(), 0) - p[std::size_t(m[k])]).norm(), 1e-9) << kind << " " << k;
+    }
+  }
+}
+
+struct BadBoard {
+  const char* from;
+  const char* to;
+  const char* key;
+  const char* expected;
+};
+
+TEST(BoardConfig, BadValuesAreRefusedWithTheLineKeyAndWhatWasExpected) {
+  const BadBoard cases[] = {
+      {"cols: 7", "cols: 0", "cell_calibration.board.cols", "expected an integer in [1, 200]"},
+      {"kind: squares", "kind: checkers", "cell_calibration.board.kind", "chessboard"},
+      {"pitch_mm: 30", "pitch_mm: 15", "cell_calibration.board.pitch_mm", "larger than square_mm"},
+      {"square_mm: 20", "square_mm: -2", "cell_calibration.board.square_mm", "expected"},
+      {"camera: sim_board_camera.yaml", "camera: no_such_camera.yaml", "cell_calibration.board.camera", "no_such_camera.yaml"},
+  };
+  for (const BadBoard& b : cases) {
+    const std::string text = board_text(b.from, b.to);
+    try {
+      BoardTarget::from_config(Config::from_string(text, kConfig));
+      ADD_FAILURE() << b.to << ": accepted";
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(kConfig + ":" + std::to_string(line_of(text, b.to)) + ": " + b.key + ":"), std::string::npos) << what;
+      EXPECT_NE(what.find(b.expected), std::string::npos) << what;
+    }
+  }
+  try {
+    BoardTarget::from_config(board_config("    pitch_mm: 30", "    pitch_mm: 30\n    colour: red"));
+    ADD_FAILURE() << "an unknown key accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("colour"), std::string::npos) << e.what();
+  }
+  // A chessboard has no pitch; a square grid needs one.
+  try {
+    BoardTarget::from_config(board_config("kind: squares", "kind: chessboard"));
+    ADD_FAILURE() << "a chessboard with a pitch accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("cell_calibration.board.pitch_mm: only a square grid"), std::string::npos) << e.what();
+  }
+  try {
+    BoardTarget::from_config(board_config("\n    pitch_mm: 30", ""));
+    ADD_FAILURE() << "a square grid without a pitch accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("pitch_mm"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BoardConfig, TheSimulatedBoardNeedsItsPoseAndAcceptsNoOtherKey) {
+  for (const auto& [from, to, expect] : std::vector<std::array<std::string, 3>>{
+           {"  board_pose: [236.132, 1248.772, 85.284, -2.598, -0.883, -94.535]   # the board's centre as built, in W\n", "",
+            "image_source.board_pose: missing required key"},
+           {"  noise_sigma: 2.0", "  noise_sigma: 2.0\n  exposure: 3", "exposure"},
+           {"  blur_sigma_px: 0.8", "  blur_sigma_px: -1", "image_source.blur_sigma_px"}}) {
+    try {
+      make_board_parts(board_config(from, to));
+      ADD_FAILURE() << to << ": accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace humanpt::cellcal
