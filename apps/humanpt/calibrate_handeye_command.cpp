@@ -210,9 +210,12 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
     std::printf("  station %2d: %s\n", c.index + 1, c.captured ? "frame captured" : c.problem.c_str());
     std::fflush(stdout);
   };
+  // The board, its camera file and the plugins checked before the arm is said to move.
+  cellcal::BoardTarget::from_config(cfg);
+  SessionParts parts = cellcal::make_board_parts(cfg);
   std::printf("calibrate-handeye: moving the arm through the stations around the board (the robot is stopped at the end or on any fault)\n");
   std::fflush(stdout);
-  const cellcal::BoardRun run = cellcal::run_board_acquisition(cfg, ro);
+  const cellcal::BoardRun run = cellcal::run_board_acquisition(cfg, std::move(parts), ro);
   if (run.exit_code != 0) {
     logging::writef(logging::Level::Error, "calibrate-handeye: %s", run.refusal.c_str());
     return run.exit_code;
