@@ -242,12 +242,15 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
                        std::to_string(run.observed.stations.size()) + " with the board; the fastest flange motion measured " +
                        figures("%.1f mm/s, %.1f deg/s", acq.max_flange_linear_mm_s, acq.max_flange_angular_deg_s) + "; the robot " +
                        (acq.robot_stopped ? "stopped" : "NOT stopped: " + acq.stop_error) + "\n";
-  if (run.observed.half_turns > 0)
-    header += std::to_string(run.observed.half_turns) + " detection(s) came half-turned and were put back in the board's order\n";
+  if (run.observed.turned > 0)
+    header += std::to_string(run.observed.turned) + " detection(s) came turned (the detectors' ambiguity) and were put back in the board's order\n";
   if (run.truth_fTc) {
     const auto [mm, deg] = handeye::pose_difference(r.fTc, *run.truth_fTc);
     header += figures("simulated cell: fTc is %.4f mm and %.5f deg from the truth (cell_calibration.truth.fTc)\n", mm, deg);
   }
+  const auto files = cellcal::write_station_files(a.out_dir + "/stations", run.acquisition);
+  std::printf("wrote %s/stations/: %zu frames and flange poses (station-K.png, pose_fPe_K.yaml: offline input)\n", a.out_dir.c_str(),
+              files.size() / 2);
   write_outputs(a.out_dir, r, run.observed.refused, header);
   return 0;
 }

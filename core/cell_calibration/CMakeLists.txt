@@ -15,7 +15,7 @@ add_library(humanpt_cell_calibration SHARED
   src/board_run.cpp)
 target_include_directories(humanpt_cell_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_cell_calibration PUBLIC humanpt_core humanpt_session humanpt_psvs_model humanpt_report humanpt_handeye
-  PRIVATE Ceres::ceres visp_core visp_vision)
+  PRIVATE Ceres::ceres visp_core visp_vision opencv_imgcodecs)
 target_include_directories(humanpt_cell_calibration SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 install(TARGETS humanpt_cell_calibration LIBRARY DESTINATION lib)
 

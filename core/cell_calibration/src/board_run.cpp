@@ -1,12 +1,17 @@
 #include <humanpt/cell_calibration/board_run.hpp>
 
+#include <humanpt/atomic_file.hpp>
 #include <humanpt/cell_calibration/cell_config.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/handeye/board_views.hpp>
+#include <humanpt/handeye/pose_files.hpp>
 #include <humanpt/pipeline.hpp>
 #include <humanpt/session/params.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 namespace humanpt::cellcal {
@@ -38,9 +43,9 @@ std::vector<cv::Point2d> predicted_px(const BoardTarget& t, const Pose& cTb) {
 BoardStations board_stations(const AcquisitionResult& a, const BoardTarget& t, const Pose& wTt, const Pose& fTc) {
   BoardStations out;
   const std::vector<Vec3> object = t.points_b_mm();
-  const std::vector<int> turned = t.half_turn();
-  std::vector<int> straight(object.size());
-  for (std::size_t k = 0; k < straight.size(); ++k) straight[k] = int(k);
+  std::vector<std::vector<int>> orders(1, std::vector<int>(object.size()));  // the board's own order first, then its turns
+  for (std::size_t k = 0; k < object.size(); ++k) orders[0][k] = int(k);
+  for (auto& turn : t.turns()) orders.push_back(std::move(turn));
   const Pose wTb = wTt * t.tTb();
   for (const StationCapture& c : a.captures) {
     const std::string name = "station-" + std::to_string(c.index + 1);
@@ -66,20 +71,23 @@ BoardStations board_stations(const AcquisitionResult& a, const BoardTarget& t, c
         if (problem.empty()) problem = which + "board not found: " + (d.found ? "wrong point count" : d.reason);
         continue;
       }
-      const bool flip = !predicted.empty() &&
-                        order_distance_px(d.image_px, predicted, turned) < order_distance_px(d.image_px, predicted, straight);
-      turned_here += flip;
-      for (std::size_t k = 0; k < object.size(); ++k) {
-        const std::size_t at = flip ? std::size_t(turned[k]) : k;
-        sum[at] += Vec2(d.image_px[k].x, d.image_px[k].y);
+      std::size_t best = 0;
+      if (!predicted.empty()) {
+        double best_px = order_distance_px(d.image_px, predicted, orders[0]);
+        for (std::size_t o = 1; o < orders.size(); ++o) {
+          const double px = order_distance_px(d.image_px, predicted, orders[o]);
+          if (px < best_px) best = o, best_px = px;
+        }
       }
+      turned_here += best != 0;
+      for (std::size_t k = 0; k < object.size(); ++k) sum[std::size_t(orders[best][k])] += Vec2(d.image_px[k].x, d.image_px[k].y);
       ++found;
     }
     if (found == 0) {
       out.refused.push_back({name, problem});
       continue;
     }
-    out.half_turns += turned_here;
+    out.turned += turned_here;
     handeye::Station s;
     s.name = name;
     s.bTf = c.wTf;
@@ -89,6 +97,31 @@ BoardStations board_stations(const AcquisitionResult& a, const BoardTarget& t, c
     out.station_index.push_back(c.index);
   }
   return out;
+}
+
+std::vector<std::string> write_station_files(const std::string& dir, const AcquisitionResult& a) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the folder (" + ec.message() + ")");
+  std::vector<std::string> written;
+  for (const StationCapture& c : a.captures) {
+    if (!c.captured || c.frames.empty()) continue;
+    const std::string k = std::to_string(c.index + 1);
+    const std::string image = dir + "/station-" + k + ".png", pose = dir + "/pose_fPe_" + k + ".yaml";
+    std::vector<unsigned char> png;
+    bool encoded = false;
+    try {
+      encoded = cv::imencode(".png", c.frames.front().image, png);
+    } catch (const cv::Exception& e) {
+      throw InputError(image + ": cannot encode the frame (" + e.what() + ")");
+    }
+    if (!encoded) throw InputError(image + ": cannot encode the frame as PNG");
+    write_file_atomic(image, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    written.push_back(image);
+    write_file_atomic(pose, handeye::visp_pose_yaml(c.wTf));
+    written.push_back(pose);
+  }
+  return written;
 }
 
 SessionParts make_board_parts(const Config& config) {

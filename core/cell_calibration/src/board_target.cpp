@@ -68,17 +68,26 @@ Pose BoardTarget::tTb() const {
   return t;
 }
 
-std::vector<int> BoardTarget::half_turn() const {
-  std::vector<int> m;
-  for (int j = 0; j < board.rows; ++j)
-    for (int i = 0; i < board.cols; ++i) {
-      const int o = (board.rows - 1 - j) * board.cols + (board.cols - 1 - i);
-      if (board.kind == calib::BoardKind::squares)
-        for (int c = 0; c < 4; ++c) m.push_back(4 * o + (c + 2) % 4);  // TL TR BR BL turn into BR BL TL TR
-      else
-        m.push_back(o);
+std::vector<std::vector<int>> BoardTarget::turns() const {
+  // Geometric rather than by index: the same code for every kind (a square's corners turn into other corners).
+  const std::vector<Vec3> p = points_b_mm();
+  const Vec3 centre = -tTb().translation();
+  const double tol_mm = 1e-6 * (1 + board.square_mm + board.pitch_mm);
+  std::vector<std::vector<int>> out;
+  for (const double deg : {180.0, 90.0, 270.0}) {
+    const Mat3 R = rotation_from_vector(Vec3(0, 0, deg2rad(deg)));
+    std::vector<int> m;
+    for (const Vec3& q : p) {
+      const Vec3 turned = centre + R * (q - centre);
+      int hit = -1;
+      for (std::size_t j = 0; j < p.size() && hit < 0; ++j)
+        if ((p[j] - turned).norm() < tol_mm) hit = int(j);
+      if (hit < 0) break;
+      m.push_back(hit);
     }
-  return m;
+    if (m.size() == p.size()) out.push_back(std::move(m));
+  }
+  return out;
 }
 
 }  // namespace humanpt::cellcal

@@ -99,44 +99,68 @@ TEST(BoardRun, AStationWithoutTheBoardIsRefusedAndTheOthersGoOn) {
   std::printf("[ figures ] 4 stations x 140 corners: worst %.3f px from the truth\n", worst_px);
 }
 
-TEST(BoardRun, AHalfTurnedDetectionIsPutBackInTheBoardsOrder) {
-  // One station; the same frame read with a nominal board pose turned by 180 deg about its normal: the corners
-  // come out in the half-turned order (what a detector's 180 deg ambiguity gives, seen from the other side).
-  const Config c = board_config();
+// The nominal board pose turned by `deg` about the board's normal: the detections, read with it, come out in the
+// correspondingly turned order (what the detectors' ambiguity gives), and board_stations must put each corner
+// where the turned nominal pose says it is: the corner the true order has at k goes to the nominal's inverse turn.
+void expect_turned_order(const Config& c, double deg, std::size_t turn_index) {
   RunOptions o;
   o.stations = 3;
   o.handle_signals = false;
   const BoardRun run = run_board_acquisition(c, o);
   ASSERT_EQ(run.exit_code, 0) << run.refusal;
   ASSERT_EQ(run.observed.stations.size(), 3u);
-  EXPECT_EQ(run.observed.half_turns, 0);
+  EXPECT_EQ(run.observed.turned, 0);  // the nominal pose right: the board's own order
   Pose turn = Pose::Identity();
-  turn.linear() = rotation_from_vector(Vec3(0, 0, deg2rad(180)));
+  turn.linear() = rotation_from_vector(Vec3(0, 0, deg2rad(deg)));
   const BoardStations turned = board_stations(run.acquisition, run.target, run.wTt_nominal * turn, run.fTc_nominal);
   ASSERT_EQ(turned.stations.size(), 3u);
-  EXPECT_EQ(turned.half_turns, 3);
-  const std::vector<int> m = run.target.half_turn();
+  EXPECT_EQ(turned.turned, 3);
+  const std::vector<std::vector<int>> turns = run.target.turns();
+  ASSERT_GT(turns.size(), turn_index);
+  const std::vector<int>& m = turns[turn_index];
+  std::vector<int> inverse(m.size());
+  for (std::size_t k = 0; k < m.size(); ++k) inverse[std::size_t(m[k])] = int(k);
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t k = 0; k < m.size(); ++k)
-      ASSERT_LT((turned.stations[i].image_px[std::size_t(m[k])] - run.observed.stations[i].image_px[k]).norm(), 1e-9) << i << " " << k;
+      ASSERT_LT((turned.stations[i].image_px[std::size_t(inverse[k])] - run.observed.stations[i].image_px[k]).norm(), 1e-9) << i << " " << k;
 }
 
-TEST(BoardRun, HalfTurnIsAPermutationThatUndoesItself) {
-  for (const char* kind : {"chessboard", "squares", "circles"}) {
-    const std::string word = kind;
+TEST(BoardRun, AHalfTurnedDetectionIsPutBackInTheBoardsOrder) { expect_turned_order(board_config(), 180, 0); }
+
+TEST(BoardRun, AQuarterTurnedDetectionOfASquarePatternIsPutBack) {
+  // 5 x 5 squares: the pattern is its own quarter turn (turns: 180, 90, 270 deg).
+  expect_turned_order(board_config("cols: 7\n    rows: 5", "cols: 5\n    rows: 5"), 90, 1);
+}
+
+TEST(BoardRun, TurnsArePermutationsThatTurnThePatternOntoItself) {
+  const struct {
+    const char* kind;
+    int cols, rows;
+    std::size_t turns;
+  } cases[] = {{"squares", 7, 5, 1}, {"squares", 5, 5, 3}, {"chessboard", 9, 6, 1}, {"chessboard", 7, 7, 3}, {"circles", 6, 5, 1}};
+  for (const auto& k : cases) {
+    const std::string word = k.kind;
+    const std::string size = "\n    cols: " + std::to_string(k.cols) + "\n    rows: " + std::to_string(k.rows) + "\n    square_mm: 20";
     const BoardTarget t = *BoardTarget::from_config(
-        word == "squares" ? board_config() : board_config(kNoPitch, "kind: " + word + "\n    cols: 7\n    rows: 5\n    square_mm: 20"));
-    const std::vector<int> m = t.half_turn();
+        word == "squares" ? board_config(kNoPitch, "kind: squares" + size + "\n    pitch_mm: 30") : board_config(kNoPitch, "kind: " + word + size));
     const std::vector<Vec3> p = t.points_b_mm();
-    ASSERT_EQ(m.size(), p.size()) << kind;
     const Vec3 centre = -t.tTb().translation();
-    for (std::size_t k = 0; k < m.size(); ++k) {
-      EXPECT_EQ(m[std::size_t(m[k])], int(k)) << kind;
-      // Point k turned by 180 deg about the centre lands on point m[k].
-      const Vec3 q = 2 * centre - p[k];
-      EXPECT_LT((Vec3(q.x(), q.y(), 0) - p[std::size_t(m[k])]).norm(), 1e-9) << kind << " " << k;
+    const auto turns = t.turns();
+    ASSERT_EQ(turns.size(), k.turns) << word << " " << k.cols << " x " << k.rows;
+    for (std::size_t n = 0; n < turns.size(); ++n) {
+      const double deg = n == 0 ? 180 : n == 1 ? 90 : 270;
+      const Mat3 R = rotation_from_vector(Vec3(0, 0, deg2rad(deg)));
+      std::vector<int> sorted = turns[n];
+      std::sort(sorted.begin(), sorted.end());
+      for (std::size_t j = 0; j < sorted.size(); ++j) ASSERT_EQ(sorted[j], int(j)) << word << ": not a permutation";
+      for (std::size_t j = 0; j < p.size(); ++j)
+        EXPECT_LT((centre + R * (p[j] - centre) - p[std::size_t(turns[n][j])]).norm(), 1e-9) << word << " " << deg << " " << j;
     }
   }
+  // The half turn by index (the detectors' reversed order): for a grid, point k goes to N - 1 - k.
+  const BoardTarget chess = *BoardTarget::from_config(board_config(kNoPitch, "kind: chessboard\n    cols: 9\n    rows: 6\n    square_mm: 23.6"));
+  const auto half = chess.turns().at(0);
+  for (std::size_t k = 0; k < half.size(); ++k) EXPECT_EQ(half[k], int(half.size() - 1 - k));
 }
 
 struct BadBoard {

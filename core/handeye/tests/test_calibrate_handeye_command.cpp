@@ -246,6 +246,21 @@ TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
     EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
   EXPECT_EQ(j["stations"].size(), 15u) << j.dump().substr(0, 400);
+
+  // The frames and flange poses it wrote, through the offline mode: the same stations, so the same fTc (the pose
+  // files' 12 digits and the PNG are exact).
+  const fs::path st = d / "out" / "stations";
+  std::string images, poses;
+  for (int k = 1; k <= 15; ++k) {
+    images += " " + (st / ("station-" + std::to_string(k) + ".png")).string();
+    poses += " " + (st / ("pose_fPe_" + std::to_string(k) + ".yaml")).string();
+  }
+  const auto off = run("calibrate-handeye --camera " HUMANPT_SOURCE_DIR "/configs/sim_board_camera.yaml --board squares --cols 7 --rows 5 "
+                       "--square-mm 20 --pitch-mm 30 --images" + images + " --poses" + poses + " --out " + (d / "offline").string());
+  ASSERT_EQ(off.code, 0) << off.out;
+  const auto [off_mm, off_deg] = pose_difference(fTc_of(d / "offline" / "hand_eye.yaml"), fTc_of(d / "out" / "hand_eye.yaml"));
+  EXPECT_LT(off_mm, 1e-4) << off.out;
+  EXPECT_LT(off_deg, 1e-5) << off.out;
 }
 
 TEST(CalibrateHandEyeLive, ABadBoardSectionIsRefusedWithTheFileLineAndKey) {

@@ -31,17 +31,26 @@ struct BoardStations {
   std::vector<handeye::Station> stations;       ///< named "station-K" (K from 1), corners in the board's order
   std::vector<int> station_index;               ///< in the station list, per station
   std::vector<handeye::RefusedInput> refused;   ///< stations without the board (or not reached), with the reason
-  int half_turns = 0;  ///< detections that came in the half-turned order and were put back (see board_stations)
+  int turned = 0;  ///< detections that came in a turned order and were put back (see board_stations)
 };
 
 /// Finds the board in every captured frame of `acquisition` (frames without detections: a board acquisition).
 /// Corners of a station's frames are averaged (the arm is still between them). The detectors cannot tell the
-/// board from itself turned by 180 deg; each detection is compared with where the nominal ^F T_C and ^W T_T put
-/// the corners, and the order that fits better is taken (right unless the nominal values are off by about 90
-/// deg). Refused: a station not reached or not captured (its problem), a frame of another size than the
-/// camera's, the board not found in any of its frames (the detector's reason).
+/// board from itself turned by 180 deg (or by 90 deg, a square pattern: BoardTarget::turns); each detection is
+/// compared with where the nominal ^F T_C and ^W T_T put the corners, and the order that fits best is taken
+/// (right unless the nominal values are off by about 90 deg, 45 deg for a square pattern). Refused: a station
+/// not reached or not captured (its problem), a frame of another size than the camera's, the board not found
+/// in any of its frames (the detector's reason).
 BoardStations board_stations(const AcquisitionResult& acquisition, const BoardTarget& target, const Pose& wTt_nominal,
                              const Pose& fTc_nominal);
+
+/// Writes each captured station's first frame and its flange pose as the offline mode reads them, into `dir`
+/// (created): station-K.png and pose_fPe_K.yaml (ViSP's vpPoseVector: ^W T_F in metres and theta-u), K from 1,
+/// refused stations included (to look at). `calibrate-handeye --camera CAM --board ... --images
+/// dir/station-*.png --poses dir/pose_fPe_*.yaml` then redoes the calibration offline (without the order check
+/// against the nominal pose: board_stations). Every file atomically.
+/// @return the paths written. @throws InputError naming the file that could not be written.
+std::vector<std::string> write_station_files(const std::string& dir, const AcquisitionResult& acquisition);
 
 struct BoardRun {
   BoardTarget target;

@@ -41,9 +41,11 @@ struct BoardTarget {
   Pose tTb() const;
   /// The feature points in B (BoardSpec::object_points), mm.
   std::vector<Vec3> points_b_mm() const;
-  /// The permutation of the feature points under a half turn of the board about its centre: the order a
-  /// detector returns when it takes the board's last point for its first (the 180 deg ambiguity).
-  std::vector<int> half_turn() const;
+  /// The board's turns about its centre (its normal) that map its feature points onto themselves: the half
+  /// turn, and the quarter turns when the pattern is square (cols == rows). Each is a permutation: point k
+  /// lands on point turn[k]. A detector that cannot tell the board from itself turned returns its points in
+  /// one of these orders (the 180 deg ambiguity of a chessboard, for example).
+  std::vector<std::vector<int>> turns() const;
 };
 
 }  // namespace humanpt::cellcal
