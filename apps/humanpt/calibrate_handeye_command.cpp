@@ -213,6 +213,7 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
   // The board, its camera file and the plugins checked before the arm is said to move.
   cellcal::BoardTarget::from_config(cfg);
   SessionParts parts = cellcal::make_board_parts(cfg);
+  cellcal::board_target_pose(cfg, parts);
   std::printf("calibrate-handeye: moving the arm through the stations around the board (the robot is stopped at the end or on any fault)\n");
   std::fflush(stdout);
   const cellcal::BoardRun run = cellcal::run_board_acquisition(cfg, std::move(parts), ro);

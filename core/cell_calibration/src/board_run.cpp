@@ -132,6 +132,13 @@ SessionParts make_board_parts(const Config& config) {
   return parts;
 }
 
+Pose board_target_pose(const Config& config, SessionParts& parts) {
+  const CellCalibrationConfig cc = CellCalibrationConfig::from_config(config);
+  if (!cc.target && !(parts.source && parts.source->simulated_scene()))
+    config.section("cell_calibration").require_child("target", "the board's rough pose in W, its centre [x, y, z, yaw, pitch, roll] (mm, deg)");
+  return nominal_target(config, cc, parts);
+}
+
 BoardRun run_board_acquisition(const Config& config, const RunOptions& o) { return run_board_acquisition(config, make_board_parts(config), o); }
 
 BoardRun run_board_acquisition(const Config& config, SessionParts parts, const RunOptions& o) {
@@ -143,7 +150,7 @@ BoardRun run_board_acquisition(const Config& config, SessionParts parts, const R
   run.target = *target;
   if (parts.detector || parts.estimator) throw std::logic_error("run_board_acquisition: the board is found here: no detector or pose estimator");
   run.fTc_nominal = CellParams::from_config(config).fTc;
-  run.wTt_nominal = nominal_target(config, cc, parts);
+  run.wTt_nominal = board_target_pose(config, parts);
   if (parts.source->simulated_scene()) run.truth_fTc = cc.truth_fTc.value_or(run.fTc_nominal);
 
   StationSpec spec = cc.stations;

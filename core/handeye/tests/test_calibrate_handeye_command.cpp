@@ -227,11 +227,20 @@ Pose fTc_of(const fs::path& hand_eye_yaml) {
   return from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
 }
 
+// One live board run of the shipped config, shared by the tests that read its output.
+const fs::path& live_board_run(humanpt::test::Shell* result = nullptr) {
+  static const fs::path d = temp("live_board");
+  static const humanpt::test::Shell r =
+      run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml --out " + (d / "out").string());
+  if (result) *result = r;
+  return d;
+}
+
 TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
   // configs/sim_calibrate_handeye_board.yaml: the paper's square grid where sim_calibrate_handeye.yaml has the TOB,
   // a plain flange camera (800 x 600, k1 -0.28) rendering it; the same nominal and as-built mounts as the TOB's.
-  const fs::path d = temp("live_board");
-  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml --out " + (d / "out").string());
+  humanpt::test::Shell r;
+  const fs::path d = live_board_run(&r);
   ASSERT_EQ(r.code, 0) << r.out;
   const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
   const auto [mm, deg] = pose_difference(fTc_of(d / "out" / "hand_eye.yaml"), truth);
@@ -261,6 +270,45 @@ TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
   const auto [off_mm, off_deg] = pose_difference(fTc_of(d / "offline" / "hand_eye.yaml"), fTc_of(d / "out" / "hand_eye.yaml"));
   EXPECT_LT(off_mm, 1e-4) << off.out;
   EXPECT_LT(off_deg, 1e-5) << off.out;
+}
+
+TEST(CalibrateHandEyeLive, ACameraThatIsNotSimulatedGivesTheSameResult) {
+  // The live run's frames replayed by a source that is not a simulated scene (psvs_camera:files, as a real camera
+  // would deliver them: no truth, the board's rough pose required), the simulated arm through the same stations.
+  humanpt::test::Shell first;
+  const fs::path d = live_board_run(&first);
+  ASSERT_EQ(first.code, 0) << first.out;
+  YAML::Node c = YAML::LoadFile(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml");
+  c["plugins"]["image_source"] = "psvs_camera:files";
+  c["image_source"] = YAML::Node(YAML::NodeType::Map);
+  for (int k = 1; k <= 15; ++k) c["image_source"]["files"].push_back((d / "out" / "stations" / ("station-" + std::to_string(k) + ".png")).string());
+  // psvs_camera's sources take their image size from the psvs section (the rest of it is not used here).
+  c["psvs"] = YAML::Load("{image_width: 800, image_height: 600, au: 820, av: 815, u0R: 403.2, v0R: 296.7, u0L: 403.2, v0L: 296.7, b: 100}");
+  c["cell_calibration"]["board"]["camera"] = HUMANPT_SOURCE_DIR "/configs/sim_board_camera.yaml";
+  const fs::path cfg = d / "replay.yaml";
+  {
+    YAML::Emitter e;
+    e << c;
+    std::ofstream(cfg) << e.c_str();
+  }
+  const auto r = run("calibrate-handeye --config " + cfg.string() + " --out " + (d / "replay").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("15 stations visited, 15 with the board"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("from the truth"), std::string::npos) << "a real camera has no truth";
+  const auto [mm, deg] = pose_difference(fTc_of(d / "replay" / "hand_eye.yaml"), fTc_of(d / "out" / "hand_eye.yaml"));
+  EXPECT_LT(mm, 1e-3) << r.out;
+  EXPECT_LT(deg, 1e-4) << r.out;
+  // Without the board's rough pose a real camera's run is refused before anything moves.
+  c["cell_calibration"].remove("target");
+  {
+    YAML::Emitter e;
+    e << c;
+    std::ofstream(cfg) << e.c_str();
+  }
+  const auto no_target = run("calibrate-handeye --config " + cfg.string() + " --out " + (d / "replay2").string());
+  EXPECT_EQ(no_target.code, 2) << no_target.out;
+  EXPECT_NE(no_target.out.find("cell_calibration.target: missing required key (expected the board's rough pose"), std::string::npos) << no_target.out;
+  EXPECT_EQ(no_target.out.find("moving the arm"), std::string::npos) << no_target.out;
 }
 
 TEST(CalibrateHandEyeLive, ABadBoardSectionIsRefusedWithTheFileLineAndKey) {

@@ -69,6 +69,10 @@ struct BoardRun {
 /// found by board_stations). @throws ConfigError / PluginError / InputError.
 SessionParts make_board_parts(const Config& config);
 
+/// The board's rough pose ^W T_T: `cell_calibration.target`, else the simulated scene's board (parts.source's).
+/// @throws ConfigError naming cell_calibration.target when neither (a real camera's run needs it).
+Pose board_target_pose(const Config& config, SessionParts& parts);
+
 /// Stations around the board, the acquisition, board_stations. `config` must have `cell_calibration.board`.
 /// @throws ConfigError (a bad or missing key, no `board`), PluginError, InputError (no arm kinematics, an
 ///         unreachable station set) before anything moves.
