@@ -5,6 +5,7 @@
 #include <humanpt/cell_calibration/board_run.hpp>
 
 #include <humanpt/errors.hpp>
+#include <humanpt/handeye/board_views.hpp>
 #include <humanpt/session/params.hpp>
 
 #include <gtest/gtest.h>
@@ -97,6 +98,35 @@ TEST(BoardRun, AStationWithoutTheBoardIsRefusedAndTheOthersGoOn) {
   }
   EXPECT_LT(worst_px, 0.3);  // the detector's error on the rendered board (median about 0.02 px)
   std::printf("[ figures ] 4 stations x 140 corners: worst %.3f px from the truth\n", worst_px);
+}
+
+TEST(BoardRun, TwoFramesAStationAreAveragedAndOneWithoutTheBoardIsLeftOut) {
+  // frames: 2; the second frame of station 2 blocked: the station keeps its first frame, nothing is refused.
+  const Config c = board_config("  frames: 1", "  frames: 2");
+  SessionParts parts = make_board_parts(c);
+  parts.source = Owned<ImageSource>(new Blocked(std::move(parts.source), {3}), [](ImageSource* p) { delete p; });
+  RunOptions o;
+  o.stations = 3;
+  o.handle_signals = false;
+  const BoardRun run = run_board_acquisition(c, std::move(parts), o);
+  ASSERT_EQ(run.exit_code, 0) << run.refusal;
+  ASSERT_EQ(run.acquisition.captures.size(), 3u);
+  for (const StationCapture& s : run.acquisition.captures) EXPECT_EQ(s.frames.size(), 2u);
+  EXPECT_TRUE(run.observed.refused.empty());
+  ASSERT_EQ(run.observed.stations.size(), 3u);
+  // Each station's corners against its first frame's own detection: the average of two noisy frames (stations 1
+  // and 3) differs from it by about the noise, the blocked station's is its first frame's.
+  const BoardTarget& t = run.target;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const calib::BoardDetection d = handeye::detect_board_through_lens(run.acquisition.captures[i].frames[0].image, t.board, t.camera);
+    ASSERT_TRUE(d.found);
+    double largest = 0;
+    for (std::size_t k = 0; k < d.image_px.size(); ++k)
+      largest = std::max(largest, (run.observed.stations[i].image_px[k] - Vec2(d.image_px[k].x, d.image_px[k].y)).norm());
+    if (i == 1) EXPECT_EQ(largest, 0.0);
+    else EXPECT_GT(largest, 1e-4) << "the second frame (its own noise) was averaged in";
+    EXPECT_LT(largest, 0.2);
+  }
 }
 
 // The nominal board pose turned by `deg` about the board's normal: the detections, read with it, come out in the
