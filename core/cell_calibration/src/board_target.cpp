@@ -25,12 +25,14 @@ std::optional<BoardTarget> BoardTarget::from_config(const Config& config) {
   const bool squares = t.board.kind == calib::BoardKind::squares;
   const int min_count = squares ? 1 : 2;
   const char* count_meaning = t.board.kind == calib::BoardKind::chessboard ? "inner corners" : squares ? "squares" : "discs";
-  for (const char* key : {"cols", "rows"}) {
-    const ConfigNode n = s.require_child(key, std::string("the board's ") + count_meaning + (key[0] == 'c' ? " per row" : " per column"));
+  auto count = [&](const char* key, const char* along) {
+    const ConfigNode n = s.require_child(key, std::string("the board's ") + count_meaning + " " + along);
     const int v = n.as<int>();
     if (v < min_count || v > 200) n.fail("expected an integer in [" + std::to_string(min_count) + ", 200] (" + count_meaning + "), got " + std::to_string(v));
-    (key[0] == 'c' ? t.board.cols : t.board.rows) = v;
-  }
+    return v;
+  };
+  t.board.cols = count("cols", "per row");
+  t.board.rows = count("rows", "per column");
   if (squares && t.board.cols * t.board.rows < 2) s.child("cols").fail("a square grid needs at least two squares");
   t.board.square_mm = s.require_number("square_mm", NumberRange::positive(2000));
   if (squares) {
@@ -40,6 +42,11 @@ std::optional<BoardTarget> BoardTarget::from_config(const Config& config) {
       s.child("pitch_mm").fail("expected a centre pitch larger than square_mm (" + std::to_string(t.board.square_mm) + " mm)");
   } else if (s.has("pitch_mm")) {
     s.child("pitch_mm").fail("only a square grid (kind: squares) has a pitch");
+  }
+  try {
+    t.board.validate();  // what the offline options also must pass
+  } catch (const std::invalid_argument& e) {
+    s.fail(e.what());
   }
   const ConfigNode cam = s.require_child("camera", "the flange camera's file: camera.yaml (OpenCV) or camera.xml (ViSP)");
   t.camera_file = config.resolve_path(cam.as<std::string>());
