@@ -16,6 +16,9 @@ struct Prepared {
 };
 
 Prepared prepare(const Config& config, int count) {
+  if (config.section("cell_calibration").has("board"))
+    config.section("cell_calibration").child("board").fail(
+        "calibrate-cell and check-cell observe the TOB; a board is calibrate-handeye's live target (remove `board`, or run calibrate-handeye --config)");
   Prepared p{make_parts(config), CellCalibrationConfig::from_config(config), CellParams::from_config(config).fTc, {}, {}};
   StationSpec spec = p.cc.stations;
   spec.count = count;

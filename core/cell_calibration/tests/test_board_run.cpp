@@ -240,6 +240,18 @@ TEST(BoardConfig, BadValuesAreRefusedWithTheLineKeyAndWhatWasExpected) {
   }
 }
 
+TEST(BoardConfig, CalibrateCellRefusesABoardConfig) {
+  const std::string text = board_text();
+  try {
+    run_calibration(Config::from_string(text, kConfig));
+    ADD_FAILURE() << "calibrate-cell took a board";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(kConfig + ":" + std::to_string(line_of(text, "kind: squares")) + ": cell_calibration.board: calibrate-cell and check-cell observe the TOB"),
+              std::string::npos) << what;
+  }
+}
+
 TEST(BoardConfig, TheSimulatedBoardNeedsItsPoseAndAcceptsNoOtherKey) {
   for (const auto& [from, to, expect] : std::vector<std::array<std::string, 3>>{
            {"  board_pose: [236.132, 1248.772, 85.284, -2.598, -0.883, -94.535]   # the board's centre as built, in W\n", "",
