@@ -9,7 +9,8 @@ endif()
 set(CMAKE_AUTOMOC ON)
 add_library(humanpt_gui_lib STATIC session_runner.cpp live_view.cpp plot_strip.cpp path_page.cpp main_window.cpp
   session_runner.hpp live_view.hpp plot_strip.hpp path_page.hpp main_window.hpp
-  link_readout.cpp link_readout.hpp command_page.cpp command_page.hpp calibration_pages.cpp calibration_pages.hpp)
+  link_readout.cpp link_readout.hpp command_page.cpp command_page.hpp calibration_pages.cpp calibration_pages.hpp
+  cell_pages.cpp cell_pages.hpp)
 target_include_directories(humanpt_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(humanpt_gui_lib PUBLIC humanpt_session humanpt_path humanpt_psvs_model Qt6::Widgets
   PRIVATE opencv_imgproc opencv_core)

@@ -367,14 +367,24 @@ CalibrationPages::CalibrationPages(std::function<QString()> cell_owner, const QS
   camera->set_output_dir(out.filePath("camera"));
   psvs->set_output_dir(out.filePath("psvs"));
   handeye->set_output_dir(out.filePath("handeye"));
+  cell = new CellCalibrationPage(cell_owner, session_config);
+  cell_check = new CellCheckPage(cell_owner, session_config);
+  cell->set_output_dir(out.filePath("cell"));
+  connect(cell, &CommandPage::finished, this, [this](int code) {
+    if (code == 0) cell_check->against->set_path(cell->output_dir());
+  });
   addTab(camera, "Camera");
   addTab(psvs, "PSVS");
   addTab(mirrors, "Mirror check");
   addTab(handeye, "Hand-eye");
+  addTab(cell, "Cell");
+  addTab(cell_check, "Cell check");
 }
 
 QString CalibrationPages::holding_cell() const {
   if (handeye->holds_cell()) return "calibrate-handeye (live) is moving the robot";
+  if (cell->holds_cell()) return "calibrate-cell is moving the robot";
+  if (cell_check->holds_cell()) return "check-cell is moving the robot";
   if (mirrors->holds_cell()) return "check-mirrors (live) is reading the camera";
   return {};
 }

@@ -11,6 +11,7 @@
 //   hand-eye report.json (Qt's JSON reader): ^F T_C, its SD, RMS, stations used; stations.png
 // Live check-mirrors (the camera) and live hand-eye (the camera and the robot) are refused while the
 // window's session runs.
+#include "cell_pages.hpp"
 #include "command_page.hpp"
 
 #include <QTabWidget>
@@ -90,7 +91,8 @@ class HandEyeCalibrationPage : public CommandPage {
   void read_results(int code, const QString& out, const QString& output, std::vector<Figure>& f, QStringList& pngs) override;
 };
 
-/// The four pages in one tab widget (the window's "Calibration" tab).
+/// The pages in one tab widget (the window's "Calibration" tab): these four and the cell's two
+/// (cell_pages.hpp).
 class CalibrationPages : public QTabWidget {
   Q_OBJECT
  public:
@@ -105,6 +107,8 @@ class CalibrationPages : public QTabWidget {
   PsvsCalibrationPage* psvs = nullptr;
   MirrorCheckPage* mirrors = nullptr;
   HandEyeCalibrationPage* handeye = nullptr;
+  CellCalibrationPage* cell = nullptr;
+  CellCheckPage* cell_check = nullptr;  ///< its folder follows the last calibrate-cell that succeeded
 };
 
 }  // namespace humanpt::gui

@@ -150,6 +150,7 @@ CommandPage::CommandPage(QString command, std::function<QString()> cell_owner, Q
   figures_table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
   figures_table_->setWordWrap(true);
   figures_table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  figures_table_->setMinimumHeight(80);  // it scrolls: the wrapped status line above gets its height first
   rl->addWidget(figures_table_, 1);
   left->addWidget(results);
   left->setSizes({360, 340});

@@ -111,6 +111,7 @@ class TestCalibration : public QObject {
   void psvs_page_then_mirror_check_from_its_folder();
   void live_mirror_check_shows_every_frame();
   void cell_commands_refused_while_the_session_runs_and_the_reverse();
+  void cell_page_calibrates_then_the_check_finds_no_drift();
 };
 
 void TestCalibration::initTestCase() {
@@ -218,6 +219,7 @@ void TestCalibration::handeye_page_on_the_franka_set() {
               qPrintable(page.figure("stations used")));
   check_plots(page, {"stations.png"});
   QTest::qWait(50);
+  QTest::qWait(200);  // the layout follows the new texts in the event loop
   QVERIFY(w.grab().save(QString::fromStdString((d / "handeye_window.png").string())));
   std::printf("screenshot: %s\n", (d / "handeye_window.png").c_str());
 }
@@ -305,6 +307,7 @@ void TestCalibration::live_mirror_check_shows_every_frame() {
   QCOMPARE(page.figure("frames with the TOB"), QString("8"));
   QCOMPARE(page.figure("parallel model"), QString("does NOT hold"));
   QVERIFY(page.latest->text().startsWith("frame 8:"));
+  QTest::qWait(200);  // the layout follows the new texts in the event loop
   page.grab().save(QString::fromStdString((d / "mirrors_live_page.png").string()));
 }
 
@@ -356,6 +359,61 @@ void TestCalibration::cell_commands_refused_while_the_session_runs_and_the_rever
   QVERIFY(w.runner().running());
   w.stop();
   QVERIFY(QTest::qWaitFor([&] { w.poll(); return w.runner().finished(); }, 20000));
+}
+
+// calibrate-cell on the simulated cell as built (configs/sim_calibrate_cell.yaml: its truth differs from the
+// nominal values the config starts from), then check-cell against that folder. The page's figures are read
+// back from cell.yaml by yaml-cpp here and compared with the simulator's truth.
+void TestCalibration::cell_page_calibrates_then_the_check_finds_no_drift() {
+  const fs::path d = temp_dir("cell");
+  const std::string cfg = test::config_variant(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_cell.yaml", HUMANPT_PLUGIN_DIR,
+                                               "gui_cell", [](YAML::Node&) {});
+  MainWindow w(cfg, (d / "out").string());
+  auto* tabs = qobject_cast<QTabWidget*>(w.calibration_pages()->parentWidget()->parentWidget());
+  QVERIFY(tabs);
+  tabs->setCurrentWidget(w.calibration_pages());
+  w.calibration_pages()->setCurrentWidget(w.calibration_pages()->cell_check);
+  w.show();
+  CellCalibrationPage& cal = *w.calibration_pages()->cell;
+  CellCheckPage& chk = *w.calibration_pages()->cell_check;
+  QCOMPARE(cal.config->path(), QString::fromStdString(cfg));
+  QVERIFY(chk.against->path().isEmpty());
+  QVERIFY(run_and_wait(cal));
+  QVERIFY2(cal.last_exit_code() == 0, qPrintable(cal.output()));
+  QCOMPARE(cal.figure("robot stopped"), QString("yes"));
+  QCOMPARE(cal.figure("stations visited, complete"), QString("15, 15"));
+  QVERIFY2(cal.progress->text().startsWith("station 14"), qPrintable(cal.progress->text()));
+  const YAML::Node truth = YAML::LoadFile(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_cell.yaml")["cell_calibration"]["truth"];
+  const double b_true = truth["psvs"]["b"].as<double>(), au_true = truth["psvs"]["au"].as<double>();
+  // docs/calibration.md section 6: b within 0.1 %, au within a few tenths of a px on this cell.
+  QVERIFY2(std::abs(fig(cal, "b (mm)") - b_true) < 0.001 * b_true, qPrintable(cal.figure("b (mm)")));
+  QVERIFY2(std::abs(fig(cal, "au av (px)") - au_true) < 1.0, qPrintable(cal.figure("au av (px)")));
+  QVERIFY2(std::abs(fig(cal, "fTc x y z (mm)", 2) - truth["fTc"][2].as<double>()) < 0.2, qPrintable(cal.figure("fTc x y z (mm)")));
+  // The page's figures are the file's (read here by another reader).
+  const YAML::Node file = YAML::LoadFile(cal.output_dir().toStdString() + "/cell.yaml");
+  QCOMPARE(cal.figure("b (mm)"), QString::number(file["psvs"]["b"].as<double>(), 'f', 4));
+  QVERIFY(fig(cal, "RMS residual (px)") < 0.05);
+  check_plots(cal, {"stations.png", "residuals.png"});
+
+  // The check follows the calibration just made.
+  QCOMPARE(chk.against->path(), cal.output_dir());
+  QVERIFY(run_and_wait(chk));
+  QVERIFY2(chk.last_exit_code() == 0, qPrintable(chk.output()));
+  QCOMPARE(chk.figure("verdict"), QString("no drift"));
+  QCOMPARE(chk.figure("robot stopped"), QString("yes"));
+  QCOMPARE(chk.verdict->text(), QString("no drift"));
+  QCOMPARE(chk.last_arguments().mid(0, 5),
+           (QStringList{"check-cell", "--config", QString::fromStdString(cfg), "--against", cal.output_dir()}));
+
+  // Against the nominal values (no folder): the cell as built differs from them, so the check says so.
+  chk.against->set_path("");
+  QVERIFY(run_and_wait(chk));
+  QCOMPARE(chk.last_exit_code(), 1);
+  QCOMPARE(chk.figure("verdict"), QString("DRIFT"));
+  QVERIFY(chk.verdict->text().startsWith("DRIFT"));
+  QCOMPARE(chk.figure("robot stopped"), QString("yes"));
+  QTest::qWait(200);  // the layout follows the new texts in the event loop, as the operator sees it
+  QVERIFY(w.grab().save(QString::fromStdString((d / "cell_check_window.png").string())));
 }
 
 QTEST_MAIN(TestCalibration)
