@@ -308,8 +308,12 @@ void MainWindow::stop() {
 
 void MainWindow::poll() {
   if (auto s = runner_->view().take()) {
-    view_->show_snapshot(s);
-    show_readout(*s);
+    if (runner_->replaying()) {
+      link_->show_live(s->link);  // the replay's readout comes from its plot points below
+    } else {
+      view_->show_snapshot(s);
+      show_readout(*s);
+    }
   }
   const std::vector<CycleReadout> pts = runner_->view().drain_points();
   if (runner_->replaying() && !pts.empty()) show_replay(pts.back());

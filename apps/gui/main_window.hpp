@@ -55,6 +55,7 @@ class MainWindow : public QMainWindow {
   QComboBox* on_loss_box() const { return on_loss_; }
   QCheckBox* record_box() const { return record_; }
   QLabel* state_label() const { return state_; }
+  QLabel* readout_label() const { return readout_; }
   LinkReadout* link_readout() const { return link_; }
 
  public slots:

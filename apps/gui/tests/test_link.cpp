@@ -113,6 +113,7 @@ class TestLink : public QObject {
   void alter_bad_checksums_are_counted_as_the_emulator_injects_them();
   void alter_closed_line_shows_down();
   void robot_server_counters_and_a_dead_server();
+  void replay_through_alter_shows_the_link_live();
 };
 
 void TestLink::simulator_has_no_link() {
@@ -301,6 +302,50 @@ void TestLink::robot_server_counters_and_a_dead_server() {
   const nlohmann::json j = summary_json(out);
   QCOMPARE(j["robot_link"]["kind"].get<std::string>(), std::string("network"));
   QVERIFY(j["robot_link"]["timeouts"].get<int>() >= 1);
+}
+
+// A replay (the recorded trapezium's tip, configs/alter_replay.yaml: the PUMA behind ALTER on the
+// emulator): the link readout follows the line while the arm moves, as in a teach run, and the replay's
+// own readout stays the replay's (path time, tip to path).
+void TestLink::replay_through_alter_shows_the_link_live() {
+  const fs::path dir = temp_dir("replay");
+  const auto rec = test::run_shell(HUMANPT_BIN_DIR "/humanpt run --quiet --config " HUMANPT_SOURCE_DIR
+                                   "/configs/sim_trapezium.yaml --out " + (dir / "rec").string());
+  QVERIFY2(rec.code == 0, rec.out.c_str());
+  const std::string replay_cfg = test::config_variant(HUMANPT_SOURCE_DIR "/configs/alter_replay.yaml", HUMANPT_PLUGIN_DIR,
+                                                      "gui_link_replay", [](YAML::Node& c) {
+                                                        c["robot"]["alter"]["emulator_path"] = HUMANPT_BIN_DIR "/alter_emulator";
+                                                      });
+  MainWindow w(variant("sim_static.yaml", [](YAML::Node&) {}), (dir / "out").string());
+  w.runner().set_pace_real_time(false);
+  w.runner().start_replay(replay_cfg, (dir / "rec" / "states.csv").string(), 40);
+  QVERIFY(w.runner().replaying());
+  std::optional<RobotLinkState> a, b;
+  QVERIFY(poll_until(w, [&] {
+    a = w.link_readout()->shown();
+    return a && a->received >= 20;
+  }));
+  QVERIFY(poll_until(w, [&] {
+    b = w.link_readout()->shown();
+    return b && b->received >= a->received + 60;
+  }));
+  QVERIFY(!w.runner().finished());  // shown while the replay runs, not from its summary
+  QCOMPARE(b->kind, LinkKind::Serial);
+  QVERIFY2(QString::fromStdString(b->endpoint).startsWith("/dev/pts/"), b->endpoint.c_str());
+  QVERIFY(b->connected);
+  // One report in and one correction out per cycle.
+  QVERIFY2(std::abs(static_cast<double>(b->sent - a->sent) - static_cast<double>(b->received - a->received)) <= 2,
+           qPrintable(QString("sent +%1, received +%2").arg(b->sent - a->sent).arg(b->received - a->received)));
+  QCOMPARE(b->bad_checksum, 0u);
+  QVERIFY2(w.link_readout()->text().contains("/dev/pts/"), qPrintable(w.link_readout()->text()));
+  QVERIFY2(w.readout_label()->text().contains("path time"), qPrintable(w.readout_label()->text()));  // the replay's readout
+  QVERIFY(poll_until(w, [&] { return w.runner().finished(); }, 120000));
+  w.poll();
+  const SessionSummary& s = *w.runner().summary();
+  QCOMPARE(s.end, EndReason::Completed);
+  QVERIFY(s.robot_stopped);
+  QVERIFY(s.link);
+  QVERIFY(s.link->received >= b->received);
 }
 
 QTEST_MAIN(TestLink)

@@ -247,6 +247,11 @@ SessionSummary Session::follow(const PathFollower& follower, const FollowOptions
   // The operator's window may pause the replay: the path's time then stands still and the arm holds.
   const std::shared_ptr<LiveControls>& live = options_.live;
   const bool pace = options_.pace_real_time && parts_.robot->simulated_robot();
+  // The robot's link, for the window's link readout during the replay (as in the teach loop).
+  const RobotLink* link = nullptr;
+  if (!L.ended && options_.view &&
+      !L.call(parts_.robot_name + " link()", L.sum.time_robot_s, [&] { link = parts_.robot->link(); }))
+    link = nullptr;
   double t = 0;
   int k = 0;
   for (std::uint64_t cycle = 0; !L.ended && k <= periods; ++cycle) {
@@ -289,6 +294,17 @@ SessionSummary Session::follow(const PathFollower& follower, const FollowOptions
       r.robot_warnings = L.sum.robot_warnings;
       r.servo_paused = paused;
       options_.view->add_point(r);
+      if (options_.view->wanted()) {  // the window took the last one: no image (a replay does not look)
+        auto snap = std::make_shared<LiveSnapshot>();
+        snap->r = r;
+        snap->wTf = state.wTf;
+        snap->wTc = state.wTf * cell_.fTc;
+        snap->last_robot_warning = L.sum.last_robot_warning;
+        if (link && !L.call(parts_.robot_name + " link_state()", L.sum.time_robot_s,
+                            [&] { link->link_state(snap->link.emplace()); }))
+          break;
+        options_.view->publish(std::move(snap));
+      }
     }
     if (!paused) ++k;
     if (pace) std::this_thread::sleep_until(cycle_start + std::chrono::duration_cast<Clock::duration>(
