@@ -48,6 +48,7 @@ declare -A codes
 group_start() { group=$1; group_inputs=0; group_files0=$files_total; group_found0=$found_total; codes=(); }
 group_end() {
   local summary="" c
+  printf '\r%40s\r' '' >&2  # clear the progress line
   for c in $(printf '%s\n' "${!codes[@]}" | sort -n); do summary+=" exit $c: ${codes[$c]},"; done
   printf '%-44s %5d inputs |%s files written %d, non-finite numbers %d\n' "$group" "$group_inputs" "${summary%,}" \
     $((files_total - group_files0)) $((found_total - group_found0))

@@ -60,6 +60,8 @@ double parse_number(const std::string& text, const NumberRange& r, const std::st
   const std::string t = b == std::string::npos ? "" : text.substr(b, e - b + 1);
   auto refuse = [&] { throw InputError(where + ": expected " + r.describe() + ", got '" + t + "'"); };
   if (t.empty()) refuse();
+  // Decimal only: strtod also reads hexadecimal ("0x1p3" is 8), which no file or option of ours writes.
+  if (t.find_first_of("xX") != std::string::npos) refuse();
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(t.c_str(), &end);

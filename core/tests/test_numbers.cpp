@@ -58,6 +58,9 @@ TEST(ParseNumber, ReadsWholeFieldsOnly) {
   EXPECT_EQ(parse_error("1e308", pos), "f.csv:7: column 'x_mm': expected a number in [-1000000, 1000000], got '1e308'");
   EXPECT_EQ(parse_error("12abc", pos), "f.csv:7: column 'x_mm': expected a number in [-1000000, 1000000], got '12abc'");
   EXPECT_EQ(parse_error("", pos), "f.csv:7: column 'x_mm': expected a number in [-1000000, 1000000], got ''");
+  // Hexadecimal (strtod reads it: "0x1p3" is 8) is not a decimal number (found by scripts/nonfinite_sweep.sh).
+  EXPECT_EQ(parse_error("0x1p3", pos), "f.csv:7: column 'x_mm': expected a number in [-1000000, 1000000], got '0x1p3'");
+  EXPECT_EQ(parse_error("-0X10", pos), "f.csv:7: column 'x_mm': expected a number in [-1000000, 1000000], got '-0X10'");
 }
 
 TEST(ConfigNumbers, RangeErrorNamesFileLineKeyAndRange) {

@@ -248,7 +248,8 @@ std::vector<RecordRow> read_records(const std::string& path) {
     if (fields.size() != header.size())
       p.fail("expected " + std::to_string(header.size()) + " fields, found " + std::to_string(fields.size()));
     RecordRow r;
-    r.t_s = p.number(c_t);
+    // A recording's time runs from 0 for minutes; up to 1e7 s (115 days) is accepted, not a 1e308.
+    r.t_s = p.number(c_t, NumberRange::closed(0, 1e7));
     r.cycle = rows.size();
     if (c_cycle >= 0) {
       const long long c = p.integer(c_cycle);

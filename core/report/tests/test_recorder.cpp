@@ -272,7 +272,10 @@ TEST_F(ReadRecords, NonFiniteOrOutOfRangeValuesAreRefusedAtTheirLine) {
       {"1,1,2,1e308,4,5,6", ":3: column 'z_mm': expected a number in [-1000000, 1000000], got '1e308'"},
       {"1,1,2,3,1e400,5,6", ":3: column 'yaw_deg': expected a number in [-10000, 10000], got '1e400'"},
       {"1,1,2,3,4,5,20000", ":3: column 'roll_deg': expected a number in [-10000, 10000], got '20000'"},
-      {"inf,1,2,3,4,5,6", ":3: column 't_s': expected a finite number, got 'inf'"},
+      {"inf,1,2,3,4,5,6", ":3: column 't_s': expected a number in [0, 10000000], got 'inf'"},
+      // finite but absurd, found by scripts/nonfinite_sweep.sh (accepted before)
+      {"1e308,1,2,3,4,5,6", ":3: column 't_s': expected a number in [0, 10000000], got '1e308'"},
+      {"-1,1,2,3,4,5,6", ":3: column 't_s': expected a number in [0, 10000000], got '-1'"},
   };
   for (const auto& c : cases) {
     write_text(file("f.csv"), head + c.row + "\n");
