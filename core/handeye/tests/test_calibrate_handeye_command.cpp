@@ -13,7 +13,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 namespace humanpt::handeye {
 namespace {
@@ -216,6 +218,114 @@ TEST(CalibrateHandEyeLive, TheSimulatedArmThroughGeneratedStationsFindsTheMountA
   EXPECT_LT(pose_difference(fTc, truth).first, 0.2) << r.out;
   EXPECT_LT(pose_difference(fTc, truth).second, 0.02) << r.out;
   EXPECT_NE(r.out.find("from the truth"), std::string::npos);
+}
+
+Pose fTc_of(const fs::path& hand_eye_yaml) {
+  const YAML::Node y = YAML::LoadFile(hand_eye_yaml.string());
+  const auto v = y["cell"]["fTc"];
+  if (v.size() != 6) throw std::runtime_error(hand_eye_yaml.string() + ": no cell.fTc of 6 numbers");
+  return from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
+}
+
+// One live board run of the shipped config, shared by the tests that read its output.
+const fs::path& live_board_run(humanpt::test::Shell* result = nullptr) {
+  static const fs::path d = temp("live_board");
+  static const humanpt::test::Shell r =
+      run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml --out " + (d / "out").string());
+  if (result) *result = r;
+  return d;
+}
+
+TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
+  // configs/sim_calibrate_handeye_board.yaml: the paper's square grid where sim_calibrate_handeye.yaml has the TOB,
+  // a plain flange camera (800 x 600, k1 -0.28) rendering it; the same nominal and as-built mounts as the TOB's.
+  humanpt::test::Shell r;
+  const fs::path d = live_board_run(&r);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
+  const auto [mm, deg] = pose_difference(fTc_of(d / "out" / "hand_eye.yaml"), truth);
+  // The rendered benchmark's set-up b) (intrinsics known, corners through the lens): 0.002-0.003 mm, 0.0006 deg.
+  EXPECT_LT(mm, 0.02) << r.out;
+  EXPECT_LT(deg, 0.005) << r.out;
+  std::printf("[ figures ] live board: fTc %.4f mm, %.5f deg from the truth\n", mm, deg);
+  EXPECT_NE(r.out.find("15 stations visited, 15 with the board"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the robot stopped"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("from the truth"), std::string::npos) << r.out;
+  for (const char* f : {"hand_eye.yaml", "eMc.yaml", "report.txt", "report.json", "stations.png"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  EXPECT_EQ(j["stations"].size(), 15u) << j.dump().substr(0, 400);
+
+  // The frames and flange poses it wrote, through the offline mode: the same stations, so the same fTc (the pose
+  // files' 12 digits and the PNG are exact).
+  const fs::path st = d / "out" / "stations";
+  std::string images, poses;
+  for (int k = 1; k <= 15; ++k) {
+    images += " " + (st / ("station-" + std::to_string(k) + ".png")).string();
+    poses += " " + (st / ("pose_fPe_" + std::to_string(k) + ".yaml")).string();
+  }
+  const auto off = run("calibrate-handeye --camera " HUMANPT_SOURCE_DIR "/configs/sim_board_camera.yaml --board squares --cols 7 --rows 5 "
+                       "--square-mm 20 --pitch-mm 30 --images" + images + " --poses" + poses + " --out " + (d / "offline").string());
+  ASSERT_EQ(off.code, 0) << off.out;
+  const auto [off_mm, off_deg] = pose_difference(fTc_of(d / "offline" / "hand_eye.yaml"), fTc_of(d / "out" / "hand_eye.yaml"));
+  EXPECT_LT(off_mm, 1e-4) << off.out;
+  EXPECT_LT(off_deg, 1e-5) << off.out;
+}
+
+TEST(CalibrateHandEyeLive, ACameraThatIsNotSimulatedGivesTheSameResult) {
+  // The live run's frames replayed by a source that is not a simulated scene (psvs_camera:files, as a real camera
+  // would deliver them: no truth, the board's rough pose required), the simulated arm through the same stations.
+  humanpt::test::Shell first;
+  const fs::path d = live_board_run(&first);
+  ASSERT_EQ(first.code, 0) << first.out;
+  YAML::Node c = YAML::LoadFile(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml");
+  c["plugins"]["image_source"] = "psvs_camera:files";
+  c["image_source"] = YAML::Node(YAML::NodeType::Map);
+  for (int k = 1; k <= 15; ++k) c["image_source"]["files"].push_back((d / "out" / "stations" / ("station-" + std::to_string(k) + ".png")).string());
+  // psvs_camera's sources take their image size from the psvs section (the rest of it is not used here).
+  c["psvs"] = YAML::Load("{image_width: 800, image_height: 600, au: 820, av: 815, u0R: 403.2, v0R: 296.7, u0L: 403.2, v0L: 296.7, b: 100}");
+  c["cell_calibration"]["board"]["camera"] = HUMANPT_SOURCE_DIR "/configs/sim_board_camera.yaml";
+  const fs::path cfg = d / "replay.yaml";
+  {
+    YAML::Emitter e;
+    e << c;
+    std::ofstream(cfg) << e.c_str();
+  }
+  const auto r = run("calibrate-handeye --config " + cfg.string() + " --out " + (d / "replay").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("15 stations visited, 15 with the board"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("from the truth"), std::string::npos) << "a real camera has no truth";
+  const auto [mm, deg] = pose_difference(fTc_of(d / "replay" / "hand_eye.yaml"), fTc_of(d / "out" / "hand_eye.yaml"));
+  EXPECT_LT(mm, 1e-3) << r.out;
+  EXPECT_LT(deg, 1e-4) << r.out;
+  // Without the board's rough pose a real camera's run is refused before anything moves.
+  c["cell_calibration"].remove("target");
+  {
+    YAML::Emitter e;
+    e << c;
+    std::ofstream(cfg) << e.c_str();
+  }
+  const auto no_target = run("calibrate-handeye --config " + cfg.string() + " --out " + (d / "replay2").string());
+  EXPECT_EQ(no_target.code, 2) << no_target.out;
+  EXPECT_NE(no_target.out.find("cell_calibration.target: missing required key (expected the board's rough pose"), std::string::npos) << no_target.out;
+  EXPECT_EQ(no_target.out.find("moving the arm"), std::string::npos) << no_target.out;
+}
+
+TEST(CalibrateHandEyeLive, ABadBoardSectionIsRefusedWithTheFileLineAndKey) {
+  const fs::path d = temp("live_board_bad");
+  std::ifstream in(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  text.replace(text.find("rows: 5"), 7, "rows: five");
+  text.replace(text.find("camera: sim_board_camera.yaml"), 29, "camera: " HUMANPT_SOURCE_DIR "/configs/sim_board_camera.yaml");
+  const int line = 1 + int(std::count(text.begin(), text.begin() + long(text.find("rows: five")), '\n'));
+  const fs::path cfg = d / "board.yaml";
+  std::ofstream(cfg) << text;
+  const auto r = run("calibrate-handeye --config " + cfg.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(cfg.string() + ":" + std::to_string(line) + ": cell_calibration.board.rows: expected"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out" / "hand_eye.yaml"));
 }
 
 // The PUMA's path: the same stations through the ALTER serial protocol (puma_alter <-> pty <-> alter_emulator
