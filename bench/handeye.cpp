@@ -46,6 +46,10 @@ struct RenderedTally {
   std::map<std::string, MethodErrors> by_method;
   std::vector<double> z2;                 // (error / SD)^2 per state component, refined
   std::vector<double> ratio_mm, ratio_deg;  // |error| / |SD| (translation, rotation in F), refined
+  std::vector<double> ratio_he_mm, ratio_he_deg;  // the same against the SDs were the intrinsics exact
+  // The intrinsics used against the truth: |error| and error / SD (refined: the result's SD; fixed: the file's).
+  std::vector<double> fx_pct, cx_px, cy_px, z_fx, z_cx, z_cy;
+  bool intrinsics = false;
   std::vector<double> corner_sigma;       // the solver's pooled PnP residual, px
 
   void add(const HandEyeResult& r, const Pose& truth, bool first) {
@@ -69,7 +73,20 @@ struct RenderedTally {
     const auto& l = r.sd.sd_local;
     ratio_mm.push_back(rmm / std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]));
     ratio_deg.push_back(rdeg / std::sqrt(l[3] * l[3] + l[4] * l[4] + l[5] * l[5]));
+    const auto& h = r.intrinsics.fTc_sd_hand_eye_only.sd_local;
+    ratio_he_mm.push_back(rmm / std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]));
+    ratio_he_deg.push_back(rdeg / std::sqrt(h[3] * h[3] + h[4] * h[4] + h[5] * h[5]));
     corner_sigma.push_back(r.corner_sigma_px);
+  }
+
+  // The intrinsics the result used, against the renderer's camera.
+  void add_intrinsics(const HandEyeResult& r, const calib::CameraModel& truth) {
+    intrinsics = true;
+    const auto& u = r.intrinsics.used;
+    const auto& sd = r.intrinsics.sd;
+    fx_pct.push_back(std::abs(100 * (u.fx / truth.fx - 1))), cx_px.push_back(std::abs(u.cx - truth.cx)), cy_px.push_back(std::abs(u.cy - truth.cy));
+    z_fx.push_back(sd[0] > 0 ? (u.fx - truth.fx) / sd[0] : NAN), z_cx.push_back(sd[2] > 0 ? (u.cx - truth.cx) / sd[2] : NAN);
+    z_cy.push_back(sd[3] > 0 ? (u.cy - truth.cy) / sd[3] : NAN);
   }
 
   void print(int seeds) const {
@@ -91,6 +108,19 @@ struct RenderedTally {
                 " |error| / |SD|: translation median %.2f max %.2f, rotation median %.2f max %.2f\n",
                 std::sqrt(mz / std::max<std::size_t>(1, z2.size())), percentile(ratio_mm, 0.5), percentile(ratio_mm, 1.0),
                 percentile(ratio_deg, 0.5), percentile(ratio_deg, 1.0));
+    std::printf("   |error| / |SD| with the SDs were the intrinsics exact (the hand-eye alone): translation median %.2f max %.2f, rotation median"
+                " %.2f max %.2f\n", percentile(ratio_he_mm, 0.5), percentile(ratio_he_mm, 1.0), percentile(ratio_he_deg, 0.5),
+                percentile(ratio_he_deg, 1.0));
+    if (intrinsics) {
+      auto rms = [](const std::vector<double>& v) {
+        double s = 0;
+        for (double x : v) s += x * x;
+        return std::sqrt(s / std::max<std::size_t>(1, v.size()));
+      };
+      std::printf("   intrinsics used against the truth: |fx error| median %.4f %% max %.4f %%, |cx error| median %.3f max %.3f px, |cy error|"
+                  " median %.3f max %.3f px; RMS(error / SD) fx %.2f cx %.2f cy %.2f\n", percentile(fx_pct, 0.5), percentile(fx_pct, 1.0),
+                  percentile(cx_px, 0.5), percentile(cx_px, 1.0), percentile(cy_px, 0.5), percentile(cy_px, 1.0), rms(z_fx), rms(z_cx), rms(z_cy));
+    }
     const MethodErrors& ref = by_method.at("refined");
     bool better = true;
     for (const auto& name : order) {
@@ -118,7 +148,7 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
               title, seeds, n, calib::to_string(kind), cell.board.cols, cell.board.rows, cell.board.square_mm, c.width, c.height, c.fx,
               c.distortion.empty() ? 0.0 : c.distortion[0], noise_grey, cell.stations.dz_mm, cell.stations.depth_spread_mm,
               cell.stations.tilt_deg, cell.stations.spin_deg);
-  RenderedTally plain, known, control, calibrated, recalibrated;
+  RenderedTally plain, known, control, calibrated, calibrated_pinhole, calibrated_all, recalibrated;
   std::vector<double> corner_plain, corner_lens, fx_err, cx_err, cy_err, maxproj, fx_err2, cx_err2, cy_err2, maxproj2;
   int detected_plain = 0, detected = 0, half_turns = 0, calib_failed = 0, calibrated_seeds = 0;
   std::vector<std::string> refusals;
@@ -159,7 +189,19 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
       fx_err.push_back(100 * (cr.camera.fx / c.fx - 1)), cx_err.push_back(cr.camera.cx - c.cx), cy_err.push_back(cr.camera.cy - c.cy);
       maxproj.push_back(calib::max_projection_difference_px(truth_model, cr.camera));
       const testing::RenderedStations rc = testing::detect_stations(views, cell.board, &cr.camera);
-      calibrated.add(calibrate_hand_eye(rc.stations, &cr.camera, o), cell.fTc, calibrated.order.empty());
+      SolverOptions oc = o;
+      oc.intrinsics_covariance = testing::covariance_of(cr);  // as calibrate-camera's camera.yaml carries it
+      const HandEyeResult fixed = calibrate_hand_eye(rc.stations, &cr.camera, oc);
+      calibrated.add(fixed, cell.fTc, calibrated.order.empty());
+      calibrated.add_intrinsics(fixed, truth_model);
+      oc.refine_intrinsics = IntrinsicsMode::pinhole;
+      const HandEyeResult pin = calibrate_hand_eye(rc.stations, &cr.camera, oc);
+      calibrated_pinhole.add(pin, cell.fTc, calibrated_pinhole.order.empty());
+      calibrated_pinhole.add_intrinsics(pin, truth_model);
+      oc.refine_intrinsics = IntrinsicsMode::all;
+      const HandEyeResult all = calibrate_hand_eye(rc.stations, &cr.camera, oc);
+      calibrated_all.add(all, cell.fTc, calibrated_all.order.empty());
+      calibrated_all.add_intrinsics(all, truth_model);
       fx_err2.push_back(100 * (second.camera.fx / c.fx - 1)), cx_err2.push_back(second.camera.cx - c.cx), cy_err2.push_back(second.camera.cy - c.cy);
       maxproj2.push_back(calib::max_projection_difference_px(truth_model, second.camera));
       const testing::RenderedStations rc2 = testing::detect_stations(views, cell.board, &second.camera);
@@ -192,7 +234,12 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
                 " projection error over the image median %.3f px%s\n", percentile(absv(fx_err), 0.5), percentile(absv(fx_err), 1.0),
                 percentile(absv(cx_err), 0.5), percentile(absv(cx_err), 1.0), percentile(absv(cy_err), 0.5), percentile(absv(cy_err), 1.0),
                 percentile(maxproj, 0.5), calib_failed ? " (some calibrations failed, above)" : "");
+    std::printf("   c) the intrinsics held fixed (the default; fTc's SDs with the calibration's covariance propagated):\n");
     calibrated.print(calibrated_seeds);
+    std::printf("   c) with --refine-intrinsics pinhole (fx fy cx cy refined with the hand-eye, the calibration's covariance as the prior):\n");
+    calibrated_pinhole.print(calibrated_seeds);
+    std::printf("   c) with --refine-intrinsics all (and the five distortion coefficients):\n");
+    calibrated_all.print(calibrated_seeds);
     std::printf("   d) as c), the calibration views' corners found again through c)'s lens and the camera calibrated once more (a second pass"
                 " that calibrate-camera does not make): |fx error| median %.4f %% max %.4f %%, |cx error| median %.3f max %.3f px, |cy error|"
                 " median %.3f max %.3f px, largest projection error over the image median %.3f px\n", percentile(absv(fx_err2), 0.5),

@@ -42,6 +42,7 @@ struct HandEyeArgs {
   int shuffles = 5;
   double robot_sd_mm = 0, robot_sd_deg = 0;
   bool estimate_sd = false;
+  std::string refine_intrinsics = "off";  // off | pinhole | all (intrinsics.hpp)
   std::string config;  // live mode
   int stations = 0;    // live: 0 = the config's cell_calibration.stations.count
 };
@@ -119,6 +120,13 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   if (a.camera.empty()) throw InputError("calibrate-handeye: --camera CAM is required (camera.yaml or camera.xml)");
   if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
   const calib::CameraModel camera = handeye::read_camera(a.camera);
+  const handeye::IntrinsicsCovariance camera_cov = handeye::read_camera_covariance(a.camera);
+  const handeye::IntrinsicsMode intrinsics_mode = handeye::parse_intrinsics_mode(a.refine_intrinsics);  // checked by the option
+  if (!camera_cov.known())
+    logging::writef(logging::Level::Warn, "calibrate-handeye: %s gives no uncertainty of its intrinsics: %s", a.camera.c_str(),
+                    intrinsics_mode == handeye::IntrinsicsMode::fixed
+                        ? "fTc's SDs exclude it (optimistic for calibrated intrinsics; calibrate-camera's camera.yaml carries it)"
+                        : "the intrinsics are refined from the stations alone, without a prior");
   const Pairing pairing = pair_inputs(a);
 
   std::vector<handeye::RefusedInput> refused;
@@ -164,6 +172,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   o.free_scale = a.free_scale, o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
   o.stated_size_mm = board.square_mm;
   o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;
+  o.refine_intrinsics = intrinsics_mode, o.intrinsics_covariance = camera_cov;
   handeye::HandEyeResult r;
   try {
     r = handeye::calibrate_hand_eye(stations, &camera, o);
@@ -198,6 +207,8 @@ void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, 
 int run_live(const HandEyeArgs& a) {
   if (!a.images.empty() || !a.poses.empty() || !a.camera.empty())
     throw InputError("calibrate-handeye: --config (live) takes no --images, --poses or --camera (those are the offline mode)");
+  if (a.refine_intrinsics != "off")
+    throw InputError("calibrate-handeye: --refine-intrinsics needs board images (the live mode's observations are the TOB's 3D points)");
   if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
   const Config cfg = Config::load(a.config);
   const TobLayout layout = TobLayout::from_config(cfg.section("tob"));
@@ -272,6 +283,10 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   sub->add_option("--robot-sd-deg", args->robot_sd_deg, "the arm's pose accuracy, rotation")->check(NumberIn(NumberRange::non_negative(10)));
   sub->add_flag("--estimate-sd", args->estimate_sd,
                 "estimate the corners' and the arm's SDs from the residuals (variance components; --robot-sd-mm and --robot-sd-deg only start it)");
+  sub->add_option("--refine-intrinsics", args->refine_intrinsics,
+                  "refine the camera's intrinsics with fTc, the camera file's values and covariance as the prior: off, pinhole (fx fy cx cy),"
+                  " all (and the lens distortion)")
+      ->check(CLI::IsMember({"off", "pinhole", "all"}));
   sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
   sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB (cell_calibration section)");
   sub->add_option("--stations", args->stations, "live: number of stations (default: cell_calibration.stations.count)")->check(CLI::Range(3, 200));

@@ -7,7 +7,8 @@ add_library(humanpt_handeye SHARED
   src/refine.cpp
   src/solver.cpp
   src/report.cpp
-  src/board_views.cpp)
+  src/board_views.cpp
+  src/intrinsics.cpp)
 target_include_directories(humanpt_handeye PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_handeye PUBLIC humanpt_core humanpt_camera_calibration
   PRIVATE humanpt_report

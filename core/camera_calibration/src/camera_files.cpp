@@ -55,7 +55,12 @@ void write_opencv_camera(const std::string& path, const CalibrationResult& r, co
   fs << "camera_matrix" << K << "distortion_coefficients" << D;
   cv::Mat sd(1, 9, CV_64F);
   for (int k = 0; k < 9; ++k) sd.at<double>(k) = r.sd[size_t(k)];
-  fs << "std_dev_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3" << sd;
+  fs << kStdDevKey << sd;
+  // The full covariance (the parameters are correlated: fx with fy, the principal point with the tilts'
+  // distortion terms): what calibrate-handeye's prior on the intrinsics uses. An extra key that OpenCV's
+  // readers of this layout ignore.
+  const cv::Mat cov = cv::Mat(9, 9, CV_64F, const_cast<double*>(r.covariance.data())).clone();
+  fs << kCovarianceKey << cov;
   fs << "avg_reprojection_error" << r.rms_px;
   cv::Mat per_view(r.used_views(), 1, CV_64F), ext(r.used_views(), 6, CV_64F);
   int row = 0;

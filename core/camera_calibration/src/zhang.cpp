@@ -41,6 +41,7 @@ struct PointResidual {
 struct Solve {
   CameraModel cam;
   std::array<double, 9> sd{};
+  std::array<double, 81> covariance{};
   std::vector<std::array<double, 6>> poses;
   double sigma = 0;
   bool covariance_ok = false;
@@ -87,6 +88,7 @@ Solve refine(const std::vector<const ViewObservation*>& views, cv::Size size) {
     cov.GetCovarianceBlock(in.data(), in.data(), c);
     // Ceres's covariance assumes unit residual variance: scale by the estimated one.
     for (int k = 0; k < 9; ++k) s.sd[size_t(k)] = s.sigma * std::sqrt(std::max(0.0, c[k * 9 + k]));
+    for (int k = 0; k < 81; ++k) s.covariance[size_t(k)] = s.sigma * s.sigma * c[k];
     s.covariance_ok = true;
   }
   s.cam.width = size.width, s.cam.height = size.height;
@@ -248,6 +250,7 @@ CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv
   }
   res.camera = s.cam;
   res.sd = s.sd;
+  res.covariance = s.covariance;
   res.sigma_px = s.sigma;
   double sum = 0;
   int n = 0;

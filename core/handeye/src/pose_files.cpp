@@ -7,6 +7,7 @@
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpXmlParserCamera.h>
+#include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -188,6 +189,53 @@ calib::CameraModel read_camera(const std::string& path) {
   if (!(std::isfinite(c.cx) && std::isfinite(c.cy) && std::isfinite(c.dist[0])))
     throw InputError(path + ": u0, v0, kud: expected finite numbers");
   return c;
+}
+
+}  // namespace humanpt::handeye
+
+namespace humanpt::handeye {
+
+IntrinsicsCovariance read_camera_covariance(const std::string& path) {
+  IntrinsicsCovariance out;
+  if (std::filesystem::path(path).extension() == ".xml") return out;  // ViSP's format has no uncertainty
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(path, cv::FileStorage::READ)) throw InputError(path + ": cannot open the camera file");
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": not an OpenCV YAML/XML file: " + e.what());
+  }
+  auto read = [&](const char* key, cv::Mat& m) {
+    try {
+      fs[key] >> m;
+    } catch (const cv::Exception& e) {
+      throw InputError(path + ": " + key + ": cannot read (" + e.err + ")");
+    }
+    if (!m.empty()) m.convertTo(m, CV_64F);
+  };
+  cv::Mat cov, sd;
+  read(calib::kCovarianceKey, cov);
+  read(calib::kStdDevKey, sd);
+  if (!cov.empty()) {
+    if (cov.rows != 9 || cov.cols != 9) throw InputError(path + ": " + calib::kCovarianceKey + ": expected a 9 x 9 matrix");
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < 9; ++c) {
+        const double v = cov.at<double>(r, c);
+        if (!std::isfinite(v) || (r == c && v < 0) || std::abs(v - cov.at<double>(c, r)) > 1e-9 * (std::abs(v) + 1e-300))
+          throw InputError(path + ": " + calib::kCovarianceKey + ": expected a finite symmetric matrix with a non-negative diagonal");
+        out.cov(r, c) = v;
+      }
+    out.full = true;
+    return out;
+  }
+  if (!sd.empty()) {
+    if (sd.total() != 9) throw InputError(path + ": " + calib::kStdDevKey + ": expected 9 numbers (fx fy cx cy k1 k2 p1 p2 k3)");
+    for (int k = 0; k < 9; ++k) {
+      const double v = sd.at<double>(k);
+      if (!std::isfinite(v) || v < 0) throw InputError(path + ": " + calib::kStdDevKey + ": expected finite numbers >= 0");
+      out.cov(k, k) = v * v;
+    }
+  }
+  return out;
 }
 
 }  // namespace humanpt::handeye

@@ -7,6 +7,7 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <cmath>
 
@@ -124,6 +125,91 @@ bool project(const calib::CameraModel& c, const Vec2& uv, double inv_sigma, cons
   }
 }
 
+// The same projection with the intrinsics as parameters (k: fx fy cx cy k1 k2 p1 p2 k3), for their refinement
+// and for the sensitivity of the solution to them.
+template <typename T>
+bool project_k(const T* k, const Vec2& uv, double inv_sigma, const T* pc, T* r) {
+  if (pc[2] <= T(1e-6)) return false;
+  const T x = pc[0] / pc[2], y = pc[1] / pc[2];
+  const T r2 = x * x + y * y;
+  const T radial = 1.0 + k[4] * r2 + k[5] * r2 * r2 + k[8] * r2 * r2 * r2;
+  const T xd = x * radial + 2.0 * k[6] * x * y + k[7] * (r2 + 2.0 * x * x);
+  const T yd = y * radial + k[6] * (r2 + 2.0 * y * y) + 2.0 * k[7] * x * y;
+  r[0] = (k[0] * xd + k[2] - uv.x()) * inv_sigma;
+  r[1] = (k[1] * yd + k[3] - uv.y()) * inv_sigma;
+  return true;
+}
+
+struct PixelCostK {
+  Chain chain;
+  Vec2 uv;
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, const T* k, T* r) const {
+    T pc[3];
+    chain.to_camera(wf, tf, wo, to, s, pc);
+    return project_k(k, uv, inv_sigma, pc, r);
+  }
+};
+
+struct PixelCostRobotK {
+  Chain chain;
+  Vec2 uv;
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, const T* delta, const T* k, T* r) const {
+    T pc[3];
+    chain.to_camera(wf, tf, wo, to, s, delta, pc);
+    return project_k(k, uv, inv_sigma, pc, r);
+  }
+};
+
+// The Gaussian prior on the intrinsics: r = W (k - k0), W the prior's square root information.
+class IntrinsicsPriorCost : public ceres::CostFunction {
+ public:
+  IntrinsicsPriorCost(const Eigen::MatrixXd& W, const Eigen::Matrix<double, 9, 1>& k0) : W_(W), k0_(k0) {
+    set_num_residuals(static_cast<int>(W.rows()));
+    mutable_parameter_block_sizes()->push_back(9);
+  }
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    const Eigen::Map<const Eigen::Matrix<double, 9, 1>> k(x[0]);
+    Eigen::Map<Eigen::VectorXd>(r, W_.rows()) = W_ * (k - k0_);
+    if (J && J[0]) Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>>(J[0], W_.rows(), 9) = W_;
+    return true;
+  }
+
+ private:
+  Eigen::MatrixXd W_;
+  Eigen::Matrix<double, 9, 1> k0_;
+};
+
+Eigen::Matrix<double, 9, 1> intrinsics_vector(const calib::CameraModel& c) {
+  Eigen::Matrix<double, 9, 1> k;
+  k << c.fx, c.fy, c.cx, c.cy, c.dist[0], c.dist[1], c.dist[2], c.dist[3], c.dist[4];
+  return k;
+}
+
+calib::CameraModel with_intrinsics(calib::CameraModel c, const double* k) {
+  c.fx = k[0], c.fy = k[1], c.cx = k[2], c.cy = k[3];
+  for (int i = 0; i < 5; ++i) c.dist[std::size_t(i)] = k[4 + i];
+  return c;
+}
+
+// Dense Jacobian of the chosen residual blocks with respect to the chosen parameter blocks (the loss applied,
+// as the last iteration weighted it), with the residuals; false when Ceres cannot evaluate it.
+bool dense_jacobian(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks, const std::vector<double*>& parameters,
+                    Eigen::MatrixXd& J, std::vector<double>& res) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.residual_blocks = blocks;
+  eo.parameter_blocks = parameters;
+  ceres::CRSMatrix crs;
+  if (!problem.Evaluate(eo, nullptr, &res, nullptr, &crs)) return false;
+  J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int i = crs.rows[r]; i < crs.rows[r + 1]; ++i) J(r, crs.cols[i]) = crs.values[i];
+  return true;
+}
+
 struct PointCost {
   Chain chain;
   Vec3 measured;
@@ -160,9 +246,33 @@ std::vector<Vec3> residuals_3d(const Station& s, const Pose& fTc, const Pose& bT
   return out;
 }
 
+Eigen::MatrixXd prior_square_root(const IntrinsicsCovariance& c, IntrinsicsMode mode) {
+  const int n = mode == IntrinsicsMode::all ? 9 : 4;
+  const Eigen::MatrixXd S = c.cov.topLeftCorner(n, n);
+  // Correlation form: D^-1 S D^-1 = V L V', so S^-1 = W' W with W = L^-1/2 V' D^-1.
+  Eigen::VectorXd d_inv = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i) d_inv(i) = S(i, i) > 0 ? 1.0 / std::sqrt(S(i, i)) : 0.0;
+  const Eigen::MatrixXd C = d_inv.asDiagonal() * S * d_inv.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C);
+  std::vector<int> keep;
+  for (int i = 0; i < n; ++i)
+    if (es.eigenvalues()(i) > 1e-12 * std::max(1.0, es.eigenvalues().maxCoeff())) keep.push_back(i);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(static_cast<int>(keep.size()), 9);
+  for (std::size_t r = 0; r < keep.size(); ++r)
+    W.row(int(r)).head(n) = (es.eigenvectors().col(keep[r]).transpose() * d_inv.asDiagonal()) / std::sqrt(es.eigenvalues()(keep[r]));
+  return W;
+}
+
 RefineResult refine(const RefineProblem& p) {
   RefineResult out;
   double wf[3] = {0, 0, 0}, tf[3], wo[3] = {0, 0, 0}, to[3], s[1] = {p.scale};
+  // The intrinsics as a parameter block: refined (joint), or held constant to propagate their covariance.
+  const bool joint = p.pixels && p.intrinsics != IntrinsicsMode::fixed;
+  const bool has_prior = p.intrinsics_cov && p.intrinsics_cov->known();
+  const bool propagate = p.pixels && !joint && p.covariance && has_prior;
+  const bool with_k = joint || propagate;
+  Eigen::Matrix<double, 9, 1> kin = Eigen::Matrix<double, 9, 1>::Zero();
+  if (p.pixels) kin = intrinsics_vector(*p.camera);
   for (int i = 0; i < 3; ++i) tf[i] = p.fTc.translation()(i), to[i] = p.bTo.translation()(i);
   const Mat3 Rf0 = p.fTc.linear(), Ro0 = p.bTo.linear();
 
@@ -183,6 +293,18 @@ RefineResult refine(const RefineProblem& p) {
     for (std::size_t i = 0; i < st.target_mm.size(); ++i) {
       Chain ch{fTb.linear(), fTb.translation(), Rf0.transpose(), Ro0, st.target_mm[i]};
       ceres::CostFunction* cost;
+      if (with_k) {
+        const double inv_sigma = robot || joint ? 1.0 / p.pixel_sigma : 1.0;
+        if (robot) {
+          cost = new ceres::AutoDiffCostFunction<PixelCostRobotK, 2, 3, 3, 3, 3, 1, 6, 9>(new PixelCostRobotK{ch, st.image_px[i], inv_sigma});
+          observation_blocks.push_back(problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s, delta[k].data(), kin.data()));
+        } else {
+          cost = new ceres::AutoDiffCostFunction<PixelCostK, 2, 3, 3, 3, 3, 1, 9>(new PixelCostK{ch, st.image_px[i], inv_sigma});
+          observation_blocks.push_back(problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s, kin.data()));
+        }
+        m += 2;
+        continue;
+      }
       if (robot) {
         if (p.pixels) {
           cost = new ceres::AutoDiffCostFunction<PixelCostRobot, 2, 3, 3, 3, 3, 1, 6>(
@@ -202,10 +324,24 @@ RefineResult refine(const RefineProblem& p) {
         cost = new ceres::AutoDiffCostFunction<PointCost, 3, 3, 3, 3, 3, 1>(new PointCost{ch, st.camera_mm[i], 1.0 / p.sigma_3d_mm});
         m += 3;
       }
-      problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s);
+      observation_blocks.push_back(problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s));
     }
   }
   if (!p.free_scale) problem.SetParameterBlockConstant(s);
+  int k_free = 0, k_prior_rows = 0;
+  std::vector<ceres::ResidualBlockId> k_prior_blocks;
+  if (joint) {
+    k_free = p.intrinsics == IntrinsicsMode::all ? 9 : 4;
+    if (p.intrinsics == IntrinsicsMode::pinhole) problem.SetManifold(kin.data(), new ceres::SubsetManifold(9, {4, 5, 6, 7, 8}));
+    if (has_prior) {
+      const Eigen::MatrixXd W = prior_square_root(*p.intrinsics_cov, p.intrinsics);
+      k_prior_rows = static_cast<int>(W.rows());
+      if (k_prior_rows > 0)
+        k_prior_blocks.push_back(problem.AddResidualBlock(new IntrinsicsPriorCost(W, intrinsics_vector(p.prior_camera)), nullptr, kin.data()));
+    }
+  } else if (with_k) {
+    problem.SetParameterBlockConstant(kin.data());
+  }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 200;
@@ -228,39 +364,43 @@ RefineResult refine(const RefineProblem& p) {
   out.bTo.linear() = rot(wo, Ro0), out.bTo.translation() = Vec3(to[0], to[1], to[2]);
   out.scale = s[0];
   out.points = m / (p.pixels ? 2 : 3);
+  if (p.pixels) out.camera = with_intrinsics(*p.camera, kin.data());
 
   // Plain (not robustified) residuals for the RMS and the dof-corrected sigma.
   double ss = 0;
   for (int idx : p.use) {
     const Station& st = (*p.stations)[idx];
     if (p.pixels) {
-      for (const Vec2& r : residuals_px(st, *p.camera, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm();
+      for (const Vec2& r : residuals_px(st, out.camera, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm();
     } else {
       for (const Vec3& r : residuals_3d(st, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm() / (p.sigma_3d_mm * p.sigma_3d_mm);
     }
   }
   out.corrections = delta;
+  // The free parameters in a fixed order (fTc's rotation and translation first), for the dense Jacobians.
+  std::vector<double*> theta{wf, tf, wo, to};
+  if (p.free_scale) theta.push_back(s);
+  if (robot)
+    for (auto& d : delta) theta.push_back(d.data());
+  std::vector<ceres::ResidualBlockId> fit_blocks = observation_blocks;
+  fit_blocks.insert(fit_blocks.end(), prior_blocks.begin(), prior_blocks.end());
   if (robot && p.variance_components) {
     // The whitened Jacobian J of every free parameter at the solution (the loss applied, as the last
     // iteration weighted it); h_ii = J_i (J'J)^-1 J_i' is residual i's share of the parameters, 1 - h_ii its
-    // redundancy. Dense: 12 + 6 n parameters.
-    ceres::Problem::EvaluateOptions eo;
-    eo.residual_blocks = observation_blocks;
-    eo.residual_blocks.insert(eo.residual_blocks.end(), prior_blocks.begin(), prior_blocks.end());
-    eo.parameter_blocks = {wf, tf, wo, to};
-    if (p.free_scale) eo.parameter_blocks.push_back(s);
-    for (auto& d : delta) eo.parameter_blocks.push_back(d.data());
+    // redundancy. Dense: 12 + 6 n parameters (and the intrinsics when refined, whose prior rows come last and
+    // belong to no group).
+    std::vector<double*> params = theta;
+    std::vector<ceres::ResidualBlockId> blocks = fit_blocks;
+    if (joint) params.push_back(kin.data()), blocks.insert(blocks.end(), k_prior_blocks.begin(), k_prior_blocks.end());
     std::vector<double> res;
-    ceres::CRSMatrix crs;
-    if (problem.Evaluate(eo, nullptr, &res, nullptr, &crs)) {
-      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-      for (int r = 0; r < crs.num_rows; ++r)
-        for (int i = crs.rows[r]; i < crs.rows[r + 1]; ++i) J(r, crs.cols[i]) = crs.values[i];
+    Eigen::MatrixXd J;
+    if (dense_jacobian(problem, blocks, params, J, res)) {
       const Eigen::LDLT<Eigen::MatrixXd> N(J.transpose() * J);
       const Eigen::MatrixXd X = N.solve(J.transpose());
-      const int n_obs = crs.num_rows - 6 * static_cast<int>(prior_blocks.size());
+      const int n_robot = 6 * static_cast<int>(prior_blocks.size());
+      const int n_obs = static_cast<int>(J.rows()) - n_robot - k_prior_rows;
       VarianceGroups& g = out.components;
-      for (int r = 0; r < crs.num_rows; ++r) {
+      for (int r = 0; r < n_obs + n_robot; ++r) {
         const int group = r < n_obs ? 0 : ((r - n_obs) % 6 < 3 ? 1 : 2);
         g.vtpv[group] += res[r] * res[r];
         g.redundancy[group] += 1.0 - J.row(r).dot(X.col(r));
@@ -269,7 +409,8 @@ RefineResult refine(const RefineProblem& p) {
       g.done = N.info() == Eigen::Success && std::isfinite(g.redundancy[0] + g.redundancy[1] + g.redundancy[2]);
     }
   }
-  const int n_par = 12 + (p.free_scale ? 1 : 0);
+  // Parameters less the rows that pin them: the intrinsics' prior rows pin as many of their parameters.
+  const int n_par = 12 + (p.free_scale ? 1 : 0) + k_free - k_prior_rows;
   out.rms = std::sqrt(ss / std::max(1, m / (p.pixels ? 2 : 3)));
   if (!p.pixels) out.rms *= p.sigma_3d_mm;  // back to mm
   out.sigma = std::sqrt(ss / std::max(1, m - n_par));
@@ -282,6 +423,7 @@ RefineResult refine(const RefineProblem& p) {
     ceres::Covariance cov(co);
     std::vector<std::pair<const double*, const double*>> blocks{{tf, tf}, {wf, wf}, {tf, wf}};
     if (p.free_scale) blocks.push_back({s, s});
+    if (joint) blocks.push_back({kin.data(), kin.data()});
     if (cov.Compute(blocks, &problem)) {
       Eigen::Matrix<double, 3, 3, Eigen::RowMajor> tt, ww, tw;
       cov.GetCovarianceBlock(tf, tf, tt.data());
@@ -289,7 +431,7 @@ RefineResult refine(const RefineProblem& p) {
       cov.GetCovarianceBlock(tf, wf, tw.data());
       // Residuals are in units of sigma_3d (3D) or px with unit weight: scale by the residual variance.
       double var = p.pixels ? out.sigma * out.sigma : std::pow(out.sigma / p.sigma_3d_mm, 2);
-      if (robot) {
+      if (robot || joint) {
         // Whitened residuals (pixels / pixel_sigma and the priors): the reduced chi-square of the whole fit.
         double cost = 0;
         problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
@@ -299,10 +441,47 @@ RefineResult refine(const RefineProblem& p) {
       out.cov.block<3, 3>(3, 3) = ww * var;
       out.cov.block<3, 3>(0, 3) = tw * var;
       out.cov.block<3, 3>(3, 0) = tw.transpose() * var;
+      out.cov_hand_eye = out.cov;
       if (p.free_scale) {
         double v = 0;
         cov.GetCovarianceBlock(s, s, &v);
         out.scale_sd = std::sqrt(std::max(0.0, v * var));
+      }
+      if (joint) {
+        Eigen::Matrix<double, 9, 9, Eigen::RowMajor> kk;
+        cov.GetCovarianceBlock(kin.data(), kin.data(), kk.data());
+        out.intrinsics_cov = kk * var;
+      }
+      // fTc's rows of a matrix over theta: [translation (tf); rotation (wf)].
+      auto ftc_rows = [](const Eigen::MatrixXd& M) {
+        Eigen::MatrixXd F(6, M.cols());
+        F.topRows(3) = M.middleRows(3, 3), F.bottomRows(3) = M.topRows(3);
+        return F;
+      };
+      std::vector<double*> params = theta;
+      if (with_k) params.push_back(kin.data());
+      if (propagate) problem.SetParameterBlockVariable(kin.data());
+      Eigen::MatrixXd J;
+      std::vector<double> res;
+      if (with_k && dense_jacobian(problem, fit_blocks, params, J, res)) {
+        // J = [J_theta J_k] (the observations and the arm's priors, not the intrinsics' prior).
+        const int kc = static_cast<int>(J.cols()) - (joint ? k_free : 9);
+        const Eigen::MatrixXd Jt = J.leftCols(kc), Jk = J.rightCols(J.cols() - kc);
+        const Eigen::LDLT<Eigen::MatrixXd> H(Jt.transpose() * Jt);
+        if (H.info() != Eigen::Success) {
+          out.message = "the intrinsics' share of fTc's covariance not computed (singular normal equations)";
+        } else if (joint) {
+          // Without the intrinsics' part: fTc's covariance were they known (conditional on them).
+          const Eigen::MatrixXd Hinv = H.solve(Eigen::MatrixXd::Identity(kc, kc));
+          const Eigen::MatrixXd F = ftc_rows(Hinv);
+          out.cov_hand_eye = ftc_rows(F.transpose()).transpose() * var;
+        } else {
+          // Held fixed: how fTc follows the intrinsics (d theta / d k = -(Jt'Jt)^-1 Jt'Jk, Gauss-Newton at the
+          // solution), and the file's covariance through it.
+          const Eigen::MatrixXd A = ftc_rows(-H.solve(Jt.transpose() * Jk));
+          out.cov += A * p.intrinsics_cov->cov * A.transpose();
+          out.propagated = true;
+        }
       }
     } else {
       out.message = "covariance not computed (rank-deficient problem)";

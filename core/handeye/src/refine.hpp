@@ -1,5 +1,6 @@
 #pragma once
 // The joint Ceres refinement of fTc, bTo and the target's scale (private to humanpt_handeye).
+#include <humanpt/handeye/intrinsics.hpp>
 #include <humanpt/handeye/solver.hpp>
 
 #include <Eigen/Core>
@@ -28,7 +29,19 @@ struct RefineProblem {
   /// With the robot model: also compute each variance component's weighted square sum and redundancy
   /// (RefineResult::components), for the variance component estimation.
   bool variance_components = false;
+  /// Pixels: the camera's intrinsics refined too (*camera the start), the pixel residuals then divided by
+  /// pixel_sigma, with a Gaussian prior of *intrinsics_cov about prior_camera (the camera file's) when that is
+  /// known. Held fixed with a known covariance and `covariance` asked for, the covariance is propagated into
+  /// fTc's (RefineResult::cov; cov_hand_eye without it).
+  IntrinsicsMode intrinsics = IntrinsicsMode::fixed;
+  const IntrinsicsCovariance* intrinsics_cov = nullptr;
+  calib::CameraModel prior_camera;
 };
+
+/// The prior's square root information W (rows x 9; ||W (k - k0)||^2 the prior's cost) for the parameters the
+/// mode frees (pinhole: the marginal of fx fy cx cy; all: the nine), in correlation form so that px^2 and the
+/// distortion's tiny variances are decomposed alike; a direction of zero variance gets no row (no prior).
+Eigen::MatrixXd prior_square_root(const IntrinsicsCovariance& c, IntrinsicsMode mode);
 
 /// Förstner's variance components at the solution: per group (0 the observations: pixels or 3D points,
 /// 1 the arm's translation priors, 2 its rotation priors) the whitened square sum v'Pv and the redundancy
@@ -49,6 +62,10 @@ struct RefineResult {
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
   double rms = 0, sigma = 0;
   int points = 0;
+  Eigen::Matrix<double, 6, 6> cov_hand_eye = Eigen::Matrix<double, 6, 6>::Zero();  ///< cov without the intrinsics' part
+  calib::CameraModel camera;                       ///< the intrinsics used (refined, or the start's)
+  Eigen::Matrix<double, 9, 9> intrinsics_cov = Eigen::Matrix<double, 9, 9>::Zero();  ///< refined: theirs (sigma^2-scaled)
+  bool propagated = false;                         ///< fixed: the intrinsics' covariance is in cov
   std::vector<std::array<double, 6>> corrections;  ///< per used station (robot model): delta t (mm), delta w (rad)
   VarianceGroups components;                       ///< when asked for (variance_components)
 };

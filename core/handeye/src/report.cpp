@@ -3,6 +3,7 @@
 
 #include <humanpt/handeye/report.hpp>
 
+#include <humanpt/camera_calibration/zhang.hpp>
 #include <humanpt/handeye/pose_files.hpp>
 #include <humanpt/report/plot.hpp>
 
@@ -19,6 +20,38 @@ namespace {
 std::string state_row(const Pose& p) {
   const auto s = to_state(p).as_array();
   return detail::format("%10.3f %10.3f %10.3f %10.4f %10.4f %10.4f", s[0], s[1], s[2], s[3], s[4], s[5]);
+}
+
+std::array<double, 9> intrinsics_of(const calib::CameraModel& c) {
+  return {c.fx, c.fy, c.cx, c.cy, c.dist[0], c.dist[1], c.dist[2], c.dist[3], c.dist[4]};
+}
+
+std::string intrinsics_text(const IntrinsicsResult& I) {
+  std::string t = detail::format("\n== Intrinsics (--refine-intrinsics %s)\n", to_string(I.mode));
+  const auto f = intrinsics_of(I.file), u = intrinsics_of(I.used);
+  const bool refined = I.mode != IntrinsicsMode::fixed;
+  const int n = I.mode == IntrinsicsMode::all ? 9 : 4;
+  t += detail::format("  %-4s %14s %12s", "", "camera file", "file SD");
+  if (refined) t += detail::format(" %14s %12s %12s %9s", "refined", "SD", "change", "change/SD");
+  t += "\n";
+  for (int k = 0; k < 9; ++k) {
+    const std::size_t i = std::size_t(k);
+    const char* fmt = k < 4 ? " %14.4f" : " %14.7f";
+    t += detail::format("  %-4s", calib::kParameterNames[i]);
+    t += detail::format(fmt, f[i]);
+    t += I.file_sd[i] > 0 ? detail::format(k < 4 ? " %12.4f" : " %12.7f", I.file_sd[i]) : detail::format(" %12s", "unknown");
+    if (refined && k < n) {
+      t += detail::format(fmt, u[i]) + detail::format(k < 4 ? " %12.4f" : " %12.7f", I.sd[i]);
+      t += detail::format(k < 4 ? " %12.4f" : " %12.7f", u[i] - f[i]);
+      if (I.file_sd[i] > 0) t += detail::format(" %9.2f", (u[i] - f[i]) / I.file_sd[i]);
+    } else if (refined) {
+      t += "   (held fixed)";
+    }
+    t += "\n";
+  }
+  if (!refined) t += "  held fixed (the camera file's)\n";
+  else t += "  change/SD: the change in units of the file's SD (the prior's); fx fy cx cy in px\n";
+  return t;
 }
 
 }  // namespace
@@ -43,6 +76,20 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
   t += detail::format("  yaw %.4f +- %.4f deg   pitch %.4f +- %.4f deg   roll %.4f +- %.4f deg\n", s[3], sd[3], s[4], sd[4], s[5], sd[5]);
   const auto& l = r.sd.sd_local;
   t += detail::format("  SD in the flange frame: translation %.3f %.3f %.3f mm, rotation about x y z %.4f %.4f %.4f deg\n", l[0], l[1], l[2], l[3], l[4], l[5]);
+  if (r.pixels) {
+    const IntrinsicsResult& I = r.intrinsics;
+    const auto& h = I.fTc_sd_hand_eye_only.sd_local;
+    if (I.mode != IntrinsicsMode::fixed)
+      t += detail::format("  the SDs include the intrinsics' uncertainty (refined jointly, %s); were they exact: %.3f %.3f %.3f mm, %.4f %.4f %.4f deg\n",
+                          I.prior ? "with the camera file's as the prior" : "from the stations alone: the camera file gives no uncertainty",
+                          h[0], h[1], h[2], h[3], h[4], h[5]);
+    else if (I.propagated)
+      t += detail::format("  the SDs include the camera file's intrinsics' uncertainty (its %s propagated); the hand-eye alone: %.3f %.3f %.3f mm,"
+                          " %.4f %.4f %.4f deg\n", I.full_covariance ? "covariance" : "SDs", h[0], h[1], h[2], h[3], h[4], h[5]);
+    else
+      t += "  the SDs EXCLUDE the intrinsics' uncertainty (the camera file gives none): with intrinsics from a calibration they are\n"
+           "  optimistic; use calibrate-camera's camera.yaml, or --refine-intrinsics\n";
+  }
   t += detail::format("  residual RMS %.3f %s over %d points (sigma %.3f %s per coordinate)\n", r.rms, unit, r.points, r.sigma, unit);
   t += detail::format("  target in the base: %s (x y z mm, yaw pitch roll deg)\n", state_row(r.bTo).c_str());
   if (r.pixels) t += detail::format("  the corners' own noise (each station's PnP residual, pooled): %.3f px per coordinate\n", r.corner_sigma_px);
@@ -56,6 +103,8 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
   t += detail::format("  target scale used %.5f; the scale the robot's motion fits: %.5f +- %.5f\n", r.scale, r.fitted_scale, r.fitted_scale_sd);
   t += detail::format("  motions: largest rotation between stations %.1f deg, motion axes within %.1f deg of the main one\n",
          r.largest_rotation_deg, r.axis_spread_deg);
+
+  if (r.pixels) t += intrinsics_text(r.intrinsics);
 
   t += "\n== Every method (the target's pose in the base from each station: spread = RMS about the mean)\n";
   t += detail::format("  %-18s %10s %10s %10s %10s %10s %10s | %8s %8s | %9s %9s | %8s | %9s %9s\n", "method", "x_mm", "y_mm", "z_mm", "yaw_deg",
@@ -118,6 +167,13 @@ std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>&
   j["fTc_sd_flange"] = r.sd.sd_local;
   j["bTo"] = state(r.bTo);
   j["corner_sigma_px"] = r.corner_sigma_px, j["arm_model"] = r.arm_model;
+  if (r.pixels) {
+    const IntrinsicsResult& I = r.intrinsics;
+    j["intrinsics"] = {{"mode", to_string(I.mode)}, {"names", calib::kParameterNames}, {"file", intrinsics_of(I.file)},
+                       {"file_sd", I.file_sd}, {"used", intrinsics_of(I.used)}, {"used_sd", I.sd}, {"prior", I.prior},
+                       {"full_covariance", I.full_covariance}, {"propagated", I.propagated},
+                       {"fTc_sd_flange_hand_eye_only", I.fTc_sd_hand_eye_only.sd_local}};
+  }
   if (r.variances.done)
     j["variance_components"] = {{"converged", r.variances.converged}, {"iterations", r.variances.iterations},
                                 {"observation_sd", r.variances.observation_sd}, {"robot_sd_mm", r.variances.robot_sd_mm},

@@ -79,6 +79,7 @@ struct Prepared {
   std::vector<Pose> bTf, cTo;  // per input station (cTo valid only for used ones)
   std::vector<int> used;
   double pixel_sigma = 1.0;    // pooled PnP residual SD (pixels), the corners' own noise
+  const calib::CameraModel* file_camera = nullptr;  // the given intrinsics: the prior's mean (camera: the current ones)
 };
 
 double rms_of(const Prepared& P, const std::vector<int>& use, const Pose& fTc, const Pose& bTo, double scale,
@@ -121,14 +122,22 @@ detail::RefineResult run_refine(const Prepared& P, const SolverOptions& o, const
   rp.free_scale = free_scale, rp.scale = scale, rp.fTc = fTc, rp.bTo = bTo;
   const bool arm = o.robot_sd_mm > 0 && o.robot_sd_deg > 0;
   if (arm) rp.robot_sd_mm = o.robot_sd_mm, rp.robot_sd_deg = o.robot_sd_deg, rp.pixel_sigma = P.pixels ? P.pixel_sigma : 1.0;
+  rp.intrinsics_cov = &o.intrinsics_covariance;
+  if (P.pixels) {
+    rp.intrinsics = o.refine_intrinsics, rp.prior_camera = *P.file_camera;
+    if (o.refine_intrinsics != IntrinsicsMode::fixed) rp.pixel_sigma = P.pixel_sigma;  // whitened, to weigh against the prior
+  }
+  const bool whitened = arm || (P.pixels && o.refine_intrinsics != IntrinsicsMode::fixed);
   // Two rounds: the first from the closed form with a loss scaled to its residuals, the second with a
   // loss scaled to the refined residuals (an outlier station is then down-weighted, not fitted).
-  rp.huber = huber_scale(P, o, use, fTc, bTo, scale) / (arm ? rp.pixel_sigma : 1.0);
+  rp.huber = huber_scale(P, o, use, fTc, bTo, scale) / (whitened ? rp.pixel_sigma : 1.0);
   detail::RefineResult r = detail::refine(rp);
   if (!r.ok) return r;
   rp.fTc = r.fTc, rp.bTo = r.bTo, rp.scale = r.scale, rp.covariance = covariance, rp.variance_components = components;
-  // With the arm modelled the residuals are whitened and the fixed-arm residuals no longer say their scale.
-  rp.huber = arm ? 3.0 : huber_scale(P, o, use, r.fTc, r.bTo, r.scale);
+  if (P.pixels) rp.camera = &r.camera;  // refined intrinsics: the second round starts from the first's
+  // Whitened (the arm modelled, or the intrinsics refined against their prior), the residuals of the start no
+  // longer say their scale.
+  rp.huber = whitened ? 3.0 : huber_scale(P, o, use, r.fTc, r.bTo, r.scale);
   return detail::refine(rp);
 }
 
@@ -301,10 +310,13 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     if (!s.bTf.matrix().allFinite()) throw std::invalid_argument(s.name + ": robot pose is not finite");
   }
   if (pixels && !camera) throw std::invalid_argument("pixel observations need the camera model");
+  if (!pixels && o.refine_intrinsics != IntrinsicsMode::fixed)
+    throw std::invalid_argument("refining the intrinsics needs pixel observations (these stations are 3D points)");
 
   HandEyeResult R;
   R.pixels = pixels;
   Prepared P{&stations, camera, pixels, {}, {}, {}};
+  P.file_camera = camera;
   R.stations.resize(stations.size());
   for (std::size_t i = 0; i < stations.size(); ++i) {
     P.bTf.push_back(stations[i].bTf);
@@ -379,6 +391,18 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
   R.fTc = F.fTc, R.bTo = F.bTo, R.scale = F.scale, R.rms = F.rms, R.sigma = F.sigma, R.points = F.points;
   R.sd = state_uncertainty(F.fTc, F.cov);
   if (!F.message.empty()) R.warnings.push_back({F.message, "add stations with more varied rotations"});
+  if (pixels) {
+    IntrinsicsResult& I = R.intrinsics;
+    I.mode = o.refine_intrinsics, I.prior = o.intrinsics_covariance.known(), I.full_covariance = I.prior && o.intrinsics_covariance.full;
+    I.file = *camera, I.used = F.camera, I.propagated = F.propagated;
+    I.fTc_sd_hand_eye_only = state_uncertainty(F.fTc, F.cov_hand_eye);
+    const Eigen::Matrix<double, 9, 9>& used_cov = o.refine_intrinsics == IntrinsicsMode::fixed ? o.intrinsics_covariance.cov : F.intrinsics_cov;
+    for (int k = 0; k < 9; ++k) {
+      I.file_sd[std::size_t(k)] = std::sqrt(std::max(0.0, o.intrinsics_covariance.cov(k, k)));
+      I.sd[std::size_t(k)] = std::sqrt(std::max(0.0, used_cov(k, k)));
+    }
+    P.camera = &R.intrinsics.used;  // the stations' residuals, the scale fit, leave-one-out and shuffles from here on
+  }
   for (int i : core.closed_form_stations) R.stations[i].used_by_closed_form = true;
   for (std::size_t k = 0; k < F.corrections.size() && k < P.used.size(); ++k) {
     const auto& d = F.corrections[k];
@@ -409,7 +433,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     rms_of(P, {i}, R.fTc, R.bTo, R.scale, &one);
     s.rms = one[0];
     Pose cTo;
-    if (!target_pose(stations[i], camera, R.scale, cTo)) cTo = P.cTo[i];
+    if (!target_pose(stations[i], P.camera, R.scale, cTo)) cTo = P.cTo[i];
     const Pose b = P.bTf[i] * R.fTc * cTo;
     s.target_offset_mm = b.translation() - R.bTo.translation();
     s.target_angle_deg = rotation_angle_deg(b.linear(), R.bTo.linear());
@@ -420,7 +444,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
     std::vector<Pose> cTo_scaled = P.cTo;
     for (int i : P.used) {
       Pose cTo;
-      if (target_pose(stations[i], camera, R.scale, cTo)) cTo_scaled[i] = cTo;
+      if (target_pose(stations[i], P.camera, R.scale, cTo)) cTo_scaled[i] = cTo;
     }
     Pose mean;
     target_spread(P.bTf, cTo_scaled, P.used, R.fTc, mean, R.refined_spread_mm, R.refined_spread_deg);

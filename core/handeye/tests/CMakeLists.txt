@@ -1,6 +1,6 @@
 # The solver against simulated truth (corner noise, and boards rendered and detected); the pose files; the
 # command as a process.
-add_executable(test_handeye test_solver.cpp test_rendered.cpp test_pose_files.cpp test_real_data.cpp)
+add_executable(test_handeye test_solver.cpp test_rendered.cpp test_pose_files.cpp test_real_data.cpp test_intrinsics.cpp)
 target_link_libraries(test_handeye PRIVATE humanpt_handeye humanpt_cell_calibration humanpt_board_render opencv_calib3d
   GTest::gtest_main)
 target_compile_definitions(test_handeye PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

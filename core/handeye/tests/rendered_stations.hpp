@@ -154,6 +154,14 @@ inline RenderedStations detect_stations(const RenderedViews& views, const calib:
   return out;
 }
 
+/// A calibration's covariance of its intrinsics as the camera file carries it (read_camera_covariance).
+inline IntrinsicsCovariance covariance_of(const calib::CalibrationResult& r) {
+  IntrinsicsCovariance c;
+  for (int i = 0; i < 81; ++i) c.cov(i / 9, i % 9) = r.covariance[std::size_t(i)];
+  c.full = true;
+  return c;
+}
+
 /// The camera's intrinsics as a user would have them: calibrate_camera on `views` separate rendered views of
 /// the paper's square grid (bench_calibration's camera set-up, at a distance that fills the image alike).
 /// `second`: also a second pass, the same views' corners found through the first result's lens

@@ -126,6 +126,46 @@ TEST_F(CalibrateHandEyeCommand, WritesHandEyeYamlEmcAndTheReportCloseToTheTruth)
   EXPECT_TRUE(fs::exists(out / "stations.png"));
 }
 
+TEST_F(CalibrateHandEyeCommand, RefineIntrinsicsCorrectsAWrongPrincipalPointAndReportsItBesideTheFiles) {
+  const fs::path d = temp("intrinsics");
+  const Written w = write(d);
+  // The camera file 3 px off in cx and -2 px in cy, with SDs of 3 px for the four (the prior the error is within).
+  calib::CalibrationResult cal;
+  cal.camera = cell_.camera;
+  cal.camera.cx += 3.0, cal.camera.cy -= 2.0;
+  for (int k = 0; k < 4; ++k) cal.covariance[std::size_t(k * 9 + k)] = 9.0, cal.sd[std::size_t(k)] = 3.0;
+  calib::write_opencv_camera(w.camera, cal, cell_.board);
+  const std::string common = board_args(w) + " --images" + w.images + " --poses" + w.poses + " --shuffles 1";
+  const auto fixed = run(common + " --out " + (d / "fixed").string());
+  ASSERT_EQ(fixed.code, 0) << fixed.out;
+  const auto r = run(common + " --refine-intrinsics pinhole --out " + (d / "joint").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto jf = nlohmann::json::parse(humanpt::test::read_text(d / "fixed" / "report.json"));
+  const auto jj = nlohmann::json::parse(humanpt::test::read_text(d / "joint" / "report.json"));
+  EXPECT_EQ(jf["intrinsics"]["mode"], "off");
+  EXPECT_TRUE(jf["intrinsics"]["propagated"].get<bool>());
+  EXPECT_EQ(jj["intrinsics"]["mode"], "pinhole");
+  const double cx = jj["intrinsics"]["used"][2].get<double>(), cy = jj["intrinsics"]["used"][3].get<double>();
+  EXPECT_DOUBLE_EQ(jj["intrinsics"]["file"][2].get<double>(), cal.camera.cx);
+  EXPECT_LT(std::abs(cx - cell_.camera.cx), 1.0) << r.out;
+  EXPECT_LT(std::abs(cy - cell_.camera.cy), 1.0) << r.out;
+  EXPECT_LT(std::abs(cx - cell_.camera.cx), 3 * jj["intrinsics"]["used_sd"][2].get<double>() + 0.05) << r.out;
+  auto fTc_of = [](const nlohmann::json& j) {
+    const auto v = j["fTc"].get<std::array<double, 6>>();
+    return from_state({v[0], v[1], v[2], v[3], v[4], v[5]});
+  };
+  const auto [fmm, fdeg] = pose_difference(fTc_of(jf), cell_.fTc);
+  const auto [jmm, jdeg] = pose_difference(fTc_of(jj), cell_.fTc);
+  EXPECT_LT(jdeg, fdeg) << r.out;
+  EXPECT_LT(jmm, fmm) << r.out;
+  const std::string report = humanpt::test::read_text(d / "joint" / "report.txt");
+  for (const char* m : {"== Intrinsics (--refine-intrinsics pinhole)", "camera file", "refined", "the SDs include the intrinsics' uncertainty"})
+    EXPECT_NE(report.find(m), std::string::npos) << m;
+  const auto bad = run(common + " --refine-intrinsics yes --out " + (d / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--refine-intrinsics"), std::string::npos) << bad.out;
+}
+
 TEST_F(CalibrateHandEyeCommand, AnImageWithoutTheBoardAndABadPoseFileAreNamedAndTheRestGoesOn) {
   const fs::path d = temp("partial");
   Written w = write(d);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -105,6 +106,55 @@ TEST(CameraFiles, ReadsViSPsXmlAndOpenCVsYaml) {
   EXPECT_DOUBLE_EQ(y.fy, 605);
   EXPECT_DOUBLE_EQ(y.dist[0], 0.05);
   EXPECT_NE(error_of([] { read_camera(temp_file("bad.xml", "<root></root>")); }).find("bad.xml: camera/name: missing"), std::string::npos);
+}
+
+TEST(CameraFiles, TheIntrinsicsCovarianceRoundTripsAndOlderFilesHaveNone) {
+  calib::CalibrationResult cal;
+  cal.camera.width = 800, cal.camera.height = 600, cal.camera.fx = 820, cal.camera.fy = 815, cal.camera.cx = 403, cal.camera.cy = 297;
+  // A covariance with correlations (fx with fy, cx with p1) and the distortion's tiny variances.
+  Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Identity();
+  A(1, 0) = 0.9, A(6, 2) = 1e-4;
+  const Eigen::Matrix<double, 9, 1> sd = (Eigen::Matrix<double, 9, 1>() << 0.05, 0.05, 0.08, 0.07, 2e-4, 1e-3, 1e-5, 1e-5, 3e-3).finished();
+  const Eigen::Matrix<double, 9, 9> cov = sd.asDiagonal() * (A * A.transpose()) * sd.asDiagonal();
+  for (int i = 0; i < 81; ++i) cal.covariance[std::size_t(i)] = cov(i / 9, i % 9);
+  for (int k = 0; k < 9; ++k) cal.sd[std::size_t(k)] = std::sqrt(cov(k, k));
+  const std::string yaml = temp_file("cov_camera.yaml", "");
+  calib::write_opencv_camera(yaml, cal, calib::BoardSpec{});
+  const IntrinsicsCovariance r = read_camera_covariance(yaml);
+  ASSERT_TRUE(r.known());
+  EXPECT_TRUE(r.full);
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 9; ++j) EXPECT_NEAR(r.cov(i, j), cov(i, j), 1e-12 * std::sqrt(cov(i, i) * cov(j, j))) << i << "," << j;
+  EXPECT_DOUBLE_EQ(read_camera(yaml).fx, 820);  // the camera itself reads as before
+
+  // An older camera.yaml: the SDs alone give the diagonal; neither key: unknown; a ViSP file: unknown.
+  const std::string sd_only = temp_file("sd_camera.yaml",
+      "%YAML:1.0\n---\nimage_width: 800\nimage_height: 600\n"
+      "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [820., 0., 403., 0., 815., 297., 0., 0., 1.]\n"
+      "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: 5\n  dt: d\n  data: [0., 0., 0., 0., 0.]\n"
+      "std_dev_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3: !!opencv-matrix\n  rows: 1\n  cols: 9\n  dt: d\n"
+      "  data: [0.5, 0.4, 0.3, 0.2, 0.01, 0.02, 0.001, 0.002, 0.03]\n");
+  const IntrinsicsCovariance d = read_camera_covariance(sd_only);
+  EXPECT_FALSE(d.full);
+  EXPECT_DOUBLE_EQ(d.cov(0, 0), 0.25);
+  EXPECT_DOUBLE_EQ(d.cov(3, 3), 0.04);
+  EXPECT_DOUBLE_EQ(d.cov(0, 1), 0.0);
+  std::string none = std::string("%YAML:1.0\n---\nimage_width: 800\n");
+  EXPECT_FALSE(read_camera_covariance(temp_file("none_camera.yaml", none)).known());
+  calib::CameraModel c = cal.camera;
+  const std::string xml = temp_file("cov_camera.xml", "");
+  calib::write_visp_camera(xml, c, calib::fit_visp_models(c));
+  EXPECT_FALSE(read_camera_covariance(xml).known());
+
+  // Malformed: the key named.
+  const std::string bad = temp_file("bad_cov.yaml", "%YAML:1.0\n---\ncovariance_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3: !!opencv-matrix\n"
+                                                    "  rows: 2\n  cols: 2\n  dt: d\n  data: [1., 0., 0., 1.]\n");
+  EXPECT_NE(error_of([&] { read_camera_covariance(bad); }).find("bad_cov.yaml: covariance_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3: expected a 9 x 9"),
+            std::string::npos);
+  const std::string neg = temp_file("neg_sd.yaml", "%YAML:1.0\n---\nstd_dev_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3: !!opencv-matrix\n"
+                                                   "  rows: 1\n  cols: 9\n  dt: d\n  data: [1., 1., 1., -1., 0., 0., 0., 0., 0.]\n");
+  EXPECT_NE(error_of([&] { read_camera_covariance(neg); }).find("neg_sd.yaml: std_dev_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3: expected finite"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -12,10 +12,16 @@ namespace humanpt::calib {
 /// Writes `text` to `path` atomically (temporary + rename). @throws std::runtime_error naming the file.
 void write_file_atomic(const std::string& path, const std::string& text);
 
+/// The keys of the intrinsics' uncertainty in camera.yaml, in calib::kParameterNames' order: the standard
+/// deviations (1 x 9) and the covariance (9 x 9; px^2 for fx fy cx cy, unitless for the distortion).
+inline constexpr const char* kStdDevKey = "std_dev_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3";
+inline constexpr const char* kCovarianceKey = "covariance_intrinsics_fx_fy_cx_cy_k1_k2_p1_p2_k3";
+
 /// OpenCV's calibration sample layout (cv::FileStorage YAML): calibration_time, nr_of_frames, image_width,
 /// image_height, board_width, board_height, square_size, flags, camera_matrix, distortion_coefficients
 /// (1 x 5), avg_reprojection_error, per_view_reprojection_errors, extrinsic_parameters (rvec, tvec per used
-/// view). @throws std::runtime_error naming the file.
+/// view), and the extra keys kStdDevKey, kCovarianceKey and view_names (ignored by OpenCV's readers).
+/// @throws std::runtime_error naming the file.
 void write_opencv_camera(const std::string& path, const CalibrationResult& r, const BoardSpec& board);
 /// Reads camera_matrix, distortion_coefficients, image_width, image_height back.
 /// @throws std::runtime_error naming the file and the missing or malformed key.

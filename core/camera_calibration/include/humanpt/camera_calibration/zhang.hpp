@@ -54,6 +54,9 @@ struct CornerResidual {
 struct CalibrationResult {
   CameraModel camera;
   std::array<double, 9> sd{};          ///< standard deviation of fx fy cx cy k1 k2 p1 p2 k3 (px, unitless)
+  /// Their covariance, row-major 9 x 9 in the same order (sd = the square roots of its diagonal); all zero when
+  /// the solver could not compute it.
+  std::array<double, 81> covariance{};
   double rms_px = 0;                   ///< over the used views' points
   double sigma_px = 0;                 ///< residual standard deviation per coordinate (dof-corrected)
   std::vector<ViewResult> views;       ///< in input order

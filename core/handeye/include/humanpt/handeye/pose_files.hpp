@@ -8,6 +8,7 @@
 // Every pose read is the flange F in the robot base B: bTf (^B T_F), translation in mm.
 #include <humanpt/camera_calibration/camera_model.hpp>
 #include <humanpt/geometry.hpp>
+#include <humanpt/handeye/intrinsics.hpp>
 
 #include <string>
 #include <vector>
@@ -38,5 +39,11 @@ std::vector<CsvPose> read_pose_csv(const std::string& path);
 /// ViSP's kud is OpenCV's k1 in this model, else the pinhole).
 /// @throws InputError naming the file and what is missing.
 calib::CameraModel read_camera(const std::string& path);
+
+/// The uncertainty of that file's intrinsics: camera.yaml's covariance (calib::kCovarianceKey, 9 x 9), or else
+/// its SDs (calib::kStdDevKey, the diagonal); zero for a camera.xml or a yaml with neither key.
+/// @throws InputError naming the file and the key when one is present but malformed (size, non-finite, a
+///         negative variance, not symmetric).
+IntrinsicsCovariance read_camera_covariance(const std::string& path);
 
 }  // namespace humanpt::handeye

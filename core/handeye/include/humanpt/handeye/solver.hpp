@@ -17,6 +17,7 @@
 #include <humanpt/camera_calibration/camera_model.hpp>
 #include <humanpt/geometry.hpp>
 #include <humanpt/handeye/closed_form.hpp>
+#include <humanpt/handeye/intrinsics.hpp>
 
 #include <array>
 #include <cstdint>
@@ -61,6 +62,14 @@ struct SolverOptions {
   /// redundancy, the fit redone with them until they settle; robot_sd_mm / robot_sd_deg (1 mm, 0.1 deg when
   /// 0) are only the start. Everything after (SDs, leave-one-out, shuffles) uses the estimated values.
   bool estimate_variances = false;
+  /// The camera's intrinsics (pixel stations): fixed (the camera model given), or refined jointly with fTc and
+  /// bTo with the given model and intrinsics_covariance as a Gaussian prior (none when it is unknown: then
+  /// from the stations alone). Everything after the main fit (station residuals, scale, leave-one-out,
+  /// shuffles) uses the refined intrinsics, each refit refining them again from the same prior.
+  IntrinsicsMode refine_intrinsics = IntrinsicsMode::fixed;
+  /// The given model's uncertainty (the camera file's). Fixed intrinsics: propagated into fTc's SDs (through
+  /// the solution's sensitivity to them); unknown (zero): the SDs exclude it, and the result says so.
+  IntrinsicsCovariance intrinsics_covariance;
   int shuffles = 5;                    ///< shuffled-order runs (0: none)
   bool leave_one_out = true;
   std::uint64_t seed = 1;
@@ -122,12 +131,24 @@ struct VarianceEstimate {
   std::array<double, 3> redundancy{};        ///< observations, arm translation, arm rotation
 };
 
+/// The intrinsics the result used, beside the camera file's (SolverOptions::refine_intrinsics).
+struct IntrinsicsResult {
+  IntrinsicsMode mode = IntrinsicsMode::fixed;
+  bool prior = false;            ///< the file's covariance was known (refined: the prior; fixed: propagated)
+  bool full_covariance = false;  ///< ... with its correlations (else the SDs alone)
+  bool propagated = false;       ///< fixed: fTc's SDs include the file's intrinsics' uncertainty
+  calib::CameraModel file, used;            ///< the given model; the one used (refined, or the given one)
+  std::array<double, 9> file_sd{}, sd{};    ///< fx fy cx cy k1 k2 p1 p2 k3: the file's SDs (0: unknown), the used ones'
+  PoseUncertainty fTc_sd_hand_eye_only;     ///< fTc's SDs were the intrinsics exact (without their share)
+};
+
 struct HandEyeResult {
   bool pixels = true;          ///< the residual unit is px (else mm)
   Pose fTc = Pose::Identity();
   Pose bTo = Pose::Identity();
   double scale = 1.0;          ///< target scale used (1 unless free_scale)
-  PoseUncertainty sd;
+  PoseUncertainty sd;          ///< with the intrinsics' share when known (intrinsics.propagated, or refined)
+  IntrinsicsResult intrinsics; ///< pixel stations
   double rms = 0, sigma = 0;   ///< residual RMS and dof-corrected SD per coordinate
   int points = 0;
   std::string start_method;    ///< the closed form the refinement started from
@@ -150,7 +171,8 @@ struct HandEyeResult {
 /// warning); the rest go on.
 /// @throws DegenerateInput: fewer than 3 usable stations, the flange barely rotating, every motion about
 ///         parallel axes, no closed form working, the refinement failing; std::invalid_argument for malformed
-///         stations (sizes, mixed kinds, missing camera, a non-finite pose), naming the station.
+///         stations (sizes, mixed kinds, missing camera, a non-finite pose), naming the station, and for
+///         refine_intrinsics with 3D stations.
 HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const calib::CameraModel* camera,
                                  const SolverOptions& options = {});
 

@@ -1,0 +1,33 @@
+#pragma once
+// The camera's intrinsics in the hand-eye calibration: held fixed (the camera file's), or refined jointly with
+// fTc and the board in the base, with the camera file's values and covariance as a Gaussian prior.
+//
+// Parameters in calib::kParameterNames' order: fx fy cx cy (px), k1 k2 p1 p2 k3 (OpenCV's distortion,
+// unitless). Why the stations carry information on them: the robot's motion ties the board's pose at every
+// station to one fTc and one bTo (12 parameters instead of 6 per view), so a principal point or a focal
+// length that is off shows as a residual the poses can no longer absorb.
+#include <Eigen/Core>
+
+#include <string>
+
+namespace humanpt::handeye {
+
+enum class IntrinsicsMode {
+  fixed,    ///< the camera file's intrinsics as exact (their covariance, when known, propagated into fTc's SDs)
+  pinhole,  ///< fx fy cx cy refined (prior: the file's values, the marginal covariance of the four); lens fixed
+  all,      ///< fx fy cx cy and the five distortion coefficients refined (prior: the file's full covariance)
+};
+
+/// "off" | "pinhole" | "all" (the command's --refine-intrinsics). @throws std::invalid_argument otherwise.
+IntrinsicsMode parse_intrinsics_mode(const std::string& s);
+const char* to_string(IntrinsicsMode m);
+
+/// The uncertainty of the camera file's intrinsics: their covariance (9 x 9, the order above). Zero when the
+/// file does not say (a ViSP camera.xml, an older camera.yaml); only the diagonal when it gives SDs alone.
+struct IntrinsicsCovariance {
+  Eigen::Matrix<double, 9, 9> cov = Eigen::Matrix<double, 9, 9>::Zero();
+  bool full = false;  ///< off-diagonal terms known (camera.yaml's covariance key), else only the SDs
+  bool known() const { return cov.diagonal().maxCoeff() > 0; }
+};
+
+}  // namespace humanpt::handeye

@@ -1,0 +1,162 @@
+// The intrinsics in the hand-eye calibration (intrinsics.hpp): refined jointly against simulated cells whose
+// camera file is deliberately wrong (the truth known), their prior, and the file's covariance propagated into
+// fTc's SDs when they are held fixed.
+#include "handeye_scenes.hpp"
+
+#include <humanpt/camera_calibration/zhang.hpp>
+#include <humanpt/handeye/intrinsics.hpp>
+#include <humanpt/handeye/solver.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace humanpt::handeye {
+namespace {
+
+using testing::Cell;
+
+// A diagonal prior: SDs of fx fy cx cy (px) and of the five distortion coefficients.
+IntrinsicsCovariance diagonal(double sd_px, double sd_dist) {
+  IntrinsicsCovariance c;
+  for (int k = 0; k < 9; ++k) c.cov(k, k) = std::pow(k < 4 ? sd_px : sd_dist, 2);
+  return c;
+}
+
+double norm3(const std::array<double, 6>& a, int from) {
+  return std::sqrt(a[from] * a[from] + a[from + 1] * a[from + 1] + a[from + 2] * a[from + 2]);
+}
+
+SolverOptions quick() {
+  SolverOptions o;
+  o.shuffles = 0, o.leave_one_out = false;
+  return o;
+}
+
+// The camera file of the cell, wrong by a principal point 3 px right and 2.5 px up and a focal length 0.3 %
+// long (a calibration from too few views, or another zoom setting).
+calib::CameraModel wrong_camera(const Cell& c) {
+  calib::CameraModel w = c.camera;
+  w.cx += 3.0, w.cy -= 2.5, w.fx *= 1.003, w.fy *= 1.003;
+  return w;
+}
+
+TEST(HandEyeIntrinsics, TheJointRefinementRecoversAWrongPrincipalPointAndFocalLengthWithinItsSDs) {
+  const Cell c = testing::default_cell();
+  const calib::CameraModel file = wrong_camera(c);
+  SolverOptions o = quick();
+  o.intrinsics_covariance = diagonal(3.0, 0);  // a prior the errors are within (the lens held as it is)
+  int closer = 0;
+  const int cells = 3;
+  for (unsigned seed = 1; seed <= unsigned(cells); ++seed) {
+    const auto st = testing::pixel_stations(c, 15, 0.05, 40 + seed);
+    o.refine_intrinsics = IntrinsicsMode::fixed;
+    const HandEyeResult fixed = calibrate_hand_eye(st, &file, o);
+    o.refine_intrinsics = IntrinsicsMode::pinhole;
+    const HandEyeResult joint = calibrate_hand_eye(st, &file, o);
+    const IntrinsicsResult& I = joint.intrinsics;
+    ASSERT_EQ(I.mode, IntrinsicsMode::pinhole);
+    EXPECT_TRUE(I.prior);
+    EXPECT_DOUBLE_EQ(I.file.cx, file.cx);
+    const double truth[4] = {c.camera.fx, c.camera.fy, c.camera.cx, c.camera.cy};
+    const double got[4] = {I.used.fx, I.used.fy, I.used.cx, I.used.cy};
+    const double given[4] = {file.fx, file.fy, file.cx, file.cy};
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_GT(I.sd[std::size_t(k)], 0) << calib::kParameterNames[std::size_t(k)];
+      // The stations tell far more than the 3 px prior (54 corners at 0.05 px, 15 stations).
+      EXPECT_LT(I.sd[std::size_t(k)], 0.4) << calib::kParameterNames[std::size_t(k)];
+      EXPECT_LT(std::abs(got[k] - truth[k]), 3 * I.sd[std::size_t(k)]) << calib::kParameterNames[std::size_t(k)] << " seed " << seed;
+      EXPECT_LT(std::abs(got[k] - truth[k]), 0.4 * std::abs(given[k] - truth[k])) << calib::kParameterNames[std::size_t(k)];
+    }
+    for (int k = 4; k < 9; ++k) EXPECT_EQ(I.used.dist[std::size_t(k - 4)], file.dist[std::size_t(k - 4)]);  // pinhole: lens fixed
+    const auto [fmm, fdeg] = pose_difference(fixed.fTc, c.fTc);
+    const auto [jmm, jdeg] = pose_difference(joint.fTc, c.fTc);
+    if (jmm < fmm && jdeg < fdeg) ++closer;
+    EXPECT_LT(jmm, 3 * norm3(joint.sd.sd_local, 0)) << "seed " << seed;
+    EXPECT_LT(jdeg, 3 * norm3(joint.sd.sd_local, 3)) << "seed " << seed;
+    // Refining adds the intrinsics' share to fTc's SDs.
+    EXPECT_GT(norm3(joint.sd.sd_local, 3), norm3(I.fTc_sd_hand_eye_only.sd_local, 3));
+    std::printf("  seed %u: fixed %.3f mm %.4f deg, joint %.3f mm %.4f deg; cx %.3f +- %.3f (truth %.3f), fx %.3f +- %.3f (truth %.3f)\n", seed,
+                fmm, fdeg, jmm, jdeg, I.used.cx, I.sd[2], c.camera.cx, I.used.fx, I.sd[0], c.camera.fx);
+  }
+  EXPECT_EQ(closer, cells);
+}
+
+TEST(HandEyeIntrinsics, AllIntrinsicsWithoutAPriorComeFromTheStationsAlone) {
+  const Cell c = testing::psvs_camera_cell();
+  calib::CameraModel file = wrong_camera(c);
+  file.dist[0] += 0.01;  // k1 wrong too
+  SolverOptions o = quick();
+  o.refine_intrinsics = IntrinsicsMode::all;  // no covariance: no prior
+  const auto st = testing::pixel_stations(c, 15, 0.1, 7, nullptr, 330);
+  const HandEyeResult r = calibrate_hand_eye(st, &file, o);
+  const IntrinsicsResult& I = r.intrinsics;
+  EXPECT_FALSE(I.prior);
+  EXPECT_LT(std::abs(I.used.cx - c.camera.cx), 3 * I.sd[2]);
+  EXPECT_LT(std::abs(I.used.fx - c.camera.fx), 3 * I.sd[0]);
+  EXPECT_LT(std::abs(I.used.dist[0] - c.camera.dist[0]), 3 * I.sd[4]);
+  EXPECT_LT(std::abs(I.used.dist[0] - c.camera.dist[0]), 0.2 * 0.01);
+  const auto [mm, deg] = pose_difference(r.fTc, c.fTc);
+  EXPECT_LT(mm, 3 * norm3(r.sd.sd_local, 0));
+  EXPECT_LT(deg, 3 * norm3(r.sd.sd_local, 3));
+}
+
+TEST(HandEyeIntrinsics, ATightPriorHoldsTheIntrinsicsAtTheFilesValues) {
+  const Cell c = testing::default_cell();
+  const calib::CameraModel file = wrong_camera(c);
+  SolverOptions o = quick();
+  o.refine_intrinsics = IntrinsicsMode::pinhole;
+  o.intrinsics_covariance = diagonal(0.001, 0);
+  const auto st = testing::pixel_stations(c, 15, 0.1, 11);
+  const HandEyeResult r = calibrate_hand_eye(st, &file, o);
+  // The prior wins by its weight: the stations' information is some 1e4 times weaker than 0.001 px's.
+  EXPECT_NEAR(r.intrinsics.used.cx, file.cx, 0.01);
+  EXPECT_NEAR(r.intrinsics.used.fx, file.fx, 0.01);
+  EXPECT_LE(r.intrinsics.sd[2], 0.0011);
+}
+
+TEST(HandEyeIntrinsics, HeldFixedTheFilesCovarianceIsPropagatedIntoTheSDs) {
+  // Only cx uncertain (1 px): a principal point shift turns the camera's rays by cx / fx about its y axis, and
+  // fTc's rotation follows it, so the SDs gain about 1 / fx rad of rotation.
+  const Cell c = testing::psvs_camera_cell();
+  SolverOptions o = quick();
+  IntrinsicsCovariance cov;
+  cov.cov(2, 2) = 1.0;
+  o.intrinsics_covariance = cov;
+  const auto st = testing::pixel_stations(c, 15, 0.1, 5, nullptr, 330);
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+  ASSERT_TRUE(r.intrinsics.propagated);
+  const double total = norm3(r.sd.sd_local, 3), alone = norm3(r.intrinsics.fTc_sd_hand_eye_only.sd_local, 3);
+  const double added_deg = std::sqrt(total * total - alone * alone);
+  EXPECT_NEAR(added_deg, rad2deg(1.0 / c.camera.fx), 0.15 * rad2deg(1.0 / c.camera.fx));
+  // Without a covariance nothing is added, and the result is the same fit.
+  const HandEyeResult plain = calibrate_hand_eye(st, &c.camera, quick());
+  EXPECT_FALSE(plain.intrinsics.propagated);
+  EXPECT_NEAR(norm3(plain.sd.sd_local, 3), alone, 1e-9);
+  const auto [mm, deg] = pose_difference(plain.fTc, r.fTc);
+  EXPECT_LT(mm, 1e-9);
+  EXPECT_LT(deg, 1e-9);
+
+  // With the camera file wrong by 1 px in cx, the propagated SDs cover the error; the hand-eye's alone do not.
+  calib::CameraModel file = c.camera;
+  file.cx += 1.0;
+  const HandEyeResult w = calibrate_hand_eye(st, &file, o);
+  const auto [wmm, wdeg] = pose_difference(w.fTc, c.fTc);
+  EXPECT_LT(wdeg, 3 * norm3(w.sd.sd_local, 3));
+  EXPECT_GT(wdeg, 3 * norm3(w.intrinsics.fTc_sd_hand_eye_only.sd_local, 3));
+}
+
+TEST(HandEyeIntrinsics, ThreeDStationsRefuseTheRefinementAndTheModesParse) {
+  std::vector<Station> st(3);
+  for (auto& s : st) s.target_mm = {Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(0, 10, 0)}, s.camera_mm = s.target_mm, s.name = "s";
+  SolverOptions o;
+  o.refine_intrinsics = IntrinsicsMode::pinhole;
+  EXPECT_THROW(calibrate_hand_eye(st, nullptr, o), std::invalid_argument);
+  EXPECT_EQ(parse_intrinsics_mode("off"), IntrinsicsMode::fixed);
+  EXPECT_EQ(parse_intrinsics_mode("all"), IntrinsicsMode::all);
+  EXPECT_STREQ(to_string(parse_intrinsics_mode("pinhole")), "pinhole");
+  EXPECT_THROW(parse_intrinsics_mode("yes"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace humanpt::handeye
