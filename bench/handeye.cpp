@@ -137,6 +137,10 @@ struct RenderedTally {
 };
 
 // The target set-up: rendered boards at generated stations, image noise in grey levels.
+// only_calibrated: c) alone (the intrinsics from a calibration: fixed, and refined), without a), b), the
+// control and d) (CPU time on a shared machine).
+bool only_calibrated = false;
+
 void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int seeds, int n, double noise_grey, bool calibrate,
               bool lens = true) {
   testing::RenderedCell cell = testing::rendered_cell(psvs_camera, kind);
@@ -150,7 +154,7 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
               cell.stations.tilt_deg, cell.stations.spin_deg);
   RenderedTally plain, known, control, calibrated, calibrated_pinhole, calibrated_all, recalibrated;
   std::vector<double> corner_plain, corner_lens, fx_err, cx_err, cy_err, maxproj, fx_err2, cx_err2, cy_err2, maxproj2;
-  int detected_plain = 0, detected = 0, half_turns = 0, calib_failed = 0, calibrated_seeds = 0;
+  int detected_plain = 0, detected = 0, detected_c = 0, half_turns = 0, calib_failed = 0, calibrated_seeds = 0;
   std::vector<std::string> refusals;
   double t_render_ms = 0;
   const calib::CameraModel truth_model = testing::model_of(c);
@@ -162,6 +166,7 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
     const auto t0 = std::chrono::steady_clock::now();
     const testing::RenderedViews views = testing::render_stations(cell, ro, 3000 + unsigned(seed));
     t_render_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!only_calibrated) {
     // a) the corners found in the image as it is; b) through the known lens.
     const testing::RenderedStations rp = testing::detect_stations(views, cell.board, nullptr);
     const testing::RenderedStations rs = testing::detect_stations(views, cell.board, &truth_model);
@@ -182,13 +187,15 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
         for (std::size_t j = 0; j < ideal[i].image_px.size(); ++j) ideal[i].image_px[j] = rs.truth_px[i][j] + Vec2(N(rng), N(rng));
       control.add(calibrate_hand_eye(ideal, &truth_model, o), cell.fTc, seed == 1);
     }
+    }
     if (!calibrate) continue;
     try {
       calib::CalibrationResult second;
-      const calib::CalibrationResult cr = testing::calibrated_intrinsics(c, 20, ro, 500 + unsigned(seed), &second);
+      const calib::CalibrationResult cr = testing::calibrated_intrinsics(c, 20, ro, 500 + unsigned(seed), only_calibrated ? nullptr : &second);
       fx_err.push_back(100 * (cr.camera.fx / c.fx - 1)), cx_err.push_back(cr.camera.cx - c.cx), cy_err.push_back(cr.camera.cy - c.cy);
       maxproj.push_back(calib::max_projection_difference_px(truth_model, cr.camera));
       const testing::RenderedStations rc = testing::detect_stations(views, cell.board, &cr.camera);
+      detected_c += int(rc.stations.size());
       SolverOptions oc = o;
       oc.intrinsics_covariance = testing::covariance_of(cr);  // as calibrate-camera's camera.yaml carries it
       const HandEyeResult fixed = calibrate_hand_eye(rc.stations, &cr.camera, oc);
@@ -202,16 +209,18 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
       const HandEyeResult all = calibrate_hand_eye(rc.stations, &cr.camera, oc);
       calibrated_all.add(all, cell.fTc, calibrated_all.order.empty());
       calibrated_all.add_intrinsics(all, truth_model);
+      ++calibrated_seeds;
+      if (only_calibrated) continue;
       fx_err2.push_back(100 * (second.camera.fx / c.fx - 1)), cx_err2.push_back(second.camera.cx - c.cx), cy_err2.push_back(second.camera.cy - c.cy);
       maxproj2.push_back(calib::max_projection_difference_px(truth_model, second.camera));
       const testing::RenderedStations rc2 = testing::detect_stations(views, cell.board, &second.camera);
       recalibrated.add(calibrate_hand_eye(rc2.stations, &second.camera, o), cell.fTc, recalibrated.order.empty());
-      ++calibrated_seeds;
     } catch (const std::exception& e) {
       ++calib_failed;
       std::printf("   seed %d: camera calibration failed: %s\n", seed, e.what());
     }
   }
+  if (!only_calibrated) {
   std::printf("   boards detected at %d of %d stations in the image as it is, %d through the known lens (%d detections in the half-turned"
               " order, put back); rendering %.0f ms per station\n", detected_plain, seeds * n, detected, half_turns,
               t_render_ms / std::max(1, seeds * n));
@@ -227,6 +236,7 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
   known.print(seeds);
   std::printf("   control: the true corners plus Gaussian noise of b)'s SD (no corner bias), intrinsics known\n");
   control.print(seeds);
+  }
   if (calibrate && calibrated_seeds > 0) {
     auto absv = [](std::vector<double> v) { for (double& x : v) x = std::abs(x); return v; };
     std::printf("   c) intrinsics from calibrate-camera on 20 separate square-grid views (same renderer, same noise), corners through that lens:"
@@ -234,18 +244,21 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
                 " projection error over the image median %.3f px%s\n", percentile(absv(fx_err), 0.5), percentile(absv(fx_err), 1.0),
                 percentile(absv(cx_err), 0.5), percentile(absv(cx_err), 1.0), percentile(absv(cy_err), 0.5), percentile(absv(cy_err), 1.0),
                 percentile(maxproj, 0.5), calib_failed ? " (some calibrations failed, above)" : "");
+    std::printf("   boards found through c)'s lens at %d of %d stations\n", detected_c, calibrated_seeds * n);
     std::printf("   c) the intrinsics held fixed (the default; fTc's SDs with the calibration's covariance propagated):\n");
     calibrated.print(calibrated_seeds);
     std::printf("   c) with --refine-intrinsics pinhole (fx fy cx cy refined with the hand-eye, the calibration's covariance as the prior):\n");
     calibrated_pinhole.print(calibrated_seeds);
     std::printf("   c) with --refine-intrinsics all (and the five distortion coefficients):\n");
     calibrated_all.print(calibrated_seeds);
+    if (!only_calibrated) {
     std::printf("   d) as c), the calibration views' corners found again through c)'s lens and the camera calibrated once more (a second pass"
                 " that calibrate-camera does not make): |fx error| median %.4f %% max %.4f %%, |cx error| median %.3f max %.3f px, |cy error|"
                 " median %.3f max %.3f px, largest projection error over the image median %.3f px\n", percentile(absv(fx_err2), 0.5),
                 percentile(absv(fx_err2), 1.0), percentile(absv(cx_err2), 0.5), percentile(absv(cx_err2), 1.0), percentile(absv(cy_err2), 0.5),
                 percentile(absv(cy_err2), 1.0), percentile(maxproj2, 0.5));
     recalibrated.print(calibrated_seeds);
+    }
   }
   std::printf("\n");
 }
@@ -412,6 +425,7 @@ int run_handeye_bench(int argc, char** argv) {
   app.add_option("--stations", stations, "stations per cell");
   app.add_option("--sigma", sigma, "corner noise of the robustness part, px");
   app.add_option("--noise-grey", noise_grey, "image noise of the rendered part, grey levels");
+  app.add_flag("--only-calibrated", only_calibrated, "rendered parts: only c) (intrinsics from a calibration: held fixed, and refined)");
   app.add_option("--cameras", cameras, "rendered parts: test (800 x 600), psvs (1280 x 1024); default both");
   app.add_option("--real", real, "folder of ViSP's Franka eye-in-hand data");
   app.add_option("--parts", parts, "squares, chessboard (rendered; the chessboard's SB detector is slow), corner, real (default all); "

@@ -79,6 +79,12 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
     EXPECT_GT(r.sd[size_t(k)], 0) << kParameterNames[size_t(k)];
     std::printf("  %s: error %.3g, sd %.3g\n", kParameterNames[size_t(k)], est[k] - tru[k], r.sd[size_t(k)]);
     EXPECT_LT(std::abs(est[k] - tru[k]), 4 * r.sd[size_t(k)]) << kParameterNames[size_t(k)];
+    // The covariance camera.yaml carries: its diagonal the SDs, symmetric, correlations within +-1.
+    EXPECT_NEAR(std::sqrt(r.covariance[size_t(k * 9 + k)]), r.sd[size_t(k)], 1e-9 * r.sd[size_t(k)]) << kParameterNames[size_t(k)];
+    for (int j = 0; j < 9; ++j) {
+      EXPECT_NEAR(r.covariance[size_t(k * 9 + j)], r.covariance[size_t(j * 9 + k)], 1e-12 * r.sd[size_t(k)] * r.sd[size_t(j)]);
+      EXPECT_LE(std::abs(r.covariance[size_t(k * 9 + j)]), r.sd[size_t(k)] * r.sd[size_t(j)] * (1 + 1e-9));
+    }
   }
   std::printf("%s: rms %.3f px, fx %+.3f%% fy %+.3f%% cx %+.3f cy %+.3f px, max projection error %.4f px\n",
               to_string(spec.kind), r.rms_px, 100 * (r.camera.fx / t.fx - 1), 100 * (r.camera.fy / t.fy - 1),
