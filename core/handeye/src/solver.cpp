@@ -6,6 +6,8 @@
 
 #include "refine.hpp"
 
+#include <humanpt/camera_calibration/zhang.hpp>
+
 #include <opencv2/calib3d.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -402,6 +404,21 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
       I.sd[std::size_t(k)] = std::sqrt(std::max(0.0, used_cov(k, k)));
     }
     P.camera = &R.intrinsics.used;  // the stations' residuals, the scale fit, leave-one-out and shuffles from here on
+    if (I.mode != IntrinsicsMode::fixed) {
+      // A large change says the camera changed since its calibration, or that the intrinsics absorb another
+      // error (a misstated board size moves fx, the arm's pose errors the principal point).
+      const double file[4] = {camera->fx, camera->fy, camera->cx, camera->cy}, used[4] = {I.used.fx, I.used.fy, I.used.cx, I.used.cy};
+      std::string moved;
+      for (int k = 0; k < 4; ++k) {
+        const double d = used[k] - file[k], sd = I.file_sd[std::size_t(k)];
+        const bool far = sd > 0 ? std::abs(d) > 3 * sd : std::abs(d) > 0.01 * (k < 2 ? file[k] : camera->width);
+        if (far) moved += detail::format(" %s %+.2f px%s", calib::kParameterNames[std::size_t(k)], d, sd > 0 ? detail::format(" (%.1f SD)", d / sd).c_str() : "");
+      }
+      if (!moved.empty())
+        R.warnings.push_back({"the refined intrinsics moved far from the camera file's" + std::string(I.prior ? "" : " (no prior: more than 1 %)") + ":" + moved,
+                              "recalibrate the camera if it changed (zoom, focus, a knock); otherwise they absorb another error: check the board's "
+                              "size (the scale warning), the arm's poses (--robot-sd-mm/--robot-sd-deg), and compare with --refine-intrinsics off"});
+    }
   }
   for (int i : core.closed_form_stations) R.stations[i].used_by_closed_form = true;
   for (std::size_t k = 0; k < F.corrections.size() && k < P.used.size(); ++k) {

@@ -101,6 +101,27 @@ TEST(HandEyeIntrinsics, AllIntrinsicsWithoutAPriorComeFromTheStationsAlone) {
   EXPECT_LT(deg, 3 * norm3(r.sd.sd_local, 3));
 }
 
+bool warned(const HandEyeResult& r, const std::string& word) {
+  for (const auto& w : r.warnings)
+    if (w.reason.find(word) != std::string::npos) return true;
+  return false;
+}
+
+TEST(HandEyeIntrinsics, IntrinsicsThatMoveFarFromTheFilesAreWarnedAbout) {
+  const Cell c = testing::default_cell();
+  const auto st = testing::pixel_stations(c, 15, 0.05, 41);
+  SolverOptions o = quick();
+  o.refine_intrinsics = IntrinsicsMode::pinhole;
+  o.intrinsics_covariance = diagonal(3.0, 0);  // the 3 px error is within the prior: no warning
+  EXPECT_FALSE(warned(calibrate_hand_eye(st, &c.camera, o), "moved far")) << "the true camera";
+  const calib::CameraModel file = wrong_camera(c);
+  EXPECT_FALSE(warned(calibrate_hand_eye(st, &file, o), "moved far"));
+  o.intrinsics_covariance = diagonal(0.5, 0);  // a file that claims 0.5 px: the 3 px change is about 6 SD
+  const HandEyeResult r = calibrate_hand_eye(st, &file, o);
+  EXPECT_TRUE(warned(r, "moved far from the camera file's: fx")) << (r.warnings.empty() ? "no warning" : r.warnings.front().reason);
+  EXPECT_TRUE(warned(r, " cx -"));
+}
+
 TEST(HandEyeIntrinsics, ATightPriorHoldsTheIntrinsicsAtTheFilesValues) {
   const Cell c = testing::default_cell();
   const calib::CameraModel file = wrong_camera(c);
