@@ -122,6 +122,27 @@ TEST(HandEyeIntrinsics, IntrinsicsThatMoveFarFromTheFilesAreWarnedAbout) {
   EXPECT_TRUE(warned(r, " cx -"));
 }
 
+TEST(HandEyeIntrinsics, TheJointRefinementWorksWithTheArmModelledToo) {
+  // The arm's pose error modelled (errors in variables) and the intrinsics refined: both whiten the corners by
+  // their own noise; the flange poses here are exact, so the corrections stay small and cx is found as before.
+  const Cell c = testing::default_cell();
+  const calib::CameraModel file = wrong_camera(c);
+  SolverOptions o = quick();
+  o.refine_intrinsics = IntrinsicsMode::all;
+  o.intrinsics_covariance = diagonal(3.0, 0.05);
+  o.robot_sd_mm = 0.5, o.robot_sd_deg = 0.05;
+  const auto st = testing::pixel_stations(c, 15, 0.05, 43);
+  const HandEyeResult r = calibrate_hand_eye(st, &file, o);
+  ASSERT_TRUE(r.arm_model);
+  EXPECT_LT(std::abs(r.intrinsics.used.cx - c.camera.cx), 3 * r.intrinsics.sd[2] + 0.01);
+  EXPECT_LT(std::abs(r.intrinsics.used.cx - c.camera.cx), 0.4 * 3.0);
+  EXPECT_LT(std::abs(r.intrinsics.used.fx - c.camera.fx), 3 * r.intrinsics.sd[0] + 0.01);
+  const auto [mm, deg] = pose_difference(r.fTc, c.fTc);
+  EXPECT_LT(mm, 3 * norm3(r.sd.sd_local, 0));
+  EXPECT_LT(deg, 3 * norm3(r.sd.sd_local, 3));
+  for (const auto& s : r.stations) EXPECT_LT(s.arm_correction_mm, 0.5) << s.name;
+}
+
 TEST(HandEyeIntrinsics, ATightPriorHoldsTheIntrinsicsAtTheFilesValues) {
   const Cell c = testing::default_cell();
   const calib::CameraModel file = wrong_camera(c);
