@@ -246,10 +246,12 @@ std::vector<Vec3> residuals_3d(const Station& s, const Pose& fTc, const Pose& bT
   return out;
 }
 
-Eigen::MatrixXd prior_square_root(const IntrinsicsCovariance& c, IntrinsicsMode mode) {
-  const int n = mode == IntrinsicsMode::all ? 9 : 4;
-  const Eigen::MatrixXd S = c.cov.topLeftCorner(n, n);
-  // Correlation form: D^-1 S D^-1 = V L V', so S^-1 = W' W with W = L^-1/2 V' D^-1.
+namespace {
+
+// Square root information of a covariance S (W'W = S^+), in correlation form so that px^2 and the distortion's
+// tiny variances are decomposed alike; a direction of zero variance gets no row (no information).
+Eigen::MatrixXd sqrt_information(const Eigen::MatrixXd& S) {
+  const int n = static_cast<int>(S.rows());
   Eigen::VectorXd d_inv = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) d_inv(i) = S(i, i) > 0 ? 1.0 / std::sqrt(S(i, i)) : 0.0;
   const Eigen::MatrixXd C = d_inv.asDiagonal() * S * d_inv.asDiagonal();
@@ -257,9 +259,26 @@ Eigen::MatrixXd prior_square_root(const IntrinsicsCovariance& c, IntrinsicsMode 
   std::vector<int> keep;
   for (int i = 0; i < n; ++i)
     if (es.eigenvalues()(i) > 1e-12 * std::max(1.0, es.eigenvalues().maxCoeff())) keep.push_back(i);
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(static_cast<int>(keep.size()), 9);
+  Eigen::MatrixXd W(static_cast<int>(keep.size()), n);
   for (std::size_t r = 0; r < keep.size(); ++r)
-    W.row(int(r)).head(n) = (es.eigenvectors().col(keep[r]).transpose() * d_inv.asDiagonal()) / std::sqrt(es.eigenvalues()(keep[r]));
+    W.row(int(r)) = (es.eigenvectors().col(keep[r]).transpose() * d_inv.asDiagonal()) / std::sqrt(es.eigenvalues()(keep[r]));
+  return W;
+}
+
+}  // namespace
+
+Eigen::MatrixXd prior_square_root(const IntrinsicsCovariance& c, IntrinsicsMode mode) {
+  if (mode == IntrinsicsMode::all) return sqrt_information(c.cov);
+  // Pinhole: the lens is held at its value d0, so the prior on k4 = (fx fy cx cy) is the one conditional on
+  // the lens, k4 | d ~ N(k4_0 + G (d - d0), S44 - G S4d'), G = S4d Sdd^-1, written over all nine parameters
+  // (W = [W4, -W4 G]): at d = d0 the conditional prior, and the Jacobian in d that propagates the lens's own
+  // uncertainty (refine's d fTc / d d) including the prior's dependence on it.
+  const Eigen::MatrixXd S44 = c.cov.topLeftCorner(4, 4), S4d = c.cov.topRightCorner(4, 5), Sdd = c.cov.bottomRightCorner(5, 5);
+  const Eigen::MatrixXd Wd = sqrt_information(Sdd);
+  const Eigen::MatrixXd G = S4d * (Wd.transpose() * Wd);  // S4d Sdd^+
+  const Eigen::MatrixXd W4 = sqrt_information(S44 - G * S4d.transpose());
+  Eigen::MatrixXd W(W4.rows(), 9);
+  W.leftCols(4) = W4, W.rightCols(5) = -W4 * G;
   return W;
 }
 
@@ -458,6 +477,7 @@ RefineResult refine(const RefineProblem& p) {
         F.topRows(3) = M.middleRows(3, 3), F.bottomRows(3) = M.topRows(3);
         return F;
       };
+      bool propagate_lens = false;
       std::vector<double*> params = theta;
       if (with_k) params.push_back(kin.data());
       if (propagate) problem.SetParameterBlockVariable(kin.data());
@@ -475,12 +495,35 @@ RefineResult refine(const RefineProblem& p) {
           const Eigen::MatrixXd Hinv = H.solve(Eigen::MatrixXd::Identity(kc, kc));
           const Eigen::MatrixXd F = ftc_rows(Hinv);
           out.cov_hand_eye = ftc_rows(F.transpose()).transpose() * var;
+          if (p.intrinsics == IntrinsicsMode::pinhole && has_prior) propagate_lens = true;
         } else {
           // Held fixed: how fTc follows the intrinsics (d theta / d k = -(Jt'Jt)^-1 Jt'Jk, Gauss-Newton at the
           // solution), and the file's covariance through it.
           const Eigen::MatrixXd A = ftc_rows(-H.solve(Jt.transpose() * Jk));
           out.cov += A * p.intrinsics_cov->cov * A.transpose();
           out.propagated = true;
+        }
+      }
+      if (propagate_lens && p.intrinsics_cov->cov.bottomRightCorner(5, 5).diagonal().maxCoeff() > 0) {
+        // Pinhole: the lens held at the file's values, its covariance propagated as above, into fTc's and into
+        // fx fy cx cy's (the prior's rows depend on the lens too: prior_square_root).
+        problem.SetManifold(kin.data(), nullptr);
+        std::vector<ceres::ResidualBlockId> blocks = fit_blocks;
+        blocks.insert(blocks.end(), k_prior_blocks.begin(), k_prior_blocks.end());
+        std::vector<double*> all = theta;
+        all.push_back(kin.data());
+        if (dense_jacobian(problem, blocks, all, J, res)) {
+          const int nx = static_cast<int>(J.cols()) - 5;
+          const Eigen::MatrixXd Jx = J.leftCols(nx), Jd = J.rightCols(5);
+          const Eigen::LDLT<Eigen::MatrixXd> Hx(Jx.transpose() * Jx);
+          if (Hx.info() == Eigen::Success) {
+            const Eigen::MatrixXd A = -Hx.solve(Jx.transpose() * Jd);  // d [theta, k4] / d lens
+            const Eigen::MatrixXd Sdd = p.intrinsics_cov->cov.bottomRightCorner(5, 5);
+            const Eigen::MatrixXd Af = ftc_rows(A.topRows(nx - 4)), Ak = A.bottomRows(4);
+            out.cov += Af * Sdd * Af.transpose();
+            out.intrinsics_cov.topLeftCorner(4, 4) += Ak * Sdd * Ak.transpose();
+            out.propagated = true;
+          }
         }
       }
     } else {

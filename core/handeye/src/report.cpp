@@ -80,9 +80,9 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
     const IntrinsicsResult& I = r.intrinsics;
     const auto& h = I.fTc_sd_hand_eye_only.sd_local;
     if (I.mode != IntrinsicsMode::fixed)
-      t += detail::format("  the SDs include the intrinsics' uncertainty (refined jointly, %s); were they exact: %.3f %.3f %.3f mm, %.4f %.4f %.4f deg\n",
+      t += detail::format("  the SDs include the intrinsics' uncertainty (refined jointly, %s%s); were they exact: %.3f %.3f %.3f mm, %.4f %.4f %.4f deg\n",
                           I.prior ? "with the camera file's as the prior" : "from the stations alone: the camera file gives no uncertainty",
-                          h[0], h[1], h[2], h[3], h[4], h[5]);
+                          I.propagated ? "; the held lens's covariance propagated" : "", h[0], h[1], h[2], h[3], h[4], h[5]);
     else if (I.propagated)
       t += detail::format("  the SDs include the camera file's intrinsics' uncertainty (its %s propagated); the hand-eye alone: %.3f %.3f %.3f mm,"
                           " %.4f %.4f %.4f deg\n", I.full_covariance ? "covariance" : "SDs", h[0], h[1], h[2], h[3], h[4], h[5]);

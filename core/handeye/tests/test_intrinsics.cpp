@@ -143,6 +143,32 @@ TEST(HandEyeIntrinsics, TheJointRefinementWorksWithTheArmModelledToo) {
   for (const auto& s : r.stations) EXPECT_LT(s.arm_correction_mm, 0.5) << s.name;
 }
 
+TEST(HandEyeIntrinsics, PinholeHoldsTheLensAndPropagatesItsUncertainty) {
+  // The file's k1 off by 0.008 (its SD), fx..cy right: pinhole mode cannot correct the lens, but its SDs
+  // must cover what the wrong lens does to fTc; without the lens's covariance they do not.
+  const Cell c = testing::default_cell();
+  calib::CameraModel file = c.camera;
+  file.dist[0] += 0.008;
+  SolverOptions o = quick();
+  o.refine_intrinsics = IntrinsicsMode::pinhole;
+  o.intrinsics_covariance = diagonal(3.0, 0);
+  o.intrinsics_covariance.cov(4, 4) = 0.008 * 0.008;
+  const auto st = testing::pixel_stations(c, 15, 0.05, 45);
+  const HandEyeResult r = calibrate_hand_eye(st, &file, o);
+  EXPECT_TRUE(r.intrinsics.propagated);
+  EXPECT_EQ(r.intrinsics.used.dist[0], file.dist[0]);
+  const auto [mm, deg] = pose_difference(r.fTc, c.fTc);
+  o.intrinsics_covariance.cov(4, 4) = 0;
+  const HandEyeResult n = calibrate_hand_eye(st, &file, o);
+  EXPECT_FALSE(n.intrinsics.propagated);
+  std::printf("  k1 off by its SD: fTc %.4f mm %.5f deg; SDs with the lens's share %.4f mm %.5f deg, without %.4f mm %.5f deg\n", mm, deg,
+              norm3(r.sd.sd_local, 0), norm3(r.sd.sd_local, 3), norm3(n.sd.sd_local, 0), norm3(n.sd.sd_local, 3));
+  EXPECT_LT(mm, 3 * norm3(r.sd.sd_local, 0));
+  EXPECT_LT(deg, 3 * norm3(r.sd.sd_local, 3));
+  EXPECT_GT(norm3(r.sd.sd_local, 0), 1.5 * norm3(n.sd.sd_local, 0));
+  EXPECT_GT(mm, 3 * norm3(n.sd.sd_local, 0));
+}
+
 TEST(HandEyeIntrinsics, ATightPriorHoldsTheIntrinsicsAtTheFilesValues) {
   const Cell c = testing::default_cell();
   const calib::CameraModel file = wrong_camera(c);
