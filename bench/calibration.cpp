@@ -7,6 +7,7 @@
 #include "../core/camera_calibration/tests/board_scenes.hpp"
 
 #include <humanpt/camera_calibration/square_grid.hpp>
+#include <humanpt/camera_calibration/through_lens.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,8 @@
 
 #include <functional>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <algorithm>
@@ -34,6 +37,89 @@ double time_us(const std::function<void()>& f, int reps) {
   for (int i = 0; i < reps; ++i) f();
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
 }
+
+// A capture plan: the board and where its views go.
+struct Plan {
+  std::string name;
+  int cols = 7, rows = 5;  // squares, 20 mm, pitch 30 mm
+  double z_mm = 520;
+  bool edges = true, corners = false, oracle = false;
+  bool chessboard = false;  // 9 x 6 inner corners, 25 mm, instead of the square grid
+};
+
+Plan plan_named(const std::string& name, double oracle_sigma) {
+  Plan p;
+  p.name = name;
+  if (name == "middle") p.edges = false;
+  else if (name == "edges") {
+  } else if (name == "edges-10x7") p.cols = 10, p.rows = 7;
+  else if (name == "edges-near") p.z_mm = 420;
+  else if (name == "corners") p.corners = true;
+  else if (name == "corners-10x7") p.corners = true, p.cols = 10, p.rows = 7;
+  else if (name == "edges-chess") p.chessboard = true, p.cols = 9, p.rows = 6;
+  else if (name == "edges-oracle") p.oracle = oracle_sigma > 0;
+  else throw std::invalid_argument("--plans: unknown plan '" + name + "'");
+  return p;
+}
+
+// One pipeline's figures over the seeds.
+struct Figures {
+  double sum_z2[9] = {};
+  std::vector<double> maxproj, maxproj_rot, corner_err, fx_err, c_err, rms;
+  Vec2 corner_bias = Vec2::Zero();
+  double radial_bias = 0;
+  int done = 0, n_corner = 0, within_c = 0;
+
+  void add_corners(const BoardSpec& spec, const std::vector<cv::Point2f>& found, const std::vector<Vec2>& truth, const BoardCamera& cam) {
+    const std::vector<Vec2> t = truth_in_found_order(spec, found, truth);
+    for (size_t k = 0; k < t.size() && k < found.size(); ++k) {
+      const Vec2 err(found[k].x - t[k].x(), found[k].y - t[k].y());
+      corner_err.push_back(err.norm());
+      corner_bias += err;
+    }
+    add_radial_errors(spec, found, truth, Vec2(cam.cx, cam.cy), radial_bias, n_corner);
+  }
+  // Returns the row's text.
+  std::string add_result(const CalibrationResult& r, const double truth[9], const CameraModel& t) {
+    const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
+                           r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
+    for (int k = 0; k < 9; ++k) sum_z2[k] += std::pow((est[k] - truth[k]) / r.sd[size_t(k)], 2);
+    maxproj.push_back(max_projection_difference_px(t, r.camera));
+    // mrcal's comparison: after the small rotation that best aligns the two camera frames (a cx, cy error is
+    // mostly such a rotation, absorbed downstream by the extrinsics / hand-eye).
+    maxproj_rot.push_back(max_projection_difference_px(t, r.camera, 8.0, nullptr, true));
+    fx_err.push_back(std::max(std::abs(est[0] / truth[0] - 1), std::abs(est[1] / truth[1] - 1)));
+    c_err.push_back(std::max(std::abs(est[2] - truth[2]), std::abs(est[3] - truth[3])));
+    rms.push_back(r.rms_px);
+    within_c += c_err.back() <= 0.3;
+    ++done;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f %9.4f %7.4f", r.used_views(),
+                  100 * (est[0] / truth[0] - 1), 100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3],
+                  maxproj.back(), maxproj_rot.back(), r.rms_px);
+    return buf;
+  }
+  void print(const std::string& label) const {
+    if (!done) return;
+    std::vector<double> mp = maxproj, mr = maxproj_rot;
+    std::sort(mp.begin(), mp.end());
+    std::sort(mr.begin(), mr.end());
+    std::printf("  %s: fx, fy error median %.4f %%, worst %.4f %% (target 0.1); cx, cy within 0.3 px in %d of %d, median %.3f,"
+                " worst %.3f px; RMS median %.4f px\n", label.c_str(), 100 * median(fx_err),
+                100 * *std::max_element(fx_err.begin(), fx_err.end()), within_c, done, median(c_err),
+                *std::max_element(c_err.begin(), c_err.end()), median(rms));
+    std::printf("    largest projection error over the image: median %.4f px, worst %.4f px (target 0.1); below 0.1 in %d of %d\n",
+                mp[mp.size() / 2], mp.back(), int(std::count_if(mp.begin(), mp.end(), [](double v) { return v < 0.1; })), done);
+    std::printf("    after the best-fitting rotation of the camera frame (mrcal's projection difference): median %.4f px,"
+                " worst %.4f px\n", mr[mr.size() / 2], mr.back());
+    std::printf("    corner error against truth: median %.4f px over %d corners, mean (%+.4f, %+.4f) px, mean radial"
+                " (outward from cx, cy) %+.4f px\n", median(corner_err), n_corner, corner_bias.x() / n_corner,
+                corner_bias.y() / n_corner, radial_bias / n_corner);
+    std::printf("    RMS(actual error / reported SD) over %d calibrations (1 = SDs right; target 0.5-2):", done);
+    for (int k = 0; k < 9; ++k) std::printf(" %s %.2f", kParameterNames[size_t(k)], std::sqrt(sum_z2[k] / done));
+    std::printf("\n");
+  }
+};
 
 }  // namespace
 
@@ -55,7 +141,9 @@ int main(int argc, char** argv) {
   app.add_option("--spread", spread, "board centres over this middle fraction of the image");
   app.add_option("--background", background, "grey beyond the board in the speed test");
   std::string plans_text = "middle,edges";
-  app.add_option("--plans", plans_text, "capture plans: middle (the former), edges (the docs')");
+  app.add_option("--plans", plans_text, "capture plans: middle (the former), edges (the docs'), edges-10x7, edges-near, corners, corners-10x7");
+  int lens_passes = 2;
+  app.add_option("--lens-passes", lens_passes, "detection passes through the calibrated lens (calibrate-camera's default)");
   double oracle_sigma = 0;
   app.add_option("--oracle-sigma", oracle_sigma,
                  "also calibrate from the true corners plus this Gaussian noise (px), the detector left out");
@@ -74,98 +162,94 @@ int main(int argc, char** argv) {
   t.width = cam.width, t.height = cam.height, t.fx = cam.fx, t.fy = cam.fy, t.cx = cam.cx, t.cy = cam.cy;
   for (size_t k = 0; k < 5; ++k) t.dist[k] = cam.distortion[k];
 
-  std::printf("1. %d calibrations, %d square-grid views each (7 x 5 squares, 800 x 600, blur 0.8 px, noise sigma 2),"
-              " two capture plans on the same seeds:\n"
-              "   middle: board centres on a jittered 5 x 4 grid over the middle %.0f %% of the image (the bench before)\n"
-              "   edges:  the 5 x 4 grid spans the whole image, the outer boards against its edges and corners (the docs' plan)\n",
-              seeds, n_views, 100 * spread);
-  std::vector<std::string> plans;
-  if (plans_text.find("middle") != std::string::npos) plans.push_back("middle");
-  if (plans_text.find("edges") != std::string::npos) plans.push_back("edges");
-  if (oracle_sigma > 0) plans.push_back("edges-oracle");
-  for (const std::string& plan_name : plans) {
-    const char* plan = plan_name.c_str();
-    const bool edges = plan_name != "middle", oracle = plan_name == "edges-oracle";
+  std::printf("1. %d calibrations, %d square-grid views each (squares of 20 mm, pitch 30 mm; 800 x 600, blur 0.8 px,"
+              " noise sigma 2), the capture plans on the same seeds; each calibrated as it was (detection on the images as"
+              " they are) and with the detection repeated through the calibrated lens (%d pass(es), the default now):\n"
+              "   middle: 7 x 5 board centres on a jittered 5 x 4 grid over the middle %.0f %% of the image (the bench before)\n"
+              "   edges:  7 x 5, the 5 x 4 grid spans the whole image, the outer boards against its edges and corners (the docs' plan)\n"
+              "   edges-10x7: the same with a 10 x 7 board; edges-near: 7 x 5 at 420 mm instead of 520\n"
+              "   corners: 7 x 5, a 4 x 3 grid spanning the image and every corner twice more; corners-10x7: with a 10 x 7 board\n"
+              "   edges-chess: the edges plan with a 9 x 6 chessboard (inner corners) of 25 mm squares\n",
+              seeds, n_views, lens_passes, 100 * spread);
+  std::vector<Plan> plans;
+  {
+    std::stringstream ss(plans_text);
+    std::string item;
+    try {
+      while (std::getline(ss, item, ',')) plans.push_back(plan_named(item, oracle_sigma));
+      if (oracle_sigma > 0) plans.push_back(plan_named("edges-oracle", oracle_sigma));
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
+  }
+  LensPassOptions lp;
+  lp.max_passes = lens_passes;
+  for (const Plan& plan : plans) {
+    BoardSpec spec;
+    spec.kind = BoardKind::squares, spec.cols = plan.cols, spec.rows = plan.rows, spec.square_mm = 20, spec.pitch_mm = 30;
+    if (plan.chessboard) spec.kind = BoardKind::chessboard, spec.square_mm = 25, spec.pitch_mm = 0;
     std::mt19937 oracle_rng(7);
     std::normal_distribution<float> oracle_noise(0.f, float(oracle_sigma));
-    std::printf("\n  plan %s\n", plan);
-    std::printf("%5s %6s %9s %9s %8s %8s %9s %9s %8s\n", "seed", "views", "fx_%", "fy_%", "cx_px", "cy_px", "maxproj",
-                "maxproj_r", "corners");
-    double sum_z2[9] = {};
-    std::vector<double> maxproj, maxproj_rot, corner_err, fx_err, c_err;
-    Vec2 corner_bias = Vec2::Zero();
-    double radial_bias = 0;
-    int done = 0, n_corner = 0, within_c = 0;
+    std::printf("\n  plan %s (%d x %d %s at %.0f mm)\n", plan.name.c_str(), plan.cols, plan.rows,
+                plan.chessboard ? "inner corners" : "squares", plan.z_mm);
+    std::printf("%5s %4s %6s %9s %9s %8s %8s %9s %9s %7s %8s %7s\n", "seed", "pass", "views", "fx_%", "fy_%", "cx_px", "cy_px",
+                "maxproj", "maxproj_r", "rms", "corners", "t_s");
+    Figures as_is, through;
+    std::vector<int> corners_seen;
     for (int seed = 1; seed <= seeds; ++seed) {
       BoardRenderOptions ro;
       ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = unsigned(seed);
-      const auto views = edges ? edge_to_edge_views(spec, cam, n_views, ro, unsigned(100 + seed), 520)
-                               : calibration_views(spec, cam, n_views, ro, unsigned(100 + seed), 520, spread);
+      const auto views = !plan.edges ? calibration_views(spec, cam, n_views, ro, unsigned(100 + seed), plan.z_mm, spread)
+                         : edge_to_edge_views(spec, cam, n_views, ro, unsigned(100 + seed), plan.z_mm, {},
+                                              plan.corners ? corner_weighted_positions() : std::vector<Vec2>{});
       std::vector<ViewObservation> obs;
+      std::vector<size_t> index;  // obs -> views
       // The image's four corner regions (60 x 60 px) holding a board point, over the set.
       bool corner_seen[4] = {};
       for (size_t i = 0; i < views.size(); ++i) {
         BoardDetection d = detect_board(views[i].view.image, spec);
-        if (oracle) {  // the truth plus noise: what an unbiased detector of that noise would give
+        if (plan.oracle) {  // the truth plus noise: what an unbiased detector of that noise would give
           d.found = true, d.image_px.clear();
           for (const Vec2& p : views[i].view.feature_px)
             d.image_px.emplace_back(float(p.x()) + oracle_noise(oracle_rng), float(p.y()) + oracle_noise(oracle_rng));
         }
         if (!d.found) continue;
         obs.push_back({"v" + std::to_string(i), spec.object_points(), d.image_px, ""});
-        const auto& truth_px = views[i].view.feature_px;
-        for (size_t k = 0; k < truth_px.size() && k < d.image_px.size(); ++k) {
-          const Vec2 err(d.image_px[k].x - truth_px[k].x(), d.image_px[k].y - truth_px[k].y());
-          corner_err.push_back(err.norm());
-          corner_bias += err;
-          const Vec2 r = truth_px[k] - Vec2(cam.cx, cam.cy);
-          if (r.norm() > 1) radial_bias += err.dot(r.normalized());
-          ++n_corner;
-          const double u = truth_px[k].x(), v = truth_px[k].y();
-          const bool left = u < 60, right = u > cam.width - 61, top = v < 60, bottom = v > cam.height - 61;
+        index.push_back(i);
+        as_is.add_corners(spec, d.image_px, views[i].view.feature_px, cam);
+        for (const Vec2& p : views[i].view.feature_px) {
+          const bool left = p.x() < 60, right = p.x() > cam.width - 61, top = p.y() < 60, bottom = p.y() > cam.height - 61;
           corner_seen[0] |= left && top, corner_seen[1] |= right && top, corner_seen[2] |= right && bottom,
               corner_seen[3] |= left && bottom;
         }
       }
-      CalibrationResult r;
+      const int seen = corner_seen[0] + corner_seen[1] + corner_seen[2] + corner_seen[3];
+      corners_seen.push_back(seen);
       try {
-        r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+        auto t0 = std::chrono::steady_clock::now();
+        const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+        const double t_first = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("%5d %4d %s %8d %7.2f\n", seed, 0, as_is.add_result(r, truth, t).c_str(), seen, t_first);
+        if (plan.oracle) continue;  // no image behind the oracle's corners
+        t0 = std::chrono::steady_clock::now();
+        LensPassSummary sum;
+        const CalibrationResult r2 = calibrate_camera_through_lens(
+            obs, [&](size_t k) { return views[index[k]].view.image; }, spec, cv::Size(cam.width, cam.height), {}, lp, &sum);
+        const double t_all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        for (size_t k = 0; k < obs.size(); ++k) through.add_corners(spec, obs[k].image_px, views[index[k]].view.feature_px, cam);
+        std::printf("%5d %4d %s %8d %7.2f  (change per pass:", seed, sum.passes, through.add_result(r2, truth, t).c_str(), seen, t_all);
+        for (double c : sum.change_px) std::printf(" %.4f", c);
+        std::printf(" px; kept %d)\n", sum.kept_first);
       } catch (const std::exception& e) {
         std::printf("%5d calibration failed: %s\n", seed, e.what());
-        continue;
       }
-      const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
-                             r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
-      for (int k = 0; k < 9; ++k) sum_z2[k] += std::pow((est[k] - truth[k]) / r.sd[size_t(k)], 2);
-      maxproj.push_back(max_projection_difference_px(t, r.camera));
-      // mrcal's comparison: after the small rotation that best aligns the two camera frames (a cx, cy error is
-      // mostly such a rotation, absorbed downstream by the extrinsics / hand-eye).
-      maxproj_rot.push_back(max_projection_difference_px(t, r.camera, 8.0, nullptr, true));
-      fx_err.push_back(std::max(std::abs(est[0] / truth[0] - 1), std::abs(est[1] / truth[1] - 1)));
-      c_err.push_back(std::max(std::abs(est[2] - truth[2]), std::abs(est[3] - truth[3])));
-      within_c += c_err.back() <= 0.3;
-      ++done;
-      std::printf("%5d %6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f %9.4f %8d\n", seed, r.used_views(),
-                  100 * (est[0] / truth[0] - 1), 100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3],
-                  maxproj.back(), maxproj_rot.back(), corner_seen[0] + corner_seen[1] + corner_seen[2] + corner_seen[3]);
     }
-    if (done) {
-      std::sort(maxproj.begin(), maxproj.end());
-      std::sort(maxproj_rot.begin(), maxproj_rot.end());
-      std::printf("  plan %s: fx, fy error worst %.4f %% (target 0.1); cx, cy within 0.3 px in %d of %d, worst %.3f px\n",
-                  plan, 100 * *std::max_element(fx_err.begin(), fx_err.end()), within_c, done,
-                  *std::max_element(c_err.begin(), c_err.end()));
-      std::printf("  largest projection error over the image: median %.4f px, worst %.4f px (target 0.1)\n",
-                  maxproj[maxproj.size() / 2], maxproj.back());
-      std::printf("  after the best-fitting rotation of the camera frame (mrcal's projection difference): median %.4f px,"
-                  " worst %.4f px\n", maxproj_rot[maxproj_rot.size() / 2], maxproj_rot.back());
-      std::printf("  corner error against truth: median %.4f px over %d corners, mean (%+.4f, %+.4f) px, mean radial"
-                  " (outward from cx, cy) %+.4f px\n", median(corner_err), n_corner, corner_bias.x() / n_corner,
-                  corner_bias.y() / n_corner, radial_bias / n_corner);
-      std::printf("  RMS(actual error / reported SD) over %d calibrations (1 = SDs right; target 0.5-2):\n", done);
-      for (int k = 0; k < 9; ++k) std::printf("  %s %.2f", kParameterNames[size_t(k)], std::sqrt(sum_z2[k] / done));
-      std::printf("\n");
-    }
+    std::printf("  plan %s: image corners (60 x 60 px) holding a board point, of 4: seeds with 3 or 4: %d of %zu\n",
+                plan.name.c_str(), int(std::count_if(corners_seen.begin(), corners_seen.end(), [](int c) { return c >= 3; })),
+                corners_seen.size());
+    as_is.print("plan " + plan.name + ", as it was (one detection)");
+    through.print("plan " + plan.name + ", detection through the lens");
   }
 
   std::printf("\n2. detection speed, 800 x 600, board tilted 35 deg, 140 corners, blur 0.8, noise 2, background grey %.0f"

@@ -7,6 +7,7 @@
 
 #include <humanpt/camera_calibration/psvs_files.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
+#include <humanpt/camera_calibration/through_lens.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/detector/tob_detector.hpp>
 #include <humanpt/psvs/renderer.hpp>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace humanpt;
@@ -31,26 +33,10 @@ struct Outcome {
   double med_true = 0, med_rec = 0, med_rigid = 0;
 };
 
-Outcome run_one(const PsvsModel& model, bool edges, int n, unsigned seed) {
-  BoardSpec spec;
-  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
-  const BoardCamera rc = BoardCamera::psvs_view(model, false), lc = BoardCamera::psvs_view(model, true);
-  BoardRenderOptions ro;
-  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
-  const auto views = edges ? edge_to_edge_views(spec, rc, n, ro, seed, 750, {lc}) : calibration_views(spec, rc, n, ro, seed, 750);
-  std::vector<ViewObservation> right, left;
-  const BoardPattern pat = pattern_of(spec);
-  for (size_t i = 0; i < views.size(); ++i) {
-    const BoardView lv = render_board(pat, lc, views[i].cTb, ro);
-    if (!lv.all_inside) continue;
-    const BoardDetection dr = detect_board(views[i].view.image, spec), dl = detect_board(lv.image, spec);
-    if (!dr.found || !dl.found) continue;
-    right.push_back({"r" + std::to_string(i), spec.object_points(), dr.image_px, ""});
-    left.push_back({"l" + std::to_string(i), spec.object_points(), dl.image_px, ""});
-  }
+// The recovered model's TOB triangulation against the true model's (24 rendered complex scenes).
+Outcome evaluate(const PsvsModel& model, const StereoResult& s) {
   Outcome o;
-  o.pairs = int(right.size());
-  const StereoResult s = calibrate_stereo(right, left, cv::Size(rc.width, rc.height));
+  o.pairs = s.pairs;
   const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
   const PsvsParams q = PsvsParams::from_config(Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml").section("psvs"));
   const PsvsParams& t = model.params();
@@ -89,6 +75,35 @@ Outcome run_one(const PsvsModel& model, bool edges, int n, unsigned seed) {
   return o;
 }
 
+// One calibration from `n` rendered pairs: as it was (one detection) and with the detection through the lens.
+std::pair<Outcome, Outcome> run_one(const PsvsModel& model, bool edges, int n, unsigned seed, int lens_passes) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera rc = BoardCamera::psvs_view(model, false), lc = BoardCamera::psvs_view(model, true);
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  const auto views = edges ? edge_to_edge_views(spec, rc, n, ro, seed, 750, {lc}) : calibration_views(spec, rc, n, ro, seed, 750);
+  std::vector<ViewObservation> right, left;
+  std::vector<cv::Mat> right_images, left_images;
+  const BoardPattern pat = pattern_of(spec);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BoardView lv = render_board(pat, lc, views[i].cTb, ro);
+    if (!lv.all_inside) continue;
+    const BoardDetection dr = detect_board(views[i].view.image, spec), dl = detect_board(lv.image, spec);
+    if (!dr.found || !dl.found) continue;
+    right.push_back({"r" + std::to_string(i), spec.object_points(), dr.image_px, ""});
+    left.push_back({"l" + std::to_string(i), spec.object_points(), dl.image_px, ""});
+    right_images.push_back(views[i].view.image), left_images.push_back(lv.image);
+  }
+  const cv::Size size(rc.width, rc.height);
+  const Outcome before = evaluate(model, calibrate_stereo(right, left, size));
+  LensPassOptions lp;
+  lp.max_passes = lens_passes;
+  const StereoResult s = calibrate_stereo_through_lens(
+      right, left, [&](size_t k) { return right_images[k]; }, [&](size_t k) { return left_images[k]; }, spec, size, {}, lp);
+  return {before, evaluate(model, s)};
+}
+
 std::vector<int> parse_list(const std::string& text) {
   std::vector<int> v;
   std::stringstream ss(text);
@@ -106,31 +121,54 @@ int run_psvs_study(int argc, char** argv) {
   app.add_option("--pairs", pairs_text, "comma-separated numbers of board pairs");
   app.add_option("--plans", plans_text, "middle (the test's plan before), edges (the docs' plan)");
   app.add_option("--seeds", seeds, "calibrations per case (each from new views)");
+  std::string lens_text;
+  app.add_option("--lens", lens_text, "the real camera's lens k1,k2,p1,p2,k3 (default none), e.g. -0.25,0.08,0.0005,-0.0005,0");
+  int lens_passes = 2;
+  app.add_option("--lens-passes", lens_passes, "detection passes through the calibrated lenses (calibrate-psvs's default)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  const PsvsModel model{PsvsParams{}};
+  PsvsParams params;
+  {
+    std::stringstream ss(lens_text);
+    std::string item;
+    while (std::getline(ss, item, ',')) params.distortion.push_back(std::stod(item));
+    if (!params.distortion.empty() && params.distortion.size() != 5) {
+      std::fprintf(stderr, "--lens: expected 5 numbers k1,k2,p1,p2,k3\n");
+      return 2;
+    }
+  }
+  const PsvsModel model{params};
+  if (!params.distortion.empty())
+    std::printf("the real camera's lens: k1 %g k2 %g p1 %g p2 %g k3 %g\n", params.distortion[0], params.distortion[1],
+                params.distortion[2], params.distortion[3], params.distortion[4]);
   std::printf("PSVS calibration from rendered square-grid pairs (1280 x 1024, au 1400, b 100 mm, board at 640-860 mm),"
               " then 24 rendered TOB scenes at 550-650 mm through the detector\n");
-  std::printf("%7s %6s %5s %6s %8s %8s %8s %8s %7s %9s %9s %7s %9s %7s\n", "plan", "pairs", "seed", "used", "du0R", "dv0R",
-              "du0L", "dv0L", "SD_cx", "true_mm", "rec_mm", "ratio", "rigid_mm", "ratio");
+  std::printf("%7s %6s %5s %4s %6s %8s %8s %8s %8s %7s %9s %9s %7s %9s %7s\n", "plan", "pairs", "seed", "pass", "used", "du0R",
+              "dv0R", "du0L", "dv0L", "SD_cx", "true_mm", "rec_mm", "ratio", "rigid_mm", "ratio");
   std::stringstream plans(plans_text);
   std::string plan;
   while (std::getline(plans, plan, ',')) {
     for (int n : parse_list(pairs_text)) {
-      double sum_ratio = 0, worst = 0, sum_rigid = 0;
+      double sum_ratio[2] = {}, worst[2] = {}, sum_rigid[2] = {};
       for (int seed = 1; seed <= seeds; ++seed) {
-        const Outcome o = run_one(model, plan == "edges", n, unsigned(20 + seed));
-        const double ratio = o.med_rec / o.med_true, rigid = o.med_rigid / o.med_true;
-        sum_ratio += ratio, sum_rigid += rigid, worst = std::max(worst, ratio);
-        std::printf("%7s %6d %5d %6d %+8.3f %+8.3f %+8.3f %+8.3f %7.3f %9.4f %9.4f %7.2f %9.4f %7.2f\n", plan.c_str(), n,
-                    seed, o.pairs, o.du0R, o.dv0R, o.du0L, o.dv0L, o.sd_cx, o.med_true, o.med_rec, ratio, o.med_rigid, rigid);
+        const auto both = run_one(model, plan == "edges", n, unsigned(20 + seed), lens_passes);
+        for (int k = 0; k < 2; ++k) {
+          const Outcome& o = k ? both.second : both.first;
+          const double ratio = o.med_rec / o.med_true, rigid = o.med_rigid / o.med_true;
+          sum_ratio[k] += ratio, sum_rigid[k] += rigid, worst[k] = std::max(worst[k], ratio);
+          std::printf("%7s %6d %5d %4d %6d %+8.3f %+8.3f %+8.3f %+8.3f %7.3f %9.4f %9.4f %7.2f %9.4f %7.2f\n", plan.c_str(), n,
+                      seed, k ? lens_passes : 0, o.pairs, o.du0R, o.dv0R, o.du0L, o.dv0L, o.sd_cx, o.med_true, o.med_rec, ratio,
+                      o.med_rigid, rigid);
+        }
       }
-      std::printf("  %s, %d pairs: ratio to the true model mean %.2f, worst %.2f (target 1.2); after the rigid motion mean %.2f\n",
-                  plan.c_str(), n, sum_ratio / seeds, worst, sum_rigid / seeds);
+      for (int k = 0; k < 2; ++k)
+        std::printf("  %s, %d pairs, %s: ratio to the true model mean %.2f, worst %.2f (target 1.2); after the rigid motion"
+                    " mean %.2f\n", plan.c_str(), n, k ? "detection through the lens" : "as it was (one detection)",
+                    sum_ratio[k] / seeds, worst[k], sum_rigid[k] / seeds);
     }
   }
   return 0;

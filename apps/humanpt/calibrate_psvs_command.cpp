@@ -13,6 +13,7 @@
 #include <humanpt/camera_calibration/camera_files.hpp>
 #include <humanpt/camera_calibration/psvs_files.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
+#include <humanpt/camera_calibration/through_lens.hpp>
 #include <humanpt/errors.hpp>
 
 #include <cmath>
@@ -28,6 +29,7 @@ struct PsvsArgs {
   std::vector<std::string> right, left;
   double thickness_mm = 1.0, refraction_index = 1.5, omega1_deg = 45.0;
   double distance_mm = 600, row_tolerance_px = 2.5;
+  int lens_passes = 2;
 };
 
 void print_check(const calib::MirrorCheck& m) {
@@ -64,17 +66,23 @@ int run_calibrate_psvs(const PsvsArgs& a) {
   if (!(a.refraction_index >= 1.0)) throw InputError("--refraction-index: expected >= 1");
   if (!(a.omega1_deg > 0 && a.omega1_deg < 90)) throw InputError("--omega1-deg: expected 0 to 90 deg");
 
+  if (a.lens_passes < 0 || a.lens_passes > 10) throw InputError("calibrate-psvs: --lens-passes: expected 0 to 10");
   cv::Size size_r, size_l;
-  const auto right = calib::detect_in_images(a.right, board, size_r);
-  const auto left = calib::detect_in_images(a.left, board, size_l);
+  auto right = calib::detect_in_images(a.right, board, size_r);
+  auto left = calib::detect_in_images(a.left, board, size_l);
   for (const auto* set : {&right, &left})
     for (const auto& v : *set)
       if (!v.problem.empty()) logging::writef(logging::Level::Warn, "calibrate-psvs: %s: %s (skipped)", v.name.c_str(), v.problem.c_str());
   if (size_r.area() && size_l.area() && size_r != size_l)
     throw InputError("calibrate-psvs: the right and left images differ in size (one camera takes both)");
   calib::StereoResult s;
+  calib::LensPassSummary passes;
   try {
-    s = calib::calibrate_stereo(right, left, size_r.area() ? size_r : cv::Size(1, 1));
+    // Each view detected again through its virtual camera's lens as calibrated (through_lens.hpp).
+    calib::LensPassOptions lp;
+    lp.max_passes = a.lens_passes;
+    s = calib::calibrate_stereo_through_lens(right, left, calib::image_files(right), calib::image_files(left), board,
+                                             size_r.area() ? size_r : cv::Size(1, 1), {}, lp, &passes);
   } catch (const calib::TooFewViews& e) {
     logging::writef(logging::Level::Error, "calibrate-psvs: too few usable views: %s", e.what());
     return 3;
@@ -104,6 +112,11 @@ int run_calibrate_psvs(const PsvsArgs& a) {
                 s.pairs, s.rms_px, s.T_mm[0], s.T_mm[1], s.T_mm[2], s.sd[3], s.sd[4], s.sd[5], check.rx_deg,
                 check.ry_deg, check.rz_deg, s.sd[0], s.sd[1], s.sd[2]);
   report += buf;
+  if (passes.passes) {
+    std::snprintf(buf, sizeof buf, "\nDetection through the lens: %d pass(es) after the first calibration, the last moved either "
+                  "camera by at most %.4f px over the image\n", passes.passes, passes.change_px.back());
+    report += buf;
+  }
   calib::write_file_atomic(dir + "report.txt", report), wrote(dir + "report.txt");
   std::printf("PSVS from %d pairs: au %.3f av %.3f (left %.3f %.3f), u0R %.3f v0R %.3f u0L %.3f v0L %.3f px\n", s.pairs,
               s.right.camera.fx, s.right.camera.fy, s.left.camera.fx, s.left.camera.fy, s.right.camera.cx,
@@ -148,6 +161,8 @@ void add_calibrate_psvs_command(CLI::App& app, int& exit_code) {
   sub->add_option("--distance-mm", a->distance_mm, "working distance of the mirror check, mm");
   sub->add_option("--row-tolerance-px", a->row_tolerance_px, "detector.row_tolerance_px for the mirror check");
   sub->add_option("--out", a->out_dir, "output folder: psvs.yaml, intrinsics.yml, extrinsics.yml, report.txt");
+  sub->add_option("--lens-passes", a->lens_passes,
+                  "detection passes on the images remapped through each calibrated view's lens, then calibrated again (0: none)");
   sub->allow_extras();
   sub->callback([a, sub, &exit_code] {
     if (!sub->remaining().empty()) throw InputError("calibrate-psvs: unknown argument '" + sub->remaining().front() + "'");

@@ -10,7 +10,8 @@ add_library(humanpt_camera_calibration SHARED
   src/plots.cpp
   src/stereo.cpp
   src/psvs_files.cpp
-  src/tob_mirror_check.cpp)
+  src/tob_mirror_check.cpp
+  src/through_lens.cpp)
 target_include_directories(humanpt_camera_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_camera_calibration PUBLIC humanpt_core humanpt_psvs_model opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_features2d Ceres::ceres)

@@ -6,8 +6,7 @@ add_library(humanpt_handeye SHARED
   src/closed_form.cpp
   src/refine.cpp
   src/solver.cpp
-  src/report.cpp
-  src/board_views.cpp)
+  src/report.cpp)
 target_include_directories(humanpt_handeye PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_handeye PUBLIC humanpt_core humanpt_camera_calibration
   PRIVATE humanpt_report

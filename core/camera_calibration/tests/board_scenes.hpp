@@ -98,9 +98,12 @@ inline std::vector<RenderedView> calibration_views(const BoardSpec& spec, const 
 /// its quiet zone mostly, wholly inside), at 0.85-1.15 x `z_mm`, tilted 25-50 deg about axes that turn from
 /// view to view. Deterministic for a seed. Boards must also be wholly inside every camera of `also_inside`
 /// (a PSVS's other virtual camera: the n-th right and left views show the board in the same place).
+/// `positions`: the board positions instead of the 5 x 4 grid, as fractions of the image (0 and 1 its
+/// edges), used in turn; a position at the image's corner gets a view square to the image.
 inline std::vector<RenderedView> edge_to_edge_views(const BoardSpec& spec, const BoardCamera& cam, int n,
                                                     const BoardRenderOptions& opt, unsigned seed, double z_mm = 520,
-                                                    const std::vector<BoardCamera>& also_inside = {}) {
+                                                    const std::vector<BoardCamera>& also_inside = {},
+                                                    const std::vector<Vec2>& positions = {}) {
   std::vector<const BoardCamera*> cams{&cam};
   for (const auto& c : also_inside) cams.push_back(&c);
   std::mt19937 rng(seed);
@@ -121,13 +124,14 @@ inline std::vector<RenderedView> edge_to_edge_views(const BoardSpec& spec, const
   int attempts = 0;
   while (int(out.size()) < n && attempts++ < 50 * n) {
     const int k = int(out.size());
-    const double gu = (k % 5) / 4.0, gv = ((k / 5) % 4) / 3.0;
+    const Vec2 g = positions.empty() ? Vec2((k % 5) / 4.0, ((k / 5) % 4) / 3.0) : positions[size_t(k) % positions.size()];
+    const double gu = g.x(), gv = g.y();
     const double z = z_mm * (1 + 0.15 * U(rng));
     const Vec2 ideal = cam.undistort(Vec2(margin + gu * (cam.width - 1 - 2 * margin), margin + gv * (cam.height - 1 - 2 * margin)));
     Vec3 c((ideal.x() - cam.cx) / cam.fx * z, (ideal.y() - cam.cy) / cam.fy * z, z);
     const double tilt = 25 + 25 * (0.5 + 0.5 * U(rng));
     // The four corner views square to the image (little roll), so that the board's corner reaches the image's.
-    const bool corner_view = (k % 5 == 0 || k % 5 == 4) && ((k / 5) % 4 == 0 || (k / 5) % 4 == 3);
+    const bool corner_view = (gu == 0 || gu == 1) && (gv == 0 || gv == 1);
     const double axis = 67.5 * k + 20 * U(rng), roll = (corner_view ? 3 : 20) * U(rng);
     // Slide the board parallel to the image until its outline is inside (the outer views then touch the
     // edges): the step is the overshoot in px at the board's distance.
@@ -160,6 +164,17 @@ inline std::vector<RenderedView> edge_to_edge_views(const BoardSpec& spec, const
   return out;
 }
 
+/// A capture plan that weighs the image's corners: a 4 x 3 grid spanning the image (its four corners among
+/// them), then each corner twice more, 20 positions for edge_to_edge_views.
+inline std::vector<Vec2> corner_weighted_positions() {
+  std::vector<Vec2> p;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 4; ++i) p.emplace_back(i / 3.0, j / 2.0);
+  for (int r = 0; r < 2; ++r)
+    for (const Vec2& c : {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)}) p.push_back(c);
+  return p;
+}
+
 /// Index map of the board's 180 deg turn (a symmetry of every pattern; detectors may report either).
 inline std::vector<int> half_turn(const BoardSpec& s) {
   std::vector<int> m;
@@ -172,6 +187,33 @@ inline std::vector<int> half_turn(const BoardSpec& s) {
         m.push_back(o);
     }
   return m;
+}
+
+/// The true points in the order of `found`: as they are or half-turned, whichever fits.
+inline std::vector<Vec2> truth_in_found_order(const BoardSpec& s, const std::vector<cv::Point2f>& found,
+                                              const std::vector<Vec2>& truth) {
+  const std::vector<int> turn = half_turn(s);
+  double straight = 0, turned = 0;
+  for (size_t k = 0; k < found.size() && k < truth.size(); ++k) {
+    const Vec2 p(found[k].x, found[k].y);
+    straight += (p - truth[k]).norm(), turned += (p - truth[size_t(turn[k])]).norm();
+  }
+  if (straight <= turned) return truth;
+  std::vector<Vec2> out(truth.size());
+  for (size_t k = 0; k < truth.size(); ++k) out[k] = truth[size_t(turn[k])];
+  return out;
+}
+
+/// Mean error of detected points against truth along the direction from (cx, cy), px (> 0: outward), each
+/// view's points matched as they are or half-turned (truth_in_found_order). Adds to `sum` and `count`.
+inline void add_radial_errors(const BoardSpec& s, const std::vector<cv::Point2f>& found, const std::vector<Vec2>& truth,
+                              const Vec2& centre_px, double& sum, int& count) {
+  const std::vector<Vec2> t = truth_in_found_order(s, found, truth);
+  for (size_t k = 0; k < found.size() && k < t.size(); ++k) {
+    const Vec2 r = t[k] - centre_px;
+    if (r.norm() < 1) continue;
+    sum += (Vec2(found[k].x, found[k].y) - t[k]).dot(r.normalized()), ++count;
+  }
 }
 
 /// Errors of detected points against truth, px, under the identity or the half turn, whichever fits.

@@ -1,6 +1,7 @@
 // Zhang + Ceres calibration against rendered truth (board_render), and its outlier handling.
 #include "board_scenes.hpp"
 
+#include <humanpt/camera_calibration/through_lens.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
 
 #include <gtest/gtest.h>
@@ -39,24 +40,64 @@ struct Case {
 
 class RenderedCalibration : public ::testing::TestWithParam<int> {};
 
-// The targets, 20 views, noise sigma 2: fx, fy within 0.1 %, cx, cy within 0.3 px (both boards); the
-// largest projection error of the recovered model over the image below 0.1 px is NOT reached (0.14 px square
-// grid, 0.29 px chessboard, at the image corners, which these views do not reach): asserted below 0.3 / 0.5 px,
-// printed. Every parameter within 4 SD.
+// Mean error of detected corners against truth along the direction from (cx, cy), px (> 0: outward).
+double mean_radial_error_px(const BoardSpec& spec, const std::vector<ViewObservation>& obs, const std::vector<RenderedView>& views,
+                            const BoardCamera& cam) {
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < obs.size(); ++i) add_radial_errors(spec, obs[i].image_px, views[i].view.feature_px, Vec2(cam.cx, cam.cy), sum, n);
+  return n ? sum / n : 0;
+}
+
+// 20 rendered views (blur 0.8, noise sigma 2) on the capture plan of docs/calibration.md, the boards found
+// and calibrated with calibrate-camera's pipeline (detection repeated through the calibrated lens).
+struct PlanCalibration {
+  std::vector<RenderedView> views;
+  std::vector<ViewObservation> first, last;  ///< the first detection's points and the last pass's
+  LensPassSummary passes;
+  CalibrationResult result;
+};
+PlanCalibration calibrate_on_the_plan(const BoardSpec& spec, unsigned render_seed, unsigned plan_seed) {
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = render_seed;
+  PlanCalibration c;
+  c.views = edge_to_edge_views(spec, cam, 20, ro, plan_seed, 520);
+  EXPECT_EQ(c.views.size(), 20u);
+  c.first = detect_all(spec, c.views);
+  EXPECT_EQ(c.first.size(), c.views.size());
+  c.last = c.first;
+  c.result = calibrate_camera_through_lens(c.last, [&](size_t k) { return c.views[k].view.image; }, spec,
+                                           cv::Size(cam.width, cam.height), {}, {}, &c.passes);
+  return c;
+}
+
+// The targets, 20 views, noise sigma 2, the capture plan of docs/calibration.md (edge_to_edge_views)
+// and calibrate-camera's pipeline (a second detection through the calibrated lens): fx, fy within 0.1 %,
+// cx, cy within 0.3 px (both boards); the largest projection error of the recovered model over the image
+// below 0.1 px is NOT reached (docs/calibration.md, "Not done"): asserted below 0.3 / 0.5 px, printed. Every
+// parameter within 4 SD.
 TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   BoardSpec spec;
   if (GetParam() == 1) spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
   else spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
   const BoardCamera cam = test_camera();
-  BoardRenderOptions ro;
-  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = 11;
-  // Square grids: board centres over 10-90 % of the image (the small board reaches the corners); the larger
-  // chessboard's quiet zone only fits over 20-80 %.
-  const auto views = calibration_views(spec, cam, 20, ro, 5, 520, GetParam() == 0 ? 0.8 : 0.6);
-  ASSERT_EQ(views.size(), 20u);
-  const auto obs = detect_all(spec, views);
-  ASSERT_EQ(obs.size(), 20u);
-  const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  const PlanCalibration c = calibrate_on_the_plan(spec, 11, 5);
+  ASSERT_EQ(c.last.size(), 20u);
+  const auto& views = c.views;
+  const auto& obs = c.last;
+  const LensPassSummary& passes = c.passes;
+  const CalibrationResult& r = c.result;
+  std::vector<double> err_before, err_after;
+  for (size_t i = 0; i < obs.size(); ++i) {
+    for (double e : corner_errors(spec, c.first[i].image_px, views[i].view.feature_px)) err_before.push_back(e);
+    for (double e : corner_errors(spec, obs[i].image_px, views[i].view.feature_px)) err_after.push_back(e);
+  }
+  std::printf("corners: median error %.4f px, mean radial %+.4f px as found; %.4f, %+.4f px through the lens\n",
+              median(err_before), mean_radial_error_px(spec, c.first, views, cam), median(err_after),
+              mean_radial_error_px(spec, obs, views, cam));
+  EXPECT_GE(passes.passes, 1);
+  EXPECT_EQ(passes.kept_first, 0);
   const CameraModel t = truth_model(cam);
   const bool squares = spec.kind == BoardKind::squares;
   EXPECT_GE(r.used_views(), squares ? 20 : 19);
@@ -80,9 +121,12 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
     std::printf("  %s: error %.3g, sd %.3g\n", kParameterNames[size_t(k)], est[k] - tru[k], r.sd[size_t(k)]);
     EXPECT_LT(std::abs(est[k] - tru[k]), 4 * r.sd[size_t(k)]) << kParameterNames[size_t(k)];
   }
-  std::printf("%s: rms %.3f px, fx %+.3f%% fy %+.3f%% cx %+.3f cy %+.3f px, max projection error %.4f px\n",
-              to_string(spec.kind), r.rms_px, 100 * (r.camera.fx / t.fx - 1), 100 * (r.camera.fy / t.fy - 1),
-              r.camera.cx - t.cx, r.camera.cy - t.cy, max_err);
+  const CalibrationResult& f = passes.first;
+  std::printf("%s: rms %.3f px, fx %+.3f%% fy %+.3f%% cx %+.3f cy %+.3f px, max projection error %.4f px (first detection: "
+              "fx %+.3f%% fy %+.3f%% cx %+.3f cy %+.3f px, %.4f px)\n", to_string(spec.kind), r.rms_px,
+              100 * (r.camera.fx / t.fx - 1), 100 * (r.camera.fy / t.fy - 1), r.camera.cx - t.cx, r.camera.cy - t.cy, max_err,
+              100 * (f.camera.fx / t.fx - 1), 100 * (f.camera.fy / t.fy - 1), f.camera.cx - t.cx, f.camera.cy - t.cy,
+              max_projection_difference_px(t, f.camera, 8.0));
   const CrossValidation xv = cross_validate(obs, r, cv::Size(cam.width, cam.height));
   ASSERT_TRUE(xv.done) << xv.reason;
   EXPECT_GE(xv.views_a, 9);
@@ -91,6 +135,52 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   EXPECT_LT(xv.max_difference_px, squares ? 1.0 : 2.0);
 }
 INSTANTIATE_TEST_SUITE_P(Boards, RenderedCalibration, ::testing::Values(0, 1));
+
+// The square grid's straight-edge fits put its corners outward on edges the lens bends (0.013-0.015 px on
+// average, bench_calibration); the second detection, on the images remapped through the first calibration's
+// lens, removes that bias (rendered truth), and the fx error with it.
+TEST(ThroughLens, SecondPassRemovesTheOutwardCornerBias) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera cam = test_camera();
+  const PlanCalibration c = calibrate_on_the_plan(spec, 3, 8);
+  ASSERT_EQ(c.last.size(), 20u);
+  const double before = mean_radial_error_px(spec, c.first, c.views, cam);
+  const double after = mean_radial_error_px(spec, c.last, c.views, cam);
+  const LensPassSummary& passes = c.passes;
+  const CalibrationResult& r = c.result;
+  std::printf("mean radial corner error: %+.4f px as found, %+.4f px through the lens (%d passes, changes %.4f px); "
+              "fx error %+.4f %% -> %+.4f %%\n", before, after, passes.passes, passes.change_px.front(),
+              100 * (passes.first.camera.fx / cam.fx - 1), 100 * (r.camera.fx / cam.fx - 1));
+  EXPECT_GT(before, 0.008);
+  EXPECT_LT(std::abs(after), 0.3 * before);
+  EXPECT_EQ(passes.kept_first, 0);
+}
+
+// A board in the image's corner: on the same-size ideal image a barrel lens's corner lies outside it; the
+// remap's canvas holds the whole field, so the board is found, its corners back at the measured pixels.
+TEST(ThroughLens, FindsABoardInTheImagesCornerAtTheMeasuredPixels) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = 4;
+  const auto views = edge_to_edge_views(spec, cam, 4, ro, 6, 520, {}, {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)});
+  ASSERT_EQ(views.size(), 4u);
+  const CameraModel t = truth_model(cam);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BoardDetection d = detect_board_through_lens(views[i].view.image, spec, t);
+    ASSERT_TRUE(d.found) << "corner view " << i << ": " << d.reason;
+    const auto e = corner_errors(spec, d.image_px, views[i].view.feature_px);
+    const BoardDetection raw = detect_board(views[i].view.image, spec);
+    ASSERT_TRUE(raw.found) << "corner view " << i << ": " << raw.reason;
+    const auto e_raw = corner_errors(spec, raw.image_px, views[i].view.feature_px);
+    std::printf("corner view %zu: corner error median %.4f px, largest %.3f px through the lens; %.4f, %.3f px as it is\n", i,
+                median(e), *std::max_element(e.begin(), e.end()), median(e_raw), *std::max_element(e_raw.begin(), e_raw.end()));
+    EXPECT_LT(median(e), 0.08) << "corner view " << i;
+    EXPECT_LT(*std::max_element(e.begin(), e.end()), 0.3) << "corner view " << i;
+  }
+}
 
 TEST(Calibration, RejectsAViewWithMisdetectedPointsAndSaysWhy) {
   BoardSpec spec;
