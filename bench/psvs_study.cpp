@@ -31,6 +31,7 @@ struct Outcome {
   int pairs = 0;
   double du0R = 0, dv0R = 0, du0L = 0, dv0L = 0, sd_cx = 0;
   double med_true = 0, med_rec = 0, med_rigid = 0;
+  double corner_med_px = 0, corner_radial_px = 0;  // both views' corners against truth: median, mean outward
 };
 
 // The recovered model's TOB triangulation against the true model's (24 rendered complex scenes).
@@ -85,6 +86,7 @@ std::pair<Outcome, Outcome> run_one(const PsvsModel& model, bool edges, int n, u
   const auto views = edges ? edge_to_edge_views(spec, rc, n, ro, seed, 750, {lc}) : calibration_views(spec, rc, n, ro, seed, 750);
   std::vector<ViewObservation> right, left;
   std::vector<cv::Mat> right_images, left_images;
+  std::vector<std::vector<Vec2>> right_truth, left_truth;
   const BoardPattern pat = pattern_of(spec);
   for (size_t i = 0; i < views.size(); ++i) {
     const BoardView lv = render_board(pat, lc, views[i].cTb, ro);
@@ -94,14 +96,31 @@ std::pair<Outcome, Outcome> run_one(const PsvsModel& model, bool edges, int n, u
     right.push_back({"r" + std::to_string(i), spec.object_points(), dr.image_px, ""});
     left.push_back({"l" + std::to_string(i), spec.object_points(), dl.image_px, ""});
     right_images.push_back(views[i].view.image), left_images.push_back(lv.image);
+    right_truth.push_back(views[i].view.feature_px), left_truth.push_back(lv.feature_px);
   }
   const cv::Size size(rc.width, rc.height);
-  const Outcome before = evaluate(model, calibrate_stereo(right, left, size));
+  auto corner_figures = [&](Outcome& o) {
+    std::vector<double> e;
+    double radial = 0;
+    int n = 0;
+    for (int side = 0; side < 2; ++side)
+      for (size_t k = 0; k < right.size(); ++k) {
+        const auto& found = side ? left[k].image_px : right[k].image_px;
+        const auto& truth = side ? left_truth[k] : right_truth[k];
+        for (double v : corner_errors(spec, found, truth)) e.push_back(v);
+        add_radial_errors(spec, found, truth, Vec2((side ? lc : rc).cx, (side ? lc : rc).cy), radial, n);
+      }
+    o.corner_med_px = median(e), o.corner_radial_px = n ? radial / n : 0;
+  };
+  Outcome before = evaluate(model, calibrate_stereo(right, left, size));
+  corner_figures(before);
   LensPassOptions lp;
   lp.max_passes = lens_passes;
   const StereoResult s = calibrate_stereo_through_lens(
       right, left, [&](size_t k) { return right_images[k]; }, [&](size_t k) { return left_images[k]; }, spec, size, {}, lp);
-  return {before, evaluate(model, s)};
+  Outcome after = evaluate(model, s);
+  corner_figures(after);
+  return {before, after};
 }
 
 std::vector<int> parse_list(const std::string& text) {
@@ -117,14 +136,15 @@ std::vector<int> parse_list(const std::string& text) {
 int run_psvs_study(int argc, char** argv) {
   CLI::App app{"bench_calibration psvs: TOB triangulation of the calibrated PSVS by capture plan and number of pairs"};
   std::string pairs_text = "16,24,32", plans_text = "middle,edges";
-  int seeds = 3;
+  int seeds = 3, first_seed = 1;
   app.add_option("--pairs", pairs_text, "comma-separated numbers of board pairs");
   app.add_option("--plans", plans_text, "middle (the test's plan before), edges (the docs' plan)");
   app.add_option("--seeds", seeds, "calibrations per case (each from new views)");
+  app.add_option("--first-seed", first_seed, "the first seed (seeds first-seed .. first-seed + seeds - 1)");
   std::string lens_text;
   app.add_option("--lens", lens_text, "the real camera's lens k1,k2,p1,p2,k3 (default none), e.g. -0.25,0.08,0.0005,-0.0005,0");
   int lens_passes = 2;
-  app.add_option("--lens-passes", lens_passes, "detection passes through the calibrated lenses (calibrate-psvs's default)");
+  app.add_option("--lens-passes", lens_passes, "detection passes through the calibrated lenses (calibrate-psvs --lens-passes)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -149,20 +169,21 @@ int run_psvs_study(int argc, char** argv) {
               " then 24 rendered TOB scenes at 550-650 mm through the detector\n");
   std::printf("%7s %6s %5s %4s %6s %8s %8s %8s %8s %7s %9s %9s %7s %9s %7s\n", "plan", "pairs", "seed", "pass", "used", "du0R",
               "dv0R", "du0L", "dv0L", "SD_cx", "true_mm", "rec_mm", "ratio", "rigid_mm", "ratio");
+  std::printf("  (then each row's corners against truth, both views: median error and mean outward error, px)\n");
   std::stringstream plans(plans_text);
   std::string plan;
   while (std::getline(plans, plan, ',')) {
     for (int n : parse_list(pairs_text)) {
       double sum_ratio[2] = {}, worst[2] = {}, sum_rigid[2] = {};
-      for (int seed = 1; seed <= seeds; ++seed) {
+      for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
         const auto both = run_one(model, plan == "edges", n, unsigned(20 + seed), lens_passes);
         for (int k = 0; k < 2; ++k) {
           const Outcome& o = k ? both.second : both.first;
           const double ratio = o.med_rec / o.med_true, rigid = o.med_rigid / o.med_true;
           sum_ratio[k] += ratio, sum_rigid[k] += rigid, worst[k] = std::max(worst[k], ratio);
-          std::printf("%7s %6d %5d %4d %6d %+8.3f %+8.3f %+8.3f %+8.3f %7.3f %9.4f %9.4f %7.2f %9.4f %7.2f\n", plan.c_str(), n,
-                      seed, k ? lens_passes : 0, o.pairs, o.du0R, o.dv0R, o.du0L, o.dv0L, o.sd_cx, o.med_true, o.med_rec, ratio,
-                      o.med_rigid, rigid);
+          std::printf("%7s %6d %5d %4d %6d %+8.3f %+8.3f %+8.3f %+8.3f %7.3f %9.4f %9.4f %7.2f %9.4f %7.2f %7.4f %+8.4f\n",
+                      plan.c_str(), n, seed, k ? lens_passes : 0, o.pairs, o.du0R, o.dv0R, o.du0L, o.dv0L, o.sd_cx, o.med_true,
+                      o.med_rec, ratio, o.med_rigid, rigid, o.corner_med_px, o.corner_radial_px);
         }
       }
       for (int k = 0; k < 2; ++k)

@@ -29,7 +29,10 @@ struct PsvsArgs {
   std::vector<std::string> right, left;
   double thickness_mm = 1.0, refraction_index = 1.5, omega1_deg = 45.0;
   double distance_mm = 600, row_tolerance_px = 2.5;
-  int lens_passes = 2;
+  // Off by default: on rendered PSVS pairs the pass made the TOB triangulation worse (docs/calibration.md,
+  // "Not done (issue 12)"): each view's own lens estimate, extrapolated from boards in the image's middle,
+  // bends the remapped edges instead of straightening them.
+  int lens_passes = 0;
 };
 
 void print_check(const calib::MirrorCheck& m) {
@@ -78,7 +81,7 @@ int run_calibrate_psvs(const PsvsArgs& a) {
   calib::StereoResult s;
   calib::LensPassSummary passes;
   try {
-    // Each view detected again through its virtual camera's lens as calibrated (through_lens.hpp).
+    // With --lens-passes: each view detected again through its virtual camera's lens as calibrated (through_lens.hpp).
     calib::LensPassOptions lp;
     lp.max_passes = a.lens_passes;
     s = calib::calibrate_stereo_through_lens(right, left, calib::image_files(right), calib::image_files(left), board,
@@ -162,7 +165,8 @@ void add_calibrate_psvs_command(CLI::App& app, int& exit_code) {
   sub->add_option("--row-tolerance-px", a->row_tolerance_px, "detector.row_tolerance_px for the mirror check");
   sub->add_option("--out", a->out_dir, "output folder: psvs.yaml, intrinsics.yml, extrinsics.yml, report.txt");
   sub->add_option("--lens-passes", a->lens_passes,
-                  "detection passes on the images remapped through each calibrated view's lens, then calibrated again (0: none)");
+                  "detection passes on the images remapped through each calibrated view's lens, then calibrated again "
+                  "(default 0: measured worse on rendered PSVS pairs)");
   sub->allow_extras();
   sub->callback([a, sub, &exit_code] {
     if (!sub->remaining().empty()) throw InputError("calibrate-psvs: unknown argument '" + sub->remaining().front() + "'");

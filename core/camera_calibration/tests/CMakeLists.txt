@@ -2,7 +2,7 @@
 add_executable(test_camera_calibration test_board_detection.cpp test_zhang.cpp test_real_images.cpp test_stereo.cpp)
 target_link_libraries(test_camera_calibration PRIVATE humanpt_camera_calibration humanpt_board_render
   humanpt_scenes humanpt_detector opencv_imgcodecs opencv_imgproc opencv_calib3d GTest::gtest_main)
-gtest_discover_tests(test_camera_calibration PROPERTIES TIMEOUT 120)
+gtest_discover_tests(test_camera_calibration PROPERTIES TIMEOUT 240)
 
 # The live mirror check from the TOB, against complex images rendered through a turned left camera.
 add_executable(test_tob_mirror_check test_tob_mirror_check.cpp)

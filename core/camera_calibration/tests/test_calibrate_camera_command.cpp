@@ -68,6 +68,9 @@ TEST(CalibrateCameraCommand, WritesTheCameraFilesReportAndPlots) {
   EXPECT_NE(text.find("REJECTED  " + (d / "broken.png").string()), std::string::npos);
   EXPECT_NE(text.find("Cross-validation"), std::string::npos);
   EXPECT_NE(text.find("fx ="), std::string::npos);
+  // The default pipeline: the boards found again through the calibrated lens.
+  EXPECT_NE(text.find("Detection through the lens: "), std::string::npos) << text;
+  EXPECT_NE(r.out.find("detection pass(es) through the lens"), std::string::npos) << r.out;
 }
 
 TEST(CalibrateCameraCommand, TooFewViewsIsExitThreeWithAdvice) {
@@ -93,6 +96,8 @@ TEST(CalibrateCameraCommand, BadArgumentsAreExitTwoNamingTheOption) {
       {"--board chessboard --cols 9 --rows 6 --square-mm 25 a.png", "--out"},
       {"--board chessboard --cols 9 --rows 6 --square-mm 25 --out X", "IMAGES"},
       {"--board chessboard --cols 9 --rows 6 --square-mm 25 --bogus 1 --out X a.png", "--bogus"},
+      {"--board chessboard --cols 9 --rows 6 --square-mm 25 --lens-passes -1 --out X a.png", "--lens-passes"},
+      {"--board chessboard --cols 9 --rows 6 --square-mm 25 --lens-passes two --out X a.png", "--lens-passes"},
   };
   for (const auto& c : cases) {
     const Result r = run("calibrate-camera " + c.args);
