@@ -56,6 +56,7 @@ Plan plan_named(const std::string& name, double oracle_sigma) {
   else if (name == "edges-near") p.z_mm = 420;
   else if (name == "corners") p.corners = true;
   else if (name == "corners-10x7") p.corners = true, p.cols = 10, p.rows = 7;
+  else if (name == "corners-12x9") p.corners = true, p.cols = 12, p.rows = 9;
   else if (name == "edges-chess") p.chessboard = true, p.cols = 9, p.rows = 6;
   else if (name == "edges-oracle") p.oracle = oracle_sigma > 0;
   else throw std::invalid_argument("--plans: unknown plan '" + name + "'");
@@ -141,7 +142,7 @@ int main(int argc, char** argv) {
   app.add_option("--spread", spread, "board centres over this middle fraction of the image");
   app.add_option("--background", background, "grey beyond the board in the speed test");
   std::string plans_text = "middle,edges";
-  app.add_option("--plans", plans_text, "capture plans: middle (the former), edges (the docs'), edges-10x7, edges-near, corners, corners-10x7");
+  app.add_option("--plans", plans_text, "capture plans: middle (the former), edges (the docs'), edges-10x7, edges-near, corners, corners-10x7, corners-12x9, edges-chess");
   int lens_passes = 2;
   app.add_option("--lens-passes", lens_passes, "detection passes through the calibrated lens (calibrate-camera's default)");
   double oracle_sigma = 0;
@@ -168,7 +169,7 @@ int main(int argc, char** argv) {
               "   middle: 7 x 5 board centres on a jittered 5 x 4 grid over the middle %.0f %% of the image (the bench before)\n"
               "   edges:  7 x 5, the 5 x 4 grid spans the whole image, the outer boards against its edges and corners (the docs' plan)\n"
               "   edges-10x7: the same with a 10 x 7 board; edges-near: 7 x 5 at 420 mm instead of 520\n"
-              "   corners: 7 x 5, a 4 x 3 grid spanning the image and every corner twice more; corners-10x7: with a 10 x 7 board\n"
+              "   corners: 7 x 5, a 4 x 3 grid spanning the image and every corner twice more; corners-10x7, corners-12x9: with a 10 x 7, 12 x 9 board\n"
               "   edges-chess: the edges plan with a 9 x 6 chessboard (inner corners) of 25 mm squares\n",
               seeds, n_views, lens_passes, 100 * spread);
   std::vector<Plan> plans;

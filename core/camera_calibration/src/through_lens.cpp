@@ -27,7 +27,7 @@ cv::Mat read_grey(const std::string& file) {
 }
 
 // The ideal pinhole's canvas: the image border's rays, projected without the lens, bound it. A barrel lens
-// pushes the image's corners beyond the same-size canvas (by ~40 px in the test camera), and the corner
+// pushes the image's corners beyond the same-size canvas (by 37-49 px in the test camera), and the corner
 // views are the ones a calibration needs most; the canvas is capped at twice the image each way.
 cv::Rect ideal_canvas(const CameraModel& c, cv::Size size) {
   double lo_u = 0, hi_u = size.width - 1, lo_v = 0, hi_v = size.height - 1;
