@@ -69,7 +69,7 @@ struct Figures {
   std::vector<double> maxproj, maxproj_rot, corner_err, fx_err, c_err, rms;
   Vec2 corner_bias = Vec2::Zero();
   double radial_bias = 0;
-  int done = 0, n_corner = 0, within_c = 0;
+  int done = 0, n_corner = 0, within_c = 0, far = 0;
 
   void add_corners(const BoardSpec& spec, const std::vector<cv::Point2f>& found, const std::vector<Vec2>& truth, const BoardCamera& cam) {
     const std::vector<Vec2> t = truth_in_found_order(spec, found, truth);
@@ -77,6 +77,7 @@ struct Figures {
       const Vec2 err(found[k].x - t[k].x(), found[k].y - t[k].y());
       corner_err.push_back(err.norm());
       corner_bias += err;
+      far += err.norm() > 0.3;
     }
     add_radial_errors(spec, found, truth, Vec2(cam.cx, cam.cy), radial_bias, n_corner);
   }
@@ -114,8 +115,8 @@ struct Figures {
     std::printf("    after the best-fitting rotation of the camera frame (mrcal's projection difference): median %.4f px,"
                 " worst %.4f px\n", mr[mr.size() / 2], mr.back());
     std::printf("    corner error against truth: median %.4f px over %d corners, mean (%+.4f, %+.4f) px, mean radial"
-                " (outward from cx, cy) %+.4f px\n", median(corner_err), n_corner, corner_bias.x() / n_corner,
-                corner_bias.y() / n_corner, radial_bias / n_corner);
+                " (outward from cx, cy) %+.4f px; %d corners off by more than 0.3 px\n", median(corner_err), n_corner,
+                corner_bias.x() / n_corner, corner_bias.y() / n_corner, radial_bias / n_corner, far);
     std::printf("    RMS(actual error / reported SD) over %d calibrations (1 = SDs right; target 0.5-2):", done);
     for (int k = 0; k < 9; ++k) std::printf(" %s %.2f", kParameterNames[size_t(k)], std::sqrt(sum_z2[k] / done));
     std::printf("\n");
