@@ -245,26 +245,31 @@ TEST_F(CalibrateHandEyeCommand, StationsRotatedAboutParallelAxesAreRefused) {
   EXPECT_NE(r.out.find("parallel axes"), std::string::npos) << r.out;
 }
 
-TEST(CalibrateHandEyeLive, TheSimulatedArmThroughGeneratedStationsFindsTheMountAsBuilt) {
-  // configs/sim_calibrate_handeye.yaml: nominal cell.fTc [0, 0, 120, 0, 0, 0], as built [1.5, -2, 121.2, 0.35, -0.4, 0.25].
-  const fs::path d = temp("live");
-  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye.yaml --out " + (d / "out").string());
-  ASSERT_EQ(r.code, 0) << r.out;
-  const YAML::Node y = YAML::LoadFile((d / "out" / "hand_eye.yaml").string());
-  const auto v = y["cell"]["fTc"];
-  ASSERT_EQ(v.size(), 6u);
-  const Pose fTc = from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
-  const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
-  EXPECT_LT(pose_difference(fTc, truth).first, 0.2) << r.out;
-  EXPECT_LT(pose_difference(fTc, truth).second, 0.02) << r.out;
-  EXPECT_NE(r.out.find("from the truth"), std::string::npos);
-}
-
 Pose fTc_of(const fs::path& hand_eye_yaml) {
   const YAML::Node y = YAML::LoadFile(hand_eye_yaml.string());
   const auto v = y["cell"]["fTc"];
   if (v.size() != 6) throw std::runtime_error(hand_eye_yaml.string() + ": no cell.fTc of 6 numbers");
   return from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
+}
+
+// The camera mount as built in the shipped live configs (cell_calibration.truth.fTc); nominal [0, 0, 120, 0, 0, 0].
+const Pose kMountAsBuilt = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
+
+// The live TOB mode on a shipped config: exit 0 and the mount as built within the 0.2 mm and 0.02 deg.
+humanpt::test::Shell live_tob_run(const char* config, const char* name) {
+  const fs::path d = temp(name);
+  const auto r = run(std::string("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/") + config + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  if (r.code != 0) return r;
+  const auto [mm, deg] = pose_difference(fTc_of(d / "out" / "hand_eye.yaml"), kMountAsBuilt);
+  EXPECT_LT(mm, 0.2) << r.out;
+  EXPECT_LT(deg, 0.02) << r.out;
+  EXPECT_NE(r.out.find("from the truth"), std::string::npos);
+  return r;
+}
+
+TEST(CalibrateHandEyeLive, TheSimulatedArmThroughGeneratedStationsFindsTheMountAsBuilt) {
+  live_tob_run("sim_calibrate_handeye.yaml", "live");
 }
 
 // One live board run of the shipped config, shared by the tests that read its output.
@@ -282,8 +287,7 @@ TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
   humanpt::test::Shell r;
   const fs::path d = live_board_run(&r);
   ASSERT_EQ(r.code, 0) << r.out;
-  const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
-  const auto [mm, deg] = pose_difference(fTc_of(d / "out" / "hand_eye.yaml"), truth);
+  const auto [mm, deg] = pose_difference(fTc_of(d / "out" / "hand_eye.yaml"), kMountAsBuilt);
   // The rendered benchmark's set-up b) (intrinsics known, corners through the lens): 0.002-0.003 mm, 0.0006 deg.
   EXPECT_LT(mm, 0.02) << r.out;
   EXPECT_LT(deg, 0.005) << r.out;
@@ -372,16 +376,7 @@ TEST(CalibrateHandEyeLive, ABadBoardSectionIsRefusedWithTheFileLineAndKey) {
 // <-> ODE), configs/alter_calibrate_handeye.yaml. Measured: 0.023 mm and 0.0025 deg from the truth, 3006
 // reports, none late or bad (the simulator's direct run: 0.023 mm, 0.0027 deg).
 TEST(CalibrateHandEyeLive, ThroughAlterTheEmulatedPumaFindsTheMountAsBuilt) {
-  const fs::path d = temp("live_alter");
-  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/alter_calibrate_handeye.yaml --out " + (d / "out").string());
-  ASSERT_EQ(r.code, 0) << r.out;
-  const YAML::Node y = YAML::LoadFile((d / "out" / "hand_eye.yaml").string());
-  const auto v = y["cell"]["fTc"];
-  ASSERT_EQ(v.size(), 6u);
-  const Pose fTc = from_state({v[0].as<double>(), v[1].as<double>(), v[2].as<double>(), v[3].as<double>(), v[4].as<double>(), v[5].as<double>()});
-  const Pose truth = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
-  EXPECT_LT(pose_difference(fTc, truth).first, 0.2) << r.out;
-  EXPECT_LT(pose_difference(fTc, truth).second, 0.02) << r.out;
+  const auto r = live_tob_run("alter_calibrate_handeye.yaml", "live_alter");
   EXPECT_NE(r.out.find("late answers 0, missed reports 0, checksum errors 0"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("station 14: three sources"), r.out.rfind("station 14: three sources")) << r.out;
 }
