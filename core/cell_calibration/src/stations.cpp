@@ -2,6 +2,7 @@
 
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/numbers.hpp>
 
 #include <cmath>
 #include <sstream>
@@ -13,9 +14,24 @@ StationSpec StationSpec::from_config(const ConfigNode& s) {
   StationSpec p;
   if (!s.defined()) return p;
   s.check_keys({"count", "dz_mm", "depth_spread_mm", "tilt_deg", "spin_deg", "aim_spread_mm", "min_joint_margin_deg",
-                "min_manipulability"});
+                "min_manipulability", "flange_poses"});
+  if (const ConfigNode poses = s.child("flange_poses"); poses.defined()) {
+    if (!poses.yaml().IsSequence() || poses.yaml().size() < 3 || poses.yaml().size() > 200)
+      poses.fail("expected a list of 3 to 200 flange poses [x_mm, y_mm, z_mm, yaw_deg, pitch_deg, roll_deg]");
+    for (std::size_t i = 0; i < poses.yaml().size(); ++i) {
+      const ConfigNode one(poses.yaml()[i], poses.file(), poses.path() + "[" + std::to_string(i) + "]");
+      const StateVector v = one.as<StateVector>();
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(v.as_array()[static_cast<std::size_t>(k)]) > kMaxCoordinate_mm)
+          one.fail("expected positions within +-" + std::to_string(static_cast<long>(kMaxCoordinate_mm)) + " mm");
+      p.flange_poses_w.push_back(v);
+    }
+    p.count = static_cast<int>(p.flange_poses_w.size());
+  }
   p.count = s.get<int>("count", p.count);
   if (p.count < 3 || p.count > 200) s.child("count").fail("expected an integer in [3, 200]");
+  if (!p.flange_poses_w.empty() && p.count > static_cast<int>(p.flange_poses_w.size()))
+    s.child("count").fail("expected at most the " + std::to_string(p.flange_poses_w.size()) + " stations flange_poses lists");
   p.dz_mm = s.get_number("dz_mm", p.dz_mm, NumberRange::closed(100, 2000));
   p.depth_spread_mm = s.get_number("depth_spread_mm", p.depth_spread_mm, NumberRange::closed(0, 500));
   p.tilt_deg = s.get_number("tilt_deg", p.tilt_deg, NumberRange::closed(0, 60));
@@ -79,18 +95,28 @@ StationSet generate_stations(const StationSpec& spec, const Pose& wTt, const Pos
     throw std::invalid_argument("generate_stations: the seed has " + std::to_string(seed_rad.size()) +
                                 " joints, the arm " + std::to_string(arm.joint_count()));
   StationSet set;
-  const int max_candidates = spec.max_candidates > 0 ? spec.max_candidates : 8 * spec.count;
+  const bool given = !spec.flange_poses_w.empty();
+  if (given && spec.count > static_cast<int>(spec.flange_poses_w.size()))
+    throw InputError(std::to_string(spec.count) + " stations asked for, but cell_calibration.stations.flange_poses lists " +
+                     std::to_string(spec.flange_poses_w.size()));
+  const int max_candidates = given ? spec.count : spec.max_candidates > 0 ? spec.max_candidates : 8 * spec.count;
   ArmKinematics::JointVector seed = seed_rad;
   const Pose cTf = fTc.inverse();
   for (int k = 0; k < max_candidates && static_cast<int>(set.stations.size()) < spec.count; ++k) {
     ++set.candidates_tried;
     Station st;
-    st.wTc = wTt * candidate_tTc(spec, k);
-    st.wTf = st.wTc * cTf;
+    if (given) {
+      st.wTf = from_state(spec.flange_poses_w[static_cast<std::size_t>(k)]);
+      st.wTc = st.wTf * fTc;
+    } else {
+      st.wTc = wTt * candidate_tTc(spec, k);
+      st.wTf = st.wTc * cTf;
+    }
     // From the previous station first (short joint motions on one branch), then from the caller's seed.
     std::optional<ArmKinematics::JointVector> q = arm.inverse(st.wTf, seed);
     if (!q) q = arm.inverse(st.wTf, seed_rad);
-    const std::string who = "candidate " + std::to_string(k) + ": ";
+    const std::string who =
+        given ? "cell_calibration.stations.flange_poses[" + std::to_string(k) + "]: " : "candidate " + std::to_string(k) + ": ";
     if (!q) {
       set.rejected.push_back(who + "out of reach (or only outside the joint limits)");
       continue;
@@ -111,6 +137,8 @@ StationSet generate_stations(const StationSpec& spec, const Pose& wTt, const Pos
     seed = *q;
     set.stations.push_back(std::move(st));
   }
+  // The operator chose these stations: one that cannot be taken is refused, not left out.
+  if (given && !set.rejected.empty()) throw InputError("the operator's station " + set.rejected.front());
   if (static_cast<int>(set.stations.size()) < spec.count) {
     std::string why = "only " + std::to_string(set.stations.size()) + " of " + std::to_string(spec.count) +
                       " stations are reachable after " + std::to_string(set.candidates_tried) +

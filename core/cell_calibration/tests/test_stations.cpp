@@ -1,5 +1,6 @@
 // The station generator against the arm's own kinematics (the sim_robot plugin's ArmKinematics, loaded
 // at run time) and geometry computed independently here; the degenerate-set refusals.
+#include <humanpt/cell_calibration/calibrate.hpp>
 #include <humanpt/cell_calibration/stations.hpp>
 #include <humanpt/errors.hpp>
 
@@ -89,6 +90,91 @@ TEST(Stations, BadSpecIsRefused) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("dz_mm"), std::string::npos) << e.what();
   }
+}
+
+// The operator's stations (cell_calibration.stations.flange_poses): taken as given, in order, each one's
+// reach checked; one out of reach is refused by its index, not skipped. Truth: a generated set's poses.
+TEST(Stations, TheOperatorsFlangePosesAreTakenAsGivenAndOneOutOfReachIsRefused) {
+  const Config c = test::sim_config();
+  Arm arm(c);
+  ASSERT_NE(arm.kin, nullptr);
+  const Pose wTt = test::sim_tob(c), fTc = CellParams::from_config(c).fTc;
+  StationSpec generated;
+  generated.count = 6;
+  const StationSet ref = generate_stations(generated, wTt, fTc, *arm.kin, arm.seed);
+  StationSpec spec;
+  for (const Station& s : ref.stations) spec.flange_poses_w.push_back(to_state(s.wTf));
+  spec.count = 5;  // the first five of six
+  const StationSet set = generate_stations(spec, wTt, fTc, *arm.kin, arm.seed);
+  ASSERT_EQ(set.stations.size(), 5u);
+  EXPECT_EQ(set.candidates_tried, 5);
+  for (std::size_t i = 0; i < set.stations.size(); ++i) {
+    EXPECT_LT((set.stations[i].wTf.translation() - ref.stations[i].wTf.translation()).norm(), 1e-6) << i;
+    EXPECT_LT(rotation_angle_deg(set.stations[i].wTf.linear(), ref.stations[i].wTf.linear()), 1e-6) << i;
+    EXPECT_LT((arm.kin->forward(set.stations[i].q_rad).translation() - set.stations[i].wTf.translation()).norm(), 1e-3) << i;
+    EXPECT_TRUE(set.stations[i].wTc.isApprox(set.stations[i].wTf * fTc, 1e-12));
+  }
+  spec.flange_poses_w[2].y_mm += 4000;  // 4 m beyond the arm's reach
+  try {
+    generate_stations(spec, wTt, fTc, *arm.kin, arm.seed);
+    FAIL() << "an unreachable operator's station was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flange_poses[2]: out of reach"), std::string::npos) << e.what();
+  }
+  spec.count = 7;
+  EXPECT_THROW(generate_stations(spec, wTt, fTc, *arm.kin, arm.seed), InputError);  // more than listed
+}
+
+// End to end through the calibration run (what calibrate-cell and calibrate-handeye --config call): the arm
+// visits the operator's stations, in their order, and the run's station poses are the ones given.
+TEST(Stations, TheCalibrationRunVisitsTheOperatorsStations) {
+  const Config base = test::sim_config();
+  Arm arm(base);
+  ASSERT_NE(arm.kin, nullptr);
+  StationSpec generated;
+  generated.count = 6;
+  const StationSet ref =
+      generate_stations(generated, test::sim_tob(base), CellParams::from_config(base).fTc, *arm.kin, arm.seed);
+  std::string poses = "cell_calibration:\n  settle_s: 0.3\n  stations:\n    flange_poses:\n";
+  char line[200];
+  for (const Station& s : ref.stations) {
+    const StateVector v = to_state(s.wTf);
+    std::snprintf(line, sizeof line, "      - [%.6f, %.6f, %.6f, %.6f, %.6f, %.6f]\n", v.x_mm, v.y_mm, v.z_mm, v.yaw_deg,
+                  v.pitch_deg, v.roll_deg);
+    poses += line;
+  }
+  RunOptions o;
+  o.handle_signals = false;
+  const CalibrationRun run = run_calibration(test::sim_config(poses), o);
+  ASSERT_TRUE(run.acquisition.completed()) << run.acquisition.end_detail;
+  ASSERT_EQ(run.campaign.station_wTf.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {  // the arm's reported pose at each station against the given one
+    EXPECT_LT((run.campaign.station_wTf[i].translation() - ref.stations[i].wTf.translation()).norm(), 0.5) << i;
+    EXPECT_LT(rotation_angle_deg(run.campaign.station_wTf[i].linear(), ref.stations[i].wTf.linear()), 0.05) << i;
+  }
+}
+
+TEST(Stations, TheOperatorsFlangePosesAreCheckedWhereTheyAreRead) {
+  auto error = [](const std::string& stations) {
+    try {
+      StationSpec::from_config(Config::from_string("stations:\n" + stations, "cal.yaml").section("stations"));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string three = "  flange_poses:\n    - [800, 0, 600, 0, 90, 0]\n    - [810, 0, 600, 0, 80, 0]\n"
+                            "    - [800, 10, 600, 10, 90, 0]\n";
+  EXPECT_EQ(error(three), "accepted");
+  EXPECT_EQ(StationSpec::from_config(Config::from_string("stations:\n" + three, "c.yaml").section("stations")).count, 3);
+  EXPECT_NE(error("  flange_poses:\n    - [800, 0, 600, 0, 90, 0]\n    - [800, .nan, 600, 0, 90, 0]\n"
+                  "    - [800, 10, 600, 10, 90, 0]\n").find("cal.yaml:4"), std::string::npos);
+  EXPECT_NE(error("  flange_poses:\n    - [800, 0, 600, 0, 90, 0]\n    - [800, 0, 600, 0, 90]\n"
+                  "    - [800, 10, 600, 10, 90, 0]\n").find("flange_poses[1]"), std::string::npos);
+  EXPECT_NE(error("  flange_poses:\n    - [800, 0, 600, 0, 90, 0]\n    - [800, 0, 1e9, 0, 90, 0]\n"
+                  "    - [800, 10, 600, 10, 90, 0]\n").find("flange_poses[1]"), std::string::npos);
+  EXPECT_NE(error("  flange_poses:\n    - [800, 0, 600, 0, 90, 0]\n").find("a list of 3 to 200"), std::string::npos);
+  EXPECT_NE(error(three + "  count: 4\n").find("at most the 3 stations"), std::string::npos);
 }
 
 TEST(SpreadCheck, DegenerateSetsAreRefusedWithTheReason) {

@@ -33,9 +33,14 @@ struct StationSpec {
   double min_joint_margin_deg = 10; ///< every joint this far inside its limits
   double min_manipulability = 0.02; ///< ArmKinematics::manipulability at least this (PUMA: m^3, at most 0.375)
   int max_candidates = 0;           ///< candidate poses tried before giving up (0: 8 x count)
+  /// The operator's stations instead of generated ones (`flange_poses`: ^W T_F as [x, y, z, yaw, pitch,
+  /// roll], mm and deg, e.g. read off the teach pendant): the first `count` are used in their order, each
+  /// checked for reach and margins like a generated one, and a station that fails is refused, not skipped.
+  std::vector<StateVector> flange_poses_w;
 
   /// Reads `cell_calibration.stations` (keys: count, dz_mm, depth_spread_mm, tilt_deg, spin_deg,
-  /// aim_spread_mm, min_joint_margin_deg, min_manipulability). @throws ConfigError naming the key.
+  /// aim_spread_mm, min_joint_margin_deg, min_manipulability, flange_poses; with flange_poses, count
+  /// defaults to their number and may not exceed it). @throws ConfigError naming the key.
   static StationSpec from_config(const ConfigNode& section);
   /// @throws std::invalid_argument naming the field and the valid range.
   void validate() const;
@@ -67,8 +72,10 @@ Pose candidate_tTc(const StationSpec& spec, int k);
 /// about different axes; the spin alternates sign. Candidates out of reach, too close to a joint limit or
 /// to a singularity are skipped (and listed).
 /// @param seed_rad joint angles to start the first inverse kinematics from (the arm's current ones).
-/// @throws InputError when fewer than spec.count candidates are reachable (with the reasons), or when
-///         the spec is invalid (std::invalid_argument).
+/// With spec.flange_poses_w, those poses instead (the first spec.count of them).
+/// @throws InputError when fewer than spec.count candidates are reachable (with the reasons), when one of
+///         the operator's stations is out of reach or too near a limit or a singularity (naming it), or
+///         when the spec is invalid (std::invalid_argument).
 StationSet generate_stations(const StationSpec& spec, const Pose& wTt, const Pose& fTc, const ArmKinematics& arm,
                              const ArmKinematics::JointVector& seed_rad);
 
