@@ -273,7 +273,7 @@ HandEyeCalibrationPage::HandEyeCalibrationPage(std::function<QString()> cell_own
     : CommandPage("calibrate-handeye", std::move(cell_owner), parent) {
   mode = new QComboBox;
   mode->addItem("offline: board images and flange poses");
-  mode->addItem("live: the arm moves through stations around the TOB");
+  mode->addItem("live: the arm moves through stations (the TOB, or the config's cell_calibration.board)");
   camera = new PathField(PathField::Kind::OpenFile, "Camera file", "Camera (*.yaml *.yml *.xml);;All files (*)");
   board = new BoardBox;
   images = new FileList("Board images, one per station", "Images (*.png *.jpg *.jpeg *.bmp *.tif);;All files (*)");
