@@ -86,6 +86,16 @@ void set_board(BoardBox& b, const char* kind, int cols, int rows, double square_
   b.square_mm->setValue(square_mm), b.pitch_mm->setValue(pitch_mm);
 }
 
+// The window shown on its Calibration tab at `page`, as the operator sees it (the screenshots).
+bool show_page(MainWindow& w, QWidget* page) {
+  auto* tabs = qobject_cast<QTabWidget*>(w.calibration_pages()->parentWidget()->parentWidget());
+  if (!tabs) return false;
+  tabs->setCurrentWidget(w.calibration_pages());
+  w.calibration_pages()->setCurrentWidget(page);
+  w.show();
+  return true;
+}
+
 // The plots the page shows are the PNGs the command wrote, at their size or scaled to 640 px wide.
 void check_plots(const CommandPage& p, const QStringList& names) {
   QCOMPARE(p.plot_files().size(), names.size());
@@ -181,11 +191,7 @@ void TestCalibration::handeye_page_on_the_franka_set() {
   MainWindow w(test::config_variant(HUMANPT_SOURCE_DIR "/configs/sim_static.yaml", HUMANPT_PLUGIN_DIR, "gui_calib",
                                     [](YAML::Node&) {}),
                (d / "session").string());
-  auto* tabs = qobject_cast<QTabWidget*>(w.calibration_pages()->parentWidget()->parentWidget());
-  QVERIFY(tabs);
-  tabs->setCurrentWidget(w.calibration_pages());
-  w.calibration_pages()->setCurrentWidget(w.calibration_pages()->handeye);
-  w.show();
+  QVERIFY(show_page(w, w.calibration_pages()->handeye));
   HandEyeCalibrationPage& page = *w.calibration_pages()->handeye;
   // Paths as an operator in the data folder types them (relative to the window's working directory,
   // which the command inherits); the screenshot then shows no machine's folders.
@@ -369,11 +375,7 @@ void TestCalibration::cell_page_calibrates_then_the_check_finds_no_drift() {
   const std::string cfg = test::config_variant(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_cell.yaml", HUMANPT_PLUGIN_DIR,
                                                "gui_cell", [](YAML::Node&) {});
   MainWindow w(cfg, (d / "out").string());
-  auto* tabs = qobject_cast<QTabWidget*>(w.calibration_pages()->parentWidget()->parentWidget());
-  QVERIFY(tabs);
-  tabs->setCurrentWidget(w.calibration_pages());
-  w.calibration_pages()->setCurrentWidget(w.calibration_pages()->cell_check);
-  w.show();
+  QVERIFY(show_page(w, w.calibration_pages()->cell_check));
   CellCalibrationPage& cal = *w.calibration_pages()->cell;
   CellCheckPage& chk = *w.calibration_pages()->cell_check;
   QCOMPARE(cal.config->path(), QString::fromStdString(cfg));
