@@ -26,8 +26,6 @@
 namespace humanpt::gui {
 namespace {
 
-QString num(double v, int decimals) { return QString::number(v, 'f', decimals); }
-
 QDoubleSpinBox* spin(double lo, double hi, double value, int decimals, const QString& suffix) {
   auto* b = new QDoubleSpinBox;
   b->setRange(lo, hi), b->setDecimals(decimals), b->setValue(value), b->setSuffix(suffix);
@@ -49,12 +47,6 @@ void mirror_figures(const QString& output, std::vector<Figure>& f) {
   }
 }
 
-// A file the command should have written: the figure says when it is not there.
-bool need_file(const QString& path, std::vector<Figure>& f) {
-  if (QFileInfo::exists(path)) return true;
-  f.push_back({QFileInfo(path).fileName(), "not written"});
-  return false;
-}
 
 }  // namespace
 

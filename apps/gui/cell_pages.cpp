@@ -16,8 +16,6 @@
 namespace humanpt::gui {
 namespace {
 
-QString num(double v, int decimals) { return QString::number(v, 'f', decimals); }
-
 QSpinBox* station_count(const QString& zero_text) {
   auto* s = new QSpinBox;
   s->setRange(0, 200);
@@ -73,10 +71,7 @@ void CellCalibrationPage::read_results(int code, const QString& out, const QStri
   static const QRegularExpression rms(R"(RMS residual ([0-9.]+) px)");
   if (const auto m = rms.match(output); m.hasMatch()) f.push_back({"RMS residual (px)", m.captured(1)});
   const QString yaml = QDir(out).filePath("cell.yaml");
-  if (!QFileInfo::exists(yaml)) {
-    f.push_back({"cell.yaml", "not written"});
-    return;
-  }
+  if (!need_file(yaml, f)) return;
   try {
     // The core's own readers: what a run config that takes this file would use.
     const Config c = Config::load(yaml.toStdString());

@@ -25,6 +25,14 @@
 
 namespace humanpt::gui {
 
+QString num(double v, int decimals) { return QString::number(v, 'f', decimals); }
+
+bool need_file(const QString& path, std::vector<Figure>& f) {
+  if (QFileInfo::exists(path)) return true;
+  f.push_back({QFileInfo(path).fileName(), "not written"});
+  return false;
+}
+
 QString humanpt_program() { return QDir(QCoreApplication::applicationDirPath()).filePath("humanpt"); }
 
 BoardBox::BoardBox(QWidget* parent) : QGroupBox("Board", parent) {

@@ -68,6 +68,11 @@ struct Figure {
   QString name, value;
 };
 
+/// A figure's number as the pages print it: fixed, `decimals` after the point.
+QString num(double v, int decimals);
+/// A file the command should have written: true when it is there, else a figure saying "not written".
+bool need_file(const QString& path, std::vector<Figure>& f);
+
 class CommandPage : public QWidget {
   Q_OBJECT
  public:

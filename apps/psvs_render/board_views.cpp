@@ -1,4 +1,5 @@
 #include "board_views.hpp"
+#include "png_file.hpp"
 
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/errors.hpp>
@@ -18,12 +19,6 @@ namespace humanpt::render_tool {
 namespace {
 
 using nlohmann::json;
-
-void write_png(const std::string& path, const cv::Mat& image) {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) throw InputError(path + ": PNG encoding failed");
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-}
 
 json matrix_json(const Eigen::MatrixXd& m) {
   json rows = json::array();

@@ -2,6 +2,7 @@
 // `humanpt detect` can be scored on images it has never seen; with --board, calibration boards through the
 // PSVS's virtual cameras one light path at a time (board_views.hpp), for calibrate-camera / calibrate-psvs.
 #include "board_views.hpp"
+#include "png_file.hpp"
 
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/camera_calibration/board.hpp>
@@ -105,9 +106,7 @@ int main(int argc, char** argv) {
         char name[128];
         std::snprintf(name, sizeof name, "%s_%03d.png", humanpt::to_string(cond), i);
         const std::string path = out_dir + "/" + name;
-        std::vector<uchar> png;
-        if (!cv::imencode(".png", image, png)) throw humanpt::InputError(path + ": PNG encoding failed");
-        humanpt::write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+        humanpt::render_tool::write_png(path, image);
         nlohmann::json j;
         j["image"] = path;
         j["condition"] = humanpt::to_string(cond);

@@ -83,10 +83,7 @@ SessionSummary Session::run() {
       }) == false)
     tuning = nullptr;
   // The robot's link (ALTER's line, the server's socket), copied into each snapshot the window takes.
-  const RobotLink* link = nullptr;
-  if (!L.ended && options_.view &&
-      !L.call(parts_.robot_name + " link()", L.sum.time_robot_s, [&] { link = parts_.robot->link(); }))
-    link = nullptr;
+  const RobotLink* link = L.window_link();
   LiveLink live(options_.live, options_.view, *servo_, *supervisor_, run_.record_every, true, seg0 ? &*seg0 : nullptr);
   // The window's copy of this cycle: the readout every cycle, the image and the detection only when
   // the window took the last one (it is slow: frames are dropped, the loop does not wait).
@@ -247,11 +244,7 @@ SessionSummary Session::follow(const PathFollower& follower, const FollowOptions
   // The operator's window may pause the replay: the path's time then stands still and the arm holds.
   const std::shared_ptr<LiveControls>& live = options_.live;
   const bool pace = options_.pace_real_time && parts_.robot->simulated_robot();
-  // The robot's link, for the window's link readout during the replay (as in the teach loop).
-  const RobotLink* link = nullptr;
-  if (!L.ended && options_.view &&
-      !L.call(parts_.robot_name + " link()", L.sum.time_robot_s, [&] { link = parts_.robot->link(); }))
-    link = nullptr;
+  const RobotLink* link = L.window_link();  // for the window's link readout during the replay
   double t = 0;
   int k = 0;
   for (std::uint64_t cycle = 0; !L.ended && k <= periods; ++cycle) {

@@ -2,6 +2,7 @@
 
 #include <humanpt/report/csv_sidecar.hpp>
 
+#include <humanpt/robot_link.hpp>
 #include <humanpt/session/live_controls.hpp>
 #include <humanpt/session/path_follower.hpp>
 
@@ -81,6 +82,14 @@ bool Session::Loop::read(RobotState& state) {
   robot_flag_bits = state.flags;
   prev_wTf = state.wTf;
   return true;
+}
+
+const RobotLink* Session::Loop::window_link() {
+  const RobotLink* link = nullptr;
+  if (!ended && s.options_.view &&
+      !call(s.parts_.robot_name + " link()", sum.time_robot_s, [&] { link = s.parts_.robot->link(); }))
+    link = nullptr;
+  return link;
 }
 
 bool Session::Loop::command(const FlangeTwist& fV, double max_linear_mm_s, double max_angular_rad_s) {

@@ -51,6 +51,10 @@ struct Session::Loop {
   void open_record(const std::string& dir, const std::string& name, bool tip, const std::string& metadata,
                    const report::ColumnPrefixes& prefixes = {});
 
+  /// The robot's link (ALTER's line, the server's socket) when the run has a window to copy it into;
+  /// nullptr without a window, for a robot without a link, or when asking ended the run.
+  const RobotLink* window_link();
+
   /// Runs one plugin call. An exception or a call longer than run.max_call_s ends the run.
   /// @return true when the call returned normally and in time.
   template <class F>
