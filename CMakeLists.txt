@@ -27,6 +27,16 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
+# Debian's CeresConfig imports the static libceres.a: every shared library of ours that links Ceres would
+# carry its own copy, and Ceres's copies of Eigen's templates (built without sanitizers) would merge with
+# ours. Under AddressSanitizer Eigen allocates differently (Memory.h: not EIGEN_MALLOC_ALREADY_ALIGNED), so
+# a matrix allocated by one copy was freed by the other (ASan: bad-free in Ceres's covariance). The shared
+# library (libceres3, a dependency of libceres-dev) keeps Ceres and its Eigen code, hidden, inside it.
+find_library(HUMANPT_CERES_SHARED NAMES libceres.so.3 libceres.so NO_CACHE)
+if(HUMANPT_CERES_SHARED AND TARGET Ceres::ceres)
+  set_target_properties(Ceres::ceres PROPERTIES IMPORTED_LOCATION_RELEASE "${HUMANPT_CERES_SHARED}"
+                        IMPORTED_LOCATION "${HUMANPT_CERES_SHARED}")
+endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -20,10 +20,12 @@ target_sources(humanpt PRIVATE humanpt/calibrate_camera_command.cpp humanpt/cali
 target_sources(humanpt PRIVATE humanpt/cell_command.cpp)
 target_link_libraries(humanpt PRIVATE humanpt_cell_calibration)
 target_link_libraries(humanpt PRIVATE humanpt_camera_calibration humanpt_handeye opencv_imgcodecs)
+target_include_directories(humanpt PRIVATE common)  # what the host and psvs_render share (board options)
 install(TARGETS humanpt RUNTIME DESTINATION bin)
 
 # psvs_render: writes rendered complex images and their ground truth (for samples, tests, benchmarks).
 add_executable(psvs_render psvs_render/main.cpp psvs_render/board_views.cpp)
-target_link_libraries(psvs_render PRIVATE humanpt_scenes humanpt_board_render humanpt_camera_calibration CLI11::CLI11
-  nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_link_libraries(psvs_render PRIVATE humanpt_scenes humanpt_board_render humanpt_camera_calibration humanpt_report
+  CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_include_directories(psvs_render PRIVATE common)
 install(TARGETS psvs_render RUNTIME DESTINATION bin)

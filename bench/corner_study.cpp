@@ -251,7 +251,7 @@ void photographs(const std::vector<Pipeline>& ps) {
         printed_size = true;
       }
       CalibrationOptions opt;
-      opt.reject_rms_factor = 1e9;  // the same views for every pipeline
+      opt.reject_rms_factor = opt.reject_point_factor = 1e9;  // the same views for every pipeline
       try {
         const CalibrationResult r = calibrate_camera(obs, imgs[0].size(), opt);
         std::printf("    %-44s fx %8.3f fy %8.3f cx %8.3f cy %8.3f (SD %.2f %.2f %.2f %.2f)  rms %.4f px, %d views\n",

@@ -39,10 +39,15 @@ export CCACHE_NOHASHDIR=1
 
 configure() {  # <dir> <sanitizer flags>
   local dir=$1 flags=$2
+  # -fsanitize makes gcc link with --no-as-needed from libasan on (its spec), where Debian's default is
+  # --as-needed: every library named on a link line would then be loaded, ViSP's and OpenCV's highgui
+  # among them, which bring Qt 5 into the Qt 6 window (test gui.ldd_no_qt5). Restored for our links.
+  local link_flags="$flags -Wl,--as-needed"
   cmake -S . -B "$dir" -G Ninja "${launcher[@]}" \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -fno-omit-frame-pointer $flags" \
-    -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DCMAKE_MODULE_LINKER_FLAGS="$flags" \
+    -DCMAKE_EXE_LINKER_FLAGS="$link_flags" -DCMAKE_SHARED_LINKER_FLAGS="$link_flags" \
+    -DCMAKE_MODULE_LINKER_FLAGS="$link_flags" \
     -DHUMANPT_BUILD_BENCH=OFF -DCMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE=PRE_TEST >/dev/null
 }
 # PRE_TEST: gtest_discover_tests lists a binary's tests when ctest runs, not after its link. At link

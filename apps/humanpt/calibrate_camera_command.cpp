@@ -2,6 +2,7 @@
 // grid, or the paper's square grid), with the report, the OpenCV and ViSP camera files and the plots.
 //   humanpt calibrate-camera --board chessboard --cols 9 --rows 6 --square-mm 25 --out DIR IMAGES...
 // Exit 0 calibrated, 3 too few usable views, 2 bad arguments (InputError, caught in main).
+#include "board_options.hpp"
 #include "commands.hpp"
 
 #include <humanpt/log.hpp>
@@ -22,18 +23,11 @@ namespace humanpt::cli {
 namespace {
 
 struct CameraCalibrationArgs {
-  std::string board = "chessboard", cols, rows, square_mm, pitch_mm, out_dir;
+  BoardWords board;
+  std::string out_dir;
   std::vector<std::string> images;
   int lens_passes = 2;
 };
-
-calib::BoardSpec board_from(const CameraCalibrationArgs& a) {
-  try {
-    return calib::board_from_options(a.board, a.cols, a.rows, a.square_mm, a.pitch_mm);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("calibrate-camera: ") + e.what());
-  }
-}
 
 // The report's last paragraph: what the detection passes through the lens changed.
 std::string lens_pass_text(const calib::LensPassSummary& s) {
@@ -54,7 +48,7 @@ std::string lens_pass_text(const calib::LensPassSummary& s) {
 }
 
 int run_calibrate_camera(const CameraCalibrationArgs& a) {
-  const calib::BoardSpec board = board_from(a);
+  const calib::BoardSpec board = board_spec(a.board, "calibrate-camera");
   if (a.out_dir.empty()) throw InputError("calibrate-camera: --out DIR is required");
   if (a.images.empty()) throw InputError("calibrate-camera: no IMAGES given");
 
@@ -118,11 +112,7 @@ int run_calibrate_camera(const CameraCalibrationArgs& a) {
 void add_calibrate_camera_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<CameraCalibrationArgs>();
   CLI::App* sub = app.add_subcommand("calibrate-camera", "Calibrate the camera (Zhang) from board images");
-  sub->add_option("--board", args->board, "chessboard | circles | squares (the paper's square grid)");
-  sub->add_option("--cols", args->cols, "inner corners per row (chessboard), discs or squares per row");
-  sub->add_option("--rows", args->rows, "inner corners per column, discs or squares per column");
-  sub->add_option("--square-mm", args->square_mm, "square side (chessboard, squares) or disc spacing (circles), mm");
-  sub->add_option("--pitch-mm", args->pitch_mm, "squares: centre-to-centre pitch of the squares, mm");
+  add_board_options(*sub, args->board);
   sub->add_option("--out", args->out_dir, "output folder: camera.yaml, camera.xml, report.txt, PNG plots");
   sub->add_option("--lens-passes", args->lens_passes,
                   "detection passes on the images remapped through the calibrated lens, then calibrated again (0: none)");

@@ -9,6 +9,7 @@
 // (pixel stations, as offline).
 // Exit 0 calibrated, 3 degenerate input (too few stations, parallel axes, ...), 2 bad arguments or files;
 // live: the acquisition's codes (3 fault, 4 refused, 128 + signal).
+#include "board_options.hpp"
 #include "commands.hpp"
 #include "number_option.hpp"
 
@@ -37,7 +38,8 @@ namespace humanpt::cli {
 namespace {
 
 struct HandEyeArgs {
-  std::string camera, board = "chessboard", cols, rows, square_mm, pitch_mm, out_dir;
+  std::string camera, out_dir;
+  BoardWords board;
   std::vector<std::string> images, poses;
   bool free_scale = false;
   double min_rotation_deg = 3.0;
@@ -113,12 +115,7 @@ void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, 
                    const std::string& header);
 
 int run_calibrate_handeye(const HandEyeArgs& a) {
-  calib::BoardSpec board;
-  try {
-    board = calib::board_from_options(a.board, a.cols, a.rows, a.square_mm, a.pitch_mm);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("calibrate-handeye: ") + e.what());
-  }
+  const calib::BoardSpec board = board_spec(a.board, "calibrate-handeye");
   if (a.camera.empty()) throw InputError("calibrate-handeye: --camera CAM is required (camera.yaml or camera.xml)");
   if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
   const calib::CameraModel camera = handeye::read_camera(a.camera);
@@ -183,7 +180,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
     return 3;
   }
   const std::string header = "humanpt calibrate-handeye: camera " + a.camera + ", board " + calib::to_string(board.kind) + " " +
-                             std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " + a.square_mm + " mm\n";
+                             std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " + a.board.square_mm + " mm\n";
   write_outputs(a.out_dir, r, refused, header);
   return 0;
 }
@@ -332,11 +329,7 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<HandEyeArgs>();
   CLI::App* sub = app.add_subcommand("calibrate-handeye", "Hand-eye calibration (camera on the flange, fTc) from board images and robot poses");
   sub->add_option("--camera", args->camera, "the camera: camera.yaml (OpenCV) or camera.xml (ViSP)");
-  sub->add_option("--board", args->board, "chessboard | circles | squares (the paper's square grid)");
-  sub->add_option("--cols", args->cols, "inner corners per row (chessboard), discs or squares per row");
-  sub->add_option("--rows", args->rows, "inner corners per column, discs or squares per column");
-  sub->add_option("--square-mm", args->square_mm, "square side (chessboard, squares) or disc spacing (circles), mm");
-  sub->add_option("--pitch-mm", args->pitch_mm, "squares: centre-to-centre pitch of the squares, mm");
+  add_board_options(*sub, args->board);
   sub->add_option("--images", args->images, "board images, one per station");
   sub->add_option("--poses", args->poses, "flange poses in the base: ViSP pose_fPe_N.yaml files (one per image) or one CSV");
   sub->add_option("--out", args->out_dir, "output folder: hand_eye.yaml, eMc.yaml, report.txt, report.json, stations.png");

@@ -6,6 +6,7 @@
 //   humanpt check-mirrors --config F [--frames N] [IMAGES...]   (live, from the TOB: check_mirrors_live.cpp)
 // calibrate-psvs exits 0 / 3 (too few usable views or pairs) / 2 (bad arguments); check-mirrors exits 0 when
 // the parallel model holds, 1 when it does not, 2 for bad arguments or unreadable files (3: live, no TOB seen).
+#include "board_options.hpp"
 #include "check_mirrors_live.hpp"
 #include "commands.hpp"
 
@@ -25,7 +26,8 @@ namespace humanpt::cli {
 namespace {
 
 struct PsvsArgs {
-  std::string board = "chessboard", cols, rows, square_mm, pitch_mm, out_dir;
+  BoardWords board;
+  std::string out_dir;
   std::vector<std::string> right, left;
   double thickness_mm = 1.0, refraction_index = 1.5, omega1_deg = 45.0;
   double distance_mm = 600, row_tolerance_px = 2.5;
@@ -52,12 +54,7 @@ void check_positive(const char* option, double v) {
 }
 
 int run_calibrate_psvs(const PsvsArgs& a) {
-  calib::BoardSpec board;
-  try {
-    board = calib::board_from_options(a.board, a.cols, a.rows, a.square_mm, a.pitch_mm);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("calibrate-psvs: ") + e.what());
-  }
+  const calib::BoardSpec board = board_spec(a.board, "calibrate-psvs");
   if (a.out_dir.empty()) throw InputError("calibrate-psvs: --out DIR is required");
   if (a.right.empty() || a.left.empty()) throw InputError("calibrate-psvs: --right IMAGES... and --left IMAGES... are required");
   if (a.right.size() != a.left.size())
@@ -151,11 +148,7 @@ int run_check_mirrors(const std::string& from, double distance_mm, double tol_px
 void add_calibrate_psvs_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<PsvsArgs>();
   CLI::App* sub = app.add_subcommand("calibrate-psvs", "Calibrate the PSVS's two virtual cameras from board images");
-  sub->add_option("--board", a->board, "chessboard | circles | squares");
-  sub->add_option("--cols", a->cols, "inner corners / discs / squares per row");
-  sub->add_option("--rows", a->rows, "inner corners / discs / squares per column");
-  sub->add_option("--square-mm", a->square_mm, "square side or disc spacing, mm");
-  sub->add_option("--pitch-mm", a->pitch_mm, "squares: centre pitch, mm");
+  add_board_options(*sub, a->board);
   sub->add_option("--right", a->right, "images through the right path (left path covered)");
   sub->add_option("--left", a->left, "images through the left path, the n-th with the board where the n-th right had it");
   sub->add_option("--thickness-mm", a->thickness_mm, "beam splitter thickness d (eq. 5-6), mm");

@@ -1,11 +1,10 @@
 #include "board_views.hpp"
-#include "png_file.hpp"
 
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/report/png_file.hpp>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -128,7 +127,7 @@ void render_board_views(const PsvsModel& model, const BoardRun& run, const std::
     for (std::size_t k = 0; k < cams.size(); ++k) {
       char file[64];
       std::snprintf(file, sizeof file, "%s_%03d.png", cams[k].first.c_str(), i);
-      write_png(out_dir + "/" + file, rendered[k].image);
+      report::write_png_atomic(out_dir + "/" + file, rendered[k].image);
       json px = json::array();
       for (const Vec2& p : rendered[k].feature_px) px.push_back({p.x(), p.y()});
       view[cams[k].first] = {{"image", file}, {"feature_px", px}};

@@ -1,8 +1,8 @@
 // psvs_render: renders complex images of random TOB scenes and writes their ground truth, so that
 // `humanpt detect` can be scored on images it has never seen; with --board, calibration boards through the
 // PSVS's virtual cameras one light path at a time (board_views.hpp), for calibrate-camera / calibrate-psvs.
+#include "board_options.hpp"
 #include "board_views.hpp"
-#include "png_file.hpp"
 
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/camera_calibration/board.hpp>
@@ -10,10 +10,10 @@
 #include <humanpt/errors.hpp>
 #include <humanpt/numbers.hpp>
 #include <humanpt/psvs/scenes.hpp>
+#include <humanpt/report/png_file.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -34,13 +34,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "scene seed; other seeds give other, unseen scenes");
   auto* conditions_opt = app.add_option("--conditions", conditions, "comma-separated conditions, or all");
   // Board mode (board_views.hpp): the board as calibrate-camera takes it.
-  std::string board, cols = "9", rows = "6", square_mm = "25", pitch_mm, views = "pairs", distance_mm = "600",
-                     blur_px = "0.8", noise_sigma = "2";
-  app.add_option("--board", board, "board mode: chessboard | circles | squares, rendered through the virtual cameras");
-  app.add_option("--cols", cols, "board: inner corners per row (chessboard), discs or squares per row");
-  app.add_option("--rows", rows, "board: inner corners per column, discs or squares per column");
-  app.add_option("--square-mm", square_mm, "board: square side (chessboard, squares) or disc spacing (circles), mm");
-  app.add_option("--pitch-mm", pitch_mm, "board: squares' centre pitch, mm (squares only)");
+  humanpt::cli::BoardWords board{"", "9", "6", "25", ""};  // no --board: the TOB scenes
+  std::string views = "pairs", distance_mm = "600", blur_px = "0.8", noise_sigma = "2";
+  humanpt::cli::add_board_options(app, board, "board mode: chessboard | circles | squares, rendered through the virtual cameras");
   app.add_option("--views", views, "board: pairs (right_NNN.png and left_NNN.png at one pose), right or left");
   app.add_option("--distance-mm", distance_mm, "board: the board's depth, +-15 %, mm");
   app.add_option("--blur-px", blur_px, "board: Gaussian blur sigma, px");
@@ -51,10 +47,10 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2 (docs/cli.md), not CLI11's codes
   }
   humanpt::render_tool::BoardRun board_run;
-  if (!board.empty()) {
+  if (!board.kind.empty()) {
     try {
       if (conditions_opt->count() > 0) throw std::invalid_argument("--conditions: not with --board (the TOB scenes' option)");
-      const auto spec = humanpt::calib::board_from_options(board, cols, rows, square_mm, board == "squares" ? pitch_mm : "");
+      const auto spec = humanpt::cli::board_spec(board, "");  // named below
       board_run.pattern.kind = spec.kind == humanpt::calib::BoardKind::chessboard ? humanpt::BoardPattern::Kind::chessboard
                                : spec.kind == humanpt::calib::BoardKind::circles  ? humanpt::BoardPattern::Kind::circles
                                                                                   : humanpt::BoardPattern::Kind::squares;
@@ -74,7 +70,7 @@ int main(int argc, char** argv) {
   try {
     const auto config = humanpt::Config::load(config_file);
     const humanpt::PsvsModel model(humanpt::PsvsParams::from_config(config.section("psvs")));
-    if (!board.empty()) {
+    if (!board.kind.empty()) {
       std::filesystem::create_directories(out_dir);
       writing = true;
       humanpt::render_tool::render_board_views(model, board_run, out_dir);
@@ -106,7 +102,7 @@ int main(int argc, char** argv) {
         char name[128];
         std::snprintf(name, sizeof name, "%s_%03d.png", humanpt::to_string(cond), i);
         const std::string path = out_dir + "/" + name;
-        humanpt::render_tool::write_png(path, image);
+        humanpt::report::write_png_atomic(path, image);
         nlohmann::json j;
         j["image"] = path;
         j["condition"] = humanpt::to_string(cond);

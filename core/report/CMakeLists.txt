@@ -6,6 +6,7 @@ add_library(humanpt_report SHARED
   src/paper_tables.cpp
   src/report.cpp
   src/plot.cpp
+  src/png_file.cpp
   src/figures.cpp
   src/recording.cpp)
 target_include_directories(humanpt_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

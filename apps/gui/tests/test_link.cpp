@@ -177,13 +177,14 @@ void TestLink::alter_counters_move_with_the_cycles() {
   QVERIFY(QTest::qWaitFor([&] { return fs::exists(stats); }, 10000));
   const auto em = read_stats(stats);
   // The emulator's own count: every report it sent reached us (a clean line), give or take the ones in
-  // flight when the counters were read; every correction it applied is one we sent.
+  // flight when the counters were read (two, and one more per late answer); every correction it applied is one we sent.
   QVERIFY(em.count("cycles") && em.count("answers") && em.count("places"));
   const double reports = em.at("cycles") + em.at("places");  // a Place restarts the cycle with a fresh report
   std::printf("ALTER link: emulator reports %.0f answers %.0f late %.0f places %.0f; host reports %llu frames sent %llu\n",
               reports, em.at("answers"), em.at("late_answers"), em.at("places"),
               static_cast<unsigned long long>(end->received), static_cast<unsigned long long>(end->sent));
-  QVERIFY(std::abs(static_cast<double>(end->received) - reports) <= 2);
+  // Each late answer is a cycle the host fell behind by, so that many more can be in flight at the close.
+  QVERIFY(std::abs(static_cast<double>(end->received) - reports) <= 2 + em.at("late_answers"));
   QVERIFY(static_cast<double>(end->sent) >= em.at("answers") + em.at("places"));
 }
 

@@ -106,9 +106,13 @@ CameraModel read_opencv_camera(const std::string& path) {
   if (D.total() != 4 && D.total() != 5)
     throw std::runtime_error(path + ": distortion_coefficients: expected 4 or 5 coefficients (k1 k2 p1 p2 [k3])");
   if (c.width <= 0 || c.height <= 0) throw std::runtime_error(path + ": image_width, image_height: expected positive sizes");
+  if (K.channels() != 1 || D.channels() != 1) throw std::runtime_error(path + ": camera_matrix, distortion_coefficients: expected one channel");
   K.convertTo(K, CV_64F);
   D.convertTo(D, CV_64F);
+  if (!cv::checkRange(K) || !cv::checkRange(D))
+    throw std::runtime_error(path + ": camera_matrix, distortion_coefficients: expected finite numbers");
   c.fx = K.at<double>(0, 0), c.fy = K.at<double>(1, 1), c.cx = K.at<double>(0, 2), c.cy = K.at<double>(1, 2);
+  if (!(c.fx > 0 && c.fy > 0)) throw std::runtime_error(path + ": camera_matrix: expected positive fx, fy");
   for (size_t k = 0; k < D.total(); ++k) c.dist[k] = D.at<double>(int(k));
   return c;
 }
@@ -197,6 +201,11 @@ std::string calibration_report(const CalibrationResult& r, const CrossValidation
     os << "  " << (v.used ? "used     " : "REJECTED ") << " " << v.name;
     if (v.used || v.rms_px > 0) os << "  rms " << std::setprecision(3) << v.rms_px << " px";
     if (!v.used) os << "  (" << v.reason << ")";
+    if (v.used && !v.left_out.empty()) {  // 1-based, as the worst-corner list names points
+      os << "  (point" << (v.left_out.size() > 1 ? "s " : " ");
+      for (size_t k = 0; k < v.left_out.size(); ++k) os << (k ? ", " : "") << v.left_out[k] + 1;
+      os << " left out: further from the model than the point limit, a misfound corner)";
+    }
     os << "\n";
   }
   os << "\nParameters (1 SD from the solver's covariance, residual sigma " << std::setprecision(3) << r.sigma_px

@@ -100,25 +100,40 @@ StereoResult read_opencv_stereo(const std::string& ipath, const std::string& epa
     }
     return fs;
   };
+  // OpenCV asserts on malformed nodes (a root that is not a map, a key that is not a matrix): each key is
+  // read on its own, so that the error names the file and the key; every value must be finite.
   auto mat = [](cv::FileStorage& fs, const std::string& p, const char* key, int rows, int cols) {
     cv::Mat m;
-    fs[key] >> m;
-    if (int(m.total()) != rows * cols)
+    try {
+      fs[key] >> m;
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(p + ": " + key + ": cannot read (" + e.err + ")");
+    }
+    if (int(m.total()) != rows * cols || m.channels() != 1)
       throw std::runtime_error(p + ": " + key + ": expected " + std::to_string(rows) + "x" + std::to_string(cols) + " values");
     m.convertTo(m, CV_64F);
+    if (!cv::checkRange(m)) throw std::runtime_error(p + ": " + key + ": expected finite numbers");
     return m.reshape(1, rows);
+  };
+  auto integer = [](cv::FileStorage& fs, const std::string& p, const char* key) {
+    int v = 0;
+    try {
+      fs[key] >> v;
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(p + ": " + key + ": cannot read (" + e.err + ")");
+    }
+    return v;
   };
   StereoResult s;
   cv::FileStorage in = open(ipath);
-  int w = 0, h = 0;
-  in["image_width"] >> w;
-  in["image_height"] >> h;
+  const int w = integer(in, ipath, "image_width"), h = integer(in, ipath, "image_height");
   if (w <= 0 || h <= 0) throw std::runtime_error(ipath + ": image_width, image_height: expected positive sizes");
   for (int cam = 0; cam < 2; ++cam) {
     const cv::Mat K = mat(in, ipath, cam ? "M2" : "M1", 3, 3), D = mat(in, ipath, cam ? "D2" : "D1", 1, 5);
     CameraModel& c = cam ? s.left.camera : s.right.camera;
     c.width = w, c.height = h;
     c.fx = K.at<double>(0, 0), c.fy = K.at<double>(1, 1), c.cx = K.at<double>(0, 2), c.cy = K.at<double>(1, 2);
+    if (!(c.fx > 0 && c.fy > 0)) throw std::runtime_error(ipath + ": " + (cam ? "M2" : "M1") + ": expected positive fx, fy");
     for (int k = 0; k < 5; ++k) c.dist[size_t(k)] = D.at<double>(k);
   }
   cv::FileStorage ex = open(epath);

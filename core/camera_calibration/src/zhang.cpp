@@ -106,6 +106,21 @@ cv::Point2f project(const CameraModel& c, const double* pose, const cv::Point3f&
   return {float(q.x), float(q.y)};
 }
 
+// 1.4826 x the median absolute residual coordinate over every point of the views: the residuals' SD, robust
+// to the outliers it is there to find.
+double robust_sd(const CameraModel& c, const std::vector<std::array<double, 6>>& poses,
+                 const std::vector<const ViewObservation*>& views) {
+  std::vector<double> a;
+  for (size_t k = 0; k < views.size(); ++k)
+    for (size_t j = 0; j < views[k]->object_mm.size(); ++j) {
+      const cv::Point2f d = views[k]->image_px[j] - project(c, poses[k].data(), views[k]->object_mm[j]);
+      a.push_back(std::abs(d.x)), a.push_back(std::abs(d.y));
+    }
+  if (a.empty()) return 0;
+  std::nth_element(a.begin(), a.begin() + long(a.size() / 2), a.end());
+  return 1.4826 * a[a.size() / 2];
+}
+
 double view_rms(const CameraModel& c, const double* pose, const ViewObservation& v) {
   double sum = 0;
   for (size_t j = 0; j < v.object_mm.size(); ++j) {
@@ -216,7 +231,12 @@ CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv
     else if (views[i].object_mm.size() < 6) res.views[i].reason = "fewer than 6 board points";
     else usable.push_back(i);
   }
-  std::vector<ViewObservation> used_obs;
+  // The views as calibrated: a point left out as an outlier is erased here; `original` maps each remaining
+  // point back to its index in the caller's view.
+  std::vector<ViewObservation> work = views;
+  std::vector<std::vector<int>> original(views.size());
+  for (size_t i = 0; i < views.size(); ++i)
+    for (size_t j = 0; j < views[i].object_mm.size(); ++j) original[i].push_back(int(j));
   Solve s;
   for (int round = 0;; ++round) {
     if (int(usable.size()) < options.min_views) {
@@ -228,26 +248,56 @@ CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv
       throw TooFewViews(os.str(), int(usable.size()));
     }
     std::vector<const ViewObservation*> vs;
-    for (size_t i : usable) vs.push_back(&views[i]);
+    for (size_t i : usable) vs.push_back(&work[i]);
     s = refine(vs, size);
+    if (round >= 3) break;  // what is left after three rounds stays
     std::vector<double> rms;
-    for (size_t k = 0; k < usable.size(); ++k) rms.push_back(view_rms(s.cam, s.poses[k].data(), views[usable[k]]));
+    for (size_t k = 0; k < usable.size(); ++k) rms.push_back(view_rms(s.cam, s.poses[k].data(), work[usable[k]]));
     const double limit = std::max(options.reject_rms_min_px, options.reject_rms_factor * median_of(rms));
+    const double sd_px = robust_sd(s.cam, s.poses, vs);
+    const double point_limit = std::max(options.reject_point_min_px, options.reject_point_factor * sd_px);
     std::vector<size_t> keep;
+    bool changed = false;
     for (size_t k = 0; k < usable.size(); ++k) {
-      if (rms[k] > limit && round < 3) {
-        std::ostringstream os;
-        os.precision(3);
+      const size_t i = usable[k];
+      ViewObservation& v = work[i];
+      std::ostringstream os;
+      os.precision(3);
+      if (rms[k] > limit) {
         os << "RMS " << rms[k] << " px above the limit " << limit << " px (" << options.reject_rms_factor
            << " x the median view RMS): a misdetection, motion blur or a bent board";
-        res.views[usable[k]].reason = os.str();
-      } else {
-        keep.push_back(usable[k]);
+        res.views[i].reason = os.str();
+        changed = true;
+        continue;
       }
+      std::vector<size_t> far;
+      for (size_t j = 0; j < v.object_mm.size(); ++j) {
+        const cv::Point2f d = v.image_px[j] - project(s.cam, s.poses[k].data(), v.object_mm[j]);
+        if (std::hypot(d.x, d.y) > point_limit) far.push_back(j);
+      }
+      // A few points far off: misfound corners, left out. Many: the board itself was misfound.
+      const size_t most = std::max<size_t>(2, v.object_mm.size() / 10);
+      if (far.size() > most || v.object_mm.size() - far.size() < 6) {
+        os << far.size() << " of its " << v.object_mm.size() << " points are further than " << point_limit
+           << " px from the model (" << options.reject_point_factor << " x the residuals' robust SD " << sd_px
+           << " px): a misfound board";
+        res.views[i].reason = os.str();
+        changed = true;
+        continue;
+      }
+      for (auto it = far.rbegin(); it != far.rend(); ++it) {
+        res.views[i].left_out.push_back(original[i][*it]);
+        v.object_mm.erase(v.object_mm.begin() + long(*it));
+        v.image_px.erase(v.image_px.begin() + long(*it));
+        original[i].erase(original[i].begin() + long(*it));
+        changed = true;
+      }
+      keep.push_back(i);
     }
-    if (keep.size() == usable.size()) break;
+    if (!changed) break;
     usable = keep;
   }
+  for (auto& vr : res.views) std::sort(vr.left_out.begin(), vr.left_out.end());
   res.camera = s.cam;
   res.sd = s.sd;
   res.covariance = s.covariance;
@@ -256,14 +306,14 @@ CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv
   int n = 0;
   for (size_t k = 0; k < usable.size(); ++k) {
     ViewResult& vr = res.views[usable[k]];
-    const ViewObservation& v = views[usable[k]];
+    const ViewObservation& v = work[usable[k]];
     vr.used = true;
     vr.rms_px = view_rms(s.cam, s.poses[k].data(), v);
     vr.rvec = cv::Vec3d(s.poses[k][0], s.poses[k][1], s.poses[k][2]);
     vr.tvec_mm = cv::Vec3d(s.poses[k][3], s.poses[k][4], s.poses[k][5]);
     for (size_t j = 0; j < v.object_mm.size(); ++j) {
       const cv::Point2f d = v.image_px[j] - project(s.cam, s.poses[k].data(), v.object_mm[j]);
-      res.residuals.push_back({int(usable[k]), int(j), v.image_px[j], d});
+      res.residuals.push_back({int(usable[k]), original[usable[k]][j], v.image_px[j], d});
       sum += d.x * d.x + d.y * d.y, ++n;
     }
   }
@@ -284,17 +334,24 @@ CrossValidation cross_validate(const std::vector<ViewObservation>& views, const 
   CrossValidation cv;
   std::vector<ViewObservation> half[2];
   int k = 0;
-  for (size_t i = 0; i < views.size(); ++i)
-    if (full.views[i].used) half[k++ % 2].push_back(views[i]);
+  for (size_t i = 0; i < views.size(); ++i) {
+    if (!full.views[i].used) continue;
+    ViewObservation v = views[i];
+    const auto& out = full.views[i].left_out;  // sorted
+    for (auto it = out.rbegin(); it != out.rend(); ++it)
+      if (size_t(*it) < v.object_mm.size())
+        v.object_mm.erase(v.object_mm.begin() + *it), v.image_px.erase(v.image_px.begin() + *it);
+    half[k++ % 2].push_back(std::move(v));
+  }
   cv.views_a = int(half[0].size()), cv.views_b = int(half[1].size());
   if (cv.views_b < options.min_views) {
     cv.reason = "needs at least " + std::to_string(2 * options.min_views) + " used views, has " + std::to_string(k);
     return cv;
   }
   try {
-    // Each half as it is: the outliers were already taken out by the full calibration.
+    // Each half as it is: the outliers (views and points) were already taken out by the full calibration.
     CalibrationOptions o = options;
-    o.reject_rms_factor = 1e9;
+    o.reject_rms_factor = o.reject_point_factor = 1e9;
     cv.a = calibrate_camera(half[0], size, o).camera;
     cv.b = calibrate_camera(half[1], size, o).camera;
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 // model fit against an analytic case, atomic writes, and the plots.
 #include <humanpt/camera_calibration/camera_files.hpp>
 #include <humanpt/camera_calibration/plots.hpp>
+#include <humanpt/camera_calibration/psvs_files.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -77,6 +78,38 @@ TEST(CameraFiles, ReadingABadFileNamesTheFileAndKey) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos) << e.what();
+  }
+}
+
+// Found by fuzz_files: a document whose root is not a map made OpenCV assert (cv::Exception) inside
+// read_opencv_stereo, past every catch. Each reader now names the file and the key; non-finite and
+// non-positive focal lengths are refused too.
+TEST(CameraFiles, HostileFilesAreRefusedNamingTheFileAndKey) {
+  const fs::path d = temp_dir("hostile");
+  const std::string camera = "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                             "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ FX, 0., 320., 0., 600., 240., 0., 0., 1. ]\n"
+                             "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0.01, 0., 0., 0. ]\n";
+  auto with = [&](const std::string& fx) { return camera.substr(0, camera.find("FX")) + fx + camera.substr(camera.find("FX") + 2); };
+  struct Case {
+    std::string text, key;
+  };
+  const std::vector<Case> cases = {{"%YAML:1.0\n---\n- 1\n- 2\n", "cannot read"},  // a sequence at the root
+                                   {with(".nan"), "finite"},
+                                   {with("-600."), "positive fx"}};
+  for (const auto& c : cases) {
+    std::ofstream(d / "intrinsics.yml") << c.text;
+    std::ofstream(d / "extrinsics.yml") << c.text;
+    std::ofstream(d / "camera.yaml") << c.text;
+    for (int reader = 0; reader < 2; ++reader) {
+      try {
+        if (reader == 0) read_opencv_camera((d / "camera.yaml").string());
+        else read_opencv_stereo((d / "intrinsics.yml").string(), (d / "extrinsics.yml").string());
+        if (reader == 0 || c.key == "cannot read") ADD_FAILURE() << "accepted: " << c.text;
+      } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find(reader ? "intrinsics.yml" : "camera.yaml"), std::string::npos) << e.what();
+        if (reader == 0 || c.key == "cannot read") EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what();
+      }
+    }
   }
 }
 

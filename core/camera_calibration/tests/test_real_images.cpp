@@ -81,7 +81,7 @@ void compare(const std::vector<std::string>& files, const BoardSpec& spec, const
   const OpenCvResult ref = opencv_reference(files, spec, size);
   const double theirs[4] = {ref.K.at<double>(0, 0), ref.K.at<double>(1, 1), ref.K.at<double>(0, 2), ref.K.at<double>(1, 2)};
   CalibrationOptions opt;
-  opt.reject_rms_factor = 1e9;  // the same views as OpenCV's
+  opt.reject_rms_factor = opt.reject_point_factor = 1e9;  // the same views as OpenCV's
   const CalibrationResult same = calibrate_camera(ref.views, size, opt);
   const double mine_same[4] = {same.camera.fx, same.camera.fy, same.camera.cx, same.camera.cy};
   cv::Size s2;

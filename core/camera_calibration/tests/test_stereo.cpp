@@ -306,7 +306,7 @@ TEST(PsvsCalibration, OpenCvStereoPhotographsMatchStereoCalibrate) {
   }
   ASSERT_GE(right.size(), 8u);
   CalibrationOptions opt;
-  opt.reject_rms_factor = 1e9;
+  opt.reject_rms_factor = opt.reject_point_factor = 1e9;
   const StereoResult s = calibrate_stereo(right, left, size, opt);
   // OpenCV: each camera's calibrateCamera, then stereoCalibrate refining everything (the same cost as ours).
   cv::Mat K1, D1, K2, D2, R, T, E, F;

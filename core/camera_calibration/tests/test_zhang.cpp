@@ -205,6 +205,59 @@ TEST(Calibration, RejectsAViewWithMisdetectedPointsAndSaysWhy) {
   EXPECT_NEAR(r.camera.fx / cam.fx, 1.0, 1e-2);  // 10 chessboard views: the point here is the rejection
 }
 
+// Two misfound corners, 2 px off, in a view of 54 points: the view's RMS (about 0.4 px) stays below its
+// limit (0.5 px), so the view rule keeps them. The point rule leaves out those two points and no other, and
+// the result is the calibration of the same views with the two points taken out by hand.
+TEST(Calibration, LeavesOutAFewMisfoundPointsThatTheViewsRmsHides) {
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
+  auto obs = detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+  ASSERT_EQ(obs.size(), 10u);
+  const cv::Size size(cam.width, cam.height);
+  for (int j : {20, 30}) obs[5].image_px[size_t(j)] += cv::Point2f(1.6f, -1.2f);  // 2 px
+  std::vector<ViewObservation> by_hand = obs;
+  for (int j : {30, 20}) {
+    by_hand[5].object_mm.erase(by_hand[5].object_mm.begin() + j);
+    by_hand[5].image_px.erase(by_hand[5].image_px.begin() + j);
+  }
+  CalibrationOptions rms_only;
+  rms_only.reject_point_factor = 1e9;
+  const CalibrationResult kept = calibrate_camera(obs, size, rms_only);
+  ASSERT_TRUE(kept.views[5].used) << "the view RMS rule alone already rejects it: " << kept.views[5].reason;
+  const CalibrationResult r = calibrate_camera(obs, size);
+  EXPECT_EQ(r.used_views(), 10);
+  EXPECT_EQ(r.views[5].left_out, (std::vector<int>{20, 30}));
+  for (size_t i = 0; i < r.views.size(); ++i)
+    if (i != 5) EXPECT_TRUE(r.views[i].left_out.empty()) << "view " << i << " lost a good point";
+  for (const auto& c : r.residuals) EXPECT_FALSE(c.view == 5 && (c.point == 20 || c.point == 30));
+  EXPECT_EQ(r.residuals.size(), 10u * 54u - 2u);
+  const CalibrationResult clean = calibrate_camera(by_hand, size);
+  EXPECT_NEAR(r.camera.fx, clean.camera.fx, 1e-6);
+  EXPECT_NEAR(r.camera.cx, clean.camera.cx, 1e-6);
+  EXPECT_NEAR(r.camera.dist[0], clean.camera.dist[0], 1e-9);
+  EXPECT_GT(std::abs(kept.camera.cx - clean.camera.cx), 1e-3) << "the two points made no difference to leave out";
+}
+
+// A board misfound as a whole (every 8th point 1.3 px off: 7 of 54, more than 10 %, while the view's RMS,
+// about 0.47 px, stays below its limit): the view is rejected, and says so.
+TEST(Calibration, RejectsAViewWithManyPointsFarFromTheModel) {
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
+  auto obs = detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+  ASSERT_EQ(obs.size(), 10u);
+  for (size_t j = 0; j < obs[2].image_px.size(); j += 8) obs[2].image_px[j].y += 1.3f;
+  const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+  EXPECT_FALSE(r.views[2].used);
+  EXPECT_NE(r.views[2].reason.find("a misfound board"), std::string::npos) << r.views[2].reason;
+  EXPECT_EQ(r.used_views(), 9);
+}
+
 TEST(Calibration, TooFewViewsSaysHowManyAndWhatToCapture) {
   BoardSpec spec;
   spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;

@@ -3,6 +3,7 @@
 // armed before start(). It is its own small loop because it moves between set poses instead of servoing.
 #include <humanpt/cell_calibration/acquisition.hpp>
 
+#include <humanpt/build_speed.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/session/safety.hpp>
 
@@ -82,7 +83,7 @@ struct Loop {
       return false;
     }
     const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (dt > o.max_call_s) {
+    if (dt > o.max_call_s * kBuildSlowdown) {
       end(EndReason::Stall, what + " took " + num(dt) + " s (max_call_s = " + num(o.max_call_s) + " s)");
       return false;
     }

@@ -6,6 +6,7 @@
 #include <humanpt/handeye/board_views.hpp>
 #include <humanpt/handeye/pose_files.hpp>
 #include <humanpt/pipeline.hpp>
+#include <humanpt/report/png_file.hpp>
 #include <humanpt/session/params.hpp>
 
 #include <opencv2/imgcodecs.hpp>
@@ -108,15 +109,7 @@ std::vector<std::string> write_station_files(const std::string& dir, const Acqui
     if (!c.captured || c.frames.empty()) continue;
     const std::string k = std::to_string(c.index + 1);
     const std::string image = dir + "/station-" + k + ".png", pose = dir + "/pose_fPe_" + k + ".yaml";
-    std::vector<unsigned char> png;
-    bool encoded = false;
-    try {
-      encoded = cv::imencode(".png", c.frames.front().image, png);
-    } catch (const cv::Exception& e) {
-      throw InputError(image + ": cannot encode the frame (" + e.what() + ")");
-    }
-    if (!encoded) throw InputError(image + ": cannot encode the frame as PNG");
-    write_file_atomic(image, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    report::write_png_atomic(image, c.frames.front().image);
     written.push_back(image);
     write_file_atomic(pose, handeye::visp_pose_yaml(c.wTf));
     written.push_back(pose);

@@ -44,7 +44,10 @@ Config truth_config(const Config& config) {
     if (!t.has(sec)) continue;
     YAML::Node target = root[sec];
     if (target["from"]) t.child(sec).fail("a psvs section given by `from` cannot be replaced key by key");
-    for (const auto& kv : t.child(sec).yaml()) target[kv.first.as<std::string>()] = kv.second;
+    // The child named, not a temporary: yaml() is a reference into it, and a range-for over a temporary's
+    // member reads freed stack (ASan: stack-use-after-scope).
+    const ConfigNode replacement = t.child(sec);
+    for (const auto& kv : replacement.yaml()) target[kv.first.as<std::string>()] = kv.second;
   }
   root["cell_calibration"].remove("truth");
   YAML::Emitter out;

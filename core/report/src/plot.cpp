@@ -1,8 +1,7 @@
 #include <humanpt/report/plot.hpp>
+#include <humanpt/report/png_file.hpp>
 
-#include <humanpt/atomic_file.hpp>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -280,11 +279,6 @@ void draw_plot(cv::Mat& img, cv::Rect area, const LinePlot& p, const Style& st, 
   draw_legend(img, p, L, runs, st);
 }
 
-void write_png(const std::string& path, const cv::Mat& img) {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", img, png)) throw InputError(path + ": PNG encoding failed");
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-}
 
 void check_size(int width_px, int height_px) {
   if (width_px < 200 || height_px < 150)
@@ -332,7 +326,7 @@ void LinePlot::save(const std::string& path, int width_px, int height_px) const 
   const Style st{std::clamp(std::min(width_px / 900.0, height_px / 650.0), 0.7, 2.0)};
   const cv::Rect area(0, 0, width_px, height_px);
   draw_plot(img, area, *this, st, plan_plot(*this, area, st, 0));
-  write_png(path, img);
+  write_png_atomic(path, img);
 }
 
 void save_panels(const std::vector<LinePlot>& panels, int cols, const std::string& path, int width_px,
@@ -361,7 +355,7 @@ void save_panels(const std::vector<LinePlot>& panels, int cols, const std::strin
   }
   for (std::size_t i = 0; i < panels.size(); ++i)
     draw_plot(img, cell(i), panels[i], st, plan_plot(panels[i], cell(i), st, left[i % static_cast<std::size_t>(cols)]));
-  write_png(path, img);
+  write_png_atomic(path, img);
 }
 
 }  // namespace humanpt::report

@@ -1,4 +1,5 @@
 #include <humanpt/report/plot.hpp>
+#include <humanpt/report/png_file.hpp>
 
 #include "temp_dir.hpp"
 
@@ -90,6 +91,39 @@ TEST_F(Plot, PanelsHaveTheRequestedSize) {
   const cv::Mat img = cv::imread(file("p.png"));
   EXPECT_EQ(img.cols, 1000);
   EXPECT_EQ(img.rows, 700);
+}
+
+using PngFile = TempDir;
+
+TEST_F(PngFile, ReadsBackPixelForPixel) {
+  cv::Mat image(37, 53, CV_8UC3);
+  cv::randu(image, 0, 256);
+  write_png_atomic(file("a.png"), image);
+  const cv::Mat back = cv::imread(file("a.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(back.size(), image.size());
+  EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0);
+  cv::Mat grey16(20, 30, CV_16UC1, cv::Scalar(40000));  // PNG holds 16 bits too
+  write_png_atomic(file("b.png"), grey16);
+  EXPECT_EQ(cv::imread(file("b.png"), cv::IMREAD_UNCHANGED).at<std::uint16_t>(3, 4), 40000);
+}
+
+TEST_F(PngFile, AnImagePngCannotHoldIsRefusedAndNoFileIsLeft) {
+  for (const cv::Mat& bad : {cv::Mat(), cv::Mat(4, 4, CV_64FC1, cv::Scalar(0.5))}) {
+    try {
+      write_png_atomic(file("c.png"), bad);
+      ADD_FAILURE() << "no error for a " << bad.type() << " image";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file("c.png") + ": cannot encode the image as PNG"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir_)) << "a file was left";
+  }
+}
+
+TEST_F(PngFile, AFolderThatDoesNotExistIsNamedAndAnEarlierFileIsKept) {
+  EXPECT_THROW(write_png_atomic(file("no/dir/p.png"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(9))), InputError);
+  write_png_atomic(file("p.png"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(9)));
+  EXPECT_THROW(write_png_atomic(file("p.png"), cv::Mat()), InputError);  // refused before the write
+  EXPECT_EQ(cv::imread(file("p.png"), cv::IMREAD_UNCHANGED).at<std::uint8_t>(0, 0), 9);
 }
 
 TEST(NiceTicks, StepsAreOneTwoOrFiveTimesAPowerOfTen) {

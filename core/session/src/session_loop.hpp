@@ -1,6 +1,7 @@
 #pragma once
 // The shared skeleton of the session's loops (private to core/session): guarded plugin calls, the
 // robot's lifecycle and status handling, the recording as it comes, and the end of the run.
+#include <humanpt/build_speed.hpp>
 #include <humanpt/errors.hpp>
 #include <humanpt/report/recorder.hpp>
 #include <humanpt/session/safety.hpp>
@@ -73,7 +74,7 @@ struct Session::Loop {
     }
     const double dt = seconds_since(t0);
     time_acc_s += dt;
-    if (dt > s.run_.max_call_s) {
+    if (dt > s.run_.max_call_s * kBuildSlowdown) {
       end(EndReason::Stall, what + " took " + format_number(dt) + " s (run.max_call_s = " +
                                 format_number(s.run_.max_call_s) + " s)");
       return false;

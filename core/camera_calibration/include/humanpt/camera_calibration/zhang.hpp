@@ -31,7 +31,13 @@ std::vector<ViewObservation> detect_in_images(const std::vector<std::string>& fi
 struct CalibrationOptions {
   int min_views = 4;               ///< fewer usable views: TooFewViews
   double reject_rms_factor = 3.0;  ///< a view is rejected when its RMS exceeds factor x the median ...
-  double reject_rms_min_px = 0.5;  ///< ... and this floor
+  double reject_rms_min_px = 0.5;  ///< ... and this floor,
+  /// A point further from the model than factor x the robust SD of every used point's residual (1.4826 x the
+  /// median absolute coordinate) and this floor is left out (a misfound corner: a few points pixels off,
+  /// which the view's RMS over all its points may not show); a view with more than max(2, 10 %) of its
+  /// points that far is rejected (a misfound board).
+  double reject_point_factor = 6.0;
+  double reject_point_min_px = 1.0;
 };
 
 /// Names of the refined parameters, in CalibrationResult::sd order.
@@ -41,6 +47,7 @@ struct ViewResult {
   std::string name;
   bool used = false;
   std::string reason;        ///< why rejected
+  std::vector<int> left_out; ///< points (indices into the view's points) left out as outliers
   double rms_px = 0;         ///< with the final model (also for rejected views, when they have a pose)
   cv::Vec3d rvec, tvec_mm;   ///< board pose cTb (Rodrigues, mm)
 };
@@ -71,8 +78,9 @@ class TooFewViews : public std::runtime_error {
   int usable;
 };
 
-/// Calibrates from the views (views with fewer than 4 points are rejected with the reason). Views whose RMS
-/// is an outlier are rejected and the calibration redone without them.
+/// Calibrates from the views (views with fewer than 6 points are rejected with the reason). Views whose RMS
+/// is an outlier are rejected, points far from the model left out (CalibrationOptions), and the calibration
+/// redone without them (three rounds at most).
 /// @throws TooFewViews when fewer than options.min_views remain; std::invalid_argument for mismatched sizes.
 CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv::Size image_size,
                                    const CalibrationOptions& options = {});
