@@ -33,6 +33,15 @@ std::vector<ViewObservation> detect_all(const BoardSpec& spec, const std::vector
   return obs;
 }
 
+// Ten rendered 9 x 6 chessboard views (noise 1, blur 0.7), found: the outlier tests' data.
+std::vector<ViewObservation> ten_chessboard_views(const BoardCamera& cam) {
+  BoardSpec spec;
+  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
+  BoardRenderOptions ro;
+  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
+  return detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+}
+
 struct Case {
   BoardSpec spec;
   const char* name;
@@ -189,12 +198,8 @@ TEST(ThroughLens, FindsABoardInTheImagesCornerAtTheMeasuredPixels) {
 }
 
 TEST(Calibration, RejectsAViewWithMisdetectedPointsAndSaysWhy) {
-  BoardSpec spec;
-  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
   const BoardCamera cam = test_camera();
-  BoardRenderOptions ro;
-  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
-  auto obs = detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+  auto obs = ten_chessboard_views(cam);
   ASSERT_EQ(obs.size(), 10u);
   for (size_t j = 0; j < obs[3].image_px.size(); j += 3) obs[3].image_px[j].x += 4.0f;  // a bad detection
   const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
@@ -209,12 +214,8 @@ TEST(Calibration, RejectsAViewWithMisdetectedPointsAndSaysWhy) {
 // limit (0.5 px), so the view rule keeps them. The point rule leaves out those two points and no other, and
 // the result is the calibration of the same views with the two points taken out by hand.
 TEST(Calibration, LeavesOutAFewMisfoundPointsThatTheViewsRmsHides) {
-  BoardSpec spec;
-  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
   const BoardCamera cam = test_camera();
-  BoardRenderOptions ro;
-  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
-  auto obs = detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+  auto obs = ten_chessboard_views(cam);
   ASSERT_EQ(obs.size(), 10u);
   const cv::Size size(cam.width, cam.height);
   for (int j : {20, 30}) obs[5].image_px[size_t(j)] += cv::Point2f(1.6f, -1.2f);  // 2 px
@@ -244,12 +245,8 @@ TEST(Calibration, LeavesOutAFewMisfoundPointsThatTheViewsRmsHides) {
 // A board misfound as a whole (every 8th point 1.3 px off: 7 of 54, more than 10 %, while the view's RMS,
 // about 0.47 px, stays below its limit): the view is rejected, and says so.
 TEST(Calibration, RejectsAViewWithManyPointsFarFromTheModel) {
-  BoardSpec spec;
-  spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
   const BoardCamera cam = test_camera();
-  BoardRenderOptions ro;
-  ro.noise_sigma = 1.0, ro.blur_sigma_px = 0.7;
-  auto obs = detect_all(spec, calibration_views(spec, cam, 10, ro, 9));
+  auto obs = ten_chessboard_views(cam);
   ASSERT_EQ(obs.size(), 10u);
   for (size_t j = 0; j < obs[2].image_px.size(); j += 8) obs[2].image_px[j].y += 1.3f;
   const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
