@@ -11,9 +11,11 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <new>
 #include <stdexcept>
 
 namespace humanpt::calib {
@@ -80,14 +82,58 @@ void write_opencv_camera(const std::string& path, const CalibrationResult& r, co
   write_file_atomic(path, fs.releaseAndGetString());
 }
 
-CameraModel read_opencv_camera(const std::string& path) {
-  cv::FileStorage fs;
+cv::FileStorage open_file_storage(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
-  try {
-    if (!fs.open(path, cv::FileStorage::READ)) throw std::runtime_error(path + ": cannot open");
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": not an OpenCV YAML/XML file: " + e.what());
+  {
+    // A text format: OpenCV 4.6's XML parser reads past a NUL byte and faults (SIGSEGV in
+    // FileStorage::Impl::open, found by fuzz_files), so a file with one is refused before it is parsed.
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.find('\0') != std::string::npos)
+      throw std::runtime_error(path + ": not an OpenCV YAML/XML file (a NUL byte at offset " +
+                               std::to_string(bytes.find('\0')) + ": not a text file)");
   }
+  cv::FileStorage fs;
+  bool open = false;
+  try {
+    open = fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": not an OpenCV YAML/XML file (" + e.err + ")");
+  } catch (const std::exception& e) {  // std::length_error, std::bad_alloc from the parser
+    throw std::runtime_error(path + ": not an OpenCV YAML/XML file (" + e.what() + ")");
+  }
+  if (!open) throw std::runtime_error(path + ": cannot open");
+  return fs;
+}
+
+cv::Mat read_small_matrix(const cv::FileStorage& fs, const std::string& path, const char* key, int max_values) {
+  const std::string where = path + ": " + key + ": ";
+  cv::Mat m;
+  try {
+    const cv::FileNode n = fs[key];
+    if (n.empty() || n.isNone()) return m;
+    if (!n.isMap()) throw std::runtime_error(where + "expected an !!opencv-matrix (rows, cols, dt, data)");
+    const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"];
+    if (!rows.isInt() || !cols.isInt()) throw std::runtime_error(where + "rows, cols: expected integers");
+    const long long r = int(rows), c = int(cols);
+    if (r < 0 || c < 0 || r * c > max_values)
+      throw std::runtime_error(where + "expected at most " + std::to_string(max_values) + " values, the file states " +
+                               std::to_string(r) + " x " + std::to_string(c));
+    if (!data.isSeq() || (long long)data.size() != r * c)
+      throw std::runtime_error(where + "data: expected " + std::to_string(r * c) + " values");
+    n >> m;
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(where + "cannot read (" + e.err + ")");
+  } catch (const std::length_error& e) {
+    throw std::runtime_error(where + "cannot read (" + e.what() + ")");
+  } catch (const std::bad_alloc& e) {
+    throw std::runtime_error(where + "cannot read (" + e.what() + ")");
+  }
+  return m;
+}
+
+CameraModel read_opencv_camera(const std::string& path) {
+  cv::FileStorage fs = open_file_storage(path);
   CameraModel c;
   cv::Mat K, D;
   // OpenCV asserts on malformed nodes: each key read on its own, so that the error names the key.
@@ -96,10 +142,12 @@ CameraModel read_opencv_camera(const std::string& path) {
       fs[key] >> out;
     } catch (const cv::Exception& e) {
       throw std::runtime_error(path + ": " + key + ": cannot read (" + e.err + ")");
+    } catch (const std::length_error& e) {
+      throw std::runtime_error(path + ": " + key + ": cannot read (" + e.what() + ")");
     }
   };
-  read("camera_matrix", K);
-  read("distortion_coefficients", D);
+  K = read_small_matrix(fs, path, "camera_matrix", 9);
+  D = read_small_matrix(fs, path, "distortion_coefficients", 5);
   read("image_width", c.width);
   read("image_height", c.height);
   if (K.rows != 3 || K.cols != 3) throw std::runtime_error(path + ": camera_matrix: expected a 3x3 matrix");

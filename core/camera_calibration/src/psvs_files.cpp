@@ -90,25 +90,10 @@ void write_opencv_stereo(const std::string& ipath, const std::string& epath, con
 }
 
 StereoResult read_opencv_stereo(const std::string& ipath, const std::string& epath) {
-  auto open = [](const std::string& p) {
-    cv::FileStorage fs;
-    if (!std::filesystem::exists(p)) throw std::runtime_error(p + ": no such file");
-    try {
-      if (!fs.open(p, cv::FileStorage::READ)) throw std::runtime_error(p + ": cannot open");
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(p + ": not an OpenCV YAML/XML file: " + e.what());
-    }
-    return fs;
-  };
   // OpenCV asserts on malformed nodes (a root that is not a map, a key that is not a matrix): each key is
   // read on its own, so that the error names the file and the key; every value must be finite.
   auto mat = [](cv::FileStorage& fs, const std::string& p, const char* key, int rows, int cols) {
-    cv::Mat m;
-    try {
-      fs[key] >> m;
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(p + ": " + key + ": cannot read (" + e.err + ")");
-    }
+    cv::Mat m = read_small_matrix(fs, p, key, rows * cols);
     if (int(m.total()) != rows * cols || m.channels() != 1)
       throw std::runtime_error(p + ": " + key + ": expected " + std::to_string(rows) + "x" + std::to_string(cols) + " values");
     m.convertTo(m, CV_64F);
@@ -121,11 +106,13 @@ StereoResult read_opencv_stereo(const std::string& ipath, const std::string& epa
       fs[key] >> v;
     } catch (const cv::Exception& e) {
       throw std::runtime_error(p + ": " + key + ": cannot read (" + e.err + ")");
+    } catch (const std::length_error& e) {
+      throw std::runtime_error(p + ": " + key + ": cannot read (" + e.what() + ")");
     }
     return v;
   };
   StereoResult s;
-  cv::FileStorage in = open(ipath);
+  cv::FileStorage in = open_file_storage(ipath);
   const int w = integer(in, ipath, "image_width"), h = integer(in, ipath, "image_height");
   if (w <= 0 || h <= 0) throw std::runtime_error(ipath + ": image_width, image_height: expected positive sizes");
   for (int cam = 0; cam < 2; ++cam) {
@@ -136,7 +123,7 @@ StereoResult read_opencv_stereo(const std::string& ipath, const std::string& epa
     if (!(c.fx > 0 && c.fy > 0)) throw std::runtime_error(ipath + ": " + (cam ? "M2" : "M1") + ": expected positive fx, fy");
     for (int k = 0; k < 5; ++k) c.dist[size_t(k)] = D.at<double>(k);
   }
-  cv::FileStorage ex = open(epath);
+  cv::FileStorage ex = open_file_storage(epath);
   const cv::Mat R = mat(ex, epath, "R", 3, 3), T = mat(ex, epath, "T", 3, 1);
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) s.R(i, j) = R.at<double>(i, j);

@@ -82,7 +82,8 @@ TEST(CameraFiles, ReadingABadFileNamesTheFileAndKey) {
 }
 
 // Found by fuzz_files: a document whose root is not a map made OpenCV assert (cv::Exception) inside
-// read_opencv_stereo, past every catch. Each reader now names the file and the key; non-finite and
+// read_opencv_stereo, past every catch; a mistyped matrix size made it allocate 48 GB; a mistyped key made
+// its parser throw std::length_error. Each reader now names the file and the key; non-finite and
 // non-positive focal lengths are refused too.
 TEST(CameraFiles, HostileFilesAreRefusedNamingTheFileAndKey) {
   const fs::path d = temp_dir("hostile");
@@ -95,7 +96,14 @@ TEST(CameraFiles, HostileFilesAreRefusedNamingTheFileAndKey) {
   };
   const std::vector<Case> cases = {{"%YAML:1.0\n---\n- 1\n- 2\n", "cannot read"},  // a sequence at the root
                                    {with(".nan"), "finite"},
-                                   {with("-600."), "positive fx"}};
+                                   {with("-600."), "positive fx"},
+                                   // fuzz_files: a mistyped cols made OpenCV allocate 48 GB; a stated size is checked first
+                                   {[&] { std::string t = camera; t.replace(t.find("cols: 3"), 7, "cols:$3"); return t; }(), "camera_matrix"},
+                                   {[&] { std::string t = camera; t.replace(t.find("rows: 3"), 7, "rows: 100000"); return t; }(), "at most 9 values"},
+                                   // fuzz_files: a key written ":dt d" made OpenCV's parser throw std::length_error
+                                   {[&] { std::string t = camera; t.replace(t.find("dt: d"), 5, ":dt d"); return t; }(), "not an OpenCV YAML/XML file"},
+                                   // fuzz_files: OpenCV's XML parser faulted (SIGSEGV) on a NUL byte
+                                   {[] { static const char t[] = "<?xml version=\"1.\0" "000\"?>\n<r<?x"; return std::string(t, sizeof t - 1); }(), "NUL byte"}};
   for (const auto& c : cases) {
     std::ofstream(d / "intrinsics.yml") << c.text;
     std::ofstream(d / "extrinsics.yml") << c.text;

@@ -1,6 +1,7 @@
 // Acquisition: on the simulator (the arm moved through generated stations, the complex image captured and
 // the TOB seen as the simulator's truth says), and on the fault_mock plugin (every exit path leaves the
 // robot stopped once: the mock robot's own log counts the stops).
+#include <humanpt/build_speed.hpp>
 #include <humanpt/cell_calibration/acquisition.hpp>
 #include <humanpt/cell_calibration/stations.hpp>
 
@@ -151,7 +152,7 @@ TEST(AcquisitionExits, RobotFaultThrowAndStallEachStopOnce) {
     Mock m(k.name, k.fault);
     SessionParts parts = SessionParts::teach(m.config);
     AcquisitionOptions o = quiet();
-    o.max_call_s = 0.3;
+    o.max_call_s = 0.3 / kBuildSlowdown;  // the limit as checked: a sanitizer build scales it (the mock's calls take ms)
     const AcquisitionResult r = acquire(parts, mock_stations(), Pose::Identity(), o);
     EXPECT_EQ(r.end, k.end) << r.end_detail;
     EXPECT_NE(r.end_detail.find(k.message), std::string::npos) << r.end_detail;

@@ -200,15 +200,15 @@ IntrinsicsCovariance read_camera_covariance(const std::string& path) {
   if (std::filesystem::path(path).extension() == ".xml") return out;  // ViSP's format has no uncertainty
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) throw InputError(path + ": cannot open the camera file");
-  } catch (const cv::Exception& e) {
-    throw InputError(path + ": not an OpenCV YAML/XML file: " + e.what());
+    fs = calib::open_file_storage(path);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
   }
   auto read = [&](const char* key, cv::Mat& m) {
     try {
-      fs[key] >> m;
-    } catch (const cv::Exception& e) {
-      throw InputError(path + ": " + key + ": cannot read (" + e.err + ")");
+      m = calib::read_small_matrix(fs, path, key, 81);
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
     }
     if (!m.empty()) m.convertTo(m, CV_64F);
   };

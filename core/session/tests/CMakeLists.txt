@@ -14,6 +14,7 @@ target_link_libraries(test_plugin_fault_mock PRIVATE humanpt_core)
 # The session's fault paths and signals through the real binary.
 add_executable(test_session_faults test_session_faults.cpp)
 target_link_libraries(test_session_faults PRIVATE humanpt_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_session_faults PRIVATE ${PROJECT_SOURCE_DIR}/core/include)  # build_speed.hpp
 target_compile_definitions(test_session_faults PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   FAULT_MOCK_DIR="${FAULT_MOCK_DIR}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_session_faults humanpt test_plugin_fault_mock)

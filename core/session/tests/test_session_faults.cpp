@@ -1,6 +1,7 @@
 // Every fault a plugin can produce, through `humanpt run` as a process on the fault_mock plugin (a real
 // shared library): the run ends with the documented exit code, reason and message, stop() is called
 // exactly once (the mock robot's own log says so), the CSV has no torn line, summary.json says why.
+#include <humanpt/build_speed.hpp>
 #include <humanpt/test/process.hpp>
 #include <humanpt/test/small_tmpfs.hpp>
 
@@ -75,7 +76,8 @@ class SessionFaults : public ::testing::TestWithParam<FaultCase> {
         << "  pose_estimator: fault_mock:estimator\n  robot: fault_mock:robot\n"
         << "run: {samples: 6, record_every: 5, max_call_s: 1.0, max_source_errors: 5}\n";
     const std::string fault = std::string("fault: {call: ") + c.call + ", kind: " + c.kind +
-                              ", from: " + std::to_string(c.from) + ", stall_s: 1.6}";
+                              ", from: " + std::to_string(c.from) + ", stall_s: " +
+                              std::to_string(1.6 * humanpt::kBuildSlowdown) + "}";  // past max_call_s, which a sanitizer build scales
     if (std::string(c.section) == "robot") {
       out << "robot: {log: robot.log, " << fault << "}\n";
     } else {

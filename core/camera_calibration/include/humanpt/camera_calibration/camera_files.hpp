@@ -5,6 +5,8 @@
 #include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
 
+#include <opencv2/core/persistence.hpp>
+
 #include <string>
 
 namespace humanpt::calib {
@@ -23,6 +25,17 @@ inline constexpr const char* kCovarianceKey = "covariance_intrinsics_fx_fy_cx_cy
 /// view), and the extra keys kStdDevKey, kCovarianceKey and view_names (ignored by OpenCV's readers).
 /// @throws std::runtime_error naming the file.
 void write_opencv_camera(const std::string& path, const CalibrationResult& r, const BoardSpec& board);
+/// Opens an OpenCV YAML/XML file for reading. @throws std::runtime_error "<path>: no such file", "cannot open"
+/// or "not an OpenCV YAML/XML file (<reason>)": OpenCV's parser throws cv::Exception and, on some hostile
+/// files, std::length_error or std::bad_alloc (found by fuzz_files).
+cv::FileStorage open_file_storage(const std::string& path);
+
+/// Reads `key` of an open FileStorage as a matrix (empty when the key is absent), after checking what the file
+/// states: a `!!opencv-matrix` map of integer rows and cols, at most `max_values` values, and as many data
+/// values as they say. OpenCV would otherwise allocate what a hostile file states (48 GB for a mistyped
+/// `cols`, found by fuzz_files) or assert. @throws std::runtime_error "<path>: <key>: ..." naming what is wrong.
+cv::Mat read_small_matrix(const cv::FileStorage& fs, const std::string& path, const char* key, int max_values);
+
 /// Reads camera_matrix, distortion_coefficients, image_width, image_height back.
 /// @throws std::runtime_error naming the file and the missing or malformed key.
 CameraModel read_opencv_camera(const std::string& path);
