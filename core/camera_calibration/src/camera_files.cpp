@@ -92,6 +92,12 @@ cv::FileStorage open_file_storage(const std::string& path) {
     if (bytes.find('\0') != std::string::npos)
       throw std::runtime_error(path + ": not an OpenCV YAML/XML file (a NUL byte at offset " +
                                std::to_string(bytes.find('\0')) + ": not a text file)");
+    // The same parser faults on malformed XML without one (`<?xml ...?>` then `>48  <`): only YAML is read.
+    // Every file this project writes, and OpenCV's calibration samples', is YAML.
+    const auto first = bytes.find_first_not_of(" \t\r\n");
+    if (first != std::string::npos && bytes[first] == '<')
+      throw std::runtime_error(path + ": an OpenCV XML file is not read (OpenCV 4.6's XML parser faults on malformed "
+                               "ones); write it as YAML (cv::FileStorage with a .yaml name)");
   }
   cv::FileStorage fs;
   bool open = false;

@@ -103,7 +103,9 @@ TEST(CameraFiles, HostileFilesAreRefusedNamingTheFileAndKey) {
                                    // fuzz_files: a key written ":dt d" made OpenCV's parser throw std::length_error
                                    {[&] { std::string t = camera; t.replace(t.find("dt: d"), 5, ":dt d"); return t; }(), "not an OpenCV YAML/XML file"},
                                    // fuzz_files: OpenCV's XML parser faulted (SIGSEGV) on a NUL byte
-                                   {[] { static const char t[] = "<?xml version=\"1.\0" "000\"?>\n<r<?x"; return std::string(t, sizeof t - 1); }(), "NUL byte"}};
+                                   {[] { static const char t[] = "<?xml version=\"1.\0" "000\"?>\n<r<?x"; return std::string(t, sizeof t - 1); }(), "NUL byte"},
+                                   // ... and on malformed XML without one: XML is not read
+                                   {"<?xml version=\"1.0\"?>\n>48  <\n", "OpenCV XML file is not read"}};
   for (const auto& c : cases) {
     std::ofstream(d / "intrinsics.yml") << c.text;
     std::ofstream(d / "extrinsics.yml") << c.text;

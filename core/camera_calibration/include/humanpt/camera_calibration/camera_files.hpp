@@ -25,9 +25,10 @@ inline constexpr const char* kCovarianceKey = "covariance_intrinsics_fx_fy_cx_cy
 /// view), and the extra keys kStdDevKey, kCovarianceKey and view_names (ignored by OpenCV's readers).
 /// @throws std::runtime_error naming the file.
 void write_opencv_camera(const std::string& path, const CalibrationResult& r, const BoardSpec& board);
-/// Opens an OpenCV YAML/XML file for reading. @throws std::runtime_error "<path>: no such file", "cannot open"
-/// or "not an OpenCV YAML/XML file (<reason>)": OpenCV's parser throws cv::Exception and, on some hostile
-/// files, std::length_error or std::bad_alloc (found by fuzz_files).
+/// Opens an OpenCV FileStorage YAML file for reading. @throws std::runtime_error "<path>: no such file",
+/// "cannot open", "not an OpenCV YAML/XML file (<reason>)" (OpenCV's parser throws cv::Exception and, on some
+/// hostile files, std::length_error or std::bad_alloc), or for a NUL byte or an XML file: OpenCV 4.6's XML
+/// parser faults (SIGSEGV) on malformed ones, so they are refused before it runs (all found by fuzz_files).
 cv::FileStorage open_file_storage(const std::string& path);
 
 /// Reads `key` of an open FileStorage as a matrix (empty when the key is absent), after checking what the file
