@@ -112,6 +112,18 @@ cv::FileStorage open_file_storage(const std::string& path) {
   return fs;
 }
 
+int read_int(const cv::FileStorage& fs, const std::string& path, const char* key) {
+  int v = 0;
+  try {
+    fs[key] >> v;
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": " + key + ": cannot read (" + e.err + ")");
+  } catch (const std::length_error& e) {
+    throw std::runtime_error(path + ": " + key + ": cannot read (" + e.what() + ")");
+  }
+  return v;
+}
+
 cv::Mat read_small_matrix(const cv::FileStorage& fs, const std::string& path, const char* key, int max_values) {
   const std::string where = path + ": " + key + ": ";
   cv::Mat m;
@@ -143,19 +155,10 @@ CameraModel read_opencv_camera(const std::string& path) {
   CameraModel c;
   cv::Mat K, D;
   // OpenCV asserts on malformed nodes: each key read on its own, so that the error names the key.
-  auto read = [&](const char* key, auto& out) {
-    try {
-      fs[key] >> out;
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(path + ": " + key + ": cannot read (" + e.err + ")");
-    } catch (const std::length_error& e) {
-      throw std::runtime_error(path + ": " + key + ": cannot read (" + e.what() + ")");
-    }
-  };
   K = read_small_matrix(fs, path, "camera_matrix", 9);
   D = read_small_matrix(fs, path, "distortion_coefficients", 5);
-  read("image_width", c.width);
-  read("image_height", c.height);
+  c.width = read_int(fs, path, "image_width");
+  c.height = read_int(fs, path, "image_height");
   if (K.rows != 3 || K.cols != 3) throw std::runtime_error(path + ": camera_matrix: expected a 3x3 matrix");
   if (D.total() != 4 && D.total() != 5)
     throw std::runtime_error(path + ": distortion_coefficients: expected 4 or 5 coefficients (k1 k2 p1 p2 [k3])");

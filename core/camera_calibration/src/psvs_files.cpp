@@ -100,20 +100,9 @@ StereoResult read_opencv_stereo(const std::string& ipath, const std::string& epa
     if (!cv::checkRange(m)) throw std::runtime_error(p + ": " + key + ": expected finite numbers");
     return m.reshape(1, rows);
   };
-  auto integer = [](cv::FileStorage& fs, const std::string& p, const char* key) {
-    int v = 0;
-    try {
-      fs[key] >> v;
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(p + ": " + key + ": cannot read (" + e.err + ")");
-    } catch (const std::length_error& e) {
-      throw std::runtime_error(p + ": " + key + ": cannot read (" + e.what() + ")");
-    }
-    return v;
-  };
   StereoResult s;
   cv::FileStorage in = open_file_storage(ipath);
-  const int w = integer(in, ipath, "image_width"), h = integer(in, ipath, "image_height");
+  const int w = read_int(in, ipath, "image_width"), h = read_int(in, ipath, "image_height");
   if (w <= 0 || h <= 0) throw std::runtime_error(ipath + ": image_width, image_height: expected positive sizes");
   for (int cam = 0; cam < 2; ++cam) {
     const cv::Mat K = mat(in, ipath, cam ? "M2" : "M1", 3, 3), D = mat(in, ipath, cam ? "D2" : "D1", 1, 5);

@@ -31,6 +31,10 @@ void write_opencv_camera(const std::string& path, const CalibrationResult& r, co
 /// parser faults (SIGSEGV) on malformed ones, so they are refused before it runs (all found by fuzz_files).
 cv::FileStorage open_file_storage(const std::string& path);
 
+/// Reads `key` of an open FileStorage as an integer (0 when absent). @throws std::runtime_error
+/// "<path>: <key>: cannot read (...)" where OpenCV asserts or its parser throws.
+int read_int(const cv::FileStorage& fs, const std::string& path, const char* key);
+
 /// Reads `key` of an open FileStorage as a matrix (empty when the key is absent), after checking what the file
 /// states: a `!!opencv-matrix` map of integer rows and cols, at most `max_values` values, and as many data
 /// values as they say. OpenCV would otherwise allocate what a hostile file states (48 GB for a mistyped
