@@ -112,22 +112,35 @@ cv::FileStorage open_file_storage(const std::string& path) {
   return fs;
 }
 
-int read_int(const cv::FileStorage& fs, const std::string& path, const char* key) {
-  int v = 0;
+namespace {
+// Runs one read of a FileStorage node: OpenCV asserts (cv::Exception) on malformed nodes, and its parser
+// throws std::length_error or std::bad_alloc on some hostile files; each becomes "<where>cannot read (...)".
+template <class Read>
+auto guarded_read(const std::string& where, Read read) {
   try {
-    fs[key] >> v;
+    return read();
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": " + key + ": cannot read (" + e.err + ")");
+    throw std::runtime_error(where + "cannot read (" + e.err + ")");
   } catch (const std::length_error& e) {
-    throw std::runtime_error(path + ": " + key + ": cannot read (" + e.what() + ")");
+    throw std::runtime_error(where + "cannot read (" + e.what() + ")");
+  } catch (const std::bad_alloc& e) {
+    throw std::runtime_error(where + "cannot read (" + e.what() + ")");
   }
-  return v;
+}
+}  // namespace
+
+int read_int(const cv::FileStorage& fs, const std::string& path, const char* key) {
+  return guarded_read(path + ": " + key + ": ", [&] {
+    int v = 0;
+    fs[key] >> v;
+    return v;
+  });
 }
 
 cv::Mat read_small_matrix(const cv::FileStorage& fs, const std::string& path, const char* key, int max_values) {
   const std::string where = path + ": " + key + ": ";
-  cv::Mat m;
-  try {
+  return guarded_read(where, [&] {
+    cv::Mat m;
     const cv::FileNode n = fs[key];
     if (n.empty() || n.isNone()) return m;
     if (!n.isMap()) throw std::runtime_error(where + "expected an !!opencv-matrix (rows, cols, dt, data)");
@@ -140,14 +153,8 @@ cv::Mat read_small_matrix(const cv::FileStorage& fs, const std::string& path, co
     if (!data.isSeq() || (long long)data.size() != r * c)
       throw std::runtime_error(where + "data: expected " + std::to_string(r * c) + " values");
     n >> m;
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(where + "cannot read (" + e.err + ")");
-  } catch (const std::length_error& e) {
-    throw std::runtime_error(where + "cannot read (" + e.what() + ")");
-  } catch (const std::bad_alloc& e) {
-    throw std::runtime_error(where + "cannot read (" + e.what() + ")");
-  }
-  return m;
+    return m;
+  });
 }
 
 CameraModel read_opencv_camera(const std::string& path) {

@@ -106,28 +106,32 @@ cv::Point2f project(const CameraModel& c, const double* pose, const cv::Point3f&
   return {float(q.x), float(q.y)};
 }
 
+// Observed minus projected, px, for every point of the view.
+std::vector<cv::Point2f> residuals_of(const CameraModel& c, const double* pose, const ViewObservation& v) {
+  std::vector<cv::Point2f> d;
+  for (size_t j = 0; j < v.object_mm.size(); ++j) d.push_back(v.image_px[j] - project(c, pose, v.object_mm[j]));
+  return d;
+}
+
+double rms_of(const std::vector<cv::Point2f>& d) {
+  double sum = 0;
+  for (const auto& p : d) sum += p.x * p.x + p.y * p.y;
+  return std::sqrt(sum / std::max<size_t>(1, d.size()));
+}
+
 // 1.4826 x the median absolute residual coordinate over every point of the views: the residuals' SD, robust
 // to the outliers it is there to find.
-double robust_sd(const CameraModel& c, const std::vector<std::array<double, 6>>& poses,
-                 const std::vector<const ViewObservation*>& views) {
+double robust_sd(const std::vector<std::vector<cv::Point2f>>& residuals) {
   std::vector<double> a;
-  for (size_t k = 0; k < views.size(); ++k)
-    for (size_t j = 0; j < views[k]->object_mm.size(); ++j) {
-      const cv::Point2f d = views[k]->image_px[j] - project(c, poses[k].data(), views[k]->object_mm[j]);
-      a.push_back(std::abs(d.x)), a.push_back(std::abs(d.y));
-    }
+  for (const auto& view : residuals)
+    for (const auto& d : view) a.push_back(std::abs(d.x)), a.push_back(std::abs(d.y));
   if (a.empty()) return 0;
   std::nth_element(a.begin(), a.begin() + long(a.size() / 2), a.end());
   return 1.4826 * a[a.size() / 2];
 }
 
 double view_rms(const CameraModel& c, const double* pose, const ViewObservation& v) {
-  double sum = 0;
-  for (size_t j = 0; j < v.object_mm.size(); ++j) {
-    const cv::Point2f d = v.image_px[j] - project(c, pose, v.object_mm[j]);
-    sum += d.x * d.x + d.y * d.y;
-  }
-  return std::sqrt(sum / std::max<size_t>(1, v.object_mm.size()));
+  return rms_of(residuals_of(c, pose, v));
 }
 
 // Pose of a view the calibration did not use, with the final model (so that its RMS can be reported).
@@ -251,10 +255,15 @@ CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv
     for (size_t i : usable) vs.push_back(&work[i]);
     s = refine(vs, size);
     if (round >= 3) break;  // what is left after three rounds stays
+    // Each point's residual once: the views' RMS, the robust SD and the far points all come from it.
+    std::vector<std::vector<cv::Point2f>> resid;
     std::vector<double> rms;
-    for (size_t k = 0; k < usable.size(); ++k) rms.push_back(view_rms(s.cam, s.poses[k].data(), work[usable[k]]));
+    for (size_t k = 0; k < usable.size(); ++k) {
+      resid.push_back(residuals_of(s.cam, s.poses[k].data(), work[usable[k]]));
+      rms.push_back(rms_of(resid.back()));
+    }
     const double limit = std::max(options.reject_rms_min_px, options.reject_rms_factor * median_of(rms));
-    const double sd_px = robust_sd(s.cam, s.poses, vs);
+    const double sd_px = robust_sd(resid);
     const double point_limit = std::max(options.reject_point_min_px, options.reject_point_factor * sd_px);
     std::vector<size_t> keep;
     bool changed = false;
@@ -271,10 +280,8 @@ CalibrationResult calibrate_camera(const std::vector<ViewObservation>& views, cv
         continue;
       }
       std::vector<size_t> far;
-      for (size_t j = 0; j < v.object_mm.size(); ++j) {
-        const cv::Point2f d = v.image_px[j] - project(s.cam, s.poses[k].data(), v.object_mm[j]);
-        if (std::hypot(d.x, d.y) > point_limit) far.push_back(j);
-      }
+      for (size_t j = 0; j < resid[k].size(); ++j)
+        if (std::hypot(resid[k][j].x, resid[k][j].y) > point_limit) far.push_back(j);
       // A few points far off: misfound corners, left out. Many: the board itself was misfound.
       const size_t most = std::max<size_t>(2, v.object_mm.size() / 10);
       if (far.size() > most || v.object_mm.size() - far.size() < 6) {
