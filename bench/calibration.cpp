@@ -66,7 +66,7 @@ Plan plan_named(const std::string& name, double oracle_sigma) {
 // One pipeline's figures over the seeds.
 struct Figures {
   double sum_z2[9] = {};
-  std::vector<double> maxproj, maxproj_rot, corner_err, fx_err, c_err, rms;
+  std::vector<double> maxproj, maxproj_rot, corner_err, fx_err, c_err, rms, predicted;
   Vec2 corner_bias = Vec2::Zero();
   double radial_bias = 0;
   int done = 0, n_corner = 0, within_c = 0, far = 0;
@@ -90,15 +90,17 @@ struct Figures {
     // mrcal's comparison: after the small rotation that best aligns the two camera frames (a cx, cy error is
     // mostly such a rotation, absorbed downstream by the extrinsics / hand-eye).
     maxproj_rot.push_back(max_projection_difference_px(t, r.camera, 8.0, nullptr, true));
+    // What the result's own covariance predicts for that figure (projection_uncertainty: RMS px per ray).
+    predicted.push_back(projection_uncertainty(r.camera, r.covariance).max_px);
     fx_err.push_back(std::max(std::abs(est[0] / truth[0] - 1), std::abs(est[1] / truth[1] - 1)));
     c_err.push_back(std::max(std::abs(est[2] - truth[2]), std::abs(est[3] - truth[3])));
     rms.push_back(r.rms_px);
     within_c += c_err.back() <= 0.3;
     ++done;
     char buf[200];
-    std::snprintf(buf, sizeof buf, "%6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f %9.4f %7.4f", r.used_views(),
+    std::snprintf(buf, sizeof buf, "%6d %+9.4f %+9.4f %+8.3f %+8.3f %9.4f %9.4f %9.4f %7.4f", r.used_views(),
                   100 * (est[0] / truth[0] - 1), 100 * (est[1] / truth[1] - 1), est[2] - truth[2], est[3] - truth[3],
-                  maxproj.back(), maxproj_rot.back(), r.rms_px);
+                  maxproj.back(), maxproj_rot.back(), predicted.back(), r.rms_px);
     return buf;
   }
   void print(const std::string& label) const {
@@ -114,6 +116,12 @@ struct Figures {
                 mp[mp.size() / 2], mp.back(), int(std::count_if(mp.begin(), mp.end(), [](double v) { return v < 0.1; })), done);
     std::printf("    after the best-fitting rotation of the camera frame (mrcal's projection difference): median %.4f px,"
                 " worst %.4f px\n", mr[mr.size() / 2], mr.back());
+    std::vector<double> ratio;
+    for (size_t k = 0; k < maxproj.size(); ++k) ratio.push_back(maxproj[k] / predicted[k]);
+    std::printf("    predicted by each result's covariance (largest RMS projection uncertainty over the image): median %.4f px,"
+                " worst %.4f px; actual largest error / predicted: median %.2f, range %.2f-%.2f\n", median(predicted),
+                *std::max_element(predicted.begin(), predicted.end()), median(ratio),
+                *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
     std::printf("    corner error against truth: median %.4f px over %d corners, mean (%+.4f, %+.4f) px, mean radial"
                 " (outward from cx, cy) %+.4f px; %d corners off by more than 0.3 px\n", median(corner_err), n_corner,
                 corner_bias.x() / n_corner, corner_bias.y() / n_corner, radial_bias / n_corner, far);
@@ -195,8 +203,8 @@ int main(int argc, char** argv) {
     std::normal_distribution<float> oracle_noise(0.f, float(oracle_sigma));
     std::printf("\n  plan %s (%d x %d %s at %.0f mm)\n", plan.name.c_str(), plan.cols, plan.rows,
                 plan.chessboard ? "inner corners" : "squares", plan.z_mm);
-    std::printf("%5s %4s %6s %9s %9s %8s %8s %9s %9s %7s %8s %7s\n", "seed", "pass", "views", "fx_%", "fy_%", "cx_px", "cy_px",
-                "maxproj", "maxproj_r", "rms", "corners", "t_s");
+    std::printf("%5s %4s %6s %9s %9s %8s %8s %9s %9s %9s %7s %8s %7s\n", "seed", "pass", "views", "fx_%", "fy_%", "cx_px", "cy_px",
+                "maxproj", "maxproj_r", "predicted", "rms", "corners", "t_s");
     Figures as_is, through;
     std::vector<int> corners_seen;
     for (int seed = 1; seed <= seeds; ++seed) {

@@ -48,7 +48,8 @@ configure() {  # <dir> <sanitizer flags>
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -fno-omit-frame-pointer $flags" \
     -DCMAKE_EXE_LINKER_FLAGS="$link_flags" -DCMAKE_SHARED_LINKER_FLAGS="$link_flags" \
     -DCMAKE_MODULE_LINKER_FLAGS="$link_flags" \
-    -DHUMANPT_BUILD_BENCH=OFF -DCMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE=PRE_TEST >/dev/null
+    -DHUMANPT_BUILD_BENCH=OFF -DCMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE=PRE_TEST \
+    -DHUMANPT_TEST_TIMEOUT_SCALE=10 >/dev/null
 }
 # PRE_TEST: gtest_discover_tests lists a binary's tests when ctest runs, not after its link. At link
 # time its 5 s limit failed the build here (test_servo's ASan binary took longer to list its tests on a

@@ -90,6 +90,7 @@ int run_calibrate_camera(const CameraCalibrationArgs& a) {
   calib::plot_view_rms(dir + "view_rms.png", r), wrote(dir + "view_rms.png");
   calib::plot_residuals(dir + "residuals.png", r), wrote(dir + "residuals.png");
   calib::plot_distortion(dir + "distortion.png", r.camera), wrote(dir + "distortion.png");
+  calib::plot_projection_uncertainty(dir + "uncertainty.png", r), wrote(dir + "uncertainty.png");
 
   std::printf("calibrated from %d views: fx %.3f +- %.3f  fy %.3f +- %.3f  cx %.3f +- %.3f  cy %.3f +- %.3f px\n",
               r.used_views(), r.camera.fx, r.sd[0], r.camera.fy, r.sd[1], r.camera.cx, r.sd[2], r.camera.cy, r.sd[3]);
@@ -98,6 +99,9 @@ int run_calibrate_camera(const CameraCalibrationArgs& a) {
   if (passes.passes)
     std::printf("  %d detection pass(es) through the lens: RMS %.4f px before, the model moved by at most %.4f px\n",
                 passes.passes, passes.first.rms_px, passes.change_px.front());
+  const calib::ProjectionUncertainty pu = calib::projection_uncertainty(r.camera, r.covariance);
+  std::printf("  projection uncertainty over the image: median %.3f px, largest %.3f px at (%.0f, %.0f)\n", pu.median_px,
+              pu.max_px, pu.worst_px.x, pu.worst_px.y);
   std::printf("  RMS %.4f px", r.rms_px);
   if (xv.done)
     std::printf("; cross-validation: halves differ by at most %.3f px over the image (%.3f px after the best rotation)",

@@ -30,5 +30,5 @@ if(HUMANPT_BUILD_TESTS)
   target_compile_definitions(test_tip_commands PRIVATE
     HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_tip_commands humanpt humanpt_plugin_remote_robot humanpt_plugin_sim_robot)
-  gtest_discover_tests(test_tip_commands PROPERTIES TIMEOUT 60)
+  humanpt_discover_tests(test_tip_commands TIMEOUT 60)
 endif()

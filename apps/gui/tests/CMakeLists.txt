@@ -9,7 +9,8 @@ target_compile_definitions(test_gui_window PRIVATE ${GUI_TEST_DEFS})
 add_dependencies(test_gui_window humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
 add_test(NAME gui.window COMMAND test_gui_window)
-set_tests_properties(gui.window PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+humanpt_scaled_timeout(timeout_s 300)
+set_tests_properties(gui.window PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT ${timeout_s})
 
 # The tip calibration page against `humanpt calibrate-tip`, and the path page's file dialogs.
 add_executable(test_gui_tip test_tip_page.cpp)
@@ -18,14 +19,15 @@ target_compile_definitions(test_gui_tip PRIVATE ${GUI_TEST_DEFS})
 add_dependencies(test_gui_tip humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
 add_test(NAME gui.tip COMMAND test_gui_tip)
-set_tests_properties(gui.tip PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
+humanpt_scaled_timeout(timeout_s 600)
+set_tests_properties(gui.tip PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT ${timeout_s})
 
 add_executable(test_gui_process test_process.cpp)
 target_link_libraries(test_gui_process PRIVATE humanpt_gui_lib humanpt_test_support GTest::gtest_main
   nlohmann_json::nlohmann_json)
 target_compile_definitions(test_gui_process PRIVATE ${GUI_TEST_DEFS})
 add_dependencies(test_gui_process humanpt humanpt-gui humanpt_plugin_puma_alter humanpt_plugin_remote_robot)
-gtest_discover_tests(test_gui_process PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+humanpt_discover_tests(test_gui_process ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
 
 # The binaries themselves: no Qt 5 in what the loader would map for humanpt-gui or any plugin.
 add_test(NAME gui.ldd_no_qt5 COMMAND sh -c
@@ -40,7 +42,8 @@ add_dependencies(test_gui_link humanpt alter_emulator humanpt_plugin_psvs_camera
   humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_puma_alter
   humanpt_plugin_remote_robot)
 add_test(NAME gui.link COMMAND test_gui_link)
-set_tests_properties(gui.link PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+humanpt_scaled_timeout(timeout_s 300)
+set_tests_properties(gui.link PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT ${timeout_s})
 
 # The calibration pages, each running the real humanpt: the Franka set (tests/data), rendered board pairs
 # (the camera calibration tests' board_scenes.hpp) and psvs_render's complex images.
@@ -52,4 +55,5 @@ target_compile_definitions(test_gui_calibration PRIVATE ${GUI_TEST_DEFS})
 add_dependencies(test_gui_calibration humanpt psvs_render humanpt_plugin_psvs_camera humanpt_plugin_tob_detector
   humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot)
 add_test(NAME gui.calibration COMMAND test_gui_calibration)
-set_tests_properties(gui.calibration PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
+humanpt_scaled_timeout(timeout_s 600)
+set_tests_properties(gui.calibration PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT ${timeout_s})

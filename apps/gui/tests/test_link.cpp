@@ -212,7 +212,8 @@ void TestLink::alter_bad_checksums_are_counted_as_the_emulator_injects_them() {
   QVERIFY(QTest::qWaitFor([&] { return fs::exists(stats); }, 10000));
   const auto em = read_stats(stats);
   // The emulator spoils every 25th report it sends (cycles + places of them); each one is a frame our
-  // reader dropped for its checksum, and every other report was received.
+  // reader dropped for its checksum, and every other report was received, give or take the ones in flight
+  // at the close (two, and one more per late answer, as above).
   const double sent_reports = em.at("cycles") + em.at("places");
   const double expected_bad = std::floor(sent_reports / 25);
   std::printf("ALTER link with --bad-checksum-every 25: emulator reports %.0f, host bad checksum %llu (expected %.0f), "
@@ -220,7 +221,7 @@ void TestLink::alter_bad_checksums_are_counted_as_the_emulator_injects_them() {
               sent_reports, static_cast<unsigned long long>(end->bad_checksum), expected_bad,
               static_cast<unsigned long long>(end->received), static_cast<unsigned long long>(end->sent), em.at("answers"));
   QVERIFY(std::abs(static_cast<double>(end->bad_checksum) - expected_bad) <= 1);
-  QVERIFY(std::abs(static_cast<double>(end->received + end->bad_checksum) - sent_reports) <= 2);
+  QVERIFY(std::abs(static_cast<double>(end->received + end->bad_checksum) - sent_reports) <= 2 + em.at("late_answers"));
   QVERIFY(static_cast<double>(end->sent) >= em.at("answers"));
 }
 

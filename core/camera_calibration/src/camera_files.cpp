@@ -280,6 +280,15 @@ std::string calibration_report(const CalibrationResult& r, const CrossValidation
     os << "  " << std::setw(3) << kParameterNames[size_t(k)] << " = " << std::setw(14) << std::setprecision(k < 4 ? 3 : 6)
        << val[k] << "  +- " << std::setprecision(k < 4 ? 3 : 6) << r.sd[size_t(k)] << (k < 4 ? " px" : "") << "\n";
   os << "  overall RMS " << std::setprecision(4) << r.rms_px << " px\n";
+  const ProjectionUncertainty pu = projection_uncertainty(r.camera, r.covariance);
+  const auto centre = projection_covariance(r.camera, r.covariance, {r.camera.cx, r.camera.cy});
+  os << "\nProjection uncertainty (from the covariance: the RMS distance between where this model and the real\n"
+        "camera put the same ray, px; uncertainty.png maps it)\n----------------------\n"
+     << "  median " << std::setprecision(3) << pu.median_px << " px over the image, largest " << pu.max_px << " px at ("
+     << std::setprecision(0) << pu.worst_px.x << ", " << pu.worst_px.y << "), at the principal point "
+     << std::setprecision(3) << std::sqrt(std::max(0.0, centre[0] + centre[3])) << " px\n"
+     << "  (where it is large the views did not pin the model down: add views with the board there, tilted;\n"
+        "  a value near the principal point's is its SD, which only more views, more points and more tilt reduce)\n";
   os << "\nWorst corners\n-------------\n";
   std::vector<CornerResidual> worst = r.residuals;
   std::sort(worst.begin(), worst.end(), [](const CornerResidual& a, const CornerResidual& b) {

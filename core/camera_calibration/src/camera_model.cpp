@@ -87,4 +87,39 @@ double max_projection_difference_px(const CameraModel& a, const CameraModel& b, 
   return *std::max_element(d.begin(), d.end());
 }
 
+std::array<double, 4> projection_covariance(const CameraModel& c, const std::array<double, 81>& covariance, const cv::Point2d& px) {
+  const cv::Point2d n = c.unproject(px);
+  const double x = n.x, y = n.y, r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+  const Eigen::Vector2d d = distort_normalised(c.dist, x, y);
+  // u = cx + fx d.x, v = cy + fy d.y; d is linear in k1 k2 p1 p2 k3 (OpenCV's model), so every derivative is exact.
+  Eigen::Matrix<double, 2, 9> J;
+  J << d.x(), 0, 1, 0, c.fx * x * r2, c.fx * x * r4, c.fx * 2 * x * y, c.fx * (r2 + 2 * x * x), c.fx * x * r6,
+      0, d.y(), 0, 1, c.fy * y * r2, c.fy * y * r4, c.fy * (r2 + 2 * y * y), c.fy * 2 * x * y, c.fy * y * r6;
+  const Eigen::Map<const Eigen::Matrix<double, 9, 9, Eigen::RowMajor>> C(covariance.data());
+  const Eigen::Matrix2d S = J * C * J.transpose();
+  return {S(0, 0), S(0, 1), S(1, 0), S(1, 1)};
+}
+
+ProjectionUncertainty projection_uncertainty(const CameraModel& c, const std::array<double, 81>& covariance, double step_px) {
+  ProjectionUncertainty out;
+  out.step_px = step_px;
+  for (double v = 0; v <= c.height - 1 + 1e-9; v += step_px) {
+    ++out.rows;
+    int cols = 0;
+    for (double u = 0; u <= c.width - 1 + 1e-9; u += step_px, ++cols) {
+      const auto S = projection_covariance(c, covariance, {u, v});
+      const double rms = std::sqrt(std::max(0.0, S[0] + S[3]));
+      if (rms > out.max_px || out.grid_px.empty()) out.max_px = rms, out.worst_px = {u, v};
+      out.grid_px.push_back(rms);
+    }
+    out.cols = cols;
+  }
+  if (!out.grid_px.empty()) {
+    std::vector<double> m = out.grid_px;
+    std::nth_element(m.begin(), m.begin() + long(m.size() / 2), m.end());
+    out.median_px = m[m.size() / 2];
+  }
+  return out;
+}
+
 }  // namespace humanpt::calib

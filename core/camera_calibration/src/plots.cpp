@@ -150,4 +150,44 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
   save_png(path, img);
 }
 
+void plot_projection_uncertainty(const std::string& path, const CalibrationResult& r) {
+  const CameraModel& c = r.camera;
+  const double s = std::min(1.0, 1000.0 / std::max(c.width, c.height));
+  const int W = int(c.width * s), H = int(c.height * s) + 40;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const ProjectionUncertainty pu = projection_uncertainty(c, r.covariance, 4.0);
+  // The grid's values on the plot's pixels (bilinear between grid points).
+  cv::Mat1f grid(pu.rows, pu.cols);
+  for (int j = 0; j < pu.rows; ++j)
+    for (int i = 0; i < pu.cols; ++i) grid(j, i) = float(pu.grid_px[size_t(j * pu.cols + i)]);
+  cv::Mat1f mag;
+  cv::resize(grid, mag, cv::Size(W, H - 40), 0, 0, cv::INTER_LINEAR);
+  const double lo = pu.median_px > 0 ? *std::min_element(pu.grid_px.begin(), pu.grid_px.end()) : 0;
+  const double hi = std::max(pu.max_px, lo + 1e-6);
+  cv::Mat1b m8;
+  mag.convertTo(m8, CV_8U, 255.0 / (hi - lo), -255.0 * lo / (hi - lo));
+  cv::Mat shade;
+  cv::applyColorMap(m8, shade, cv::COLORMAP_VIRIDIS);
+  shade.copyTo(img(cv::Rect(0, 40, W, H - 40)));
+  const double raw = std::max((hi - lo) / 6, 1e-4), p10 = std::pow(10, std::floor(std::log10(raw)));
+  const double step = raw / p10 < 2 ? 2 * p10 : raw / p10 < 5 ? 5 * p10 : 10 * p10;
+  for (double level = std::ceil(lo / step) * step; level < hi; level += step) {
+    cv::Mat1b above = mag > level;
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 40});
+    cv::drawContours(img, contours, -1, {255, 255, 255}, 1, cv::LINE_AA);
+    for (const auto& ct : contours)
+      if (ct.size() > 20) text(img, fmt(level, level < 0.1 ? 3 : 2), ct[ct.size() / 2], 0.4, {255, 255, 255});
+  }
+  for (const auto& p : r.residuals) cv::circle(img, {int(p.observed_px.x * s), int(p.observed_px.y * s) + 40}, 1, {0, 0, 0}, cv::FILLED);
+  // Kept 8 px inside the plot so a corner's marker shows whole.
+  const cv::Point worst(std::clamp(int(pu.worst_px.x * s), 8, W - 9), std::clamp(int(pu.worst_px.y * s) + 40, 48, H - 9));
+  cv::drawMarker(img, worst, {0, 0, 255}, cv::MARKER_TILTED_CROSS, 16, 2);
+  text(img, "Projection uncertainty (RMS px, from the covariance); dots: points used", {8, 17}, 0.5);
+  text(img, "median " + fmt(pu.median_px, 3) + " px, largest " + fmt(pu.max_px, 3) + " px (red cross); contours every " +
+                fmt(step, step < 0.01 ? 4 : 3) + " px",
+       {8, 35}, 0.45);
+  save_png(path, img);
+}
+
 }  // namespace humanpt::calib

@@ -2,7 +2,7 @@
 add_executable(test_camera_calibration test_board_detection.cpp test_zhang.cpp test_real_images.cpp test_stereo.cpp)
 target_link_libraries(test_camera_calibration PRIVATE humanpt_camera_calibration humanpt_board_render
   humanpt_scenes humanpt_detector opencv_imgcodecs opencv_imgproc opencv_calib3d GTest::gtest_main)
-gtest_discover_tests(test_camera_calibration PROPERTIES TIMEOUT 240)
+humanpt_discover_tests(test_camera_calibration TIMEOUT 240)
 
 # The live mirror check from the TOB, against complex images rendered through a turned left camera.
 add_executable(test_tob_mirror_check test_tob_mirror_check.cpp)
@@ -21,11 +21,11 @@ target_link_libraries(test_calibrate_camera_command PRIVATE humanpt_test_support
   opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(test_calibrate_camera_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_calibrate_camera_command humanpt)
-gtest_discover_tests(test_calibrate_camera_command PROPERTIES TIMEOUT 180)
+humanpt_discover_tests(test_calibrate_camera_command TIMEOUT 180)
 
 add_executable(test_calibrate_psvs_command test_calibrate_psvs_command.cpp)
 target_link_libraries(test_calibrate_psvs_command PRIVATE humanpt_test_support humanpt_camera_calibration humanpt_board_render
   opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(test_calibrate_psvs_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_calibrate_psvs_command humanpt)
-gtest_discover_tests(test_calibrate_psvs_command PROPERTIES TIMEOUT 300)
+humanpt_discover_tests(test_calibrate_psvs_command TIMEOUT 300)

@@ -6,6 +6,7 @@
 #include <humanpt/test/process.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <array>
@@ -56,7 +57,8 @@ TEST(CalibrateCameraCommand, WritesTheCameraFilesReportAndPlots) {
   const Result r = run("calibrate-camera --board squares --cols 7 --rows 5 --square-mm 20 --pitch-mm 30 --out " +
                        out.string() + images + " " + (d / "broken.png").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f : {"camera.yaml", "camera.xml", "report.txt", "view_rms.png", "residuals.png", "distortion.png"})
+  for (const char* f : {"camera.yaml", "camera.xml", "report.txt", "view_rms.png", "residuals.png", "distortion.png",
+                        "uncertainty.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_NE(r.out.find("broken.png: cannot read the image"), std::string::npos) << r.out;
   const CameraModel c = read_opencv_camera((out / "camera.yaml").string());
@@ -68,6 +70,22 @@ TEST(CalibrateCameraCommand, WritesTheCameraFilesReportAndPlots) {
   EXPECT_NE(text.find("REJECTED  " + (d / "broken.png").string()), std::string::npos);
   EXPECT_NE(text.find("Cross-validation"), std::string::npos);
   EXPECT_NE(text.find("fx ="), std::string::npos);
+  // The projection uncertainty the report gives is the one camera.yaml's model and covariance give.
+  {
+    cv::FileStorage fsr((out / "camera.yaml").string(), cv::FileStorage::READ);
+    cv::Mat cov;
+    fsr[kCovarianceKey] >> cov;
+    ASSERT_EQ(cov.rows, 9);
+    ASSERT_EQ(cov.cols, 9);
+    std::array<double, 81> cv81{};
+    for (int k = 0; k < 81; ++k) cv81[size_t(k)] = cov.at<double>(k / 9, k % 9);
+    const ProjectionUncertainty pu = projection_uncertainty(c, cv81);
+    char want[96];
+    std::snprintf(want, sizeof want, "median %.3f px over the image, largest %.3f px", pu.median_px, pu.max_px);
+    EXPECT_NE(text.find(want), std::string::npos) << want << "\n" << text;
+    EXPECT_GT(pu.max_px, pu.median_px);
+    EXPECT_GT(pu.median_px, 0.0);
+  }
   // The default pipeline: the boards found again through the calibrated lens.
   EXPECT_NE(text.find("Detection through the lens: "), std::string::npos) << text;
   EXPECT_NE(r.out.find("detection pass(es) through the lens"), std::string::npos) << r.out;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace humanpt::calib {
 namespace {
@@ -286,6 +287,94 @@ TEST(CameraModel, UnprojectInvertsProject) {
   EXPECT_LT(max_projection_difference_px(m, shifted, 8.0, nullptr, true), 0.25);
   CameraModel same = m;
   EXPECT_LT(max_projection_difference_px(m, same, 8.0, nullptr, true), 1e-9);
+}
+
+// The projection's covariance against a finite-difference Jacobian of the model: every parameter moved alone
+// by a small step, the projection's change squared, weighted by that parameter's variance (a diagonal
+// covariance), plus one correlated pair (fx with k1) to check the cross terms.
+TEST(ProjectionUncertainty, IsTheModelsJacobianThroughTheCovariance) {
+  const CameraModel m = truth_model(test_camera());
+  const double sd[9] = {0.8, 0.7, 0.3, 0.25, 2e-3, 4e-3, 1e-4, 1.2e-4, 3e-3};
+  auto moved = [&](int k, double h) {
+    CameraModel c = m;
+    double* p[9] = {&c.fx, &c.fy, &c.cx, &c.cy, &c.dist[0], &c.dist[1], &c.dist[2], &c.dist[3], &c.dist[4]};
+    *p[k] += h;
+    return c;
+  };
+  for (const cv::Point2d px : {cv::Point2d(0, 0), cv::Point2d(400, 300), cv::Point2d(799, 150), cv::Point2d(120, 599)}) {
+    const cv::Point2d ray = m.unproject(px);
+    double J[2][9];
+    for (int k = 0; k < 9; ++k) {
+      const double h = 1e-6 * std::max(1.0, std::abs(sd[k]) * 1e3);
+      const cv::Point2d a = moved(k, h).project_normalised(ray.x, ray.y), b = moved(k, -h).project_normalised(ray.x, ray.y);
+      J[0][k] = (a.x - b.x) / (2 * h), J[1][k] = (a.y - b.y) / (2 * h);
+    }
+    std::array<double, 81> cov{};
+    for (int k = 0; k < 9; ++k) cov[size_t(k * 9 + k)] = sd[k] * sd[k];
+    const double rho = 0.6;  // fx and k1 correlated
+    cov[0 * 9 + 4] = cov[4 * 9 + 0] = rho * sd[0] * sd[4];
+    double want[2][2] = {};
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int a = 0; a < 9; ++a)
+          for (int b = 0; b < 9; ++b) want[i][j] += J[i][a] * cov[size_t(a * 9 + b)] * J[j][b];
+    const auto S = projection_covariance(m, cov, px);
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        EXPECT_NEAR(S[size_t(2 * i + j)], want[i][j], 1e-6 * (want[0][0] + want[1][1])) << px << " " << i << j;
+  }
+  // The principal point alone: its SD everywhere.
+  std::array<double, 81> cxy{};
+  cxy[2 * 9 + 2] = 0.09, cxy[3 * 9 + 3] = 0.04;
+  const ProjectionUncertainty u = projection_uncertainty(m, cxy, 50.0);
+  EXPECT_NEAR(u.max_px, std::sqrt(0.13), 1e-12);
+  EXPECT_NEAR(u.median_px, std::sqrt(0.13), 1e-12);
+  EXPECT_EQ(u.grid_px.size(), size_t(u.cols * u.rows));
+}
+
+// What the reported uncertainty promises, checked by repetition: 30 calibrations of the same 20 views (the
+// docs' plan) from the true corners plus independent Gaussian noise of 0.05 px; at the image's centre, an
+// edge and its corners, the RMS of the distance between where each calibration and the true camera put the
+// same ray agrees with the RMS that projection_uncertainty predicts from each calibration's covariance.
+TEST(ProjectionUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera cam = test_camera();
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = 2;
+  const auto views = edge_to_edge_views(spec, cam, 20, ro, 5, 520);
+  ASSERT_EQ(views.size(), 20u);
+  const CameraModel t = truth_model(cam);
+  const std::vector<cv::Point2d> where = {{400, 300}, {0, 0}, {799, 599}, {799, 0}, {400, 0}};
+  std::vector<double> actual2(where.size()), predicted2(where.size());
+  std::mt19937 rng(17);
+  std::normal_distribution<float> noise(0.f, 0.05f);
+  const int trials = 30;
+  for (int trial = 0; trial < trials; ++trial) {
+    std::vector<ViewObservation> obs;
+    for (size_t i = 0; i < views.size(); ++i) {
+      std::vector<cv::Point2f> px;
+      for (const Vec2& p : views[i].view.feature_px) px.emplace_back(float(p.x()) + noise(rng), float(p.y()) + noise(rng));
+      obs.push_back({"v" + std::to_string(i), spec.object_points(), px});
+    }
+    const CalibrationResult r = calibrate_camera(obs, cv::Size(cam.width, cam.height));
+    ASSERT_EQ(r.used_views(), 20);
+    for (size_t k = 0; k < where.size(); ++k) {
+      const cv::Point2d ray = t.unproject(where[k]);
+      const cv::Point2d q = r.camera.project_normalised(ray.x, ray.y);
+      actual2[k] += (q.x - where[k].x) * (q.x - where[k].x) + (q.y - where[k].y) * (q.y - where[k].y);
+      const auto S = projection_covariance(r.camera, r.covariance, where[k]);
+      predicted2[k] += S[0] + S[3];
+    }
+  }
+  for (size_t k = 0; k < where.size(); ++k) {
+    const double actual = std::sqrt(actual2[k] / trials), predicted = std::sqrt(predicted2[k] / trials);
+    std::printf("  at (%.0f, %.0f): RMS projection error %.4f px over %d calibrations, predicted %.4f px (ratio %.2f)\n",
+                where[k].x, where[k].y, actual, trials, predicted, actual / predicted);
+    // 30 trials of a 2-D error: the RMS is known to about 10 %; the bounds are 3-4 of those.
+    EXPECT_GT(actual / predicted, 0.7) << where[k];
+    EXPECT_LT(actual / predicted, 1.4) << where[k];
+  }
 }
 
 }  // namespace

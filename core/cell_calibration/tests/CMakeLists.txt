@@ -6,20 +6,20 @@ target_link_libraries(test_cell_bundle PRIVATE humanpt_cell_calibration GTest::g
 target_compile_definitions(test_cell_bundle PRIVATE HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cell_bundle humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot)
-gtest_discover_tests(test_cell_bundle PROPERTIES TIMEOUT 300)
+humanpt_discover_tests(test_cell_bundle TIMEOUT 300)
 target_link_libraries(test_cell_stations PRIVATE humanpt_cell_calibration humanpt_test_support GTest::gtest_main)
 target_compile_definitions(test_cell_stations PRIVATE HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}"
   FAULT_MOCK_DIR="${CMAKE_BINARY_DIR}/core/session/tests/fault_mock" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cell_stations humanpt_plugin_psvs_camera humanpt_plugin_tob_detector humanpt_plugin_tob_pose
   humanpt_plugin_sim_world humanpt_plugin_sim_robot test_plugin_fault_mock)
-gtest_discover_tests(test_cell_stations PROPERTIES TIMEOUT 240)
+humanpt_discover_tests(test_cell_stations TIMEOUT 240)
 
 # The live hand-eye's board acquisition on the simulator (sim_world:board, sim_robot).
 add_executable(test_cell_board test_board_run.cpp)
 target_link_libraries(test_cell_board PRIVATE humanpt_cell_calibration GTest::gtest_main)
 target_compile_definitions(test_cell_board PRIVATE HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cell_board humanpt_plugin_sim_world humanpt_plugin_sim_robot)
-gtest_discover_tests(test_cell_board PROPERTIES TIMEOUT 300)
+humanpt_discover_tests(test_cell_board TIMEOUT 300)
 
 # The two commands as processes (needs the humanpt binary and its plugins).
 add_executable(test_cell_commands test_cell_commands.cpp)
@@ -27,4 +27,4 @@ target_link_libraries(test_cell_commands PRIVATE humanpt_session humanpt_psvs_mo
 target_compile_definitions(test_cell_commands PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cell_commands humanpt)
-gtest_discover_tests(test_cell_commands PROPERTIES TIMEOUT 300)
+humanpt_discover_tests(test_cell_commands TIMEOUT 300)

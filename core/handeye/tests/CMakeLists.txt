@@ -4,7 +4,7 @@ add_executable(test_handeye test_solver.cpp test_rendered.cpp test_pose_files.cp
 target_link_libraries(test_handeye PRIVATE humanpt_handeye humanpt_cell_calibration humanpt_board_render opencv_calib3d
   GTest::gtest_main)
 target_compile_definitions(test_handeye PRIVATE HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_handeye PROPERTIES TIMEOUT 300)
+humanpt_discover_tests(test_handeye TIMEOUT 300)
 
 add_executable(test_calibrate_handeye_command test_calibrate_handeye_command.cpp)
 target_link_libraries(test_calibrate_handeye_command PRIVATE humanpt_test_support humanpt_handeye humanpt_camera_calibration
@@ -13,4 +13,4 @@ target_compile_definitions(test_calibrate_handeye_command PRIVATE HUMANPT_BIN_DI
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_calibrate_handeye_command humanpt humanpt_plugin_psvs_camera humanpt_plugin_tob_detector
   humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_puma_alter alter_emulator)
-gtest_discover_tests(test_calibrate_handeye_command PROPERTIES TIMEOUT 300)
+humanpt_discover_tests(test_calibrate_handeye_command TIMEOUT 300)

@@ -18,4 +18,4 @@ target_include_directories(test_session_faults PRIVATE ${PROJECT_SOURCE_DIR}/cor
 target_compile_definitions(test_session_faults PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   FAULT_MOCK_DIR="${FAULT_MOCK_DIR}" HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_session_faults humanpt test_plugin_fault_mock)
-gtest_discover_tests(test_session_faults PROPERTIES TIMEOUT 120)
+humanpt_discover_tests(test_session_faults TIMEOUT 120)

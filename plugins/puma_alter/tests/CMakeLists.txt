@@ -12,7 +12,7 @@ target_compile_definitions(test_alter_link PRIVATE
   HUMANPT_EMULATOR="$<TARGET_FILE:alter_emulator>")
 add_dependencies(test_alter_link alter_emulator humanpt_plugin_puma_alter humanpt_plugin_psvs_camera
   humanpt_plugin_tob_detector humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot)
-gtest_discover_tests(test_alter_link DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+humanpt_discover_tests(test_alter_link DISCOVERY_TIMEOUT 30 TIMEOUT 120)
 
 add_executable(test_alter_circle test_alter_circle.cpp)
 target_link_libraries(test_alter_circle PRIVATE humanpt_test_support humanpt_session GTest::gtest_main yaml-cpp)
@@ -21,4 +21,4 @@ target_compile_definitions(test_alter_circle PRIVATE
   HUMANPT_EMULATOR="$<TARGET_FILE:alter_emulator>")
 add_dependencies(test_alter_circle alter_emulator humanpt_plugin_puma_alter humanpt_plugin_psvs_camera
   humanpt_plugin_tob_detector humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot)
-gtest_discover_tests(test_alter_circle DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+humanpt_discover_tests(test_alter_circle DISCOVERY_TIMEOUT 30 TIMEOUT 120)

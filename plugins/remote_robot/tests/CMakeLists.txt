@@ -13,7 +13,7 @@ add_executable(test_remote_server test_remote_server.cpp test_remote_hostile.cpp
   test_remote_stale.cpp)
 target_include_directories(test_remote_server PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # remote_robot.hpp
 target_link_libraries(test_remote_server PRIVATE humanpt_remote_test_support GTest::gtest_main)
-gtest_discover_tests(test_remote_server PROPERTIES TIMEOUT 60)
+humanpt_discover_tests(test_remote_server TIMEOUT 60)
 
 add_executable(test_remote_client_helper test_remote_client_helper.cpp)
 target_include_directories(test_remote_client_helper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # remote_robot.hpp
@@ -24,7 +24,7 @@ target_link_libraries(test_remote_process PRIVATE humanpt_remote_test_support GT
 target_compile_definitions(test_remote_process PRIVATE
   HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HUMANPT_PLUGIN_DIR="${HUMANPT_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_remote_process humanpt test_remote_client_helper)
-gtest_discover_tests(test_remote_process PROPERTIES TIMEOUT 60)
+humanpt_discover_tests(test_remote_process TIMEOUT 60)
 
 # The closed loop through the remote robot: the session on the simulator, directly and through the server.
 add_executable(test_remote_closed_loop test_remote_closed_loop.cpp)
@@ -34,4 +34,4 @@ target_compile_definitions(test_remote_closed_loop PRIVATE
 add_dependencies(test_remote_closed_loop humanpt_plugin_psvs_camera humanpt_plugin_tob_detector
   humanpt_plugin_tob_pose humanpt_plugin_sim_world humanpt_plugin_sim_robot humanpt_plugin_remote_robot
   humanpt_plugin_puma_alter alter_emulator)
-gtest_discover_tests(test_remote_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+humanpt_discover_tests(test_remote_closed_loop DISCOVERY_TIMEOUT 30 TIMEOUT 120)

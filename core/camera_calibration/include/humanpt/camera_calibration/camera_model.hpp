@@ -4,6 +4,7 @@
 #include <opencv2/core/types.hpp>
 
 #include <array>
+#include <vector>
 
 namespace humanpt::calib {
 
@@ -25,5 +26,24 @@ struct CameraModel {
 /// not the arbitrary orientation of each calibration's camera frame.
 double max_projection_difference_px(const CameraModel& a, const CameraModel& b, double step_px = 8.0,
                                     double* median_px = nullptr, bool fit_rotation = false);
+
+/// How far the model's projection of a fixed ray may be off, from the covariance of its parameters (9 x 9,
+/// row-major, fx fy cx cy k1 k2 p1 p2 k3: CalibrationResult::covariance). For the ray of pixel `px`
+/// (unprojected with `c`), the 2 x 2 covariance of its projection, px^2 (row-major: uu uv vu vv), to first
+/// order: J C J^T with J the projection's derivatives by the nine parameters (the model is linear in each).
+/// Its trace is the expected squared distance between where the model and the true camera put the ray: the
+/// quantity max_projection_difference_px measures against a known truth.
+std::array<double, 4> projection_covariance(const CameraModel& c, const std::array<double, 81>& covariance, const cv::Point2d& px);
+
+/// projection_covariance over a grid of the image (every `step_px`) as an RMS distance, px: sqrt of the trace.
+struct ProjectionUncertainty {
+  double median_px = 0, max_px = 0;
+  cv::Point2d worst_px;           ///< where max_px is
+  std::vector<double> grid_px;    ///< row-major over the grid (cols x rows), for the plot
+  int cols = 0, rows = 0;
+  double step_px = 0;
+};
+ProjectionUncertainty projection_uncertainty(const CameraModel& c, const std::array<double, 81>& covariance,
+                                             double step_px = 8.0);
 
 }  // namespace humanpt::calib

@@ -14,5 +14,8 @@ void plot_residuals(const std::string& path, const CalibrationResult& r);
 /// The lens's distortion field: arrows from where the pinhole puts a ray to where the lens puts it, and the
 /// displacement's magnitude as contours (px).
 void plot_distortion(const std::string& path, const CameraModel& c);
+/// The projection uncertainty over the image (projection_uncertainty of the result's covariance, px) as
+/// shading and contours, the used points as dots (where the views put the board) and the largest value marked.
+void plot_projection_uncertainty(const std::string& path, const CalibrationResult& r);
 
 }  // namespace humanpt::calib
