@@ -90,7 +90,7 @@ void CameraCalibrationPage::read_results(int code, const QString& out, const QSt
   } catch (const std::exception& e) {
     f.push_back({"camera.yaml", QString("cannot be read: %1").arg(e.what())});
   }
-  for (const char* p : {"view_rms.png", "residuals.png", "distortion.png"})
+  for (const char* p : {"view_rms.png", "residuals.png", "distortion.png", "uncertainty.png"})
     if (QFileInfo::exists(QDir(out).filePath(p))) pngs << QDir(out).filePath(p);
 }
 

@@ -3,7 +3,7 @@
 // docs/calibration.md): calibrate-camera, calibrate-psvs, check-mirrors and calibrate-handeye. Each runs
 // the real `humanpt` (CommandPage) and shows the figures of the files it wrote:
 //   camera   camera.yaml (OpenCV FileStorage): fx fy cx cy, k1 k2 p1 p2 k3, RMS, views; view_rms.png,
-//            residuals.png, distortion.png
+//            residuals.png, distortion.png, uncertainty.png
 //   psvs     psvs.yaml (its psvs section): au av, u0R v0R u0L v0L, b, left_rotation_deg; and the mirror
 //            check it printed
 //   mirrors  --from DIR: the printed rotation and vertical disparity, holds or not; --config F (live):

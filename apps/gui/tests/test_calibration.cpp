@@ -154,7 +154,9 @@ void TestCalibration::camera_page_on_the_franka_images() {
   std::printf("camera page (Franka, 8 views): fx %s fy %s cx %s cy %s RMS %s px\n", qPrintable(page.figure("fx (px)")),
               qPrintable(page.figure("fy (px)")), qPrintable(page.figure("cx (px)")), qPrintable(page.figure("cy (px)")),
               qPrintable(page.figure("RMS (px)")));
-  check_plots(page, {"view_rms.png", "residuals.png", "distortion.png"});
+  check_plots(page, {"view_rms.png", "residuals.png", "distortion.png", "uncertainty.png"});
+  QVERIFY(page.grab().save(QString::fromStdString((d / "camera_page.png").string())));
+  std::printf("screenshot: %s\n", (d / "camera_page.png").c_str());
   QVERIFY(page.log()->toPlainText().contains("board found in 8 of 8 images"));
 }
 

@@ -186,7 +186,8 @@ VispModels fit_visp_models(const CameraModel& c) {
   std::vector<cv::Point2d> px, ray;
   const double step = std::max(4.0, std::min(c.width, c.height) / 40.0);
   for (double v = 0; v <= c.height - 1; v += step)
-    for (double u = 0; u <= c.width - 1; u += step) px.emplace_back(u, v), ray.push_back(c.unproject({u, v}));
+    for (double u = 0; u <= c.width - 1; u += step)
+      if (const auto r = c.unproject_valid({u, v})) px.emplace_back(u, v), ray.push_back(*r);  // not where the lens folds
   VispModels m;
   // Best pinhole: u = u0 + px x, v = v0 + py y (two independent linear fits).
   for (int axis = 0; axis < 2; ++axis) {
@@ -289,6 +290,11 @@ std::string calibration_report(const CalibrationResult& r, const CrossValidation
      << std::setprecision(3) << std::sqrt(std::max(0.0, centre[0] + centre[3])) << " px\n"
      << "  (where it is large the views did not pin the model down: add views with the board there, tilted;\n"
         "  a value near the principal point's is its SD, which only more views, more points and more tilt reduce)\n";
+  if (pu.folded_fraction > 0)
+    os << "  WARNING: in " << std::setprecision(1) << 100 * pu.folded_fraction
+       << " % of the image the lens model folds back (its polynomial, fitted where the boards were, turns beyond\n"
+          "  them): pixels there have no ray, and the model must not be used there. Take views with the board in those\n"
+          "  parts of the image (uncertainty.png and distortion.png show them in red).\n";
   os << "\nWorst corners\n-------------\n";
   std::vector<CornerResidual> worst = r.residuals;
   std::sort(worst.begin(), worst.end(), [](const CornerResidual& a, const CornerResidual& b) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace humanpt::calib {
@@ -37,14 +38,31 @@ cv::Point2d CameraModel::unproject(const cv::Point2d& px) const {
   return {x.x(), x.y()};
 }
 
+std::optional<cv::Point2d> CameraModel::unproject_valid(const cv::Point2d& px) const {
+  const cv::Point2d r = unproject(px);
+  if (!std::isfinite(r.x) || !std::isfinite(r.y)) return std::nullopt;
+  const cv::Point2d back = project_normalised(r.x, r.y);
+  if (!(std::hypot(back.x - px.x, back.y - px.y) < 1e-6)) return std::nullopt;
+  // The lens's Jacobian along the segment from the axis: its determinant is 1 on the axis and must not reach 0.
+  const int n = 16;
+  for (int k = 1; k <= n; ++k) {
+    const double t = double(k) / n, x = t * r.x, y = t * r.y, h = 1e-7 * std::max(1.0, std::hypot(x, y));
+    const Eigen::Vector2d du = (distort_normalised(dist, x + h, y) - distort_normalised(dist, x - h, y)) / (2 * h);
+    const Eigen::Vector2d dv = (distort_normalised(dist, x, y + h) - distort_normalised(dist, x, y - h)) / (2 * h);
+    if (!(du.x() * dv.y() - du.y() * dv.x() > 0)) return std::nullopt;
+  }
+  return r;
+}
+
 double max_projection_difference_px(const CameraModel& a, const CameraModel& b, double step_px, double* median_px,
                                     bool fit_rotation) {
   std::vector<Eigen::Vector3d> rays;
   std::vector<Eigen::Vector2d> px;
   for (double v = 0; v <= a.height - 1 + 1e-9; v += step_px)
     for (double u = 0; u <= a.width - 1 + 1e-9; u += step_px) {
-      const cv::Point2d r = a.unproject({u, v});
-      rays.emplace_back(r.x, r.y, 1.0);
+      const std::optional<cv::Point2d> r = a.unproject_valid({u, v});
+      if (!r) continue;
+      rays.emplace_back(r->x, r->y, 1.0);
       px.emplace_back(u, v);
     }
   if (rays.empty()) return 0;
@@ -103,21 +121,27 @@ std::array<double, 4> projection_covariance(const CameraModel& c, const std::arr
 ProjectionUncertainty projection_uncertainty(const CameraModel& c, const std::array<double, 81>& covariance, double step_px) {
   ProjectionUncertainty out;
   out.step_px = step_px;
+  std::vector<double> valid;
   for (double v = 0; v <= c.height - 1 + 1e-9; v += step_px) {
     ++out.rows;
     int cols = 0;
     for (double u = 0; u <= c.width - 1 + 1e-9; u += step_px, ++cols) {
+      if (!c.unproject_valid({u, v})) {
+        out.grid_px.push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
       const auto S = projection_covariance(c, covariance, {u, v});
       const double rms = std::sqrt(std::max(0.0, S[0] + S[3]));
-      if (rms > out.max_px || out.grid_px.empty()) out.max_px = rms, out.worst_px = {u, v};
+      if (rms > out.max_px || valid.empty()) out.max_px = rms, out.worst_px = {u, v};
       out.grid_px.push_back(rms);
+      valid.push_back(rms);
     }
     out.cols = cols;
   }
-  if (!out.grid_px.empty()) {
-    std::vector<double> m = out.grid_px;
-    std::nth_element(m.begin(), m.begin() + long(m.size() / 2), m.end());
-    out.median_px = m[m.size() / 2];
+  if (!out.grid_px.empty()) out.folded_fraction = 1.0 - double(valid.size()) / double(out.grid_px.size());
+  if (!valid.empty()) {
+    std::nth_element(valid.begin(), valid.begin() + long(valid.size() / 2), valid.end());
+    out.median_px = valid[valid.size() / 2];
   }
   return out;
 }

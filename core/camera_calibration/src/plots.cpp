@@ -41,6 +41,14 @@ std::string fmt(double v, int prec) {
   return os.str();
 }
 
+// A value that may be huge (a lens near its fold) in a short form.
+std::string pretty(double v) {
+  if (v < 1000) return fmt(v, 3);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1e", v);
+  return buf;
+}
+
 void arrow(cv::Mat& img, cv::Point2d from, cv::Point2d to, cv::Scalar colour) {
   cv::arrowedLine(img, from, to, colour, 1, cv::LINE_AA, 0, 0.25);
 }
@@ -104,19 +112,27 @@ void plot_residuals(const std::string& path, const CalibrationResult& r) {
 
 void plot_distortion(const std::string& path, const CameraModel& c) {
   const double s = std::min(1.0, 1000.0 / std::max(c.width, c.height));
-  const int W = int(c.width * s), H = int(c.height * s) + 40;
+  const int W = int(c.width * s), H = int(c.height * s) + 58;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   // Displacement magnitude per pixel of the plot: where the lens moves the pinhole image of a ray.
-  cv::Mat1f mag(H - 40, W);
+  cv::Mat1f mag(H - 58, W);
+  cv::Mat1b folded(H - 58, W, uchar(0));
   double mmax = 0;
   for (int j = 0; j < mag.rows; ++j)
     for (int i = 0; i < mag.cols; ++i) {
       const double u = i / s, v = j / s;
-      const cv::Point2d ray = c.unproject({u, v});
-      const double pu = c.cx + c.fx * ray.x, pv = c.cy + c.fy * ray.y;
+      const std::optional<cv::Point2d> ray = c.unproject_valid({u, v});
+      if (!ray) {  // the lens folds back here: no displacement to show
+        folded(j, i) = 255, mag(j, i) = 0;
+        continue;
+      }
+      const double pu = c.cx + c.fx * ray->x, pv = c.cy + c.fy * ray->y;
       mag(j, i) = float(std::hypot(u - pu, v - pv));
       mmax = std::max(mmax, double(mag(j, i)));
     }
+  for (int j = 0; j < mag.rows; ++j)  // the folded part takes the largest value, so no contour runs along its edge
+    for (int i = 0; i < mag.cols; ++i)
+      if (folded(j, i)) mag(j, i) = float(mmax);
   // Contour levels at "nice" steps.
   const double raw = std::max(mmax / 8, 1e-3), p10 = std::pow(10, std::floor(std::log10(raw)));
   const double step = raw / p10 < 2 ? 2 * p10 : raw / p10 < 5 ? 5 * p10 : 10 * p10;
@@ -124,11 +140,13 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
   cv::Mat1b m8;
   mag.convertTo(m8, CV_8U, mmax > 0 ? 200.0 / mmax : 0);
   cv::applyColorMap(255 - m8, shade, cv::COLORMAP_BONE);
-  shade.copyTo(img(cv::Rect(0, 40, W, H - 40)));
+  shade.copyTo(img(cv::Rect(0, 58, W, H - 58)));
+  img(cv::Rect(0, 58, W, H - 58)).setTo(cv::Scalar(150, 150, 230), folded);
+  const double folded_share = cv::countNonZero(folded) / double(folded.total());
   for (double level = step; level < mmax; level += step) {
     cv::Mat1b above = mag > level;
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 40});
+    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 58});
     cv::drawContours(img, contours, -1, {0, 100, 200}, 1, cv::LINE_AA);
     for (const auto& ct : contours)
       if (ct.size() > 20) text(img, fmt(level, level < 1 ? 2 : 0), ct[ct.size() / 2], 0.35, {0, 60, 160});
@@ -137,56 +155,81 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
   for (int j = 0; j <= 8; ++j)
     for (int i = 0; i <= 10; ++i) {
       const double u = i * (c.width - 1) / 10.0, v = j * (c.height - 1) / 8.0;
-      const cv::Point2d ray = c.unproject({u, v});
-      const cv::Point2d pin(c.cx + c.fx * ray.x, c.cy + c.fy * ray.y);
+      const std::optional<cv::Point2d> ray = c.unproject_valid({u, v});
+      if (!ray) continue;
+      const cv::Point2d pin(c.cx + c.fx * ray->x, c.cy + c.fy * ray->y);
       // At the measured pixel, along the lens's displacement (pinhole -> measured): stays inside the image.
-      const cv::Point2d a(u * s, v * s + 40);
+      const cv::Point2d a(u * s, v * s + 58);
       const cv::Point2d b = a + (cv::Point2d(u, v) - pin) * (gain * s);
       arrow(img, a, b, {30, 30, 200});
     }
   text(img, "Lens distortion field (pinhole -> measured)", {8, 17}, 0.5);
   text(img, "arrows x" + fmt(gain * s, 1) + " at the measured pixel; contours: displacement in px (max " + fmt(mmax, 1) + ")",
        {8, 35}, 0.45);
+  if (folded_share > 0)
+    text(img, "red: the lens model folds back there, no ray (" + fmt(100 * folded_share, 1) + " % of the image)", {8, 52}, 0.45,
+         {0, 0, 170});
   save_png(path, img);
 }
 
 void plot_projection_uncertainty(const std::string& path, const CalibrationResult& r) {
   const CameraModel& c = r.camera;
   const double s = std::min(1.0, 1000.0 / std::max(c.width, c.height));
-  const int W = int(c.width * s), H = int(c.height * s) + 40;
+  const int W = int(c.width * s), H = int(c.height * s) + 58;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const ProjectionUncertainty pu = projection_uncertainty(c, r.covariance, 4.0);
+  const ProjectionUncertainty pu = projection_uncertainty(c, r.covariance);  // the report's grid
   // The grid's values on the plot's pixels (bilinear between grid points).
+  // The colours span the smallest value to the 98th percentile (a lens that runs away near a fold would
+  // otherwise leave one colour for the rest); folded cells (NaN) are drawn red.
+  std::vector<double> ok;
+  for (double v : pu.grid_px)
+    if (std::isfinite(v)) ok.push_back(v);
+  std::sort(ok.begin(), ok.end());
+  const double lo = ok.empty() ? 0 : ok.front();
+  const double hi = std::max(ok.empty() ? 0 : ok[size_t(0.98 * double(ok.size() - 1))], lo + 1e-6);
   cv::Mat1f grid(pu.rows, pu.cols);
+  cv::Mat1b folded_grid(pu.rows, pu.cols, uchar(0));
   for (int j = 0; j < pu.rows; ++j)
-    for (int i = 0; i < pu.cols; ++i) grid(j, i) = float(pu.grid_px[size_t(j * pu.cols + i)]);
+    for (int i = 0; i < pu.cols; ++i) {
+      const double v = pu.grid_px[size_t(j * pu.cols + i)];
+      grid(j, i) = float(std::isfinite(v) ? std::min(v, hi) : hi);
+      folded_grid(j, i) = std::isfinite(v) ? 0 : 255;
+    }
   cv::Mat1f mag;
-  cv::resize(grid, mag, cv::Size(W, H - 40), 0, 0, cv::INTER_LINEAR);
-  const double lo = pu.median_px > 0 ? *std::min_element(pu.grid_px.begin(), pu.grid_px.end()) : 0;
-  const double hi = std::max(pu.max_px, lo + 1e-6);
+  cv::resize(grid, mag, cv::Size(W, H - 58), 0, 0, cv::INTER_LINEAR);
+  cv::Mat1b folded;
+  cv::resize(folded_grid, folded, cv::Size(W, H - 58), 0, 0, cv::INTER_NEAREST);
   cv::Mat1b m8;
   mag.convertTo(m8, CV_8U, 255.0 / (hi - lo), -255.0 * lo / (hi - lo));
   cv::Mat shade;
   cv::applyColorMap(m8, shade, cv::COLORMAP_VIRIDIS);
-  shade.copyTo(img(cv::Rect(0, 40, W, H - 40)));
+  shade.copyTo(img(cv::Rect(0, 58, W, H - 58)));
+  img(cv::Rect(0, 58, W, H - 58)).setTo(cv::Scalar(150, 150, 230), folded);
   const double raw = std::max((hi - lo) / 6, 1e-4), p10 = std::pow(10, std::floor(std::log10(raw)));
   const double step = raw / p10 < 2 ? 2 * p10 : raw / p10 < 5 ? 5 * p10 : 10 * p10;
-  for (double level = std::ceil(lo / step) * step; level < hi; level += step) {
+  for (double level = std::ceil(lo / step) * step; level < hi - 1e-9 * hi; level += step) {
     cv::Mat1b above = mag > level;
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 40});
+    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 58});
     cv::drawContours(img, contours, -1, {255, 255, 255}, 1, cv::LINE_AA);
     for (const auto& ct : contours)
       if (ct.size() > 20) text(img, fmt(level, level < 0.1 ? 3 : 2), ct[ct.size() / 2], 0.4, {255, 255, 255});
   }
-  for (const auto& p : r.residuals) cv::circle(img, {int(p.observed_px.x * s), int(p.observed_px.y * s) + 40}, 1, {0, 0, 0}, cv::FILLED);
+  for (const auto& p : r.residuals) cv::circle(img, {int(p.observed_px.x * s), int(p.observed_px.y * s) + 58}, 1, {0, 0, 0}, cv::FILLED);
   // Kept 8 px inside the plot so a corner's marker shows whole.
-  const cv::Point worst(std::clamp(int(pu.worst_px.x * s), 8, W - 9), std::clamp(int(pu.worst_px.y * s) + 40, 48, H - 9));
+  const cv::Point worst(std::clamp(int(pu.worst_px.x * s), 8, W - 9), std::clamp(int(pu.worst_px.y * s) + 58, 66, H - 9));
   cv::drawMarker(img, worst, {0, 0, 255}, cv::MARKER_TILTED_CROSS, 16, 2);
   text(img, "Projection uncertainty (RMS px, from the covariance); dots: points used", {8, 17}, 0.5);
-  text(img, "median " + fmt(pu.median_px, 3) + " px, largest " + fmt(pu.max_px, 3) + " px (red cross); contours every " +
+  const bool saturated = pu.max_px > hi * (1 + 1e-9);
+  text(img, "median " + fmt(pu.median_px, 3) + " px, largest " + pretty(pu.max_px) + " px (red cross); contours every " +
                 fmt(step, step < 0.01 ? 4 : 3) + " px",
        {8, 35}, 0.45);
+  std::string third;
+  if (saturated) third = "colours stop at " + fmt(hi, 3) + " px";
+  if (pu.folded_fraction > 0)
+    third += (third.empty() ? "" : "; ") + std::string("red: the lens model folds back, no ray (") +
+             fmt(100 * pu.folded_fraction, 1) + " % of the image)";
+  if (!third.empty()) text(img, third, {8, 52}, 0.45, {0, 0, 170});
   save_png(path, img);
 }
 

@@ -35,7 +35,9 @@ cv::Rect ideal_canvas(const CameraModel& c, cv::Size size) {
   for (int k = 0; k <= n; ++k) {
     const double u = (size.width - 1) * double(k) / n, v = (size.height - 1) * double(k) / n;
     for (const cv::Point2d& px : {cv::Point2d(u, 0), cv::Point2d(u, size.height - 1), cv::Point2d(0, v), cv::Point2d(size.width - 1, v)}) {
-      const cv::Point2d r = c.unproject(px);
+      const std::optional<cv::Point2d> ray = c.unproject_valid(px);
+      if (!ray) continue;  // beyond a fold of the lens: no ray to bound the canvas with
+      const cv::Point2d r = *ray;
       const double iu = c.cx + c.fx * r.x, iv = c.cy + c.fy * r.y;
       if (!std::isfinite(iu) || !std::isfinite(iv)) continue;
       lo_u = std::min(lo_u, iu), hi_u = std::max(hi_u, iu), lo_v = std::min(lo_v, iv), hi_v = std::max(hi_v, iv);

@@ -19,7 +19,8 @@ gtest_discover_tests(test_camera_files)
 add_executable(test_calibrate_camera_command test_calibrate_camera_command.cpp)
 target_link_libraries(test_calibrate_camera_command PRIVATE humanpt_test_support humanpt_camera_calibration humanpt_board_render
   opencv_imgcodecs GTest::gtest_main)
-target_compile_definitions(test_calibrate_camera_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_compile_definitions(test_calibrate_camera_command PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_calibrate_camera_command humanpt)
 humanpt_discover_tests(test_calibrate_camera_command TIMEOUT 180)
 

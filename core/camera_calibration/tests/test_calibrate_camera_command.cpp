@@ -91,6 +91,34 @@ TEST(CalibrateCameraCommand, WritesTheCameraFilesReportAndPlots) {
   EXPECT_NE(r.out.find("detection pass(es) through the lens"), std::string::npos) << r.out;
 }
 
+// Eight real views (ViSP's Franka set, tests/data) leave the image's corners without board points, and the
+// five-coefficient lens fitted to them folds back there (k2 about 1.5, k3 about -5): the report says where
+// the model has no ray instead of printing numbers from beyond the fold, and the plots mark it.
+TEST(CalibrateCameraCommand, SaysWhereTheFittedLensFoldsBackOnRealViews) {
+  const std::string franka = std::string(HUMANPT_SOURCE_DIR) + "/tests/data/visp_franka_eye_in_hand/franka_image-";
+  std::string images;
+  for (int i = 1; i <= 8; ++i) images += " " + franka + std::to_string(i) + ".png";
+  const fs::path out = temp("franka") / "out";
+  const Result r = run("calibrate-camera --board chessboard --cols 9 --rows 6 --square-mm 23.6 --out " + out.string() + images);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const CameraModel c = read_opencv_camera((out / "camera.yaml").string());
+  std::printf("Franka: k1 %.4f k2 %.4f k3 %.4f\n", c.dist[0], c.dist[1], c.dist[4]);
+  EXPECT_FALSE(c.unproject_valid({0, 0}));   // an image corner: beyond the fold
+  EXPECT_TRUE(c.unproject_valid({c.cx, c.cy}));
+  std::ifstream rep(out / "report.txt");
+  const std::string text((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("the lens model folds back"), std::string::npos) << text;
+  // Every figure of the uncertainty section is a finite number of a sensible size (none from beyond the fold).
+  const auto at = text.find("Projection uncertainty");
+  ASSERT_NE(at, std::string::npos);
+  double median = 0, largest = 0;
+  ASSERT_EQ(std::sscanf(text.c_str() + text.find("median", at), "median %lf px over the image, largest %lf", &median, &largest), 2);
+  EXPECT_GT(median, 0.0);
+  EXPECT_LT(largest, 100.0);
+  EXPECT_TRUE(fs::exists(out / "uncertainty.png"));
+  EXPECT_TRUE(fs::exists(out / "distortion.png"));
+}
+
 TEST(CalibrateCameraCommand, TooFewViewsIsExitThreeWithAdvice) {
   const fs::path d = temp("few");
   const std::string images = write_views(d, 2);

@@ -332,6 +332,36 @@ TEST(ProjectionUncertainty, IsTheModelsJacobianThroughTheCovariance) {
   EXPECT_EQ(u.grid_px.size(), size_t(u.cols * u.rows));
 }
 
+// A lens that folds back: k1 = -0.5 alone maps radius r to r (1 - r^2 / 2), which grows up to r = sqrt(2/3) and
+// falls beyond; no ray reaches a distorted radius above sqrt(2/3) (1 - 1/3) = 0.5443, 272.2 px at fx = fy = 500.
+// Pixels inside that circle have a ray, those outside none, and the uncertainty's folded share is the image's
+// area outside it (counted on the same grid).
+TEST(CameraModel, AFoldedLensHasNoRayBeyondTheFold) {
+  CameraModel m;
+  m.width = 800, m.height = 600, m.fx = m.fy = 500, m.cx = 399.5, m.cy = 299.5, m.dist = {-0.5, 0, 0, 0, 0};
+  const double fold_px = 500 * std::sqrt(2.0 / 3.0) * (1 - 1.0 / 3.0);
+  for (double a : {0.0, 0.7, 2.0, 4.0}) {
+    const cv::Point2d dir(std::cos(a), std::sin(a));
+    const auto in = m.unproject_valid({m.cx + (fold_px - 3) * dir.x, m.cy + (fold_px - 3) * dir.y});
+    ASSERT_TRUE(in) << a;
+    EXPECT_LT(std::hypot(in->x, in->y), std::sqrt(2.0 / 3.0)) << a;  // on the rising branch
+    EXPECT_FALSE(m.unproject_valid({m.cx + (fold_px + 3) * dir.x, m.cy + (fold_px + 3) * dir.y})) << a;
+  }
+  std::array<double, 81> cov{};
+  cov[2 * 9 + 2] = cov[3 * 9 + 3] = 0.01;
+  const ProjectionUncertainty u = projection_uncertainty(m, cov, 8.0);
+  int outside = 0, n = 0;
+  for (double v = 0; v <= 599; v += 8)
+    for (double x = 0; x <= 799; x += 8, ++n) outside += std::hypot(x - m.cx, v - m.cy) > fold_px;
+  EXPECT_NEAR(u.folded_fraction, double(outside) / n, 0.01);
+  EXPECT_GT(u.folded_fraction, 0.2);
+  EXPECT_NEAR(u.max_px, std::sqrt(0.02), 1e-9);  // the valid part: the principal point's SD
+  // The comparison of two models leaves the folded pixels out: a model against itself differs by nothing.
+  EXPECT_LT(max_projection_difference_px(m, m), 1e-6);
+  // A lens that does not fold: every pixel has its ray.
+  EXPECT_EQ(projection_uncertainty(truth_model(test_camera()), cov).folded_fraction, 0.0);
+}
+
 // What the reported uncertainty promises, checked by repetition: 30 calibrations of the same 20 views (the
 // docs' plan) from the true corners plus independent Gaussian noise of 0.05 px; at the image's centre, an
 // edge and its corners, the RMS of the distance between where each calibration and the true camera put the

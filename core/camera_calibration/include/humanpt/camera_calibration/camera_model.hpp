@@ -4,6 +4,7 @@
 #include <opencv2/core/types.hpp>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace humanpt::calib {
@@ -17,10 +18,17 @@ struct CameraModel {
   cv::Point2d project_normalised(double x, double y) const;
   /// Normalised ray of a measured pixel (iterative inverse of the lens, to 1e-12).
   cv::Point2d unproject(const cv::Point2d& px) const;
+  /// The same where that ray is the camera's: nothing where the lens polynomial folds back. A lens fitted
+  /// where the boards were can turn beyond them (large k2 and k3 of opposite signs, as on a set of few views):
+  /// there a pixel has two rays or none and unproject's answer means nothing. A ray is taken when the
+  /// round trip holds (1e-6 px) and the lens maps the segment from the optical axis to it one-to-one (the
+  /// distortion's Jacobian keeps a positive determinant along it).
+  std::optional<cv::Point2d> unproject_valid(const cv::Point2d& px) const;
 };
 
 /// Largest distance, px, between where `a` and `b` put the same ray, over a grid of pixels of a's image
-/// (every `step_px`): each pixel unprojected with `a`, projected with `b`. Also the median via `median_px`.
+/// (every `step_px`): each pixel unprojected with `a`, projected with `b`; pixels where `a`'s lens folds
+/// back (CameraModel::unproject_valid) are left out. Also the median via `median_px`.
 /// With `fit_rotation`, the rays are first turned by the small rotation that best aligns b's projections with
 /// a's (least squares over the grid, as mrcal does): what is left is the disagreement of the intrinsics alone,
 /// not the arbitrary orientation of each calibration's camera frame.
@@ -36,9 +44,12 @@ double max_projection_difference_px(const CameraModel& a, const CameraModel& b, 
 std::array<double, 4> projection_covariance(const CameraModel& c, const std::array<double, 81>& covariance, const cv::Point2d& px);
 
 /// projection_covariance over a grid of the image (every `step_px`) as an RMS distance, px: sqrt of the trace.
+/// Pixels where the lens folds back (CameraModel::unproject_valid) have no value (NaN in grid_px) and are
+/// counted in `folded_fraction`; the median and the largest are over the others.
 struct ProjectionUncertainty {
   double median_px = 0, max_px = 0;
   cv::Point2d worst_px;           ///< where max_px is
+  double folded_fraction = 0;     ///< of the grid's pixels, where the model has no valid ray
   std::vector<double> grid_px;    ///< row-major over the grid (cols x rows), for the plot
   int cols = 0, rows = 0;
   double step_px = 0;
