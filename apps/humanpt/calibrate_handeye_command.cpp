@@ -46,7 +46,7 @@ struct HandEyeArgs {
   int shuffles = 5;
   double robot_sd_mm = 0, robot_sd_deg = 0;
   bool estimate_sd = false;
-  std::string refine_intrinsics = "off";  // off | pinhole | all (intrinsics.hpp)
+  std::string refine_intrinsics = "auto";  // auto | off | pinhole | all (intrinsics.hpp; auto: see auto_intrinsics_mode)
   std::string config;  // live mode
   int stations = 0;    // live: 0 = the config's cell_calibration.stations.count
 };
@@ -114,13 +114,29 @@ Pairing pair_inputs(const HandEyeArgs& a) {
 void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, const std::vector<handeye::RefusedInput>& refused,
                    const std::string& header);
 
+// --refine-intrinsics auto: `all` when the camera file gives the intrinsics' full covariance with every
+// variance positive (calibrate-camera's camera.yaml): the joint refinement with that prior is then the
+// estimate that uses everything known, and it beat every closed form on rendered cells where the fixed
+// intrinsics did not (docs/calibration.md, hand-eye section 5, variant c). `off` otherwise: without a prior
+// the stations alone would have to pin nine more parameters (on ViSP's Franka set, fx went 7.8 % off).
+handeye::IntrinsicsMode auto_intrinsics_mode(const handeye::IntrinsicsCovariance& c) {
+  return c.full && c.cov.diagonal().minCoeff() > 0 ? handeye::IntrinsicsMode::all : handeye::IntrinsicsMode::fixed;
+}
+
 int run_calibrate_handeye(const HandEyeArgs& a) {
   const calib::BoardSpec board = board_spec(a.board, "calibrate-handeye");
   if (a.camera.empty()) throw InputError("calibrate-handeye: --camera CAM is required (camera.yaml or camera.xml)");
   if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
   const calib::CameraModel camera = handeye::read_camera(a.camera);
   const handeye::IntrinsicsCovariance camera_cov = handeye::read_camera_covariance(a.camera);
-  const handeye::IntrinsicsMode intrinsics_mode = handeye::parse_intrinsics_mode(a.refine_intrinsics);  // checked by the option
+  const bool auto_mode = a.refine_intrinsics == "auto";
+  const handeye::IntrinsicsMode intrinsics_mode =
+      auto_mode ? auto_intrinsics_mode(camera_cov) : handeye::parse_intrinsics_mode(a.refine_intrinsics);  // checked by the option
+  if (auto_mode)
+    std::printf("calibrate-handeye: --refine-intrinsics auto: %s (%s)\n", handeye::to_string(intrinsics_mode),
+                intrinsics_mode == handeye::IntrinsicsMode::all
+                    ? "the camera file gives the intrinsics' covariance: refined with ^F T_C, the file's values as the prior"
+                    : "the camera file gives no full covariance of the intrinsics: held at its values");
   if (!camera_cov.known())
     logging::writef(logging::Level::Warn, "calibrate-handeye: %s gives no uncertainty of its intrinsics: %s", a.camera.c_str(),
                     intrinsics_mode == handeye::IntrinsicsMode::fixed
@@ -179,8 +195,12 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
     logging::writef(logging::Level::Error, "calibrate-handeye: refused: %s", e.what());
     return 3;
   }
-  const std::string header = "humanpt calibrate-handeye: camera " + a.camera + ", board " + calib::to_string(board.kind) + " " +
-                             std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " + a.board.square_mm + " mm\n";
+  std::string header = "humanpt calibrate-handeye: camera " + a.camera + ", board " + calib::to_string(board.kind) + " " +
+                       std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " + a.board.square_mm + " mm\n";
+  if (auto_mode)
+    header += std::string("intrinsics: --refine-intrinsics auto chose ") + handeye::to_string(intrinsics_mode) +
+              (intrinsics_mode == handeye::IntrinsicsMode::all ? " (the camera file carries their full covariance)\n"
+                                                              : " (the camera file carries no full covariance of them)\n");
   write_outputs(a.out_dir, r, refused, header);
   return 0;
 }
@@ -268,7 +288,7 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
 int run_live(const HandEyeArgs& a) {
   if (!a.images.empty() || !a.poses.empty() || !a.camera.empty())
     throw InputError("calibrate-handeye: --config (live) takes no --images, --poses or --camera (those are the offline mode)");
-  if (a.refine_intrinsics != "off")
+  if (a.refine_intrinsics != "off" && a.refine_intrinsics != "auto")
     throw InputError("calibrate-handeye: --refine-intrinsics needs board images (the live mode's observations are the TOB's 3D points)");
   if (a.out_dir.empty()) throw InputError("calibrate-handeye: --out DIR is required");
   const Config cfg = Config::load(a.config);
@@ -342,9 +362,10 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--estimate-sd", args->estimate_sd,
                 "estimate the corners' and the arm's SDs from the residuals (variance components; --robot-sd-mm and --robot-sd-deg only start it)");
   sub->add_option("--refine-intrinsics", args->refine_intrinsics,
-                  "refine the camera's intrinsics with fTc, the camera file's values and covariance as the prior: off, pinhole (fx fy cx cy),"
+                  "refine the camera's intrinsics with fTc, the camera file's values and covariance as the prior: auto (all when the"
+                  " file gives their full covariance, as calibrate-camera's camera.yaml does, else off), off, pinhole (fx fy cx cy),"
                   " all (and the lens distortion)")
-      ->check(CLI::IsMember({"off", "pinhole", "all"}));
+      ->check(CLI::IsMember({"auto", "off", "pinhole", "all"}));
   sub->add_option("--shuffles", args->shuffles, "shuffled-order stability runs")->check(CLI::Range(0, 100));
   sub->add_option("--config", args->config, "live: move the arm through generated stations around the TOB, or the board of cell_calibration.board (cell_calibration section)");
   sub->add_option("--stations", args->stations, "live: number of stations (default: cell_calibration.stations.count)")->check(CLI::Range(3, 200));

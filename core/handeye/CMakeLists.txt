@@ -6,6 +6,7 @@ add_library(humanpt_handeye SHARED
   src/closed_form.cpp
   src/refine.cpp
   src/solver.cpp
+  src/target_order.cpp
   src/report.cpp
   src/intrinsics.cpp)
 target_include_directories(humanpt_handeye PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

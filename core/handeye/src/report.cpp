@@ -138,6 +138,7 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
            st.used_by_closed_form ? "yes" : "no", st.rms, st.target_offset_mm.x(), st.target_offset_mm.y(), st.target_offset_mm.z(),
            st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, st.outlier ? "  OUTLIER" : "");
     if (r.arm_model) t.insert(t.size() - 1, detail::format("   arm_mm %.3f arm_deg %.4f", st.arm_correction_mm, st.arm_correction_deg));
+    if (st.turned_deg) t.insert(t.size() - 1, detail::format("  (found turned %d deg, put back)", st.turned_deg));
   }
   t += "  cf: used by the closed forms (stations too close in rotation to an earlier one are left to the refinement)\n";
   for (const auto& x : refused) t += detail::format("  %-28s REFUSED: %s\n", x.name.c_str(), x.reason.c_str());
@@ -201,6 +202,7 @@ std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>&
       x["rms"] = s.rms, x["target_offset_mm"] = {s.target_offset_mm.x(), s.target_offset_mm.y(), s.target_offset_mm.z()};
       x["target_angle_deg"] = s.target_angle_deg, x["used_by_closed_form"] = s.used_by_closed_form, x["outlier"] = s.outlier;
       if (r.arm_model) x["arm_correction_mm"] = s.arm_correction_mm, x["arm_correction_deg"] = s.arm_correction_deg;
+      x["turned_deg"] = s.turned_deg;
       if (r.leave_one_out.done) x["leave_one_out_mm"] = r.leave_one_out.per_run_mm[i], x["leave_one_out_deg"] = r.leave_one_out.per_run_deg[i];
     }
     j["stations"].push_back(x);

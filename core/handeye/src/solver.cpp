@@ -5,6 +5,7 @@
 #include <humanpt/handeye/solver.hpp>
 
 #include "refine.hpp"
+#include "target_order.hpp"
 
 #include <humanpt/camera_calibration/zhang.hpp>
 
@@ -296,8 +297,10 @@ Station station_from_target_pose(const std::string& name, const Pose& bTf, const
   return s;
 }
 
-HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const calib::CameraModel* camera, const SolverOptions& options) {
+HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, const calib::CameraModel* camera,
+                                 const SolverOptions& options) {
   SolverOptions o = options;  // the variance estimation replaces the SDs
+  std::vector<Station> stations = input_stations;  // a turned target's order is put back in this copy
   if (stations.size() < 3)
     throw DegenerateInput("only " + std::to_string(stations.size()) + " station(s): a hand-eye calibration needs at least 3 "
                           "(two motions about different axes); take 10-20");
@@ -333,6 +336,19 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& stations, const cal
                             "check the detection in the image"});
     }
     P.cTo.push_back(cTo);
+  }
+  {
+    std::vector<bool> usable(stations.size(), false);
+    for (int i : P.used) usable[std::size_t(i)] = true;
+    for (const detail::TurnedStation& t : detail::align_target_orders(stations, P.cTo, usable)) {
+      Pose cTo;
+      if (target_pose(stations[t.index], camera, 1.0, cTo)) P.cTo[t.index] = cTo;
+      R.stations[t.index].turned_deg = t.turn_deg;
+      R.warnings.push_back({stations[t.index].name + detail::format(": the target's points were found turned by %d deg against the "
+                                                                    "other stations' (the detector cannot tell the board from itself turned); "
+                                                                    "put back in their order", t.turn_deg),
+                            "nothing to do; if many stations are turned, check the detections (stations.png)"});
+    }
   }
   if (P.used.size() < 3)
     throw DegenerateInput("only " + std::to_string(P.used.size()) + " usable station(s): at least 3 are needed; take 10-20");

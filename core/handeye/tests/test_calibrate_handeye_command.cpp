@@ -169,6 +169,49 @@ TEST_F(CalibrateHandEyeCommand, RefineIntrinsicsCorrectsAWrongPrincipalPointAndR
   EXPECT_NE(bad.out.find("--refine-intrinsics"), std::string::npos) << bad.out;
 }
 
+// The default, --refine-intrinsics auto: a camera.yaml with the intrinsics' full covariance (as calibrate-camera
+// writes it) has them refined with the prior, the same result as `all`; a camera file without one (only four SDs
+// here, or a ViSP camera.xml) keeps them fixed, the same result as `off`.
+TEST_F(CalibrateHandEyeCommand, AutoRefinesTheIntrinsicsWhenTheCameraFileGivesTheirCovariance) {
+  const fs::path d = temp("auto");
+  const Written w = write(d);
+  calib::CalibrationResult cal;
+  cal.camera = cell_.camera;
+  const double sd[9] = {0.8, 0.8, 0.5, 0.5, 2e-3, 5e-3, 1e-4, 1e-4, 5e-3};
+  for (int k = 0; k < 9; ++k) cal.covariance[std::size_t(k * 9 + k)] = sd[k] * sd[k], cal.sd[std::size_t(k)] = sd[k];
+  cal.covariance[0 * 9 + 1] = cal.covariance[1 * 9 + 0] = 0.9 * sd[0] * sd[1];  // fx and fy correlated, as calibrations give
+  calib::write_opencv_camera(w.camera, cal, cell_.board);
+  const std::string common = board_args(w) + " --images" + w.images + " --poses" + w.poses + " --shuffles 0";
+  auto fTc_of = [](const fs::path& out) {
+    const auto v = nlohmann::json::parse(humanpt::test::read_text(out / "report.json"))["fTc"].get<std::array<double, 6>>();
+    return from_state({v[0], v[1], v[2], v[3], v[4], v[5]});
+  };
+  auto mode_of = [](const fs::path& out) {
+    return nlohmann::json::parse(humanpt::test::read_text(out / "report.json"))["intrinsics"]["mode"].get<std::string>();
+  };
+  const auto def = run(common + " --out " + (d / "default").string());
+  ASSERT_EQ(def.code, 0) << def.out;
+  EXPECT_NE(def.out.find("--refine-intrinsics auto: all"), std::string::npos) << def.out;
+  EXPECT_EQ(mode_of(d / "default"), "all");
+  EXPECT_NE(humanpt::test::read_text(d / "default" / "report.txt").find("--refine-intrinsics auto chose all"), std::string::npos);
+  const auto all = run(common + " --refine-intrinsics all --out " + (d / "all").string());
+  ASSERT_EQ(all.code, 0) << all.out;
+  EXPECT_LT(pose_difference(fTc_of(d / "default"), fTc_of(d / "all")).first, 1e-9);
+  EXPECT_LT(pose_difference(fTc_of(d / "default"), fTc_of(d / "all")).second, 1e-9);
+  // Four SDs only (no full covariance): held fixed.
+  calib::CalibrationResult four;
+  four.camera = cell_.camera;
+  for (int k = 0; k < 4; ++k) four.covariance[std::size_t(k * 9 + k)] = 1.0, four.sd[std::size_t(k)] = 1.0;
+  calib::write_opencv_camera(w.camera, four, cell_.board);
+  const auto partial = run(common + " --out " + (d / "partial").string());
+  ASSERT_EQ(partial.code, 0) << partial.out;
+  EXPECT_NE(partial.out.find("--refine-intrinsics auto: off"), std::string::npos) << partial.out;
+  EXPECT_EQ(mode_of(d / "partial"), "off");
+  const auto off = run(common + " --refine-intrinsics off --out " + (d / "off").string());
+  ASSERT_EQ(off.code, 0) << off.out;
+  EXPECT_LT(pose_difference(fTc_of(d / "partial"), fTc_of(d / "off")).first, 1e-9);
+}
+
 TEST_F(CalibrateHandEyeCommand, AnImageWithoutTheBoardAndABadPoseFileAreNamedAndTheRestGoesOn) {
   const fs::path d = temp("partial");
   Written w = write(d);

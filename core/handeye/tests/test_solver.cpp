@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace humanpt::handeye {
@@ -189,6 +190,80 @@ TEST(HandEyeSolver, TheShuffledOrderGivesTheSameResult) {
   EXPECT_EQ(r.shuffled.per_run_mm.size(), 4u);
   EXPECT_LT(r.shuffled.max_mm, 1e-3);
   EXPECT_LT(r.shuffled.max_deg, 1e-4);
+}
+
+// The detector's order as it would report the board turned by `deg` about its centre: position k lists the
+// image of the point that the turn takes point k to (worked out here from the points' coordinates).
+std::vector<Vec2> turned_order(const Station& s, int deg) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : s.target_mm) c += p;
+  c /= double(s.target_mm.size());
+  const Mat3 R = Eigen::AngleAxisd(deg * kPi / 180, Vec3::UnitZ()).toRotationMatrix();
+  std::vector<Vec2> out;
+  for (const Vec3& p : s.target_mm) {
+    const Vec3 q = R * (p - c) + c;
+    std::size_t j = 0;
+    while (j < s.target_mm.size() && (s.target_mm[j] - q).norm() > 1e-3) ++j;
+    EXPECT_LT(j, s.target_mm.size()) << "not a symmetry of the board";
+    out.push_back(s.image_px[std::min(j, s.target_mm.size() - 1)]);
+  }
+  return out;
+}
+
+// A chessboard found half-turned at some stations (findChessboardCorners cannot tell it from itself turned):
+// without the order put back those stations put the board 180 deg from where the arm's motion says. The
+// solver finds them from the motions' rotation angles (no fTc needed), names them, and gives the result of
+// the untouched set; also when most stations are turned (the board frame is then the turned one).
+TEST(HandEyeSolver, StationsWhoseBoardWasFoundTurnedArePutBackAndNamed) {
+  const Cell c = default_cell();  // 9 x 6 inner corners: the half turn is its only symmetry
+  const auto st = pixel_stations(c, 12, 0.1, 8);
+  ASSERT_EQ(st.size(), 12u);
+  SolverOptions o;
+  o.shuffles = 0, o.leave_one_out = false;
+  const HandEyeResult r0 = calibrate_hand_eye(st, &c.camera, o);
+  for (const std::vector<int>& which : {std::vector<int>{2, 5, 9}, std::vector<int>{0, 1, 3, 4, 6, 8, 10}}) {
+    auto turned = st;
+    for (int i : which) turned[std::size_t(i)].image_px = turned_order(st[std::size_t(i)], 180);
+    const HandEyeResult r = calibrate_hand_eye(turned, &c.camera, o);
+    const auto [mm, deg] = pose_difference(r.fTc, r0.fTc);
+    // The same fit (to the solver's convergence: the majority's board frame is the turned one, another start).
+    EXPECT_LT(mm, 1e-4) << which.size() << " turned";
+    EXPECT_LT(deg, 1e-5) << which.size() << " turned";
+    EXPECT_NEAR(r.rms, r0.rms, 1e-6);
+    // The minority is named: those turned, or (most turned) the others.
+    std::vector<bool> in(12, false);
+    for (int i : which) in[std::size_t(i)] = true;
+    const bool majority_turned = which.size() > 6;
+    for (std::size_t i = 0; i < 12; ++i) {
+      const bool named = in[i] != majority_turned;
+      EXPECT_EQ(r.stations[i].turned_deg, named ? 180 : 0) << st[i].name;
+      EXPECT_EQ(has_warning(r, st[i].name + ": the target's points were found turned by 180 deg"), named) << st[i].name;
+    }
+  }
+  EXPECT_EQ(std::count_if(r0.stations.begin(), r0.stations.end(), [](const StationResult& x) { return x.turned_deg != 0; }), 0);
+}
+
+// A square pattern (6 x 6 inner corners) has quarter turns too: stations found turned by 90 and 270 deg.
+TEST(HandEyeSolver, ASquarePatternFoundTurnedByAQuarterIsPutBack) {
+  Cell c = default_cell();
+  c.board.cols = c.board.rows = 6;
+  const auto st = pixel_stations(c, 10, 0.1, 9);
+  ASSERT_EQ(st.size(), 10u);
+  SolverOptions o;
+  o.shuffles = 0, o.leave_one_out = false;
+  const HandEyeResult r0 = calibrate_hand_eye(st, &c.camera, o);
+  auto turned = st;
+  turned[3].image_px = turned_order(st[3], 90);
+  turned[7].image_px = turned_order(st[7], 270);
+  turned[8].image_px = turned_order(st[8], 180);
+  const HandEyeResult r = calibrate_hand_eye(turned, &c.camera, o);
+  const auto [mm, deg] = pose_difference(r.fTc, r0.fTc);
+  EXPECT_LT(mm, 1e-6);
+  EXPECT_LT(deg, 1e-6);
+  EXPECT_EQ(r.stations[3].turned_deg, 90);
+  EXPECT_EQ(r.stations[7].turned_deg, 270);
+  EXPECT_EQ(r.stations[8].turned_deg, 180);
+  EXPECT_LT(pose_difference(r0.fTc, c.fTc).first, 0.05);
 }
 
 TEST(HandEyeSolver, ModellingTheArmsPoseErrorBeatsTakingThePosesAsExact) {

@@ -105,6 +105,7 @@ struct StationResult {
   bool used_by_closed_form = false;
   bool outlier = false;
   double arm_correction_mm = 0, arm_correction_deg = 0;  ///< the arm pose correction the fit gave (robot_sd set)
+  int turned_deg = 0;  ///< the target's points were found turned by this much against the others' (put back)
 };
 
 /// fTc as the run config's state vector, with standard deviations.
