@@ -49,6 +49,14 @@ std::string pretty(double v) {
   return buf;
 }
 
+// The plot scale of an image-shaped plot (its longer side at most 1000 px) and its white canvas, the image's
+// area below a title band of `header_px`.
+double image_scale(const CameraModel& c) { return std::min(1.0, 1000.0 / std::max(c.width, c.height)); }
+cv::Mat image_canvas(const CameraModel& c, int header_px) {
+  const double s = image_scale(c);
+  return cv::Mat(int(c.height * s) + header_px, int(c.width * s), CV_8UC3, cv::Scalar(255, 255, 255));
+}
+
 void arrow(cv::Mat& img, cv::Point2d from, cv::Point2d to, cv::Scalar colour) {
   cv::arrowedLine(img, from, to, colour, 1, cv::LINE_AA, 0, 0.25);
 }
@@ -87,9 +95,9 @@ void plot_view_rms(const std::string& path, const CalibrationResult& r) {
 
 void plot_residuals(const std::string& path, const CalibrationResult& r) {
   const CameraModel& c = r.camera;
-  const double scale_img = std::min(1.0, 1000.0 / std::max(c.width, c.height));
-  const int W = int(c.width * scale_img), H = int(c.height * scale_img) + 40;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double scale_img = image_scale(c);
+  cv::Mat img = image_canvas(c, 40);
+  const int W = img.cols, H = img.rows;
   std::vector<double> mags;
   for (const auto& p : r.residuals) mags.push_back(std::hypot(p.residual_px.x, p.residual_px.y));
   double med = 1e-3;
@@ -111,9 +119,9 @@ void plot_residuals(const std::string& path, const CalibrationResult& r) {
 }
 
 void plot_distortion(const std::string& path, const CameraModel& c) {
-  const double s = std::min(1.0, 1000.0 / std::max(c.width, c.height));
-  const int W = int(c.width * s), H = int(c.height * s) + 58;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double s = image_scale(c);
+  cv::Mat img = image_canvas(c, 58);
+  const int W = img.cols, H = img.rows;
   // Displacement magnitude per pixel of the plot: where the lens moves the pinhole image of a ray.
   cv::Mat1f mag(H - 58, W);
   cv::Mat1b folded(H - 58, W, uchar(0));
@@ -174,9 +182,9 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
 
 void plot_projection_uncertainty(const std::string& path, const CalibrationResult& r) {
   const CameraModel& c = r.camera;
-  const double s = std::min(1.0, 1000.0 / std::max(c.width, c.height));
-  const int W = int(c.width * s), H = int(c.height * s) + 58;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double s = image_scale(c);
+  cv::Mat img = image_canvas(c, 58);
+  const int W = img.cols, H = img.rows;
   const ProjectionUncertainty pu = projection_uncertainty(c, r.covariance);  // the report's grid
   // The grid's values on the plot's pixels (bilinear between grid points).
   // The colours span the smallest value to the 98th percentile (a lens that runs away near a fold would
