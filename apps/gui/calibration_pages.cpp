@@ -134,7 +134,7 @@ QString PsvsCalibrationPage::build_arguments(QStringList& args) const {
 }
 
 void PsvsCalibrationPage::read_results(int code, const QString& out, const QString& output, std::vector<Figure>& f,
-                                       QStringList&) {
+                                       QStringList& pngs) {
   if (code != 0) return;
   const QString yaml = QDir(out).filePath("psvs.yaml");
   if (!need_file(yaml, f)) return;
@@ -154,6 +154,8 @@ void PsvsCalibrationPage::read_results(int code, const QString& out, const QStri
     f.push_back({"psvs.yaml", QString("cannot be read: %1").arg(e.what())});
   }
   mirror_figures(output, f);
+  for (const char* p : {"right_residuals.png", "right_uncertainty.png", "left_residuals.png", "left_uncertainty.png"})
+    if (QFileInfo::exists(QDir(out).filePath(p))) pngs << QDir(out).filePath(p);
 }
 
 // ---- check-mirrors ---------------------------------------------------------------------------------

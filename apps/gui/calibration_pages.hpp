@@ -5,7 +5,7 @@
 //   camera   camera.yaml (OpenCV FileStorage): fx fy cx cy, k1 k2 p1 p2 k3, RMS, views; view_rms.png,
 //            residuals.png, distortion.png, uncertainty.png
 //   psvs     psvs.yaml (its psvs section): au av, u0R v0R u0L v0L, b, left_rotation_deg; and the mirror
-//            check it printed
+//            check it printed; right_ and left_residuals.png, right_ and left_uncertainty.png
 //   mirrors  --from DIR: the printed rotation and vertical disparity, holds or not; --config F (live):
 //            a table of the per-frame figures as they are printed, then the mean
 //   hand-eye report.json (Qt's JSON reader): ^F T_C, its SD, RMS, stations used; stations.png

@@ -12,6 +12,7 @@
 
 #include <humanpt/log.hpp>
 #include <humanpt/camera_calibration/camera_files.hpp>
+#include <humanpt/camera_calibration/plots.hpp>
 #include <humanpt/camera_calibration/psvs_files.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
 #include <humanpt/camera_calibration/through_lens.hpp>
@@ -102,9 +103,11 @@ int run_calibrate_psvs(const PsvsArgs& a) {
   wrote(dir + "intrinsics.yml"), wrote(dir + "extrinsics.yml");
   const calib::CrossValidation none{false, "not run for the PSVS views"};
   std::string report = "RIGHT virtual camera (virtual camera 1)\n\n" +
-                       calib::calibration_report(s.right, none, calib::fit_visp_models(s.right.camera), board, {}) +
+                       calib::calibration_report(s.right, none, calib::fit_visp_models(s.right.camera), board, {},
+                                                 "right_uncertainty.png") +
                        "\n\nLEFT virtual camera (virtual camera 2)\n\n" +
-                       calib::calibration_report(s.left, none, calib::fit_visp_models(s.left.camera), board, {});
+                       calib::calibration_report(s.left, none, calib::fit_visp_models(s.left.camera), board, {},
+                                                 "left_uncertainty.png");
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "\n\nRelative pose (X_left = R X_right + T) from %d pairs, RMS %.4f px\n  T = (%.4f, %.4f, %.4f) mm, SD "
@@ -118,6 +121,12 @@ int run_calibrate_psvs(const PsvsArgs& a) {
     report += buf;
   }
   calib::write_file_atomic(dir + "report.txt", report), wrote(dir + "report.txt");
+  // Each virtual camera's residuals and projection uncertainty (report.txt's sections), as calibrate-camera's.
+  for (const auto& [side, r] : {std::pair<const char*, const calib::CalibrationResult*>{"right", &s.right}, {"left", &s.left}}) {
+    const std::string res = dir + side + "_residuals.png", unc = dir + side + "_uncertainty.png";
+    calib::plot_residuals(res, *r), wrote(res);
+    calib::plot_projection_uncertainty(unc, *r), wrote(unc);
+  }
   std::printf("PSVS from %d pairs: au %.3f av %.3f (left %.3f %.3f), u0R %.3f v0R %.3f u0L %.3f v0L %.3f px\n", s.pairs,
               s.right.camera.fx, s.right.camera.fy, s.left.camera.fx, s.left.camera.fy, s.right.camera.cx,
               s.right.camera.cy, s.left.camera.cx, s.left.camera.cy);

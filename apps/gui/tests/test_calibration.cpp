@@ -264,6 +264,7 @@ void TestCalibration::psvs_page_then_mirror_check_from_its_folder() {
   QVERIFY(std::abs(fig(page, "b (mm)") - y["b"].as<double>()) < 1e-4);
   QVERIFY(std::abs(fig(page, "b (mm)") - PsvsParams{}.b_mm) < 0.2);  // the renderer's truth, as the command's test
   QCOMPARE(page.figure("parallel model"), QString("holds"));
+  check_plots(page, {"right_residuals.png", "right_uncertainty.png", "left_residuals.png", "left_uncertainty.png"});
   const double disparity = fig(page, "vertical disparity (px)");
   QVERIFY(std::isfinite(disparity));
 

@@ -251,7 +251,7 @@ void write_visp_camera(const std::string& path, const CameraModel& c, const Visp
 }
 
 std::string calibration_report(const CalibrationResult& r, const CrossValidation& xv, const VispModels& visp,
-                               const BoardSpec& board, const std::vector<std::string>& unread) {
+                               const BoardSpec& board, const std::vector<std::string>& unread, const std::string& uncertainty_png) {
   std::ostringstream os;
   os << std::fixed;
   os << "HumanPT camera calibration\n==========================\n";
@@ -284,7 +284,7 @@ std::string calibration_report(const CalibrationResult& r, const CrossValidation
   const ProjectionUncertainty pu = projection_uncertainty(r.camera, r.covariance);
   const auto centre = projection_covariance(r.camera, r.covariance, {r.camera.cx, r.camera.cy});
   os << "\nProjection uncertainty (from the covariance: the RMS distance between where this model and the real\n"
-        "camera put the same ray, px; uncertainty.png maps it)\n----------------------\n"
+        "camera put the same ray, px; " << uncertainty_png << " maps it)\n----------------------\n"
      << "  median " << std::setprecision(3) << pu.median_px << " px over the image, largest " << pu.max_px << " px at ("
      << std::setprecision(0) << pu.worst_px.x << ", " << pu.worst_px.y << "), at the principal point "
      << std::setprecision(3) << std::sqrt(std::max(0.0, centre[0] + centre[3])) << " px\n"
@@ -294,7 +294,7 @@ std::string calibration_report(const CalibrationResult& r, const CrossValidation
     os << "  WARNING: in " << std::setprecision(1) << 100 * pu.folded_fraction
        << " % of the image the lens model folds back (its polynomial, fitted where the boards were, turns beyond\n"
           "  them): pixels there have no ray, and the model must not be used there. Take views with the board in those\n"
-          "  parts of the image (uncertainty.png and distortion.png show them in red).\n";
+          "  parts of the image (" << uncertainty_png << " shows them in red).\n";
   os << "\nWorst corners\n-------------\n";
   std::vector<CornerResidual> worst = r.residuals;
   std::sort(worst.begin(), worst.end(), [](const CornerResidual& a, const CornerResidual& b) {

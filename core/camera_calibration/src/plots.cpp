@@ -237,7 +237,7 @@ void plot_projection_uncertainty(const std::string& path, const CalibrationResul
   if (pu.folded_fraction > 0)
     third += (third.empty() ? "" : "; ") + std::string("red: the lens model folds back, no ray (") +
              fmt(100 * pu.folded_fraction, 1) + " % of the image)";
-  if (!third.empty()) text(img, third, {8, 52}, 0.45, {0, 0, 170});
+  if (!third.empty()) text(img, third, {8, 52}, 0.45, pu.folded_fraction > 0 ? cv::Scalar(0, 0, 170) : cv::Scalar(0, 0, 0));
   save_png(path, img);
 }
 

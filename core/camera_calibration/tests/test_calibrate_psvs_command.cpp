@@ -12,6 +12,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
+#include <fstream>
 #include <sys/wait.h>
 
 namespace humanpt::calib {
@@ -55,7 +57,16 @@ TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
   const auto [r, l] = write_pairs(d, 12, 0.0);
   const Result res = run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string());
   ASSERT_EQ(res.code, 0) << res.out;
-  for (const char* f : {"psvs.yaml", "intrinsics.yml", "extrinsics.yml", "report.txt"}) EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  for (const char* f : {"psvs.yaml", "intrinsics.yml", "extrinsics.yml", "report.txt", "right_residuals.png", "left_residuals.png",
+                        "right_uncertainty.png", "left_uncertainty.png"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  {
+    // The report names the plots it refers to, each virtual camera its own.
+    std::ifstream in(d / "out" / "report.txt");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("right_uncertainty.png maps it"), std::string::npos);
+    EXPECT_NE(text.find("left_uncertainty.png maps it"), std::string::npos);
+  }
   const PsvsParams p = PsvsParams::from_config(Config::load((d / "out" / "psvs.yaml").string()).section("psvs"));
   const PsvsParams truth;
   EXPECT_NEAR(p.au, truth.au, 2.0);

@@ -60,8 +60,10 @@ void write_visp_camera(const std::string& path, const CameraModel& c, const Visp
                        const std::string& name = "Camera");
 
 /// The human-readable report: every image (used / rejected and why), per-view RMS, every parameter with its
-/// standard deviation, the worst corners, the cross-validation, the ViSP fit errors.
+/// standard deviation, the projection uncertainty (naming `uncertainty_png`, the plot of it written beside),
+/// the worst corners, the cross-validation, the ViSP fit errors.
 std::string calibration_report(const CalibrationResult& r, const CrossValidation& xv, const VispModels& visp,
-                               const BoardSpec& board, const std::vector<std::string>& unread);
+                               const BoardSpec& board, const std::vector<std::string>& unread,
+                               const std::string& uncertainty_png = "uncertainty.png");
 
 }  // namespace humanpt::calib
