@@ -13,6 +13,7 @@
 
 #include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
+#include <humanpt/handeye/intrinsics.hpp>
 #include <humanpt/handeye/pose_files.hpp>
 #include <humanpt/handeye/solver.hpp>
 
@@ -153,7 +154,7 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
               c.distortion.empty() ? 0.0 : c.distortion[0], noise_grey, cell.stations.dz_mm, cell.stations.depth_spread_mm,
               cell.stations.tilt_deg, cell.stations.spin_deg);
   RenderedTally plain, known, control, calibrated, calibrated_pinhole, calibrated_all, recalibrated;
-  std::vector<double> corner_plain, corner_lens, fx_err, cx_err, cy_err, maxproj, fx_err2, cx_err2, cy_err2, maxproj2;
+  std::vector<double> corner_plain, corner_lens, fx_err, cx_err, cy_err, maxproj, fx_err2, cx_err2, cy_err2, maxproj2, auto_chi2;
   int detected_plain = 0, detected = 0, detected_c = 0, half_turns = 0, calib_failed = 0, calibrated_seeds = 0;
   std::vector<std::string> refusals;
   double t_render_ms = 0;
@@ -209,6 +210,9 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
       const HandEyeResult all = calibrate_hand_eye(rc.stations, &cr.camera, oc);
       calibrated_all.add(all, cell.fTc, calibrated_all.order.empty());
       calibrated_all.add_intrinsics(all, truth_model);
+      // What --refine-intrinsics auto (the command's default) decides: `all` kept when the change is within
+      // the camera file's uncertainty.
+      auto_chi2.push_back(intrinsics_change_chi2(cr.camera, all.intrinsics.used, oc.intrinsics_covariance));
       ++calibrated_seeds;
       if (only_calibrated) continue;
       fx_err2.push_back(100 * (second.camera.fx / c.fx - 1)), cx_err2.push_back(second.camera.cx - c.cx), cy_err2.push_back(second.camera.cy - c.cy);
@@ -251,6 +255,12 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
     calibrated_pinhole.print(calibrated_seeds);
     std::printf("   c) with --refine-intrinsics all (and the five distortion coefficients):\n");
     calibrated_all.print(calibrated_seeds);
+    std::printf("   --refine-intrinsics auto (the default for such a camera.yaml) keeps `all` where the change's chi-square (9 dof) is"
+                " below %.1f: in %d of %zu seeds (chi-square", kIntrinsicsChangeChi2Limit,
+                int(std::count_if(auto_chi2.begin(), auto_chi2.end(), [](double x) { return x <= kIntrinsicsChangeChi2Limit; })),
+                auto_chi2.size());
+    for (double x : auto_chi2) std::printf(" %.1f", x);
+    std::printf("); elsewhere it gives the fixed row\n");
     if (!only_calibrated) {
     std::printf("   d) as c), the calibration views' corners found again through c)'s lens and the camera calibrated once more (a second pass"
                 " that calibrate-camera does not make): |fx error| median %.4f %% max %.4f %%, |cx error| median %.3f max %.3f px, |cy error|"

@@ -113,6 +113,7 @@ Pairing pair_inputs(const HandEyeArgs& a) {
 
 void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, const std::vector<handeye::RefusedInput>& refused,
                    const std::string& header);
+std::string figures(const char* format, double x, double y);
 
 // --refine-intrinsics auto: `all` when the camera file gives the intrinsics' full covariance with every
 // variance positive (calibrate-camera's camera.yaml): the joint refinement with that prior is then the
@@ -189,8 +190,26 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;
   o.refine_intrinsics = intrinsics_mode, o.intrinsics_covariance = camera_cov;
   handeye::HandEyeResult r;
+  std::string auto_note;
   try {
     r = handeye::calibrate_hand_eye(stations, &camera, o);
+    if (auto_mode && intrinsics_mode != handeye::IntrinsicsMode::fixed) {
+      // auto refines only what the stations agree on with the camera file: a change far outside the file's
+      // own uncertainty is another error absorbed (on ViSP's Franka set, a board 11 % off its stated size moved
+      // fx by 30 SD), so the intrinsics are then held at the file's values.
+      const double chi2 = handeye::intrinsics_change_chi2(camera, r.intrinsics.used, camera_cov);
+      if (chi2 > handeye::kIntrinsicsChangeChi2Limit) {
+        o.refine_intrinsics = handeye::IntrinsicsMode::fixed;
+        r = handeye::calibrate_hand_eye(stations, &camera, o);
+        auto_note = figures("--refine-intrinsics auto: the refined intrinsics were %.0f (chi-square of 9) from the camera file's, "
+                            "beyond its uncertainty (%.1f): held at the file's values instead\n", chi2,
+                            handeye::kIntrinsicsChangeChi2Limit);
+        r.warnings.push_back({auto_note.substr(0, auto_note.size() - 1),
+                              "check the board's stated size and the arm's poses (the other warnings), or recalibrate the "
+                              "camera; --refine-intrinsics all refines them anyway"});
+        std::printf("calibrate-handeye: %s", auto_note.c_str());
+      }
+    }
   } catch (const handeye::DegenerateInput& e) {
     logging::writef(logging::Level::Error, "calibrate-handeye: refused: %s", e.what());
     return 3;
@@ -198,9 +217,10 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   std::string header = "humanpt calibrate-handeye: camera " + a.camera + ", board " + calib::to_string(board.kind) + " " +
                        std::to_string(board.cols) + " x " + std::to_string(board.rows) + ", square " + a.board.square_mm + " mm\n";
   if (auto_mode)
-    header += std::string("intrinsics: --refine-intrinsics auto chose ") + handeye::to_string(intrinsics_mode) +
-              (intrinsics_mode == handeye::IntrinsicsMode::all ? " (the camera file carries their full covariance)\n"
-                                                              : " (the camera file carries no full covariance of them)\n");
+    header += std::string("intrinsics: --refine-intrinsics auto chose ") + handeye::to_string(o.refine_intrinsics) +
+              (o.refine_intrinsics == handeye::IntrinsicsMode::all ? " (the camera file carries their full covariance)\n"
+               : auto_note.empty()                                 ? " (the camera file carries no full covariance of them)\n"
+                                                                   : " (the stations disagree with the camera file's; see the warning)\n");
   write_outputs(a.out_dir, r, refused, header);
   return 0;
 }

@@ -210,6 +210,20 @@ TEST_F(CalibrateHandEyeCommand, AutoRefinesTheIntrinsicsWhenTheCameraFileGivesTh
   const auto off = run(common + " --refine-intrinsics off --out " + (d / "off").string());
   ASSERT_EQ(off.code, 0) << off.out;
   EXPECT_LT(pose_difference(fTc_of(d / "partial"), fTc_of(d / "off")).first, 1e-9);
+  // A camera file whose fx and fy are 2 % off with SDs of 0.8 px: the stations move them some 20 SD, far
+  // beyond what the file allows, so auto holds them at the file's values (the result of `off`) and says why.
+  calib::CalibrationResult wrong = cal;
+  wrong.camera.fx *= 1.02, wrong.camera.fy *= 1.02;
+  calib::write_opencv_camera(w.camera, wrong, cell_.board);
+  const auto held = run(common + " --out " + (d / "held").string());
+  ASSERT_EQ(held.code, 0) << held.out;
+  EXPECT_NE(held.out.find("beyond its uncertainty (27.9): held at the file's values instead"), std::string::npos) << held.out;
+  EXPECT_EQ(mode_of(d / "held"), "off");
+  const std::string held_report = humanpt::test::read_text(d / "held" / "report.txt");
+  EXPECT_NE(held_report.find("auto chose off (the stations disagree with the camera file's"), std::string::npos) << held_report;
+  const auto held_off = run(common + " --refine-intrinsics off --out " + (d / "held_off").string());
+  ASSERT_EQ(held_off.code, 0) << held_off.out;
+  EXPECT_LT(pose_difference(fTc_of(d / "held"), fTc_of(d / "held_off")).first, 1e-9);
 }
 
 TEST_F(CalibrateHandEyeCommand, AnImageWithoutTheBoardAndABadPoseFileAreNamedAndTheRestGoesOn) {

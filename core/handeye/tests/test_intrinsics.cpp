@@ -226,5 +226,28 @@ TEST(HandEyeIntrinsics, ThreeDStationsRefuseTheRefinementAndTheModesParse) {
   EXPECT_THROW(parse_intrinsics_mode("yes"), std::invalid_argument);
 }
 
+// The change test of --refine-intrinsics auto against hand-computed values: a diagonal covariance gives the
+// sum of the squared changes in SDs; two correlated parameters (rho) the 2 x 2 form
+// (z1^2 - 2 rho z1 z2 + z2^2) / (1 - rho^2); a covariance with a zero variance cannot be inverted.
+TEST(HandEyeIntrinsics, TheChangeTestIsTheMahalanobisDistanceInTheFilesCovariance) {
+  calib::CameraModel file;
+  file.fx = 800, file.fy = 801, file.cx = 400, file.cy = 300, file.dist = {-0.2, 0.05, 0.001, -0.001, 0.01};
+  IntrinsicsCovariance c;
+  c.full = true;
+  const double sd[9] = {0.5, 0.5, 0.3, 0.3, 1e-3, 2e-3, 1e-4, 1e-4, 4e-3};
+  for (int k = 0; k < 9; ++k) c.cov(k, k) = sd[k] * sd[k];
+  calib::CameraModel moved = file;
+  moved.fx += 1.0, moved.cy -= 0.6, moved.dist[1] += 4e-3;  // 2, -2 and 2 SDs
+  EXPECT_NEAR(intrinsics_change_chi2(file, moved, c), 4 + 4 + 4, 1e-9);
+  const double rho = 0.9;
+  c.cov(0, 1) = c.cov(1, 0) = rho * sd[0] * sd[1];
+  calib::CameraModel both = file;
+  both.fx += 0.5, both.fy += 1.0;  // z = 1 and 2
+  EXPECT_NEAR(intrinsics_change_chi2(file, both, c), (1 - 2 * rho * 1 * 2 + 4) / (1 - rho * rho), 1e-9);
+  EXPECT_NEAR(intrinsics_change_chi2(file, file, c), 0.0, 1e-12);
+  c.cov(8, 8) = 0;
+  EXPECT_TRUE(std::isinf(intrinsics_change_chi2(file, moved, c)));
+}
+
 }  // namespace
 }  // namespace humanpt::handeye

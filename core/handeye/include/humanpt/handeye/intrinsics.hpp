@@ -6,6 +6,8 @@
 // unitless). Why the stations carry information on them: the robot's motion ties the board's pose at every
 // station to one fTc and one bTo (12 parameters instead of 6 per view), so a principal point or a focal
 // length that is off shows as a residual the poses can no longer absorb.
+#include <humanpt/camera_calibration/camera_model.hpp>
+
 #include <Eigen/Core>
 
 #include <string>
@@ -29,5 +31,14 @@ struct IntrinsicsCovariance {
   bool full = false;  ///< off-diagonal terms known (camera.yaml's covariance key), else only the SDs
   bool known() const { return cov.diagonal().maxCoeff() > 0; }
 };
+
+/// How far `refined` moved from `file` in the file's own uncertainty: the squared Mahalanobis distance
+/// (f - r)' C^-1 (f - r) over the nine parameters, C the file's covariance (it must be positive definite: every
+/// variance positive). Where the stations agree with the camera file it follows (at most) a chi-square of 9
+/// degrees of freedom, below 27.9 but in 1 case of 1000; far above, the refinement made the intrinsics
+/// absorb another error (a misstated board size moves fx, the arm's pose errors the principal point), or the
+/// camera changed since its calibration. Infinity when C is not positive definite.
+double intrinsics_change_chi2(const calib::CameraModel& file, const calib::CameraModel& refined, const IntrinsicsCovariance& c);
+inline constexpr double kIntrinsicsChangeChi2Limit = 27.88;  ///< chi-square, 9 dof, p = 0.001
 
 }  // namespace humanpt::handeye
