@@ -249,7 +249,7 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
                 percentile(absv(cx_err), 0.5), percentile(absv(cx_err), 1.0), percentile(absv(cy_err), 0.5), percentile(absv(cy_err), 1.0),
                 percentile(maxproj, 0.5), calib_failed ? " (some calibrations failed, above)" : "");
     std::printf("   boards found through c)'s lens at %d of %d stations\n", detected_c, calibrated_seeds * n);
-    std::printf("   c) the intrinsics held fixed (the default; fTc's SDs with the calibration's covariance propagated):\n");
+    std::printf("   c) the intrinsics held fixed (--refine-intrinsics off; fTc's SDs with the calibration's covariance propagated):\n");
     calibrated.print(calibrated_seeds);
     std::printf("   c) with --refine-intrinsics pinhole (fx fy cx cy refined with the hand-eye, the calibration's covariance as the prior):\n");
     calibrated_pinhole.print(calibrated_seeds);
