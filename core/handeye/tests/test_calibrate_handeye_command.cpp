@@ -374,6 +374,51 @@ TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
   EXPECT_LT(off_deg, 1e-5) << off.out;
 }
 
+// The operator's own stations (cell_calibration.stations.flange_poses) through the command: eight of the
+// stations the generated run visited (its DIR/stations/ pose files, ^W T_F), every other one in reverse order,
+// given as the list. The arm visits them in the given order, at the given poses, and finds the mount as built.
+TEST(CalibrateHandEyeLive, TheOperatorsStationsAreVisitedInTheirOrderAndFindTheMount) {
+  humanpt::test::Shell first;
+  const fs::path d = live_board_run(&first);
+  ASSERT_EQ(first.code, 0) << first.out;
+  std::vector<Pose> given;
+  for (int k = 15; k >= 1; k -= 2)
+    given.push_back(read_visp_pose((d / "out" / "stations" / ("pose_fPe_" + std::to_string(k) + ".yaml")).string()));
+  YAML::Node cfg = YAML::LoadFile(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_board.yaml");
+  cfg["cell_calibration"]["board"]["camera"] = HUMANPT_SOURCE_DIR "/configs/sim_board_camera.yaml";  // was relative
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const Pose& p : given) {
+    const StateVector v = to_state(p);
+    YAML::Node row(YAML::NodeType::Sequence);
+    for (double x : {v.x_mm, v.y_mm, v.z_mm, v.yaw_deg, v.pitch_deg, v.roll_deg}) row.push_back(x);
+    row.SetStyle(YAML::EmitterStyle::Flow);
+    list.push_back(row);
+  }
+  cfg["cell_calibration"]["stations"] = YAML::Node(YAML::NodeType::Map);
+  cfg["cell_calibration"]["stations"]["flange_poses"] = list;
+  const fs::path config = d / "operator_stations.yaml";
+  {
+    YAML::Emitter e;
+    e.SetDoublePrecision(12);
+    e << cfg;
+    std::ofstream(config) << e.c_str() << "\n";
+  }
+  const auto r = run("calibrate-handeye --config " + config.string() + " --out " + (d / "operator").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("8 stations visited, 8 with the board"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the robot stopped"), std::string::npos) << r.out;
+  for (std::size_t i = 0; i < given.size(); ++i) {  // where the arm was at station i: the i-th given pose
+    const Pose at = read_visp_pose((d / "operator" / "stations" / ("pose_fPe_" + std::to_string(i + 1) + ".yaml")).string());
+    const auto [mm, deg] = pose_difference(at, given[i]);
+    EXPECT_LT(mm, 0.5) << "station " << i + 1;
+    EXPECT_LT(deg, 0.05) << "station " << i + 1;
+  }
+  const auto [mm, deg] = pose_difference(fTc_of(d / "operator" / "hand_eye.yaml"), kMountAsBuilt);
+  std::printf("[ figures ] the operator's 8 stations: fTc %.4f mm, %.5f deg from the truth\n", mm, deg);
+  EXPECT_LT(mm, 0.05) << r.out;
+  EXPECT_LT(deg, 0.01) << r.out;
+}
+
 TEST(CalibrateHandEyeLive, ACameraThatIsNotSimulatedGivesTheSameResult) {
   // The live run's frames replayed by a source that is not a simulated scene (psvs_camera:files, as a real camera
   // would deliver them: no truth, the board's rough pose required), the simulated arm through the same stations.
