@@ -18,6 +18,7 @@
 #include <humanpt/cell_calibration/board_run.hpp>
 #include <humanpt/cell_calibration/calibrate.hpp>
 #include <humanpt/config.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
 #include <humanpt/tob_layout.hpp>
 #include <humanpt/camera_calibration/board.hpp>
 #include <humanpt/camera_calibration/zhang.hpp>
@@ -332,9 +333,22 @@ int run_live(const HandEyeArgs& a) {
   std::vector<handeye::RefusedInput> refused;
   for (const auto& s : run.campaign.skipped) refused.push_back({s, "incomplete"});
   std::vector<handeye::Station> stations;
-  for (std::size_t i = 0; i < run.campaign.station_wTf.size(); ++i)
-    stations.push_back(handeye::station_from_target_pose("station-" + std::to_string(run.campaign.station_index[i] + 1),
-                                                         run.campaign.station_wTf[i], run.campaign.station_cTg[i], tob_g));
+  // Each source weighted as the PSVS measures it: its depth several times less precise than its lateral
+  // position (the triangulation's covariance for equal pixel noise; only the shape counts, the scale is fitted).
+  const PsvsModel psvs(PsvsParams::from_config(cfg.section("psvs")));
+  for (std::size_t i = 0; i < run.campaign.station_wTf.size(); ++i) {
+    handeye::Station s = handeye::station_from_target_pose("station-" + std::to_string(run.campaign.station_index[i] + 1),
+                                                           run.campaign.station_wTf[i], run.campaign.station_cTg[i], tob_g);
+    for (const Vec3& p : s.camera_mm) {
+      const std::optional<Mat3> cov = psvs.triangulation_covariance(p, 1.0);
+      if (!cov) {  // not in front of both virtual cameras: this station's points alike in every direction
+        s.camera_sqrt_info.clear();
+        break;
+      }
+      s.camera_sqrt_info.push_back(handeye::shape_sqrt_information(*cov));
+    }
+    stations.push_back(std::move(s));
+  }
   handeye::SolverOptions o;
   o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
   o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;

@@ -162,19 +162,15 @@ std::optional<Vec3> PsvsModel::triangulate_ml(const StereoPoint& measured) const
   // few degrees scales image distances by 1 +- 1e-3, so the minimum is the same to well below the noise.
   const StereoPoint s{measured.right, rectify_left(measured.left)};
   Vec3 p = *start;
-  const Vec3 oR = right_centre(), oL = left_centre();
+  const Vec3 oL = left_centre();
   for (int it = 0; it < 6; ++it) {
     Eigen::Matrix<double, 4, 3> J;
     Eigen::Vector4d r;
-    const double zr = p.z() - oR.z(), zl = p.z() - oL.z();
-    if (zr <= 0 || zl <= 0) return start;
+    if (!projection_jacobian(p, J)) return start;
+    const double zl = p.z() - oL.z();
     const Vec2 pr = project_right(p);
     const Vec2 pl(p_.u0L + auL_ * (p.x() - oL.x()) / zl, p_.v0L + avL_ * (p.y() - oL.y()) / zl);  // parallel
     r << pr.x() - s.right.x(), pr.y() - s.right.y(), pl.x() - s.left.x(), pl.y() - s.left.y();
-    J << p_.au / zr, 0, -p_.au * (p.x() - oR.x()) / (zr * zr),  //
-        0, p_.av / zr, -p_.av * (p.y() - oR.y()) / (zr * zr),   //
-        auL_ / zl, 0, -auL_ * (p.x() - oL.x()) / (zl * zl),     //
-        0, avL_ / zl, -avL_ * (p.y() - oL.y()) / (zl * zl);
     // 3x3 normal equations: Eigen inverts a fixed 3x3 by cofactors, cheaper than a factorisation.
     const Eigen::Matrix3d N = J.transpose() * J;
     Eigen::Matrix3d N_inv;
@@ -186,6 +182,27 @@ std::optional<Vec3> PsvsModel::triangulate_ml(const StereoPoint& measured) const
     if (step.norm() < 1e-5) break;  // quadratic convergence: what remains is ~1e-10 mm
   }
   return p;
+}
+
+bool PsvsModel::projection_jacobian(const Vec3& p, Eigen::Matrix<double, 4, 3>& J) const {
+  const Vec3 oR = right_centre(), oL = left_centre();
+  const double zr = p.z() - oR.z(), zl = p.z() - oL.z();
+  if (zr <= 0 || zl <= 0) return false;
+  J << p_.au / zr, 0, -p_.au * (p.x() - oR.x()) / (zr * zr),  //
+      0, p_.av / zr, -p_.av * (p.y() - oR.y()) / (zr * zr),   //
+      auL_ / zl, 0, -auL_ * (p.x() - oL.x()) / (zl * zl),     //
+      0, avL_ / zl, -avL_ * (p.y() - oL.y()) / (zl * zl);
+  return true;
+}
+
+std::optional<Mat3> PsvsModel::triangulation_covariance(const Vec3& p_c, double sigma_px) const {
+  Eigen::Matrix<double, 4, 3> J;
+  if (!projection_jacobian(p_c, J)) return std::nullopt;
+  Mat3 N_inv;
+  bool invertible = false;
+  (J.transpose() * J).computeInverseWithCheck(N_inv, invertible);
+  if (!invertible) return std::nullopt;
+  return Mat3(sigma_px * sigma_px * N_inv);
 }
 
 double PsvsModel::reprojection_error_px(const Vec3& p, const StereoPoint& s) const {

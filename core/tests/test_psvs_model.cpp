@@ -1,6 +1,7 @@
 // PSVS model: eq. 5-6 values, projection/triangulation round trips, the ML triangulation's optimality.
 #include <humanpt/psvs/psvs_model.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
@@ -98,6 +99,46 @@ TEST(PsvsModel, MaximumLikelihoodBeatsEq4UnderNoise) {
     EXPECT_LE(m.reprojection_error_px(b, s), m.reprojection_error_px(a, s) + 1e-9);
   }
   EXPECT_LT(seml, se4);
+}
+
+// The triangulation's covariance against repetition: 4000 noisy projections (0.1 px per coordinate) of
+// points at 450 and 700 mm, triangulated by triangulate_ml; the sample covariance against the predicted one
+// (each SD along its principal axes within 6 %, the long axis along the line of sight within 1 deg of the
+// predicted one), and depth several times less precise than the lateral position.
+TEST(PsvsModel, TriangulationCovarianceMatchesTheSpreadOfNoisyTriangulations) {
+  const PsvsModel m(example());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.1);
+  for (const Vec3& p : {Vec3(30, -20, 450), Vec3(-60, 40, 700)}) {
+    const auto predicted = m.triangulation_covariance(p, 0.1);
+    ASSERT_TRUE(predicted);
+    const int n = 4000;
+    std::vector<Vec3> x;
+    Vec3 mean = Vec3::Zero();
+    for (int i = 0; i < n; ++i) {
+      StereoPoint s = *m.project(p);
+      s.right += Vec2(noise(rng), noise(rng));
+      s.left += Vec2(noise(rng), noise(rng));
+      x.push_back(*m.triangulate_ml(s));
+      mean += x.back();
+    }
+    mean /= n;
+    Mat3 sample = Mat3::Zero();
+    for (const Vec3& v : x) sample += (v - mean) * (v - mean).transpose();
+    sample /= n - 1;
+    const Eigen::SelfAdjointEigenSolver<Mat3> e(*predicted);
+    for (int k = 0; k < 3; ++k) {  // the sample's SD along each predicted principal axis
+      const Vec3 axis = e.eigenvectors().col(k);
+      const double sd_pred = std::sqrt(e.eigenvalues()(k)), sd_sample = std::sqrt(axis.dot(sample * axis));
+      EXPECT_NEAR(sd_sample / sd_pred, 1.0, 0.06) << "axis " << k << " at z " << p.z();
+    }
+    const Vec3 long_axis = e.eigenvectors().col(2);
+    const Eigen::SelfAdjointEigenSolver<Mat3> es(sample);
+    EXPECT_LT(std::acos(std::min(1.0, std::abs(long_axis.dot(es.eigenvectors().col(2))))) * 180 / kPi, 1.0) << p.z();
+    EXPECT_LT(std::acos(std::min(1.0, std::abs(long_axis.dot(p.normalized())))) * 180 / kPi, 5.0) << p.z();  // the line of sight (from C)
+    EXPECT_GT(std::sqrt(e.eigenvalues()(2) / e.eigenvalues()(0)), 3.0) << p.z();
+  }
+  EXPECT_FALSE(m.triangulation_covariance(Vec3(0, 0, -100), 0.1));  // behind the cameras
 }
 
 TEST(PsvsModel, DistortionRoundTrip) {

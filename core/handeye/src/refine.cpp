@@ -86,15 +86,22 @@ struct PixelCostRobot {
   }
 };
 
+// A 3D point's residual: W (predicted - measured) / sigma_3d (W the point's shape, Station::camera_sqrt_info).
+template <typename T>
+void shaped_point_residual(const Mat3& w_over_sigma, const Vec3& measured, const T* pc, T* r) {
+  const T d[3] = {pc[0] - measured(0), pc[1] - measured(1), pc[2] - measured(2)};
+  for (int i = 0; i < 3; ++i) r[i] = w_over_sigma(i, 0) * d[0] + w_over_sigma(i, 1) * d[1] + w_over_sigma(i, 2) * d[2];
+}
+
 struct PointCostRobot {
   Chain chain;
   Vec3 measured;
-  double inv_sigma;
+  Mat3 w_over_sigma;
   template <typename T>
   bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, const T* delta, T* r) const {
     T pc[3];
     chain.to_camera(wf, tf, wo, to, s, delta, pc);
-    for (int i = 0; i < 3; ++i) r[i] = (pc[i] - measured(i)) * inv_sigma;
+    shaped_point_residual(w_over_sigma, measured, pc, r);
     return true;
   }
 };
@@ -213,15 +220,17 @@ bool dense_jacobian(ceres::Problem& problem, const std::vector<ceres::ResidualBl
 struct PointCost {
   Chain chain;
   Vec3 measured;
-  double inv_sigma;
+  Mat3 w_over_sigma;
   template <typename T>
   bool operator()(const T* wf, const T* tf, const T* wo, const T* to, const T* s, T* r) const {
     T pc[3];
     chain.to_camera(wf, tf, wo, to, s, pc);
-    for (int i = 0; i < 3; ++i) r[i] = (pc[i] - measured(i)) * inv_sigma;
+    shaped_point_residual(w_over_sigma, measured, pc, r);
     return true;
   }
 };
+
+Mat3 shape_of(const Station& s, std::size_t i) { return s.camera_sqrt_info.empty() ? Mat3::Identity() : s.camera_sqrt_info[i]; }
 
 Vec3 camera_point(const Station& s, std::size_t i, const Pose& fTc, const Pose& bTo, double scale) {
   const Vec3 pb = bTo * (scale * s.target_mm[i]);
@@ -243,6 +252,12 @@ std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, co
 std::vector<Vec3> residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale) {
   std::vector<Vec3> out;
   for (std::size_t i = 0; i < s.target_mm.size(); ++i) out.push_back(camera_point(s, i, fTc, bTo, scale) - s.camera_mm[i]);
+  return out;
+}
+
+std::vector<Vec3> shaped_residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale) {
+  std::vector<Vec3> out = residuals_3d(s, fTc, bTo, scale);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = shape_of(s, i) * out[i];
   return out;
 }
 
@@ -330,7 +345,7 @@ RefineResult refine(const RefineProblem& p) {
               new PixelCostRobot{ch, st.image_px[i], *p.camera, 1.0 / p.pixel_sigma});
           m += 2;
         } else {
-          cost = new ceres::AutoDiffCostFunction<PointCostRobot, 3, 3, 3, 3, 3, 1, 6>(new PointCostRobot{ch, st.camera_mm[i], 1.0 / p.sigma_3d_mm});
+          cost = new ceres::AutoDiffCostFunction<PointCostRobot, 3, 3, 3, 3, 3, 1, 6>(new PointCostRobot{ch, st.camera_mm[i], shape_of(st, i) / p.sigma_3d_mm});
           m += 3;
         }
         observation_blocks.push_back(problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s, delta[k].data()));
@@ -340,7 +355,7 @@ RefineResult refine(const RefineProblem& p) {
         cost = new ceres::AutoDiffCostFunction<PixelCost, 2, 3, 3, 3, 3, 1>(new PixelCost{ch, st.image_px[i], *p.camera});
         m += 2;
       } else {
-        cost = new ceres::AutoDiffCostFunction<PointCost, 3, 3, 3, 3, 3, 1>(new PointCost{ch, st.camera_mm[i], 1.0 / p.sigma_3d_mm});
+        cost = new ceres::AutoDiffCostFunction<PointCost, 3, 3, 3, 3, 3, 1>(new PointCost{ch, st.camera_mm[i], shape_of(st, i) / p.sigma_3d_mm});
         m += 3;
       }
       observation_blocks.push_back(problem.AddResidualBlock(cost, loss, wf, tf, wo, to, s));
@@ -385,14 +400,16 @@ RefineResult refine(const RefineProblem& p) {
   out.points = m / (p.pixels ? 2 : 3);
   if (p.pixels) out.camera = with_intrinsics(*p.camera, kin.data());
 
-  // Plain (not robustified) residuals for the RMS and the dof-corrected sigma.
-  double ss = 0;
+  // Plain (not robustified) residuals for the RMS (as measured) and the dof-corrected sigma (3D: weighted by
+  // each point's shape, in units of sigma_3d).
+  double ss = 0, ss_measured = 0;
   for (int idx : p.use) {
     const Station& st = (*p.stations)[idx];
     if (p.pixels) {
       for (const Vec2& r : residuals_px(st, out.camera, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm();
     } else {
-      for (const Vec3& r : residuals_3d(st, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm() / (p.sigma_3d_mm * p.sigma_3d_mm);
+      for (const Vec3& r : shaped_residuals_3d(st, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm() / (p.sigma_3d_mm * p.sigma_3d_mm);
+      for (const Vec3& r : residuals_3d(st, out.fTc, out.bTo, out.scale)) ss_measured += r.squaredNorm();
     }
   }
   out.corrections = delta;
@@ -430,8 +447,7 @@ RefineResult refine(const RefineProblem& p) {
   }
   // Parameters less the rows that pin them: the intrinsics' prior rows pin as many of their parameters.
   const int n_par = 12 + (p.free_scale ? 1 : 0) + k_free - k_prior_rows;
-  out.rms = std::sqrt(ss / std::max(1, m / (p.pixels ? 2 : 3)));
-  if (!p.pixels) out.rms *= p.sigma_3d_mm;  // back to mm
+  out.rms = std::sqrt((p.pixels ? ss : ss_measured) / std::max(1, m / (p.pixels ? 2 : 3)));  // px, or mm
   out.sigma = std::sqrt(ss / std::max(1, m - n_par));
   if (!p.pixels) out.sigma *= p.sigma_3d_mm;
 

@@ -72,8 +72,10 @@ struct RefineResult {
 
 RefineResult refine(const RefineProblem& p);
 
-/// Residual vectors (px, or mm / sigma_3d) of one station's points under (fTc, bTo, scale).
+/// Residual vectors of one station's points under (fTc, bTo, scale): px, or mm (3D, as measured).
 std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, const Pose& fTc, const Pose& bTo, double scale);
 std::vector<Vec3> residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale);
+/// The 3D residuals weighted by each point's shape (Station::camera_sqrt_info; as residuals_3d without one), mm.
+std::vector<Vec3> shaped_residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale);
 
 }  // namespace humanpt::handeye::detail

@@ -11,6 +11,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -111,7 +112,7 @@ double huber_scale(const Prepared& P, const SolverOptions& o, const std::vector<
     if (P.pixels) {
       for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale)) a.push_back(std::abs(r.x())), a.push_back(std::abs(r.y()));
     } else {
-      for (const Vec3& r : detail::residuals_3d((*P.stations)[i], fTc, bTo, scale))
+      for (const Vec3& r : detail::shaped_residuals_3d((*P.stations)[i], fTc, bTo, scale))
         for (int k = 0; k < 3; ++k) a.push_back(std::abs(r(k)) / o.sigma_3d_mm);
     }
   }
@@ -290,6 +291,18 @@ std::pair<double, double> pose_difference(const Pose& a, const Pose& b) {
   return {(a.translation() - b.translation()).norm(), rotation_angle_deg(a.linear(), b.linear())};
 }
 
+Mat3 shape_sqrt_information(const Mat3& cov_mm2) {
+  const Mat3 S = 0.5 * (cov_mm2 + cov_mm2.transpose());
+  const double det = S.determinant();
+  const Eigen::LLT<Mat3> llt(S);
+  if (!cov_mm2.allFinite() || !(det > 0) || llt.info() != Eigen::Success || (S - cov_mm2).norm() > 1e-9 * cov_mm2.norm())
+    throw std::invalid_argument("a 3D point's covariance must be symmetric positive definite");
+  const Mat3 shape = S / std::cbrt(det);
+  // W = L^-1 with shape = L L': then W' W = (L L')^-1 = shape^-1.
+  const Eigen::LLT<Mat3> l(shape);
+  return l.matrixL().solve(Mat3::Identity());
+}
+
 Station station_from_target_pose(const std::string& name, const Pose& bTf, const Pose& cTo, const std::vector<Vec3>& points_mm) {
   Station s;
   s.name = name, s.bTf = bTf, s.target_mm = points_mm;
@@ -312,6 +325,10 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
     const std::size_t obs = pixels ? s.image_px.size() : s.camera_mm.size();
     if (obs != s.target_mm.size()) throw std::invalid_argument(s.name + ": target points and observations differ in number");
     if (obs < (pixels ? 4u : 3u)) throw std::invalid_argument(s.name + ": too few points (pixels: 4, 3D: 3)");
+    if (!s.camera_sqrt_info.empty() && s.camera_sqrt_info.size() != s.camera_mm.size())
+      throw std::invalid_argument(s.name + ": camera_sqrt_info must have one matrix per camera_mm point");
+    for (const Mat3& w : s.camera_sqrt_info)
+      if (!w.allFinite()) throw std::invalid_argument(s.name + ": camera_sqrt_info is not finite");
     if (!s.bTf.matrix().allFinite()) throw std::invalid_argument(s.name + ": robot pose is not finite");
   }
   if (pixels && !camera) throw std::invalid_argument("pixel observations need the camera model");

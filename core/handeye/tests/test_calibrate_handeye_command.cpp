@@ -313,15 +313,18 @@ Pose fTc_of(const fs::path& hand_eye_yaml) {
 // The camera mount as built in the shipped live configs (cell_calibration.truth.fTc); nominal [0, 0, 120, 0, 0, 0].
 const Pose kMountAsBuilt = from_state({1.5, -2.0, 121.2, 0.35, -0.4, 0.25});
 
-// The live TOB mode on a shipped config: exit 0 and the mount as built within the 0.2 mm and 0.02 deg.
+// The live TOB mode on a shipped config: exit 0 and the mount as built within the 0.2 mm and 0.02 deg,
+// and within 0.015 mm and 0.0015 deg: each source weighted by the PSVS's triangulation covariance (its depth
+// less precise) gives 0.005 mm and 0.0003 deg where the isotropic weighting gave 0.023 mm and 0.0027 deg.
 humanpt::test::Shell live_tob_run(const char* config, const char* name) {
   const fs::path d = temp(name);
   const auto r = run(std::string("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/") + config + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 0) << r.out;
   if (r.code != 0) return r;
   const auto [mm, deg] = pose_difference(fTc_of(d / "out" / "hand_eye.yaml"), kMountAsBuilt);
-  EXPECT_LT(mm, 0.2) << r.out;
-  EXPECT_LT(deg, 0.02) << r.out;
+  std::printf("[ figures ] live TOB (%s): fTc %.4f mm, %.5f deg from the truth\n", config, mm, deg);
+  EXPECT_LT(mm, 0.015) << r.out;
+  EXPECT_LT(deg, 0.0015) << r.out;
   EXPECT_NE(r.out.find("from the truth"), std::string::npos);
   return r;
 }

@@ -92,6 +92,64 @@ TEST(HandEyeSolver, CameraFramePosesOfATargetAreObservationsToo) {
   EXPECT_NEAR(r.sigma, 0.2, 0.05);
 }
 
+// 3D points measured as a stereo rig measures them: each point's error 6 times larger along the line of sight
+// than across it. Weighted by each point's shape (Station::camera_sqrt_info) the fit is the maximum-likelihood
+// one: over 8 cells its ^F T_C errors are smaller than the isotropic fit's on the same data (translation and
+// rotation, in the mean), and its SDs hold (RMS of error / SD near 1), where the isotropic SDs do not.
+TEST(HandEyeSolver, PointsWeightedByTheirShapeBeatTheIsotropicFitAndTheirSDsHold) {
+  const Cell c = default_cell();
+  const std::vector<Vec3> tob{{0, 0, 0}, {60, 0, 0}, {0, 45, 10}};
+  const double lateral_mm = 0.05, depth_mm = 0.3;
+  double mm_iso = 0, mm_shaped = 0, deg_iso = 0, deg_shaped = 0, z2 = 0;
+  int n_z = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> N(0, 1);
+    std::vector<Station> st;
+    for (int k = 0; k < 12; ++k) {
+      const Pose cTo = testing::station_cTo(c, k, 12, rng);
+      Station s = station_from_target_pose("tob-" + std::to_string(k), c.bTo * cTo.inverse() * c.fTc.inverse(), cTo, tob);
+      for (auto& p : s.camera_mm) {
+        // Along the ray from the camera centre, and two directions across it.
+        const Vec3 ray = p.normalized(), a = ray.cross(Vec3::UnitX()).normalized(), b = ray.cross(a);
+        const Mat3 cov = depth_mm * depth_mm * ray * ray.transpose() + lateral_mm * lateral_mm * (a * a.transpose() + b * b.transpose());
+        s.camera_sqrt_info.push_back(shape_sqrt_information(cov));
+        p += depth_mm * N(rng) * ray + lateral_mm * (N(rng) * a + N(rng) * b);
+      }
+      st.push_back(s);
+    }
+    SolverOptions o;
+    o.sigma_3d_mm = std::cbrt(depth_mm * lateral_mm * lateral_mm);  // the shapes' geometric mean SD
+    o.shuffles = 0, o.leave_one_out = false;
+    const HandEyeResult shaped = calibrate_hand_eye(st, nullptr, o);
+    for (auto& s : st) s.camera_sqrt_info.clear();
+    const HandEyeResult iso = calibrate_hand_eye(st, nullptr, o);
+    const auto [ms, ds] = pose_difference(shaped.fTc, c.fTc);
+    const auto [mi, di] = pose_difference(iso.fTc, c.fTc);
+    mm_shaped += ms, deg_shaped += ds, mm_iso += mi, deg_iso += di;
+    // The translation's error against its SDs (F's axes).
+    const Vec3 e = c.fTc.linear().transpose() * (shaped.fTc.translation() - c.fTc.translation());
+    for (int k = 0; k < 3; ++k) z2 += std::pow(e(k) / shaped.sd.sd_local[std::size_t(k)], 2), ++n_z;
+    EXPECT_NEAR(shaped.sigma, o.sigma_3d_mm, 0.3 * o.sigma_3d_mm) << seed;  // the shape-weighted residual SD
+  }
+  std::printf("  mean fTc error over 8 cells: shaped %.4f mm %.5f deg, isotropic %.4f mm %.5f deg; RMS(error / SD) %.2f\n",
+              mm_shaped / 8, deg_shaped / 8, mm_iso / 8, deg_iso / 8, std::sqrt(z2 / n_z));
+  EXPECT_LT(mm_shaped, mm_iso);
+  EXPECT_LT(deg_shaped, deg_iso);
+  EXPECT_GT(std::sqrt(z2 / n_z), 0.6);
+  EXPECT_LT(std::sqrt(z2 / n_z), 1.6);
+  // A covariance that is not one is refused.
+  EXPECT_THROW(shape_sqrt_information(Mat3::Zero()), std::invalid_argument);
+  Mat3 asym = Mat3::Identity();
+  asym(0, 1) = 0.5;
+  EXPECT_THROW(shape_sqrt_information(asym), std::invalid_argument);
+  // W'W is the inverse of the covariance's shape.
+  Mat3 cov;
+  cov << 4, 1, 0, 1, 2, 0.5, 0, 0.5, 1;
+  const Mat3 W = shape_sqrt_information(cov);
+  EXPECT_LT(((W.transpose() * W).inverse() - cov / std::cbrt(cov.determinant())).norm(), 1e-12);
+}
+
 TEST(HandEyeSolver, FewerThanThreeStationsAreRefused) {
   const Cell c = default_cell();
   auto st = pixel_stations(c, 2, 0.5, 1);

@@ -85,6 +85,12 @@ class PsvsModel {
   /// then Gauss-Newton). nullopt for disparity <= 0.
   std::optional<Vec3> triangulate_ml(const StereoPoint& s) const;
 
+  /// First-order covariance (mm^2) of triangulate_ml's point at p_c for independent noise of sigma_px in each
+  /// of the four image coordinates: sigma_px^2 (J'J)^-1, J the two views' projection Jacobian. Its long axis
+  /// lies along the line of sight (depth is about z / b times less precise than the lateral position).
+  /// nullopt when p_c is not in front of both virtual cameras.
+  std::optional<Mat3> triangulation_covariance(const Vec3& p_c, double sigma_px) const;
+
   /// Reprojection error of p_c against s, px (root of the summed squares over the four coordinates).
   double reprojection_error_px(const Vec3& p_c, const StereoPoint& s) const;
 
@@ -97,6 +103,8 @@ class PsvsModel {
   Vec2 undistort(const Vec2& measured_px) const;
 
  private:
+  /// d(uR vR uL vL)/d(p) at p, the left view in the parallel (rectified) frame; false behind either camera.
+  bool projection_jacobian(const Vec3& p, Eigen::Matrix<double, 4, 3>& J) const;
   PsvsParams p_;
   RefractionShift shift_;
   double auL_, avL_;

@@ -38,7 +38,17 @@ struct Station {
   std::vector<Vec3> target_mm;
   std::vector<Vec2> image_px;
   std::vector<Vec3> camera_mm;
+  /// 3D observations measured with unequal precision along different directions (a stereo rig's depth is
+  /// several times less precise than its lateral position): per camera_mm point, W with W'W = S^-1, S the
+  /// point's covariance over SolverOptions::sigma_3d_mm^2 (only its shape counts: scale it to determinant 1,
+  /// so that sigma_3d_mm stays the geometric mean SD). Empty: S = I, every direction alike.
+  std::vector<Mat3> camera_sqrt_info;
 };
+
+/// W (Station::camera_sqrt_info) for a point whose covariance is `cov_mm2` (any scale): the square root of
+/// the inverse of its shape, cov_mm2 scaled to determinant 1. @throws std::invalid_argument when cov_mm2 is
+/// not symmetric positive definite.
+Mat3 shape_sqrt_information(const Mat3& cov_mm2);
 
 /// A station from a camera-frame pose of the target (e.g. the TOB's pose estimated by the PSVS): camera_mm are
 /// `points_mm` (in O; at least 3, not collinear) mapped by cTo. Their spread sets the weight of rotation
