@@ -159,18 +159,31 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
     for (const auto& ct : contours)
       if (ct.size() > 20) text(img, fmt(level, level < 1 ? 2 : 0), ct[ct.size() / 2], 0.35, {0, 60, 160});
   }
-  const double gain = mmax > 0 ? 0.05 * std::max(W, H) / mmax : 1.0;
+  // The arrows on an 11 x 9 grid, scaled so that the 90th percentile of their lengths is 5 % of the plot:
+  // near a fold the displacement runs away, and scaling to its largest would leave the rest invisible.
+  std::vector<std::pair<cv::Point2d, cv::Point2d>> arrows;  // measured pixel, displacement (px)
+  std::vector<double> lengths;
   for (int j = 0; j <= 8; ++j)
     for (int i = 0; i <= 10; ++i) {
       const double u = i * (c.width - 1) / 10.0, v = j * (c.height - 1) / 8.0;
       const std::optional<cv::Point2d> ray = c.unproject_valid({u, v});
       if (!ray) continue;
-      const cv::Point2d pin(c.cx + c.fx * ray->x, c.cy + c.fy * ray->y);
-      // At the measured pixel, along the lens's displacement (pinhole -> measured): stays inside the image.
-      const cv::Point2d a(u * s, v * s + 58);
-      const cv::Point2d b = a + (cv::Point2d(u, v) - pin) * (gain * s);
-      arrow(img, a, b, {30, 30, 200});
+      const cv::Point2d d = cv::Point2d(u, v) - cv::Point2d(c.cx + c.fx * ray->x, c.cy + c.fy * ray->y);
+      arrows.push_back({{u, v}, d});
+      lengths.push_back(std::hypot(d.x, d.y));
     }
+  std::sort(lengths.begin(), lengths.end());
+  const double p90 = lengths.empty() ? 0 : lengths[size_t(0.9 * double(lengths.size() - 1))];
+  const double gain = p90 > 0 ? 0.05 * std::max(W, H) / (p90 * s) : 1.0;  // plot px per displacement px, before s
+  for (const auto& [at, d] : arrows) {
+    // At the measured pixel, along the lens's displacement (pinhole -> measured); at most twice the 90th
+    // percentile's length.
+    const double len = std::hypot(d.x, d.y), clip = len > 2 * p90 && len > 0 ? 2 * p90 / len : 1.0;
+    const cv::Point2d a(at.x * s, at.y * s + 58);
+    cv::Point2d b = a + d * (gain * s * clip);
+    b.x = std::clamp(b.x, 0.0, W - 1.0), b.y = std::clamp(b.y, 58.0, H - 1.0);  // not over the title
+    arrow(img, a, b, {30, 30, 200});
+  }
   text(img, "Lens distortion field (pinhole -> measured)", {8, 17}, 0.5);
   text(img, "arrows x" + fmt(gain * s, 1) + " at the measured pixel; contours: displacement in px (max " + fmt(mmax, 1) + ")",
        {8, 35}, 0.45);
