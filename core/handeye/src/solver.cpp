@@ -337,6 +337,23 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
 
   HandEyeResult R;
   R.pixels = pixels;
+  if (pixels) {
+    // A camera model fitted to views that did not reach the image's edges can fold back there (calib::
+    // CameraModel::unproject_valid): a corner seen beyond the fold has no ray, and the model cannot put any
+    // point there from the right one. Such corners are left out, with a warning.
+    for (Station& s : stations) {
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < s.image_px.size(); ++k) {
+        if (!camera->unproject_valid(cv::Point2d(s.image_px[k].x(), s.image_px[k].y()))) continue;
+        s.image_px[kept] = s.image_px[k], s.target_mm[kept] = s.target_mm[k], ++kept;
+      }
+      if (kept == s.image_px.size()) continue;
+      R.warnings.push_back({s.name + detail::format(": %zu of %zu points lie where the camera model folds back (no ray there): left out",
+                                                    s.image_px.size() - kept, s.image_px.size()),
+                            "recalibrate the camera with views that put the board in those parts of the image"});
+      s.image_px.resize(kept), s.target_mm.resize(kept);
+    }
+  }
   Prepared P{&stations, camera, pixels, {}, {}, {}};
   P.file_camera = camera;
   R.stations.resize(stations.size());

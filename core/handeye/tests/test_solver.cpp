@@ -150,6 +150,33 @@ TEST(HandEyeSolver, PointsWeightedByTheirShapeBeatTheIsotropicFitAndTheirSDsHold
   EXPECT_LT(((W.transpose() * W).inverse() - cov / std::cbrt(cov.determinant())).norm(), 1e-12);
 }
 
+// A camera model whose lens folds back near the image's corners (k3 = -1: beyond about 440 px from the
+// centre no ray reaches), as a calibration from views that stayed in the middle can give. Two points of one
+// station detected in such a corner are left out with a warning naming the station; the result is the one
+// with those points taken out by hand.
+TEST(HandEyeSolver, PointsWhereTheCameraModelFoldsBackAreLeftOut) {
+  Cell c = default_cell();
+  c.camera.dist[4] = -1.0;
+  auto st = pixel_stations(c, 10, 0.1, 12);
+  ASSERT_EQ(st.size(), 10u);
+  for (const Station& s : st)
+    for (const Vec2& p : s.image_px) ASSERT_TRUE(c.camera.unproject_valid({p.x(), p.y()})) << s.name;
+  ASSERT_FALSE(c.camera.unproject_valid({2, 3}));
+  ASSERT_FALSE(c.camera.unproject_valid({797, 596}));
+  SolverOptions o;
+  o.shuffles = 0, o.leave_one_out = false;
+  auto by_hand = st;
+  by_hand[4].image_px.erase(by_hand[4].image_px.begin() + 7), by_hand[4].target_mm.erase(by_hand[4].target_mm.begin() + 7);
+  by_hand[4].image_px.erase(by_hand[4].image_px.begin() + 2), by_hand[4].target_mm.erase(by_hand[4].target_mm.begin() + 2);
+  st[4].image_px[2] = Vec2(2, 3), st[4].image_px[7] = Vec2(797, 596);  // misfound, in the folded corners
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o), want = calibrate_hand_eye(by_hand, &c.camera, o);
+  EXPECT_TRUE(has_warning(r, st[4].name + ": 2 of 54 points lie where the camera model folds back"));
+  const auto [mm, deg] = pose_difference(r.fTc, want.fTc);
+  EXPECT_LT(mm, 1e-9);
+  EXPECT_LT(deg, 1e-9);
+  EXPECT_EQ(r.points, want.points);
+}
+
 TEST(HandEyeSolver, FewerThanThreeStationsAreRefused) {
   const Cell c = default_cell();
   auto st = pixel_stations(c, 2, 0.5, 1);
