@@ -44,7 +44,8 @@ struct Plan {
   int cols = 7, rows = 5;  // squares, 20 mm, pitch 30 mm
   double z_mm = 520;
   bool edges = true, corners = false, oracle = false;
-  bool chessboard = false;  // 9 x 6 inner corners, 25 mm, instead of the square grid
+  bool chessboard = false;  // cols x rows inner corners of chess_square_mm, instead of the square grid
+  double chess_square_mm = 25;
 };
 
 Plan plan_named(const std::string& name, double oracle_sigma) {
@@ -58,6 +59,7 @@ Plan plan_named(const std::string& name, double oracle_sigma) {
   else if (name == "corners-10x7") p.corners = true, p.cols = 10, p.rows = 7;
   else if (name == "corners-12x9") p.corners = true, p.cols = 12, p.rows = 9;
   else if (name == "edges-chess") p.chessboard = true, p.cols = 9, p.rows = 6;
+  else if (name == "edges-chess-small") p.chessboard = true, p.cols = 13, p.rows = 9, p.chess_square_mm = 17;
   else if (name == "edges-oracle") p.oracle = oracle_sigma > 0;
   else throw std::invalid_argument("--plans: unknown plan '" + name + "'");
   return p;
@@ -151,7 +153,7 @@ int main(int argc, char** argv) {
   app.add_option("--spread", spread, "board centres over this middle fraction of the image");
   app.add_option("--background", background, "grey beyond the board in the speed test");
   std::string plans_text = "middle,edges";
-  app.add_option("--plans", plans_text, "capture plans: middle (the former), edges (the docs'), edges-10x7, edges-near, corners, corners-10x7, corners-12x9, edges-chess");
+  app.add_option("--plans", plans_text, "capture plans: middle (the former), edges (the docs'), edges-10x7, edges-near, corners, corners-10x7, corners-12x9, edges-chess, edges-chess-small");
   int lens_passes = 2;
   app.add_option("--lens-passes", lens_passes, "detection passes through the calibrated lens (calibrate-camera's default)");
   double oracle_sigma = 0;
@@ -179,7 +181,8 @@ int main(int argc, char** argv) {
               "   edges:  7 x 5, the 5 x 4 grid spans the whole image, the outer boards against its edges and corners (the docs' plan)\n"
               "   edges-10x7: the same with a 10 x 7 board; edges-near: 7 x 5 at 420 mm instead of 520\n"
               "   corners: 7 x 5, a 4 x 3 grid spanning the image and every corner twice more; corners-10x7, corners-12x9: with a 10 x 7, 12 x 9 board\n"
-              "   edges-chess: the edges plan with a 9 x 6 chessboard (inner corners) of 25 mm squares\n",
+              "   edges-chess: the edges plan with a 9 x 6 chessboard (inner corners) of 25 mm squares;"
+              " edges-chess-small: 13 x 9 of 17 mm (about the same size, corners nearer its edge)\n",
               seeds, n_views, lens_passes, 100 * spread);
   std::vector<Plan> plans;
   {
@@ -198,7 +201,7 @@ int main(int argc, char** argv) {
   for (const Plan& plan : plans) {
     BoardSpec spec;
     spec.kind = BoardKind::squares, spec.cols = plan.cols, spec.rows = plan.rows, spec.square_mm = 20, spec.pitch_mm = 30;
-    if (plan.chessboard) spec.kind = BoardKind::chessboard, spec.square_mm = 25, spec.pitch_mm = 0;
+    if (plan.chessboard) spec.kind = BoardKind::chessboard, spec.square_mm = plan.chess_square_mm, spec.pitch_mm = 0;
     std::mt19937 oracle_rng(7);
     std::normal_distribution<float> oracle_noise(0.f, float(oracle_sigma));
     std::printf("\n  plan %s (%d x %d %s at %.0f mm)\n", plan.name.c_str(), plan.cols, plan.rows,
