@@ -12,6 +12,10 @@ humanpt_add_test(test_closed_loop LIBS humanpt_test_support humanpt_session yaml
 
 # humanpt run: outputs, exit codes.
 humanpt_add_test(test_run_cli LIBS nlohmann_json::nlohmann_json DEPENDS humanpt TIMEOUT 120)
+# Its 120 s limit reaches ctest multiplied by HUMANPT_TEST_TIMEOUT_SCALE (10 in the sanitizer builds).
+math(EXPR run_cli_timeout "120 * ${HUMANPT_TEST_TIMEOUT_SCALE}")
+add_test(NAME cmake.test_timeouts_scale COMMAND ${CMAKE_COMMAND} "-DTESTS_FILE=${CMAKE_CURRENT_BINARY_DIR}/test_run_cli[1]_tests.cmake"
+  -DEXPECTED=${run_cli_timeout} -P ${PROJECT_SOURCE_DIR}/cmake/check_test_timeouts.cmake)
 
 # Signals during run (simulator, ALTER emulator), calibrate-tip and replay, as processes.
 humanpt_add_test(test_signals LIBS humanpt_test_support nlohmann_json::nlohmann_json
