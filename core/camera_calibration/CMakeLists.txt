@@ -14,7 +14,7 @@ add_library(humanpt_camera_calibration SHARED
   src/through_lens.cpp)
 target_include_directories(humanpt_camera_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(humanpt_camera_calibration PUBLIC humanpt_core humanpt_psvs_model opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_features2d Ceres::ceres)
+  PRIVATE humanpt_report opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_features2d Ceres::ceres)
 install(TARGETS humanpt_camera_calibration LIBRARY DESTINATION lib)
 
 if(HUMANPT_BUILD_TESTS)

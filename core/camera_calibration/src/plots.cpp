@@ -1,6 +1,8 @@
 // PNG plots of the calibration (plots.hpp).
 #include <humanpt/camera_calibration/plots.hpp>
 
+#include <humanpt/report/png_file.hpp>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,24 +13,6 @@
 
 namespace humanpt::calib {
 namespace {
-
-void save_png(const std::string& path, const cv::Mat& img) {
-  const std::string tmp = path + ".tmp.png";
-  bool ok = false;
-  try {
-    ok = cv::imwrite(tmp, img);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write the PNG");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the finished PNG into place");
-  }
-}
 
 void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.5, cv::Scalar colour = {0, 0, 0}) {
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
@@ -56,6 +40,15 @@ cv::Mat image_canvas(const CameraModel& c, int header_px) {
   const double s = image_scale(c);
   return cv::Mat(int(c.height * s) + header_px, int(c.width * s), CV_8UC3, cv::Scalar(255, 255, 255));
 }
+
+// A contour step of 1, 2 or 5 times a power of ten, at least `raw`.
+double nice_step(double raw) {
+  const double p10 = std::pow(10, std::floor(std::log10(raw)));
+  return raw / p10 < 2 ? 2 * p10 : raw / p10 < 5 ? 5 * p10 : 10 * p10;
+}
+
+// The title band above the image area of the distortion and uncertainty plots (three lines of text), px.
+constexpr int kTitleBand = 58;
 
 void arrow(cv::Mat& img, cv::Point2d from, cv::Point2d to, cv::Scalar colour) {
   cv::arrowedLine(img, from, to, colour, 1, cv::LINE_AA, 0, 0.25);
@@ -90,7 +83,7 @@ void plot_view_rms(const std::string& path, const CalibrationResult& r) {
   cv::line(img, {x0, yr}, {W - 10, yr}, {0, 150, 0}, 1, cv::LINE_AA);
   text(img, "overall " + fmt(r.rms_px, 3) + " px", {W - 170, yr - 5}, 0.45, {0, 120, 0});
   text(img, "view index (report lists the names)", {x0, H - 15}, 0.45);
-  save_png(path, img);
+  report::write_png_atomic(path, img);
 }
 
 void plot_residuals(const std::string& path, const CalibrationResult& r) {
@@ -115,16 +108,16 @@ void plot_residuals(const std::string& path, const CalibrationResult& r) {
   }
   text(img, "Residuals (observed - projected) over the image", {8, 17}, 0.5);
   text(img, "arrows x" + fmt(gain, 0) + ", median residual " + fmt(med, 3) + " px", {8, 35}, 0.45);
-  save_png(path, img);
+  report::write_png_atomic(path, img);
 }
 
 void plot_distortion(const std::string& path, const CameraModel& c) {
   const double s = image_scale(c);
-  cv::Mat img = image_canvas(c, 58);
+  cv::Mat img = image_canvas(c, kTitleBand);
   const int W = img.cols, H = img.rows;
   // Displacement magnitude per pixel of the plot: where the lens moves the pinhole image of a ray.
-  cv::Mat1f mag(H - 58, W);
-  cv::Mat1b folded(H - 58, W, uchar(0));
+  cv::Mat1f mag(H - kTitleBand, W);
+  cv::Mat1b folded(H - kTitleBand, W, uchar(0));
   double mmax = 0;
   for (int j = 0; j < mag.rows; ++j)
     for (int i = 0; i < mag.cols; ++i) {
@@ -142,19 +135,18 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
     for (int i = 0; i < mag.cols; ++i)
       if (folded(j, i)) mag(j, i) = float(mmax);
   // Contour levels at "nice" steps.
-  const double raw = std::max(mmax / 8, 1e-3), p10 = std::pow(10, std::floor(std::log10(raw)));
-  const double step = raw / p10 < 2 ? 2 * p10 : raw / p10 < 5 ? 5 * p10 : 10 * p10;
+  const double step = nice_step(std::max(mmax / 8, 1e-3));
   cv::Mat shade;
   cv::Mat1b m8;
   mag.convertTo(m8, CV_8U, mmax > 0 ? 200.0 / mmax : 0);
   cv::applyColorMap(255 - m8, shade, cv::COLORMAP_BONE);
-  shade.copyTo(img(cv::Rect(0, 58, W, H - 58)));
-  img(cv::Rect(0, 58, W, H - 58)).setTo(cv::Scalar(150, 150, 230), folded);
+  shade.copyTo(img(cv::Rect(0, kTitleBand, W, H - kTitleBand)));
+  img(cv::Rect(0, kTitleBand, W, H - kTitleBand)).setTo(cv::Scalar(150, 150, 230), folded);
   const double folded_share = cv::countNonZero(folded) / double(folded.total());
   for (double level = step; level < mmax; level += step) {
     cv::Mat1b above = mag > level;
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 58});
+    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, kTitleBand});
     cv::drawContours(img, contours, -1, {0, 100, 200}, 1, cv::LINE_AA);
     for (const auto& ct : contours)
       if (ct.size() > 20) text(img, fmt(level, level < 1 ? 2 : 0), ct[ct.size() / 2], 0.35, {0, 60, 160});
@@ -179,9 +171,9 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
     // At the measured pixel, along the lens's displacement (pinhole -> measured); at most twice the 90th
     // percentile's length.
     const double len = std::hypot(d.x, d.y), clip = len > 2 * p90 && len > 0 ? 2 * p90 / len : 1.0;
-    const cv::Point2d a(at.x * s, at.y * s + 58);
+    const cv::Point2d a(at.x * s, at.y * s + kTitleBand);
     cv::Point2d b = a + d * (gain * s * clip);
-    b.x = std::clamp(b.x, 0.0, W - 1.0), b.y = std::clamp(b.y, 58.0, H - 1.0);  // not over the title
+    b.x = std::clamp(b.x, 0.0, W - 1.0), b.y = std::clamp(b.y, double(kTitleBand), H - 1.0);  // not over the title
     arrow(img, a, b, {30, 30, 200});
   }
   text(img, "Lens distortion field (pinhole -> measured)", {8, 17}, 0.5);
@@ -190,13 +182,13 @@ void plot_distortion(const std::string& path, const CameraModel& c) {
   if (folded_share > 0)
     text(img, "red: the lens model folds back there, no ray (" + fmt(100 * folded_share, 1) + " % of the image)", {8, 52}, 0.45,
          {0, 0, 170});
-  save_png(path, img);
+  report::write_png_atomic(path, img);
 }
 
 void plot_projection_uncertainty(const std::string& path, const CalibrationResult& r) {
   const CameraModel& c = r.camera;
   const double s = image_scale(c);
-  cv::Mat img = image_canvas(c, 58);
+  cv::Mat img = image_canvas(c, kTitleBand);
   const int W = img.cols, H = img.rows;
   const ProjectionUncertainty pu = projection_uncertainty(c, r.covariance);  // the report's grid
   // The grid's values on the plot's pixels (bilinear between grid points).
@@ -217,28 +209,27 @@ void plot_projection_uncertainty(const std::string& path, const CalibrationResul
       folded_grid(j, i) = std::isfinite(v) ? 0 : 255;
     }
   cv::Mat1f mag;
-  cv::resize(grid, mag, cv::Size(W, H - 58), 0, 0, cv::INTER_LINEAR);
+  cv::resize(grid, mag, cv::Size(W, H - kTitleBand), 0, 0, cv::INTER_LINEAR);
   cv::Mat1b folded;
-  cv::resize(folded_grid, folded, cv::Size(W, H - 58), 0, 0, cv::INTER_NEAREST);
+  cv::resize(folded_grid, folded, cv::Size(W, H - kTitleBand), 0, 0, cv::INTER_NEAREST);
   cv::Mat1b m8;
   mag.convertTo(m8, CV_8U, 255.0 / (hi - lo), -255.0 * lo / (hi - lo));
   cv::Mat shade;
   cv::applyColorMap(m8, shade, cv::COLORMAP_VIRIDIS);
-  shade.copyTo(img(cv::Rect(0, 58, W, H - 58)));
-  img(cv::Rect(0, 58, W, H - 58)).setTo(cv::Scalar(150, 150, 230), folded);
-  const double raw = std::max((hi - lo) / 6, 1e-4), p10 = std::pow(10, std::floor(std::log10(raw)));
-  const double step = raw / p10 < 2 ? 2 * p10 : raw / p10 < 5 ? 5 * p10 : 10 * p10;
+  shade.copyTo(img(cv::Rect(0, kTitleBand, W, H - kTitleBand)));
+  img(cv::Rect(0, kTitleBand, W, H - kTitleBand)).setTo(cv::Scalar(150, 150, 230), folded);
+  const double step = nice_step(std::max((hi - lo) / 6, 1e-4));
   for (double level = std::ceil(lo / step) * step; level < hi - 1e-9 * hi; level += step) {
     cv::Mat1b above = mag > level;
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, 58});
+    cv::findContours(above, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE, {0, kTitleBand});
     cv::drawContours(img, contours, -1, {255, 255, 255}, 1, cv::LINE_AA);
     for (const auto& ct : contours)
       if (ct.size() > 20) text(img, fmt(level, level < 0.1 ? 3 : 2), ct[ct.size() / 2], 0.4, {255, 255, 255});
   }
-  for (const auto& p : r.residuals) cv::circle(img, {int(p.observed_px.x * s), int(p.observed_px.y * s) + 58}, 1, {0, 0, 0}, cv::FILLED);
+  for (const auto& p : r.residuals) cv::circle(img, {int(p.observed_px.x * s), int(p.observed_px.y * s) + kTitleBand}, 1, {0, 0, 0}, cv::FILLED);
   // Kept 8 px inside the plot so a corner's marker shows whole.
-  const cv::Point worst(std::clamp(int(pu.worst_px.x * s), 8, W - 9), std::clamp(int(pu.worst_px.y * s) + 58, 66, H - 9));
+  const cv::Point worst(std::clamp(int(pu.worst_px.x * s), 8, W - 9), std::clamp(int(pu.worst_px.y * s) + kTitleBand, kTitleBand + 8, H - 9));
   cv::drawMarker(img, worst, {0, 0, 255}, cv::MARKER_TILTED_CROSS, 16, 2);
   text(img, "Projection uncertainty (RMS px, from the covariance); dots: points used", {8, 17}, 0.5);
   const bool saturated = pu.max_px > hi * (1 + 1e-9);
@@ -251,7 +242,7 @@ void plot_projection_uncertainty(const std::string& path, const CalibrationResul
     third += (third.empty() ? "" : "; ") + std::string("red: the lens model folds back, no ray (") +
              fmt(100 * pu.folded_fraction, 1) + " % of the image)";
   if (!third.empty()) text(img, third, {8, 52}, 0.45, pu.folded_fraction > 0 ? cv::Scalar(0, 0, 170) : cv::Scalar(0, 0, 0));
-  save_png(path, img);
+  report::write_png_atomic(path, img);
 }
 
 }  // namespace humanpt::calib

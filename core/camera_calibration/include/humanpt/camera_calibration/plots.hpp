@@ -1,6 +1,6 @@
 #pragma once
-// The calibration report's PNG plots, drawn with OpenCV. Each writes to a temporary name and renames;
-// @throws std::runtime_error naming the file when the PNG cannot be written.
+// The calibration report's PNG plots, drawn with OpenCV, each written complete or not at all by
+// report::write_png_atomic; @throws its InputError (a std::runtime_error) naming the file when it cannot be.
 #include <humanpt/camera_calibration/zhang.hpp>
 
 #include <string>
