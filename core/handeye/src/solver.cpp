@@ -297,10 +297,9 @@ Mat3 shape_sqrt_information(const Mat3& cov_mm2) {
   const Eigen::LLT<Mat3> llt(S);
   if (!cov_mm2.allFinite() || !(det > 0) || llt.info() != Eigen::Success || (S - cov_mm2).norm() > 1e-9 * cov_mm2.norm())
     throw std::invalid_argument("a 3D point's covariance must be symmetric positive definite");
-  const Mat3 shape = S / std::cbrt(det);
-  // W = L^-1 with shape = L L': then W' W = (L L')^-1 = shape^-1.
-  const Eigen::LLT<Mat3> l(shape);
-  return l.matrixL().solve(Mat3::Identity());
+  // shape = S / c with c = det^(1/3); S = L L' gives shape = (L / sqrt c)(L / sqrt c)', so W = sqrt(c) L^-1
+  // has W' W = shape^-1.
+  return std::sqrt(std::cbrt(det)) * Mat3(llt.matrixL().solve(Mat3::Identity()));
 }
 
 Station station_from_target_pose(const std::string& name, const Pose& bTf, const Pose& cTo, const std::vector<Vec3>& points_mm) {
