@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 namespace {
@@ -212,7 +213,9 @@ void rendered(const char* title, bool psvs_camera, calib::BoardKind kind, int se
       calibrated_all.add_intrinsics(all, truth_model);
       // What --refine-intrinsics auto (the command's default) decides: `all` kept when the change is within
       // the camera file's uncertainty.
-      auto_chi2.push_back(intrinsics_change_chi2(cr.camera, all.intrinsics.used, oc.intrinsics_covariance));
+      auto_chi2.push_back(auto_intrinsics_mode(oc.intrinsics_covariance) == IntrinsicsMode::all
+                              ? intrinsics_change_chi2(cr.camera, all.intrinsics.used, oc.intrinsics_covariance)
+                              : std::numeric_limits<double>::infinity());  // auto would not try `all`
       ++calibrated_seeds;
       if (only_calibrated) continue;
       fx_err2.push_back(100 * (second.camera.fx / c.fx - 1)), cx_err2.push_back(second.camera.cx - c.cx), cy_err2.push_back(second.camera.cy - c.cy);

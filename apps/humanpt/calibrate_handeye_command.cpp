@@ -47,7 +47,7 @@ struct HandEyeArgs {
   int shuffles = 5;
   double robot_sd_mm = 0, robot_sd_deg = 0;
   bool estimate_sd = false;
-  std::string refine_intrinsics = "auto";  // auto | off | pinhole | all (intrinsics.hpp; auto: see auto_intrinsics_mode)
+  std::string refine_intrinsics = "auto";  // auto | off | pinhole | all (intrinsics.hpp; auto: handeye::auto_intrinsics_mode)
   std::string config;  // live mode
   int stations = 0;    // live: 0 = the config's cell_calibration.stations.count
 };
@@ -116,15 +116,6 @@ void write_outputs(const std::string& out_dir, const handeye::HandEyeResult& r, 
                    const std::string& header);
 std::string figures(const char* format, double x, double y);
 
-// --refine-intrinsics auto: `all` when the camera file gives the intrinsics' full covariance with every
-// variance positive (calibrate-camera's camera.yaml): the joint refinement with that prior is then the
-// estimate that uses everything known, and it beat every closed form on rendered cells where the fixed
-// intrinsics did not (docs/calibration.md, hand-eye section 5, variant c). `off` otherwise: without a prior
-// the stations alone would have to pin nine more parameters (on ViSP's Franka set, fx went 7.8 % off).
-handeye::IntrinsicsMode auto_intrinsics_mode(const handeye::IntrinsicsCovariance& c) {
-  return c.full && c.cov.diagonal().minCoeff() > 0 ? handeye::IntrinsicsMode::all : handeye::IntrinsicsMode::fixed;
-}
-
 int run_calibrate_handeye(const HandEyeArgs& a) {
   const calib::BoardSpec board = board_spec(a.board, "calibrate-handeye");
   if (a.camera.empty()) throw InputError("calibrate-handeye: --camera CAM is required (camera.yaml or camera.xml)");
@@ -133,7 +124,7 @@ int run_calibrate_handeye(const HandEyeArgs& a) {
   const handeye::IntrinsicsCovariance camera_cov = handeye::read_camera_covariance(a.camera);
   const bool auto_mode = a.refine_intrinsics == "auto";
   const handeye::IntrinsicsMode intrinsics_mode =
-      auto_mode ? auto_intrinsics_mode(camera_cov) : handeye::parse_intrinsics_mode(a.refine_intrinsics);  // checked by the option
+      auto_mode ? handeye::auto_intrinsics_mode(camera_cov) : handeye::parse_intrinsics_mode(a.refine_intrinsics);  // checked by the option
   if (auto_mode)
     std::printf("calibrate-handeye: --refine-intrinsics auto: %s (%s)\n", handeye::to_string(intrinsics_mode),
                 intrinsics_mode == handeye::IntrinsicsMode::all

@@ -16,6 +16,10 @@ IntrinsicsMode parse_intrinsics_mode(const std::string& s) {
   throw std::invalid_argument("'" + s + "': expected off, pinhole (fx fy cx cy) or all (and the lens distortion)");
 }
 
+IntrinsicsMode auto_intrinsics_mode(const IntrinsicsCovariance& c) {
+  return c.full && c.cov.diagonal().minCoeff() > 0 ? IntrinsicsMode::all : IntrinsicsMode::fixed;
+}
+
 double intrinsics_change_chi2(const calib::CameraModel& file, const calib::CameraModel& refined, const IntrinsicsCovariance& c) {
   const auto vec = [](const calib::CameraModel& m) {
     Eigen::Matrix<double, 9, 1> v;

@@ -245,7 +245,12 @@ TEST(HandEyeIntrinsics, TheChangeTestIsTheMahalanobisDistanceInTheFilesCovarianc
   both.fx += 0.5, both.fy += 1.0;  // z = 1 and 2
   EXPECT_NEAR(intrinsics_change_chi2(file, both, c), (1 - 2 * rho * 1 * 2 + 4) / (1 - rho * rho), 1e-9);
   EXPECT_NEAR(intrinsics_change_chi2(file, file, c), 0.0, 1e-12);
+  EXPECT_EQ(auto_intrinsics_mode(c), IntrinsicsMode::all);  // full, every variance positive
+  c.full = false;
+  EXPECT_EQ(auto_intrinsics_mode(c), IntrinsicsMode::fixed);  // SDs alone
+  c.full = true;
   c.cov(8, 8) = 0;
+  EXPECT_EQ(auto_intrinsics_mode(c), IntrinsicsMode::fixed);  // a variance unknown
   EXPECT_TRUE(std::isinf(intrinsics_change_chi2(file, moved, c)));
 }
 

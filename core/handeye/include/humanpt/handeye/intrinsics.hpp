@@ -32,6 +32,14 @@ struct IntrinsicsCovariance {
   bool known() const { return cov.diagonal().maxCoeff() > 0; }
 };
 
+/// --refine-intrinsics auto's choice: `all` when the camera file gives the intrinsics' full covariance with
+/// every variance positive (calibrate-camera's camera.yaml): the joint refinement with that prior then uses
+/// everything known, and it beat every closed form on rendered cells where the fixed intrinsics did not
+/// (docs/calibration.md, hand-eye section 5, variant c). `fixed` otherwise: without a prior the stations
+/// alone would have to pin nine more parameters (on ViSP's Franka set, fx went 7.8 % off). The caller then
+/// holds them after all when the refined ones fail the change test below (intrinsics_change_chi2).
+IntrinsicsMode auto_intrinsics_mode(const IntrinsicsCovariance& c);
+
 /// How far `refined` moved from `file` in the file's own uncertainty: the squared Mahalanobis distance
 /// (f - r)' C^-1 (f - r) over the nine parameters, C the file's covariance (it must be positive definite: every
 /// variance positive). Where the stations agree with the camera file it follows (at most) a chi-square of 9
