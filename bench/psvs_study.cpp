@@ -6,6 +6,7 @@
 #include "../core/camera_calibration/tests/board_scenes.hpp"
 
 #include <humanpt/camera_calibration/psvs_files.hpp>
+#include <humanpt/camera_calibration/psvs_uncertainty.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
 #include <humanpt/camera_calibration/through_lens.hpp>
 #include <humanpt/config.hpp>
@@ -32,12 +33,17 @@ struct Outcome {
   double du0R = 0, dv0R = 0, du0L = 0, dv0L = 0, sd_cx = 0;
   double med_true = 0, med_rec = 0, med_rigid = 0;
   double corner_med_px = 0, corner_radial_px = 0;  // both views' corners against truth: median, mean outward
+  double corner_rms_px = 0, fit_rms_px = 0;         // their RMS, and the PSVS fit's residual RMS (both 2-D, px)
+  // RMS point error with the recovered model over the true one's, and that ratio as the calibration's
+  // covariance predicts it (psvs_point_covariance at each true point, added to the true model's error).
+  double rms_ratio = 0, predicted_ratio = 0;
 };
 
 // The recovered model's TOB triangulation against the true model's (24 rendered complex scenes).
 Outcome evaluate(const PsvsModel& model, const StereoResult& s) {
   Outcome o;
   o.pairs = s.pairs;
+  o.fit_rms_px = s.psvs.fitted ? s.psvs.rms_px : s.rms_px;
   const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
   const PsvsParams q = PsvsParams::from_config(Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml").section("psvs"));
   const PsvsParams& t = model.params();
@@ -48,6 +54,8 @@ Outcome evaluate(const PsvsModel& model, const StereoResult& s) {
   TobDetector with_truth(model, layout, DetectorParams{}), with_recovered(back, layout, DetectorParams{});
   std::vector<double> d_true, d_rec;
   std::vector<Vec3> p_rec, p_truth;
+  double cal2 = 0;
+  int n_cal = 0;
   for (int i = 0; i < 24; ++i) {
     const Scene sc = make_scene(SceneCondition::Nominal, model, layout, RenderOptions{}, 606, i);
     cv::Mat img;
@@ -60,19 +68,21 @@ Outcome evaluate(const PsvsModel& model, const StereoResult& s) {
       const Vec3& X = sc.discs[size_t(b.pairs[size_t(k)].label)].centre_mm;
       d_rec.push_back((b.pairs[size_t(k)].point_mm - X).norm());
       p_rec.push_back(b.pairs[size_t(k)].point_mm), p_truth.push_back(X);
+      if (s.psvs.covariance.empty()) continue;
+      if (const auto S = psvs_point_covariance(q, s.psvs.covariance, X)) cal2 += S->trace(), ++n_cal;
     }
   }
-  // The best rigid motion (Kabsch) of the recovered camera frame onto the true one.
-  Vec3 cr = Vec3::Zero(), ct = Vec3::Zero();
-  for (size_t i = 0; i < p_rec.size(); ++i) cr += p_rec[i] / double(p_rec.size()), ct += p_truth[i] / double(p_rec.size());
-  Mat3 M = Mat3::Zero();
-  for (size_t i = 0; i < p_rec.size(); ++i) M += (p_truth[i] - ct) * (p_rec[i] - cr).transpose();
-  const Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3 R = svd.matrixU() * svd.matrixV().transpose();
-  if (R.determinant() < 0) R = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
+  // The best rigid motion of the recovered camera frame onto the true one.
+  const Pose M = best_rigid_motion(p_rec, p_truth);
   std::vector<double> d_rot;
-  for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((R * (p_rec[i] - cr) + ct - p_truth[i]).norm());
+  for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((M * p_rec[i] - p_truth[i]).norm());
   o.med_true = median(d_true), o.med_rec = median(d_rec), o.med_rigid = median(d_rot);
+  double t2 = 0, r2 = 0;
+  for (size_t i = 0; i < d_true.size(); ++i) t2 += d_true[i] * d_true[i], r2 += d_rec[i] * d_rec[i];
+  if (t2 > 0) {
+    o.rms_ratio = std::sqrt(r2 / t2);
+    if (n_cal) o.predicted_ratio = std::sqrt(1 + (cal2 / n_cal) / (t2 / double(d_true.size())));
+  }
   return o;
 }
 
@@ -111,6 +121,9 @@ std::pair<Outcome, Outcome> run_one(const PsvsModel& model, bool edges, int n, u
         add_radial_errors(spec, found, truth, Vec2((side ? lc : rc).cx, (side ? lc : rc).cy), radial, n);
       }
     o.corner_med_px = median(e), o.corner_radial_px = n ? radial / n : 0;
+    double e2 = 0;
+    for (double v : e) e2 += v * v;
+    o.corner_rms_px = e.empty() ? 0 : std::sqrt(e2 / double(e.size()));
   };
   Outcome before = evaluate(model, calibrate_stereo(right, left, size));
   corner_figures(before);
@@ -167,9 +180,11 @@ int run_psvs_study(int argc, char** argv) {
                 params.distortion[2], params.distortion[3], params.distortion[4]);
   std::printf("PSVS calibration from rendered square-grid pairs (1280 x 1024, au 1400, b 100 mm, board at 640-860 mm),"
               " then 24 rendered TOB scenes at 550-650 mm through the detector\n");
-  std::printf("%7s %6s %5s %4s %6s %8s %8s %8s %8s %7s %9s %9s %7s %9s %7s\n", "plan", "pairs", "seed", "pass", "used", "du0R",
-              "dv0R", "du0L", "dv0L", "SD_cx", "true_mm", "rec_mm", "ratio", "rigid_mm", "ratio");
-  std::printf("  (then each row's corners against truth, both views: median error and mean outward error, px)\n");
+  std::printf("%7s %6s %5s %4s %6s %8s %8s %8s %8s %7s %9s %9s %7s %9s %7s %7s %7s\n", "plan", "pairs", "seed", "pass", "used", "du0R",
+              "dv0R", "du0L", "dv0L", "SD_cx", "true_mm", "rec_mm", "ratio", "rigid_mm", "ratio", "rms_r", "pred");
+  std::printf("  (rms_r: RMS point error over the true model's; pred: that ratio as the calibration's covariance predicts it;\n"
+              "   then each row's corners against truth, both views: median error, mean outward error and RMS error, and the\n"
+              "   PSVS fit's residual RMS, px)\n");
   std::stringstream plans(plans_text);
   std::string plan;
   while (std::getline(plans, plan, ',')) {
@@ -181,9 +196,10 @@ int run_psvs_study(int argc, char** argv) {
           const Outcome& o = k ? both.second : both.first;
           const double ratio = o.med_rec / o.med_true, rigid = o.med_rigid / o.med_true;
           sum_ratio[k] += ratio, sum_rigid[k] += rigid, worst[k] = std::max(worst[k], ratio);
-          std::printf("%7s %6d %5d %4d %6d %+8.3f %+8.3f %+8.3f %+8.3f %7.3f %9.4f %9.4f %7.2f %9.4f %7.2f %7.4f %+8.4f\n",
+          std::printf("%7s %6d %5d %4d %6d %+8.3f %+8.3f %+8.3f %+8.3f %7.3f %9.4f %9.4f %7.2f %9.4f %7.2f %7.2f %7.2f %7.4f %+8.4f %7.4f %7.4f\n",
                       plan.c_str(), n, seed, k ? lens_passes : 0, o.pairs, o.du0R, o.dv0R, o.du0L, o.dv0L, o.sd_cx, o.med_true,
-                      o.med_rec, ratio, o.med_rigid, rigid, o.corner_med_px, o.corner_radial_px);
+                      o.med_rec, ratio, o.med_rigid, rigid, o.rms_ratio, o.predicted_ratio, o.corner_med_px,
+                      o.corner_radial_px, o.corner_rms_px, o.fit_rms_px);
         }
       }
       for (int k = 0; k < 2; ++k)

@@ -14,8 +14,10 @@
 #include <humanpt/camera_calibration/camera_files.hpp>
 #include <humanpt/camera_calibration/plots.hpp>
 #include <humanpt/camera_calibration/psvs_files.hpp>
+#include <humanpt/camera_calibration/psvs_uncertainty.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
 #include <humanpt/camera_calibration/through_lens.hpp>
+#include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
 
 #include <cmath>
@@ -98,7 +100,8 @@ int run_calibrate_psvs(const PsvsArgs& a) {
   if (ec) throw std::runtime_error(a.out_dir + ": cannot create the output folder (" + ec.message() + ")");
   const std::string dir = a.out_dir + "/";
   auto wrote = [](const std::string& f) { std::printf("wrote %s\n", f.c_str()); };
-  calib::write_file_atomic(dir + "psvs.yaml", calib::psvs_yaml(s, sp, check)), wrote(dir + "psvs.yaml");
+  const std::string psvs_text = calib::psvs_yaml(s, sp, check);
+  calib::write_file_atomic(dir + "psvs.yaml", psvs_text), wrote(dir + "psvs.yaml");
   calib::write_opencv_stereo(dir + "intrinsics.yml", dir + "extrinsics.yml", s);
   wrote(dir + "intrinsics.yml"), wrote(dir + "extrinsics.yml");
   const calib::CrossValidation none{false, "not run for the PSVS views"};
@@ -108,13 +111,48 @@ int run_calibrate_psvs(const PsvsArgs& a) {
                        "\n\nLEFT virtual camera (virtual camera 2)\n\n" +
                        calib::calibration_report(s.left, none, calib::fit_visp_models(s.left.camera), board, {},
                                                  "left_uncertainty.png");
-  char buf[512];
+  char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "\n\nRelative pose (X_left = R X_right + T) from %d pairs, RMS %.4f px\n  T = (%.4f, %.4f, %.4f) mm, SD "
                 "(%.4f, %.4f, %.4f)\n  rotation %.4f %.4f %.4f deg about x y z, SD (%.4f, %.4f, %.4f)\n",
                 s.pairs, s.rms_px, s.T_mm[0], s.T_mm[1], s.T_mm[2], s.sd[3], s.sd[4], s.sd[5], check.rx_deg,
                 check.ry_deg, check.rz_deg, s.sd[0], s.sd[1], s.sd[2]);
   report += buf;
+  // What the fit's uncertainty costs a TOB point at the working distance, in the model psvs.yaml holds.
+  const calib::TriangulationUncertainty tu = calib::psvs_triangulation_uncertainty(
+      PsvsParams::from_config(Config::from_string(psvs_text, dir + "psvs.yaml").section("psvs")), s.psvs.covariance,
+      a.distance_mm);
+  std::string tob_line;
+  if (tu.computed) {
+    std::snprintf(buf, sizeof buf,
+                  "\nTOB triangulation at %.0f mm (--distance-mm): the calibration's uncertainty moves a point triangulated "
+                  "from exact blob centres by\n  %.4f mm RMS (median over %d points of the field both views see), %.4f mm "
+                  "largest; %.4f mm at the right view's centre (sideways %.4f, along the axis %.4f);\n"
+                  "  after the best rigid motion of the camera frame (what a hand-eye calibration through this model "
+                  "absorbs) %.4f mm median, %.4f mm largest\n"
+                  "  blob-centre noise alone (a perfect calibration) and the expected RMS error with this calibration over "
+                  "that, as it is and after the rigid motion:\n",
+                  tu.depth_mm, tu.median_mm, tu.points, tu.largest_mm, tu.centre_mm, tu.centre_lateral_mm, tu.centre_depth_mm,
+                  tu.rigid_median_mm, tu.rigid_largest_mm);
+    report += buf;
+    for (const auto& r : tu.ratios) {
+      std::snprintf(buf, sizeof buf, "    %.2f px: %.4f mm, x %.2f, x %.2f\n", r.blob_sigma_px, r.noise_median_mm, r.ratio,
+                    r.ratio_rigid);
+      report += buf;
+    }
+    report += "  The two add: where the ratio is well above 1 at the detector's blob noise, more board pairs (tilted, over "
+              "the whole field) pay; the hand-eye calibration absorbs the sideways part (a turn of the camera frame).\n";
+    std::snprintf(buf, sizeof buf, "  TOB point at %.0f mm: %.4f mm RMS from the calibration (median over the field); expected error",
+                  tu.depth_mm, tu.median_mm);
+    tob_line = buf;
+    for (size_t k = 0; k < tu.ratios.size(); ++k) {
+      std::snprintf(buf, sizeof buf, "%s x %.2f at %.2f px", k ? "," : "", tu.ratios[k].ratio, tu.ratios[k].blob_sigma_px);
+      tob_line += buf;
+    }
+    tob_line += " of blob noise against a perfect calibration\n";
+  } else {
+    report += "\nTOB triangulation: not computed (the solver gave no covariance of the PSVS fit)\n";
+  }
   if (passes.passes) {
     std::snprintf(buf, sizeof buf, "\nDetection through the lens: %d pass(es) after the first calibration, the last moved either "
                   "camera by at most %.4f px over the image\n", passes.passes, passes.change_px.back());
@@ -132,6 +170,7 @@ int run_calibrate_psvs(const PsvsArgs& a) {
               s.right.camera.cy, s.left.camera.cx, s.left.camera.cy);
   std::printf("  T = (%.4f, %.4f, %.4f) mm: b + m = %.4f mm, l = %.4f mm\n", s.T_mm[0], s.T_mm[1], s.T_mm[2], s.T_mm[0],
               -s.T_mm[2]);
+  std::fputs(tob_line.c_str(), stdout);
   print_check(check);
   return 0;
 }

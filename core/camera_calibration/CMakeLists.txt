@@ -10,6 +10,7 @@ add_library(humanpt_camera_calibration SHARED
   src/plots.cpp
   src/stereo.cpp
   src/psvs_files.cpp
+  src/psvs_uncertainty.cpp
   src/tob_mirror_check.cpp
   src/through_lens.cpp)
 target_include_directories(humanpt_camera_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -261,6 +261,19 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
     cv::Rodrigues(cv::Vec3d(rel2[0], rel2[1], rel2[2]), f.R);
     f.T_mm = cv::Vec3d(rel2[3], rel2[4], rel2[5]);
     f.rms_px = std::sqrt(2 * s2.final_cost / std::max(1, n));
+    // The covariance of what psvs.yaml holds (stereo.hpp's order), scaled by this fit's residual variance.
+    // Sparse QR: with many pairs the board poses make the Jacobian too large for a dense SVD.
+    const int dof2 = 2 * n - 6 * int(pairs.size()) - PsvsLensFit::kParams;
+    const double var2 = dof2 > 0 ? 2 * s2.final_cost / dof2 : 0;
+    ceres::Covariance::Options copt2;
+    copt2.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance cov2(copt2);
+    const std::vector<const double*> used{kr, kl, d, rel2};
+    std::vector<double> c(size_t(PsvsLensFit::kParams * PsvsLensFit::kParams));
+    if (var2 > 0 && cov2.Compute(used, &p2) && cov2.GetCovarianceMatrix(used, c.data())) {
+      for (double& x : c) x *= var2;
+      f.covariance = std::move(c);
+    }
   }
   return s;
 }

@@ -5,6 +5,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <random>
 #include <vector>
@@ -227,6 +229,16 @@ inline double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
   return v[v.size() / 2];
+}
+
+/// The best rigid motion (no scale) of the points `got` onto `truth` (Eigen::umeyama): a recovered camera
+/// frame turned and shifted against the true one, which a hand-eye calibration would absorb.
+inline Pose best_rigid_motion(const std::vector<Vec3>& got, const std::vector<Vec3>& truth) {
+  Eigen::Matrix3Xd a(3, long(got.size())), b(3, long(got.size()));
+  for (size_t i = 0; i < got.size(); ++i) a.col(long(i)) = got[i], b.col(long(i)) = truth[i];
+  Pose T;
+  T.matrix() = Eigen::umeyama(a, b, false);
+  return T;
 }
 
 }  // namespace humanpt::calib::testing

@@ -66,6 +66,24 @@ TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("right_uncertainty.png maps it"), std::string::npos);
     EXPECT_NE(text.find("left_uncertainty.png maps it"), std::string::npos);
+    // What the fit's uncertainty costs a TOB point at the working distance, against this calibration's actual
+    // error there (one draw of a 3-D error: within a wide factor of its predicted RMS).
+    const size_t at = text.find("mm at the right view's centre");
+    ASSERT_NE(at, std::string::npos) << text;
+    const size_t from = text.rfind("; ", at);
+    ASSERT_NE(from, std::string::npos);
+    const double predicted = std::stod(text.substr(from + 2, at - from - 2));
+    const PsvsModel truth{PsvsParams{}};
+    const PsvsModel rec(PsvsParams::from_config(Config::load((d / "out" / "psvs.yaml").string()).section("psvs")));
+    const Vec3 X = truth.right_centre() + Vec3(0, 0, 600 - truth.right_centre().z());
+    const auto sp = truth.project(X);
+    const auto Y = rec.triangulate_ml({rec.undistort(sp->right), rec.undistort(sp->left)});
+    ASSERT_TRUE(Y);
+    std::printf("TOB point at the right view's centre, 600 mm: predicted RMS %.4f mm from the report, actual %.4f mm\n",
+                predicted, (*Y - X).norm());
+    EXPECT_GT(predicted, 0.2 * (*Y - X).norm());
+    EXPECT_LT(predicted, 20 * (*Y - X).norm());
+    EXPECT_NE(res.out.find("TOB point at 600 mm:"), std::string::npos) << res.out;
   }
   const PsvsParams p = PsvsParams::from_config(Config::load((d / "out" / "psvs.yaml").string()).section("psvs"));
   const PsvsParams truth;

@@ -5,6 +5,7 @@
 
 #include <humanpt/camera_calibration/camera_files.hpp>
 #include <humanpt/camera_calibration/psvs_files.hpp>
+#include <humanpt/camera_calibration/psvs_uncertainty.hpp>
 #include <humanpt/camera_calibration/stereo.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/detector/tob_detector.hpp>
@@ -19,6 +20,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <filesystem>
 #include <unistd.h>
 
@@ -152,19 +154,13 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
     // The recovered camera frame may be turned and shifted slightly against the true one (a principal point
     // error is mostly such a turn; the hand-eye calibration, which ties the frame to the flange, absorbs any
     // rigid motion of it): the error after the best rigid motion (Kabsch) over all 72 points of the 24 scenes.
-    Vec3 cr = Vec3::Zero(), ct = Vec3::Zero();
-    for (size_t i = 0; i < p_rec.size(); ++i) cr += p_rec[i] / double(p_rec.size()), ct += p_truth[i] / double(p_rec.size());
-    Mat3 M = Mat3::Zero();
-    for (size_t i = 0; i < p_rec.size(); ++i) M += (p_truth[i] - ct) * (p_rec[i] - cr).transpose();
-    const Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Mat3 R = svd.matrixU() * svd.matrixV().transpose();
-    if (R.determinant() < 0) R = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
+    const Pose M = best_rigid_motion(p_rec, p_truth);
     std::vector<double> d_rot;
-    for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((R * (p_rec[i] - cr) + ct - p_truth[i]).norm());
+    for (size_t i = 0; i < p_rec.size(); ++i) d_rot.push_back((M * p_rec[i] - p_truth[i]).norm());
     std::printf("rendered TOB scenes through the detector: median point error true model %.4f mm, recovered %.4f mm"
                 " (%.2fx); mean depth error %+.4f / %+.4f mm; after the best rigid motion of the camera frame (%.4f deg, %.4f mm) %.4f mm"
                 " (%.2fx)\n", median(d_true), median(d_rec), median(d_rec) / median(d_true), dz_true, dz_rec,
-                rad2deg(Eigen::AngleAxisd(R).angle()), (ct - R * cr).norm(), median(d_rot), median(d_rot) / median(d_true));
+                rad2deg(Eigen::AngleAxisd(M.linear()).angle()), M.translation().norm(), median(d_rot), median(d_rot) / median(d_true));
     // In the absolute camera frame the 1.2x is NOT met (docs/calibration.md): the detector's centres
     // are so good (0.035 mm) that the recovered frame's turn of a few thousandths of a degree (the principal
     // points' error, 0.06 mm laterally at 600 mm) dominates. Shape and depth are as good as the true model's.
@@ -271,6 +267,119 @@ TEST(PsvsCalibration, OneLensForBothViewsAsThePsvsHas) {
   EXPECT_LE(median(e_one), median(e_per));
   for (int k = 0; k < 5; ++k)  // k1, k2, k3 trade against each other; p1, p2 are sharp
     EXPECT_NEAR(s.psvs.dist[size_t(k)], p.distortion[size_t(k)], k == 2 || k == 3 ? 0.0005 : 0.01) << k;
+}
+
+// Mean squared distance of `got` from `truth`, as they are and after the best rigid motion of `got`.
+std::pair<double, double> mean_squared_errors(const std::vector<Vec3>& got, const std::vector<Vec3>& truth) {
+  const Pose M = best_rigid_motion(got, truth);
+  double a = 0, r = 0;
+  for (size_t i = 0; i < got.size(); ++i)
+    a += (got[i] - truth[i]).squaredNorm() / double(got.size()), r += (M * got[i] - truth[i]).squaredNorm() / double(got.size());
+  return {a, r};
+}
+
+// What calibrate-psvs's uncertainty promises for the TOB, checked by repetition: 30 calibrations of the same
+// 16 pairs from the true corners plus independent Gaussian noise of 0.05 px; at points at 600 mm (the right
+// field both views see, its middle and four points towards its corners) the RMS distance between where each
+// calibrated model (as psvs.yaml holds it) and the truth put the point, from exact blob centres, agrees with
+// the RMS that psvs_point_covariance predicts from each calibration's covariance.
+TEST(PsvsUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
+  const PsvsModel model(rig());
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  const BoardCamera right_cam = BoardCamera::psvs_view(model, false), left_cam = BoardCamera::psvs_view(model, true);
+  BoardRenderOptions ro;
+  ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
+  const auto views = calibration_views(spec, right_cam, 16, ro, 21, 750);
+  std::vector<std::vector<Vec2>> truth_r, truth_l;
+  for (const auto& v : views) {
+    const BoardView lv = render_board(pattern_of(spec), left_cam, v.cTb, ro);
+    if (!lv.all_inside) continue;
+    truth_r.push_back(v.view.feature_px), truth_l.push_back(lv.feature_px);
+  }
+  ASSERT_GE(truth_r.size(), 14u);
+  const std::vector<Vec3> where = {{0, 0, 600}, {-200, -150, 600}, {200, -150, 600}, {-200, 150, 600}, {200, 150, 600}};
+  for (const Vec3& X : where) ASSERT_TRUE(model.project(X)) << X.transpose();
+  std::vector<double> actual2(where.size()), predicted2(where.size());
+  std::mt19937 rng(23);
+  std::normal_distribution<float> noise(0.f, 0.05f);
+  const int trials = 30;
+  PsvsParams last;
+  std::vector<double> last_cov;
+  double field_actual2 = 0, field_rigid_actual2 = 0, field_predicted2 = 0, field_rigid_predicted2 = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    std::vector<ViewObservation> r, l;
+    auto observe = [&](const std::vector<Vec2>& t, const std::string& name) {
+      std::vector<cv::Point2f> px;
+      for (const Vec2& q : t) px.emplace_back(float(q.x()) + noise(rng), float(q.y()) + noise(rng));
+      return ViewObservation{name, spec.object_points(), px, ""};
+    };
+    for (size_t i = 0; i < truth_r.size(); ++i)
+      r.push_back(observe(truth_r[i], "r" + std::to_string(i))), l.push_back(observe(truth_l[i], "l" + std::to_string(i)));
+    const StereoResult s = calibrate_stereo(r, l, cv::Size(1280, 1024));
+    ASSERT_TRUE(s.psvs.fitted);
+    ASSERT_EQ(s.psvs.covariance.size(), 19u * 19u);
+    const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
+    const PsvsParams q = PsvsParams::from_config(Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml").section("psvs"));
+    const PsvsModel back(q);
+    last = q, last_cov = s.psvs.covariance;
+    // Over the field at 600 mm, as it is and after the best rigid motion (Kabsch) of the calibrated frame.
+    const TriangulationUncertainty u = psvs_triangulation_uncertainty(q, s.psvs.covariance, 600, {});
+    ASSERT_TRUE(u.computed);
+    std::vector<Vec3> got;
+    for (const Vec3& X : u.points_mm) {
+      const auto sp = model.project(X);
+      ASSERT_TRUE(sp);
+      got.push_back(*back.triangulate_ml({back.undistort(sp->right), back.undistort(sp->left)}));
+    }
+    const auto [abs2, rigid2] = mean_squared_errors(got, u.points_mm);
+    field_actual2 += abs2, field_rigid_actual2 += rigid2;
+    field_predicted2 += u.rms_mm * u.rms_mm, field_rigid_predicted2 += u.rigid_rms_mm * u.rigid_rms_mm;
+    for (size_t k = 0; k < where.size(); ++k) {
+      const auto sp = model.project(where[k]);
+      const auto X = back.triangulate_ml({back.undistort(sp->right), back.undistort(sp->left)});
+      ASSERT_TRUE(X);
+      actual2[k] += (*X - where[k]).squaredNorm();
+      const auto S = psvs_point_covariance(q, s.psvs.covariance, where[k]);
+      ASSERT_TRUE(S);
+      predicted2[k] += S->trace();
+    }
+  }
+  for (size_t k = 0; k < where.size(); ++k) {
+    const double actual = std::sqrt(actual2[k] / trials), predicted = std::sqrt(predicted2[k] / trials);
+    std::printf("  at (%.0f, %.0f, %.0f) mm: RMS point error %.4f mm over %d calibrations, predicted %.4f mm (ratio %.2f)\n",
+                where[k].x(), where[k].y(), where[k].z(), actual, trials, predicted, actual / predicted);
+    // 30 trials of a 3-D error: the RMS is known to about 8 %; the bounds are 4-5 of those.
+    EXPECT_GT(actual / predicted, 0.7) << k;
+    EXPECT_LT(actual / predicted, 1.4) << k;
+  }
+  for (const auto& [what, actual2, predicted2] : {std::tuple<const char*, double, double>{"as it is", field_actual2, field_predicted2},
+                                                  {"after the best rigid motion", field_rigid_actual2, field_rigid_predicted2}}) {
+    const double actual = std::sqrt(actual2 / trials), predicted = std::sqrt(predicted2 / trials);
+    std::printf("  over the field at 600 mm, %s: RMS point error %.4f mm, predicted %.4f mm (ratio %.2f)\n", what, actual,
+                predicted, actual / predicted);
+    EXPECT_GT(actual / predicted, 0.7) << what;
+    EXPECT_LT(actual / predicted, 1.4) << what;
+  }
+  // The summary calibrate-psvs reports, on the last calibration: the calibration's part over the field at
+  // 600 mm brackets the points' predictions; the blob noise's part grows in proportion to its SD and the
+  // expected ratio falls towards 1 as it does.
+  const TriangulationUncertainty u = psvs_triangulation_uncertainty(last, last_cov, 600, {0.02, 0.05, 0.1});
+  ASSERT_TRUE(u.computed);
+  std::printf("  over the field at 600 mm (%d points): %.4f mm median, %.4f largest, %.4f at the centre (lateral %.4f,"
+              " depth %.4f); expected ratio %.2f / %.2f / %.2f at 0.02 / 0.05 / 0.1 px of blob noise\n", u.points,
+              u.median_mm, u.largest_mm, u.centre_mm, u.centre_lateral_mm, u.centre_depth_mm, u.ratios[0].ratio,
+              u.ratios[1].ratio, u.ratios[2].ratio);
+  EXPECT_GT(u.points, 40);
+  const double mid = std::sqrt(psvs_point_covariance(last, last_cov, where[0])->trace());
+  EXPECT_LE(mid, u.largest_mm * (1 + 1e-9));
+  EXPECT_NEAR(u.centre_mm * u.centre_mm, u.centre_lateral_mm * u.centre_lateral_mm + u.centre_depth_mm * u.centre_depth_mm, 1e-12);
+  EXPECT_NEAR(u.ratios[1].noise_median_mm / u.ratios[0].noise_median_mm, 2.5, 1e-6);
+  EXPECT_GT(u.ratios[0].ratio, u.ratios[1].ratio);
+  EXPECT_GT(u.ratios[1].ratio, u.ratios[2].ratio);
+  EXPECT_GT(u.ratios[2].ratio, 1.0);
+  EXPECT_FALSE(psvs_triangulation_uncertainty(last, {}, 600).computed);
+  EXPECT_THROW(psvs_point_covariance(rig(), std::vector<double>(9), where[0]), std::invalid_argument);
 }
 
 TEST(PsvsCalibration, OpenCvStereoPhotographsMatchStereoCalibrate) {

@@ -23,6 +23,11 @@ struct PsvsLensFit {
   cv::Matx33d R = cv::Matx33d::eye();
   cv::Vec3d T_mm;
   double rms_px = 0;
+  /// Covariance of the fit's parameters, scaled by its residual variance (row-major 19 x 19; empty when the
+  /// solver could not give it), in this order: the right view's fx fy cx cy, the left view's fx fy cx cy,
+  /// k1 k2 p1 p2 k3, R's rotation vector (rad), T (mm). psvs_uncertainty.hpp says what it means for the TOB.
+  std::vector<double> covariance;
+  static constexpr int kParams = 19;
 };
 
 struct StereoResult {
