@@ -87,9 +87,10 @@ Outcome evaluate(const PsvsModel& model, const StereoResult& s) {
 }
 
 // One calibration from `n` rendered pairs: as it was (one detection) and with the detection through the lens.
-std::pair<Outcome, Outcome> run_one(const PsvsModel& model, bool edges, int n, unsigned seed, int lens_passes) {
+std::pair<Outcome, Outcome> run_one(const PsvsModel& model, bool edges, int n, unsigned seed, int lens_passes, int cols,
+                                    int rows) {
   BoardSpec spec;
-  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  spec.kind = BoardKind::squares, spec.cols = cols, spec.rows = rows, spec.square_mm = 20, spec.pitch_mm = 30;
   const BoardCamera rc = BoardCamera::psvs_view(model, false), lc = BoardCamera::psvs_view(model, true);
   BoardRenderOptions ro;
   ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0;
@@ -127,6 +128,7 @@ std::pair<Outcome, Outcome> run_one(const PsvsModel& model, bool edges, int n, u
   };
   Outcome before = evaluate(model, calibrate_stereo(right, left, size));
   corner_figures(before);
+  if (lens_passes == 0) return {before, before};  // the same calibration twice
   LensPassOptions lp;
   lp.max_passes = lens_passes;
   const StereoResult s = calibrate_stereo_through_lens(
@@ -157,6 +159,8 @@ int run_psvs_study(int argc, char** argv) {
   std::string lens_text;
   app.add_option("--lens", lens_text, "the real camera's lens k1,k2,p1,p2,k3 (default none), e.g. -0.25,0.08,0.0005,-0.0005,0");
   int lens_passes = 2;
+  std::string board_text = "7x5";
+  app.add_option("--board", board_text, "the square grid, COLSxROWS squares of 20 mm at a 30 mm pitch (default 7x5)");
   app.add_option("--lens-passes", lens_passes, "detection passes through the calibrated lenses (calibrate-psvs --lens-passes)");
   try {
     app.parse(argc, argv);
@@ -164,6 +168,11 @@ int run_psvs_study(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  int cols = 0, rows = 0;
+  if (std::sscanf(board_text.c_str(), "%dx%d", &cols, &rows) != 2 || cols < 2 || rows < 2) {
+    std::fprintf(stderr, "--board: expected COLSxROWS, e.g. 12x9\n");
+    return 2;
+  }
   PsvsParams params;
   {
     std::stringstream ss(lens_text);
@@ -178,8 +187,8 @@ int run_psvs_study(int argc, char** argv) {
   if (!params.distortion.empty())
     std::printf("the real camera's lens: k1 %g k2 %g p1 %g p2 %g k3 %g\n", params.distortion[0], params.distortion[1],
                 params.distortion[2], params.distortion[3], params.distortion[4]);
-  std::printf("PSVS calibration from rendered square-grid pairs (1280 x 1024, au 1400, b 100 mm, board at 640-860 mm),"
-              " then 24 rendered TOB scenes at 550-650 mm through the detector\n");
+  std::printf("PSVS calibration from rendered %d x %d square-grid pairs (1280 x 1024, au 1400, b 100 mm, board at 640-860 mm),"
+              " then 24 rendered TOB scenes at 550-650 mm through the detector\n", cols, rows);
   std::printf("%7s %6s %5s %4s %6s %8s %8s %8s %8s %7s %9s %9s %7s %9s %7s %7s %7s\n", "plan", "pairs", "seed", "pass", "used", "du0R",
               "dv0R", "du0L", "dv0L", "SD_cx", "true_mm", "rec_mm", "ratio", "rigid_mm", "ratio", "rms_r", "pred");
   std::printf("  (rms_r: RMS point error over the true model's; pred: that ratio as the calibration's covariance predicts it;\n"
@@ -191,7 +200,7 @@ int run_psvs_study(int argc, char** argv) {
     for (int n : parse_list(pairs_text)) {
       double sum_ratio[2] = {}, worst[2] = {}, sum_rigid[2] = {};
       for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
-        const auto both = run_one(model, plan == "edges", n, unsigned(20 + seed), lens_passes);
+        const auto both = run_one(model, plan == "edges", n, unsigned(20 + seed), lens_passes, cols, rows);
         for (int k = 0; k < 2; ++k) {
           const Outcome& o = k ? both.second : both.first;
           const double ratio = o.med_rec / o.med_true, rigid = o.med_rigid / o.med_true;

@@ -3,6 +3,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -54,8 +56,9 @@ class Detector {
   bool template_corners(const Blob& blob, std::array<P2, 4>& c) const;
   bool outline_corners(const Blob& blob, std::array<P2, 4>& c) const;
   void refine(Square& sq) const;
-  bool refine_once(Square& sq) const;
-  bool edge_line(const P2& a, const P2& b, double margin_a, double margin_b, P2& point, P2& dir) const;
+  bool refine_once(Square& sq, bool fit_model) const;
+  bool edge_line(const P2& a, const P2& b, double margin_a, double margin_b, bool fit_model, P2& point, P2& dir) const;
+  void fit_edge_model(const P2& a, double len, double margin_a, double margin_b, double half, P2& point, P2& dir) const;
   double sample(double x, double y) const;
 
   const cv::Mat& grey_;
@@ -208,7 +211,8 @@ double Detector::sample(double x, double y) const {
 // The edge between two rough corners: grey profiles across it, each edge point the gradient-weighted centre
 // of its profile (unbiased for a symmetric blur), two passes (the second centred on the first line, so that
 // the noise floor pulls towards the edge and not towards the rough guess), then a least-squares line.
-bool Detector::edge_line(const P2& a, const P2& b, double margin_a, double margin_b, P2& point, P2& dir) const {
+bool Detector::edge_line(const P2& a, const P2& b, double margin_a, double margin_b, bool fit_model, P2& point,
+                         P2& dir) const {
   const double len = std::sqrt(norm2(b - a));
   if (len < 6) return false;
   dir = (b - a) / len;
@@ -251,17 +255,82 @@ bool Detector::edge_line(const P2& a, const P2& b, double margin_a, double margi
     // Next pass: profiles centred on the fitted line, from the foot of a.
     base = point + ((a - point).dot(dir)) * dir;
   }
+  if (fit_model) fit_edge_model(base, len, margin_a, margin_b, half, point, dir);
   return true;
+}
+
+// The edge line refined on the pixels themselves: every pixel of the band along the edge (between the margins,
+// within `half` of the line) fitted by a blurred step, I = a + c Phi(d / s) with d the pixel's signed distance
+// from the line, by Gauss-Newton over the line's angle and offset, a, c and s. The profile centroids above sample
+// the image by bilinear interpolation; along an edge within a few degrees of a pixel axis every profile has
+// the same sub-pixel phase, so interpolation's phase error does not average out along the edge (such edges'
+// lines were 3x further off on rendered boards). The pixel values themselves have no phase error. The line
+// is kept as it was when the fit does not converge close to it.
+void Detector::fit_edge_model(const P2& a, double len, double margin_a, double margin_b, double half, P2& point,
+                              P2& dir) const {
+  const P2 c0 = a + (0.5 * (margin_a + len - margin_b)) * dir;  // the band's middle, on the line
+  const P2 n0(-dir.y, dir.x);
+  std::vector<cv::Point> px;
+  std::vector<double> value;
+  const double reach = 0.5 * (len - margin_a - margin_b) + half + 1;
+  const int x0 = std::max(0, int(std::floor(c0.x - reach))), x1 = std::min(grey_.cols - 1, int(std::ceil(c0.x + reach)));
+  const int y0 = std::max(0, int(std::floor(c0.y - reach))), y1 = std::min(grey_.rows - 1, int(std::ceil(c0.y + reach)));
+  const double t0 = margin_a - (0.5 * (margin_a + len - margin_b)), t1 = -t0;
+  double lo = 0, hi = 0;
+  int n_lo = 0, n_hi = 0;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const P2 r = P2(x, y) - c0;
+      const double t = r.dot(dir), d = r.dot(n0);
+      if (t < t0 || t > t1 || std::abs(d) > half) continue;
+      const double v = grey_.at<uchar>(y, x);
+      px.emplace_back(x, y), value.push_back(v);
+      if (d < -1.5) lo += v, ++n_lo;
+      if (d > 1.5) hi += v, ++n_hi;
+    }
+  if (px.size() < 20 || !n_lo || !n_hi) return;
+  // theta: the normal's angle; delta: the line's offset along it from c0.
+  double theta = std::atan2(n0.y, n0.x), delta = 0, base = lo / n_lo, contrast = hi / n_hi - base, blur = 1.0;
+  if (std::abs(contrast) < 10) return;
+  const double theta0 = theta;
+  bool converged = false;
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix<double, 5, 5> H = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> g = Eigen::Matrix<double, 5, 1>::Zero();
+    const P2 n(std::cos(theta), std::sin(theta)), dn(-std::sin(theta), std::cos(theta));
+    for (size_t i = 0; i < px.size(); ++i) {
+      const P2 r = P2(px[i].x, px[i].y) - c0;
+      const double d = r.dot(n) - delta, z = d / blur;
+      const double Phi = 0.5 * std::erfc(-z / std::sqrt(2.0)), pdf = std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI);
+      const double e = base + contrast * Phi - value[i];
+      Eigen::Matrix<double, 5, 1> J;
+      J << contrast * pdf * r.dot(dn) / blur, -contrast * pdf / blur, 1.0, Phi, -contrast * pdf * z / blur;
+      H += J * J.transpose(), g += J * e;
+    }
+    const Eigen::Matrix<double, 5, 1> step = -H.ldlt().solve(g);
+    if (!step.allFinite()) return;
+    theta += step[0], delta += step[1], base += step[2], contrast += step[3], blur += step[4];
+    if (!(blur > 0.2 && blur < 5) || std::abs(delta) > 1.5 || std::abs(theta - theta0) > 0.1) return;
+    if (std::abs(step[1]) < 1e-4 && std::abs(step[0]) < 1e-6) {  // far below the lines' noise (~0.005 px)
+      converged = true;
+      break;
+    }
+  }
+  if (!converged) return;
+  const P2 n(std::cos(theta), std::sin(theta));
+  point = c0 + delta * n;
+  dir = P2(n.y, -n.x);  // n0 = (-dir.y, dir.x) before: the same sense along the edge
 }
 
 void Detector::refine(Square& sq) const {
   // Twice: rough corners (the template clusters, or the outline at acute, slanted corners) can be a few px
   // off; the second pass samples the edges between the first pass's corners.
+  // The pixel-level edge fit (fit_edge_model) only in the second, where the corners are already close.
   for (int pass = 0; pass < 2; ++pass)
-    if (!refine_once(sq)) return;
+    if (!refine_once(sq, pass == 1)) return;
 }
 
-bool Detector::refine_once(Square& sq) const {
+bool Detector::refine_once(Square& sq, bool fit_model) const {
   std::array<P2, 4> pt, dir;
   double longest = 0;
   for (int k = 0; k < 4; ++k) longest = std::max(longest, norm2(sq.corner[(k + 1) % 4] - sq.corner[k]));
@@ -283,7 +352,7 @@ bool Detector::refine_once(Square& sq) const {
       const double f = 0.7 * len / (ma + mb);
       ma *= f, mb *= f;
     }
-    if (!edge_line(sq.corner[k], sq.corner[(k + 1) % 4], ma, mb, pt[k], dir[k])) return false;
+    if (!edge_line(sq.corner[k], sq.corner[(k + 1) % 4], ma, mb, fit_model, pt[k], dir[k])) return false;
   }
   std::array<P2, 4> refined;
   for (int k = 0; k < 4; ++k) {

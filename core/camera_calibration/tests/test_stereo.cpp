@@ -163,10 +163,15 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
                 rad2deg(Eigen::AngleAxisd(M.linear()).angle()), M.translation().norm(), median(d_rot), median(d_rot) / median(d_true));
     // In the absolute camera frame the 1.2x is NOT met (docs/calibration.md): the detector's centres
     // are so good (0.035 mm) that the recovered frame's turn of a few thousandths of a degree (the principal
-    // points' error, 0.06 mm laterally at 600 mm) dominates. Shape and depth are as good as the true model's.
+    // points' error, laterally at 600 mm) dominates. Shape and depth are as good as the true model's.
     EXPECT_LE(median(d_rot), 1.2 * median(d_true));
     EXPECT_LE(median(d_rec), 3.0 * median(d_true));
-    EXPECT_LT(std::abs(dz_rec), 0.02);
+    // The scenes' mean depth error is the calibration's (the blob noise averages out over 72 points): within
+    // 3 SD of what the calibration's covariance gives along the axis at the field's middle.
+    const TriangulationUncertainty u = psvs_triangulation_uncertainty(q, s.psvs.covariance, 600);
+    ASSERT_TRUE(u.computed);
+    std::printf("mean depth error %+.4f mm, the calibration's SD along the axis at 600 mm %.4f mm\n", dz_rec, u.centre_depth_mm);
+    EXPECT_LT(std::abs(dz_rec), 3 * u.centre_depth_mm);
   }
   const auto proj = back.project(Vec3(10, -20, 600));
   const auto truth = model.project(Vec3(10, -20, 600));

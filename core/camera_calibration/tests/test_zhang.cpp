@@ -67,12 +67,13 @@ struct PlanCalibration {
   LensPassSummary passes;
   CalibrationResult result;
 };
-PlanCalibration calibrate_on_the_plan(const BoardSpec& spec, unsigned render_seed, unsigned plan_seed) {
+PlanCalibration calibrate_on_the_plan(const BoardSpec& spec, unsigned render_seed, unsigned plan_seed,
+                                      const std::vector<Vec2>& positions = {}) {
   const BoardCamera cam = test_camera();
   BoardRenderOptions ro;
   ro.blur_sigma_px = 0.8, ro.noise_sigma = 2.0, ro.seed = render_seed;
   PlanCalibration c;
-  c.views = edge_to_edge_views(spec, cam, 20, ro, plan_seed, 520);
+  c.views = edge_to_edge_views(spec, cam, 20, ro, plan_seed, 520, {}, positions);
   EXPECT_EQ(c.views.size(), 20u);
   c.first = detect_all(spec, c.views);
   EXPECT_EQ(c.first.size(), c.views.size());
@@ -85,8 +86,8 @@ PlanCalibration calibrate_on_the_plan(const BoardSpec& spec, unsigned render_see
 // The targets, 20 views, noise sigma 2, the capture plan of docs/calibration.md (edge_to_edge_views)
 // and calibrate-camera's pipeline (a second detection through the calibrated lens): fx, fy within 0.1 %,
 // cx, cy within 0.3 px (both boards); the largest projection error of the recovered model over the image
-// below 0.1 px is NOT reached (docs/calibration.md, "Not done"): asserted below 0.3 / 0.5 px, printed. Every
-// parameter within 4 SD.
+// below 0.1 px is not reached on this plan (its information: docs/calibration.md, "Not done"; the 12 x 9 board
+// on the corners plan below reaches it): asserted below 0.3 / 0.5 px, printed. Every parameter within 4 SD.
 TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   BoardSpec spec;
   if (GetParam() == 1) spec.kind = BoardKind::chessboard, spec.cols = 9, spec.rows = 6, spec.square_mm = 25;
@@ -151,6 +152,35 @@ TEST_P(RenderedCalibration, RecoversTheTruthWithinTheTargets) {
   EXPECT_LT(xv.max_difference_px, squares ? 1.0 : 2.0);
 }
 INSTANTIATE_TEST_SUITE_P(Boards, RenderedCalibration, ::testing::Values(0, 1));
+
+// Every rendered-board target at once, on the plan docs/calibration.md section 2 gives for the best
+// calibration: a 12 x 9 square grid, 20 views weighted to the image's corners (corner_weighted_positions),
+// calibrate-camera's pipeline. The largest projection error over the image below 0.1 px (bench_calibration
+// --plans corners-12x9: 20 of 20 seeds, session 10), fx, fy within 0.1 %, cx, cy within 0.3 px, every
+// parameter within 4 SD.
+TEST(CornersPlan, ATwelveByNineBoardMeetsEveryTarget) {
+  BoardSpec spec;
+  spec.kind = BoardKind::squares, spec.cols = 12, spec.rows = 9, spec.square_mm = 20, spec.pitch_mm = 30;
+  const PlanCalibration c = calibrate_on_the_plan(spec, 11, 105, corner_weighted_positions());
+  ASSERT_EQ(c.last.size(), 20u);
+  const CalibrationResult& r = c.result;
+  EXPECT_EQ(r.used_views(), 20);
+  const CameraModel t = truth_model(test_camera());
+  const double max_err = max_projection_difference_px(t, r.camera, 8.0);
+  std::printf("12 x 9 on the corners plan: fx %+.4f%% fy %+.4f%% cx %+.3f cy %+.3f px, largest projection error %.4f px "
+              "(first detection %.4f px), predicted %.4f px\n", 100 * (r.camera.fx / t.fx - 1), 100 * (r.camera.fy / t.fy - 1),
+              r.camera.cx - t.cx, r.camera.cy - t.cy, max_err, max_projection_difference_px(t, c.passes.first.camera, 8.0),
+              projection_uncertainty(r.camera, r.covariance).max_px);
+  EXPECT_LT(max_err, 0.1);
+  EXPECT_NEAR(r.camera.fx / t.fx, 1.0, 1e-3);
+  EXPECT_NEAR(r.camera.fy / t.fy, 1.0, 1e-3);
+  EXPECT_NEAR(r.camera.cx, t.cx, 0.3);
+  EXPECT_NEAR(r.camera.cy, t.cy, 0.3);
+  const double est[9] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, r.camera.dist[0], r.camera.dist[1],
+                         r.camera.dist[2], r.camera.dist[3], r.camera.dist[4]};
+  const double tru[9] = {t.fx, t.fy, t.cx, t.cy, t.dist[0], t.dist[1], t.dist[2], t.dist[3], t.dist[4]};
+  for (int k = 0; k < 9; ++k) EXPECT_LT(std::abs(est[k] - tru[k]), 4 * r.sd[size_t(k)]) << kParameterNames[size_t(k)];
+}
 
 // The square grid's straight-edge fits put its corners outward on edges the lens bends (0.013-0.015 px on
 // average, bench_calibration); the second detection, on the images remapped through the first calibration's

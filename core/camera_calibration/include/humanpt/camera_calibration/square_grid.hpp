@@ -9,7 +9,9 @@
 //     X in the square's colour, three in the substrate's), rotated by 90 deg for each corner, scanned over
 //     the square's region; the corner is the centre of the cluster of detecting pixels;
 //  5. sub-pixel refinement on the grey image: each square edge's 50% grey crossings between its corners,
-//     fitted with a line; the corner is the intersection of its two edges' lines.
+//     fitted with a line, then the line refined on the band's pixels themselves by fitting a blurred step
+//     (free of the interpolation's phase error, which does not average out along edges near a pixel axis);
+//     the corner is the intersection of its two edges' lines.
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
