@@ -29,8 +29,7 @@ std::string psvs_yaml(const StereoResult& s, const SplitterSpec& sp, const Mirro
   const CameraModel& r = one_lens ? s.psvs.right : s.right.camera;
   const CameraModel& l = one_lens ? s.psvs.left : s.left.camera;
   const cv::Vec3d T = one_lens ? s.psvs.T_mm : s.T_mm;
-  cv::Vec3d rvec;
-  cv::Rodrigues(one_lens ? s.psvs.R : s.R, rvec);
+  const cv::Vec3d rvec = rotation_vector(one_lens ? s.psvs.R : s.R);
   const double kDeg = 180.0 / M_PI;
   std::array<double, 5> dist;
   for (size_t k = 0; k < 5; ++k) dist[k] = one_lens ? s.psvs.dist[k] : r.dist[k];

@@ -278,11 +278,19 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
   return s;
 }
 
+cv::Vec3d rotation_vector(const cv::Matx33d& R) {
+  Eigen::Matrix3d E;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) E(i, j) = R(i, j);
+  const Eigen::AngleAxisd aa(E);  // through the quaternion: no small-angle cut-off
+  const Eigen::Vector3d v = aa.angle() * aa.axis();
+  return {v.x(), v.y(), v.z()};
+}
+
 MirrorCheck check_mirrors(const CameraModel& right, const CameraModel& left, const cv::Matx33d& R,
                           const cv::Vec3d& T, double z_mm, double tol_px) {
   MirrorCheck m;
-  cv::Vec3d rvec;
-  cv::Rodrigues(R, rvec);
+  const cv::Vec3d rvec = rotation_vector(R);
   m.rx_deg = rvec[0] * kDeg, m.ry_deg = rvec[1] * kDeg, m.rz_deg = rvec[2] * kDeg;
   m.working_distance_mm = z_mm, m.tolerance_px = tol_px;
   // Points at depth z in the right camera, over its image (ideal pinhole: the lens moves both views alike).

@@ -33,9 +33,9 @@ struct Pairs {
   std::vector<ViewObservation> right, left;
 };
 
-Pairs render_pairs(const PsvsModel& model, const Mat3& left_axes, int n) {
+Pairs render_pairs(const PsvsModel& model, const Mat3& left_axes, int n, int cols = 7, int rows = 5) {
   BoardSpec spec;
-  spec.kind = BoardKind::squares, spec.cols = 7, spec.rows = 5, spec.square_mm = 20, spec.pitch_mm = 30;
+  spec.kind = BoardKind::squares, spec.cols = cols, spec.rows = rows, spec.square_mm = 20, spec.pitch_mm = 30;
   const BoardCamera right_cam = BoardCamera::psvs_view(model, false);
   BoardCamera left_cam = BoardCamera::psvs_view(model, true);
   left_cam.axes = left_axes;
@@ -62,10 +62,12 @@ PsvsParams rig() {
   return p;
 }
 
+// The plan docs/calibration.md section 4 gives: 32 pairs of a 10 x 7 square grid (29-30 of them keep the
+// board whole in both views).
 TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
   const PsvsModel model(rig());
-  const Pairs p = render_pairs(model, Mat3::Identity(), 16);
-  ASSERT_GE(p.right.size(), 14u);
+  const Pairs p = render_pairs(model, Mat3::Identity(), 32, 10, 7);
+  ASSERT_GE(p.right.size(), 28u);
   const StereoResult s = calibrate_stereo(p.right, p.left, cv::Size(1280, 1024));
   const Vec3 T_true = model.right_centre() - model.left_centre();  // (b + m, 0, -l)
   std::printf("T = (%.4f, %.4f, %.4f) mm, truth (%.4f, %.4f, %.4f), SD (%.4f, %.4f, %.4f); rms %.3f px\n", s.T_mm[0],
@@ -161,11 +163,11 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
                 " (%.2fx); mean depth error %+.4f / %+.4f mm; after the best rigid motion of the camera frame (%.4f deg, %.4f mm) %.4f mm"
                 " (%.2fx)\n", median(d_true), median(d_rec), median(d_rec) / median(d_true), dz_true, dz_rec,
                 rad2deg(Eigen::AngleAxisd(M.linear()).angle()), M.translation().norm(), median(d_rot), median(d_rot) / median(d_true));
-    // In the absolute camera frame the 1.2x is NOT met (docs/calibration.md): the detector's centres
-    // are so good (0.035 mm) that the recovered frame's turn of a few thousandths of a degree (the principal
-    // points' error, laterally at 600 mm) dominates. Shape and depth are as good as the true model's.
+    // The target in the camera frame itself: the detector's centres are so good (0.035 mm) that the
+    // principal points must be right within a few hundredths of a px, which this plan gives (bench_calibration
+    // psvs --board 10x7: 0.94-1.13x over 4 seeds); after the rigid motion a hand-eye absorbs, better still.
+    EXPECT_LE(median(d_rec), 1.2 * median(d_true));
     EXPECT_LE(median(d_rot), 1.2 * median(d_true));
-    EXPECT_LE(median(d_rec), 3.0 * median(d_true));
     // The scenes' mean depth error is the calibration's (the blob noise averages out over 72 points): within
     // 3 SD of what the calibration's covariance gives along the axis at the field's middle.
     const TriangulationUncertainty u = psvs_triangulation_uncertainty(q, s.psvs.covariance, 600);
@@ -385,6 +387,31 @@ TEST(PsvsUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
   EXPECT_GT(u.ratios[2].ratio, 1.0);
   EXPECT_FALSE(psvs_triangulation_uncertainty(last, {}, 600).computed);
   EXPECT_THROW(psvs_point_covariance(rig(), std::vector<double>(9), where[0]), std::invalid_argument);
+}
+
+// A rotation between the virtual cameras far below a thousandth of a degree still reaches psvs.yaml and the
+// mirror check: cv::Rodrigues would return zero below 1e-5 rad, and 8e-6 rad about y (a calibration's real
+// estimate on rendered pairs) moves the left view by 0.011 px, the TOB's depth by 0.03 mm at 600 mm.
+TEST(PsvsCalibration, ATinyRotationBetweenTheViewsIsKept) {
+  const cv::Vec3d rvec(-2.5e-6, 8.4e-6, -5.1e-7);
+  StereoResult s;
+  s.right.camera.width = s.left.camera.width = 1280, s.right.camera.height = s.left.camera.height = 1024;
+  s.right.camera.fx = s.right.camera.fy = s.left.camera.fx = s.left.camera.fy = 1400;
+  s.right.camera.cx = s.left.camera.cx = 640, s.right.camera.cy = s.left.camera.cy = 512;
+  s.T_mm = cv::Vec3d(100.3, 0, -0.38);
+  cv::Rodrigues(rvec, s.R);
+  const cv::Vec3d back = rotation_vector(s.R);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k], rvec[k], 1e-12) << k;
+  const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
+  EXPECT_NEAR(m.ry_deg, rad2deg(rvec[1]), 1e-9);
+  const PsvsParams q = PsvsParams::from_config(Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml").section("psvs"));
+  ASSERT_TRUE(q.left_rotation_deg);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR((*q.left_rotation_deg)[k], -rad2deg(rvec[k]), 1e-9) << k;
+  // And a half turn (the other end of the conversion) comes back too.
+  const cv::Vec3d big(0, 0, M_PI - 1e-3);
+  cv::Matx33d R;
+  cv::Rodrigues(big, R);
+  EXPECT_NEAR(cv::norm(rotation_vector(R) - big), 0, 1e-9);
 }
 
 TEST(PsvsCalibration, OpenCvStereoPhotographsMatchStereoCalibrate) {

@@ -45,6 +45,11 @@ struct StereoResult {
 StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const std::vector<ViewObservation>& left,
                               cv::Size image_size, const CalibrationOptions& options = {});
 
+/// The rotation vector (rad) of R, exact for small rotations. cv::Rodrigues returns zero for rotations below
+/// 1e-5 rad (0.00057 deg); between two virtual cameras that is 0.014 px in the left view at au 1400, which shifts
+/// the TOB's depth at 600 mm by about 0.03 mm, as much as the blob noise costs.
+cv::Vec3d rotation_vector(const cv::Matx33d& R);
+
 /// The mirror alignment check: the rotation between the virtual cameras, and the vertical disparity it (and
 /// T's y component) causes for points at the working distance over the right image.
 struct MirrorCheck {
