@@ -103,7 +103,7 @@ TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params
                                                         double depth_mm, const std::vector<double>& sigmas) {
   TriangulationUncertainty u;
   u.depth_mm = depth_mm;
-  if (C.size() != size_t(kN * kN)) return u;
+  if (C.size() != size_t(kN * kN) || !std::all_of(C.begin(), C.end(), [](double x) { return std::isfinite(x); })) return u;
   const Covariance Cm = matrix_of(C, "psvs_triangulation_uncertainty");
   const PsvsParams base = explicit_params(params);
   const PsvsModel model(base);

@@ -386,6 +386,9 @@ TEST(PsvsUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
   EXPECT_GT(u.ratios[1].ratio, u.ratios[2].ratio);
   EXPECT_GT(u.ratios[2].ratio, 1.0);
   EXPECT_FALSE(psvs_triangulation_uncertainty(last, {}, 600).computed);
+  std::vector<double> broken = last_cov;
+  broken[5] = NAN;
+  EXPECT_FALSE(psvs_triangulation_uncertainty(last, broken, 600).computed);
   EXPECT_THROW(psvs_point_covariance(rig(), std::vector<double>(9), where[0]), std::invalid_argument);
 }
 

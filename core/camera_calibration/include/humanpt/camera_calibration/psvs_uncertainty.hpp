@@ -44,7 +44,7 @@ struct TriangulationUncertainty {
 
 /// Over an 11 x 9 grid of the right view at `depth_mm` (z in C), points seen inside both images. The blob noise
 /// levels: the TOB detector's centres on rendered scenes are at about 0.01 px (docs/calibration.md).
-/// Not computed (computed = false) without a covariance.
+/// Not computed (computed = false) without a covariance, or with a non-finite one.
 TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& covariance,
                                                         double depth_mm,
                                                         const std::vector<double>& blob_sigmas_px = {0.01, 0.02, 0.05, 0.1});
