@@ -46,7 +46,10 @@ void print_check(const calib::MirrorCheck& m) {
   std::printf("  vertical disparity at %.0f mm: %.3f px (tolerance %.2f px): parallel-camera model (eq. 2-6) %s\n",
               m.working_distance_mm, m.vertical_disparity_px, m.tolerance_px,
               m.parallel_model_holds ? "holds" : "does NOT hold: align the mirrors");
-  if (!m.parallel_model_holds)
+  if (!m.parallel_model_holds && std::sqrt(m.rx_deg * m.rx_deg + m.ry_deg * m.ry_deg + m.rz_deg * m.rz_deg) > 5.0)
+    std::printf("  the turn is more than psvs.left_rotation_deg's 5 deg: run and detect refuse such a psvs.yaml; align the\n"
+                "  mirrors and calibrate again\n");
+  else if (!m.parallel_model_holds)
     std::printf("  until then: psvs.left_rotation_deg: [%.4f, %.4f, %.4f] (calibrate-psvs writes it into psvs.yaml) makes\n"
                 "  the detector and the pose use the measured rotation (a general two-view model)\n", -m.rx_deg, -m.ry_deg,
                 -m.rz_deg);
@@ -119,21 +122,31 @@ int run_calibrate_psvs(const PsvsArgs& a) {
                 check.ry_deg, check.rz_deg, s.sd[0], s.sd[1], s.sd[2]);
   report += buf;
   // What the fit's uncertainty costs a TOB point at the working distance, in the model psvs.yaml holds.
-  const calib::TriangulationUncertainty tu = calib::psvs_triangulation_uncertainty(
-      PsvsParams::from_config(Config::from_string(psvs_text, dir + "psvs.yaml").section("psvs")), s.psvs.covariance,
-      a.distance_mm);
+  calib::TriangulationUncertainty tu;
+  try {
+    tu = calib::psvs_triangulation_uncertainty(
+        PsvsParams::from_config(Config::from_string(psvs_text, dir + "psvs.yaml").section("psvs")), s.psvs.covariance,
+        a.distance_mm);
+  } catch (const std::exception& e) {  // a rig the model refuses (mirrors far out): the rest of the report still
+    tu.reason = e.what();
+  }
   std::string tob_line;
   if (tu.computed) {
+    std::string centre = "the right view's centre not seen by both views";
+    if (tu.centre_ok) {
+      std::snprintf(buf, sizeof buf, "%.4f mm at the right view's centre (sideways %.4f, along the axis %.4f)", tu.centre_mm,
+                    tu.centre_lateral_mm, tu.centre_depth_mm);
+      centre = buf;
+    }
     std::snprintf(buf, sizeof buf,
-                  "\nTOB triangulation at %.0f mm (--distance-mm): the calibration's uncertainty moves a point triangulated "
-                  "from exact blob centres by\n  %.4f mm RMS (median over %d points of the field both views see), %.4f mm "
-                  "largest; %.4f mm at the right view's centre (sideways %.4f, along the axis %.4f);\n"
+                  "\nTOB triangulation at z = %.0f mm in C (--distance-mm; PSVS_MODEL.md's frame, the right camera b/2 behind"
+                  " it): the calibration's uncertainty moves a point triangulated from exact blob centres by\n  %.4f mm RMS "
+                  "(median over %d points of the field both views see), %.4f mm largest; %s;\n"
                   "  after the best rigid motion of the camera frame (what a hand-eye calibration through this model "
                   "absorbs) %.4f mm median, %.4f mm largest\n"
                   "  blob-centre noise alone (a perfect calibration) and the expected RMS error with this calibration over "
                   "that, as it is and after the rigid motion:\n",
-                  tu.depth_mm, tu.median_mm, tu.points, tu.largest_mm, tu.centre_mm, tu.centre_lateral_mm, tu.centre_depth_mm,
-                  tu.rigid_median_mm, tu.rigid_largest_mm);
+                  tu.depth_mm, tu.median_mm, tu.points, tu.largest_mm, centre.c_str(), tu.rigid_median_mm, tu.rigid_largest_mm);
     report += buf;
     for (const auto& r : tu.ratios) {
       std::snprintf(buf, sizeof buf, "    %.2f px: %.4f mm, x %.2f, x %.2f\n", r.blob_sigma_px, r.noise_median_mm, r.ratio,
@@ -151,7 +164,7 @@ int run_calibrate_psvs(const PsvsArgs& a) {
     }
     tob_line += " of blob noise against a perfect calibration\n";
   } else {
-    report += "\nTOB triangulation: not computed (the solver gave no covariance of the PSVS fit)\n";
+    report += "\nTOB triangulation: not computed (" + tu.reason + ")\n";
   }
   if (passes.passes) {
     std::snprintf(buf, sizeof buf, "\nDetection through the lens: %d pass(es) after the first calibration, the last moved either "

@@ -65,6 +65,8 @@ Covariance matrix_of(const std::vector<double>& C, const char* who) {
   if (C.size() != size_t(kN * kN))
     throw std::invalid_argument(std::string(who) + ": expected a 19 x 19 covariance, got " + std::to_string(C.size()) +
                                 " values");
+  if (!std::all_of(C.begin(), C.end(), [](double x) { return std::isfinite(x); }))
+    throw std::invalid_argument(std::string(who) + ": the covariance has non-finite values");
   Covariance Cm;
   for (int i = 0; i < kN; ++i)
     for (int j = 0; j < kN; ++j) Cm(i, j) = C[size_t(i * kN + j)];
@@ -89,6 +91,9 @@ std::optional<Jacobian> point_jacobian(const PsvsParams& base, const PsvsModel& 
   return A;
 }
 
+TriangulationUncertainty triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& C,
+                                                   double depth_mm, const std::vector<double>& sigmas);
+
 }  // namespace
 
 std::optional<Mat3> psvs_point_covariance(const PsvsParams& params, const std::vector<double>& C, const Vec3& p_c) {
@@ -101,9 +106,26 @@ std::optional<Mat3> psvs_point_covariance(const PsvsParams& params, const std::v
 
 TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& C,
                                                         double depth_mm, const std::vector<double>& sigmas) {
+  try {
+    return triangulation_uncertainty(params, C, depth_mm, sigmas);
+  } catch (const std::exception& e) {  // PsvsModel refusing the (moved) parameters, a bad covariance
+    TriangulationUncertainty u;
+    u.depth_mm = depth_mm;
+    u.reason = e.what();
+    return u;
+  }
+}
+
+namespace {
+
+TriangulationUncertainty triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& C,
+                                                   double depth_mm, const std::vector<double>& sigmas) {
   TriangulationUncertainty u;
   u.depth_mm = depth_mm;
-  if (C.size() != size_t(kN * kN) || !std::all_of(C.begin(), C.end(), [](double x) { return std::isfinite(x); })) return u;
+  if (C.empty()) {
+    u.reason = "the solver gave no covariance of the PSVS fit";
+    return u;
+  }
   const Covariance Cm = matrix_of(C, "psvs_triangulation_uncertainty");
   const PsvsParams base = explicit_params(params);
   const PsvsModel model(base);
@@ -123,7 +145,10 @@ TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params
       if (!sp || !inside(model.distort(sp->right)) || !inside(model.distort(sp->left))) continue;
       if (const auto A = point_jacobian(base, model, Cm, X)) points.push_back(X), jac.push_back(*A);
     }
-  if (points.size() < 3) return u;
+  if (points.size() < 3) {
+    u.reason = "fewer than 3 points of the grid at " + std::to_string(depth_mm) + " mm are seen by both views";
+    return u;
+  }
   // The same errors after the best rigid motion of the frame over these points (what a hand-eye calibration
   // through this model absorbs): for small motions the fitted (w, t) is linear in the parameters' error, so the
   // residual is the projection of the stacked dX/dθ off the span of the motions w x (X - c) + t.
@@ -163,6 +188,7 @@ TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params
   u.rigid_median_mm = median_of(rigid), u.rigid_largest_mm = *std::max_element(rigid.begin(), rigid.end());
   if (const auto A = point_jacobian(base, model, Cm, at_pixel(p.u0R, p.v0R))) {
     const Mat3 S = *A * Cm * A->transpose();
+    u.centre_ok = true;
     u.centre_mm = std::sqrt(S.trace());
     u.centre_lateral_mm = std::sqrt(S(0, 0) + S(1, 1));
     u.centre_depth_mm = std::sqrt(S(2, 2));
@@ -172,4 +198,5 @@ TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params
   return u;
 }
 
+}  // namespace
 }  // namespace humanpt::calib

@@ -77,6 +77,7 @@ TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
     const PsvsModel rec(PsvsParams::from_config(Config::load((d / "out" / "psvs.yaml").string()).section("psvs")));
     const Vec3 X = truth.right_centre() + Vec3(0, 0, 600 - truth.right_centre().z());
     const auto sp = truth.project(X);
+    ASSERT_TRUE(sp);
     const auto Y = rec.triangulate_ml({rec.undistort(sp->right), rec.undistort(sp->left)});
     ASSERT_TRUE(Y);
     std::printf("TOB point at the right view's centre, 600 mm: predicted RMS %.4f mm from the report, actual %.4f mm\n",
@@ -105,6 +106,26 @@ TEST(CalibratePsvsCommand, AMisalignedMirrorFailsTheCheck) {
   const Result chk = run("check-mirrors --from " + (d / "out").string());
   EXPECT_EQ(chk.code, 1) << chk.out;
   EXPECT_NE(chk.out.find("does NOT hold"), std::string::npos) << chk.out;
+}
+
+// Mirrors far out (6 deg about x: more than psvs.left_rotation_deg's 5 deg) still give the whole report and the
+// mirror check's advice; only the TOB figure, whose model refuses such a rig, says why it is missing.
+TEST(CalibratePsvsCommand, MirrorsFarOutStillGiveTheWholeReport) {
+  const fs::path d = fs::path(::testing::TempDir()) / "calibrate_psvs_far_out";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const auto [r, l] = write_pairs(d, 10, 6.0);
+  const Result res = run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string());
+  ASSERT_EQ(res.code, 0) << res.out;
+  EXPECT_NE(res.out.find("does NOT hold"), std::string::npos) << res.out;
+  EXPECT_NE(res.out.find("run and detect refuse such a psvs.yaml"), std::string::npos) << res.out;
+  for (const char* f : {"psvs.yaml", "report.txt", "right_residuals.png", "left_uncertainty.png"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  std::ifstream in(d / "out" / "report.txt");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("TOB triangulation: not computed (");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_NE(text.find("left_rotation_deg", at), std::string::npos) << text.substr(at, 300);
 }
 
 TEST(CalibratePsvsCommand, BadArgumentsAreExitTwo) {

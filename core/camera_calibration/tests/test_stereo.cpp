@@ -168,12 +168,14 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
     // psvs --board 10x7: 0.94-1.13x over 4 seeds); after the rigid motion a hand-eye absorbs, better still.
     EXPECT_LE(median(d_rec), 1.2 * median(d_true));
     EXPECT_LE(median(d_rot), 1.2 * median(d_true));
-    // The scenes' mean depth error is the calibration's (the blob noise averages out over 72 points): within
-    // 3 SD of what the calibration's covariance gives along the axis at the field's middle.
+    // The scenes' mean depth error beyond the true model's (the detector's own, which the blob noise leaves
+    // over 72 points) is the calibration's: within 3 SD of what its covariance gives along the axis there.
     const TriangulationUncertainty u = psvs_triangulation_uncertainty(q, s.psvs.covariance, 600);
     ASSERT_TRUE(u.computed);
-    std::printf("mean depth error %+.4f mm, the calibration's SD along the axis at 600 mm %.4f mm\n", dz_rec, u.centre_depth_mm);
-    EXPECT_LT(std::abs(dz_rec), 3 * u.centre_depth_mm);
+    ASSERT_TRUE(u.centre_ok);
+    std::printf("mean depth error %+.4f mm beyond the true model's, the calibration's SD along the axis at 600 mm %.4f mm\n",
+                dz_rec - dz_true, u.centre_depth_mm);
+    EXPECT_LT(std::abs(dz_rec - dz_true), 3 * u.centre_depth_mm);
   }
   const auto proj = back.project(Vec3(10, -20, 600));
   const auto truth = model.project(Vec3(10, -20, 600));
@@ -337,7 +339,9 @@ TEST(PsvsUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
     for (const Vec3& X : u.points_mm) {
       const auto sp = model.project(X);
       ASSERT_TRUE(sp);
-      got.push_back(*back.triangulate_ml({back.undistort(sp->right), back.undistort(sp->left)}));
+      const auto Y = back.triangulate_ml({back.undistort(sp->right), back.undistort(sp->left)});
+      ASSERT_TRUE(Y);
+      got.push_back(*Y);
     }
     const auto [abs2, rigid2] = mean_squared_errors(got, u.points_mm);
     field_actual2 += abs2, field_rigid_actual2 += rigid2;
@@ -356,7 +360,8 @@ TEST(PsvsUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
     const double actual = std::sqrt(actual2[k] / trials), predicted = std::sqrt(predicted2[k] / trials);
     std::printf("  at (%.0f, %.0f, %.0f) mm: RMS point error %.4f mm over %d calibrations, predicted %.4f mm (ratio %.2f)\n",
                 where[k].x(), where[k].y(), where[k].z(), actual, trials, predicted, actual / predicted);
-    // 30 trials of a 3-D error: the RMS is known to about 8 %; the bounds are 4-5 of those.
+    // 30 trials of a 3-D error: the RMS is known to 8-13 % (3 to 1 effective dimensions: the error is mostly
+    // sideways); the bounds are 2.3-5 of those (the seeds are fixed: not flaky).
     EXPECT_GT(actual / predicted, 0.7) << k;
     EXPECT_LT(actual / predicted, 1.4) << k;
   }
@@ -368,9 +373,10 @@ TEST(PsvsUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
     EXPECT_GT(actual / predicted, 0.7) << what;
     EXPECT_LT(actual / predicted, 1.4) << what;
   }
-  // The summary calibrate-psvs reports, on the last calibration: the calibration's part over the field at
-  // 600 mm brackets the points' predictions; the blob noise's part grows in proportion to its SD and the
-  // expected ratio falls towards 1 as it does.
+  // The summary calibrate-psvs reports, on the last calibration. Consistency checks of how it is assembled
+  // (the figures themselves are checked by repetition above): the middle point's prediction within the field's
+  // largest, the centre's parts adding up, the noise's part in proportion to its SD, the ratio falling
+  // towards 1 as the noise grows.
   const TriangulationUncertainty u = psvs_triangulation_uncertainty(last, last_cov, 600, {0.02, 0.05, 0.1});
   ASSERT_TRUE(u.computed);
   std::printf("  over the field at 600 mm (%d points): %.4f mm median, %.4f largest, %.4f at the centre (lateral %.4f,"
@@ -389,6 +395,13 @@ TEST(PsvsUncertainty, AgreesWithTheSpreadOfRepeatedCalibrations) {
   std::vector<double> broken = last_cov;
   broken[5] = NAN;
   EXPECT_FALSE(psvs_triangulation_uncertainty(last, broken, 600).computed);
+  EXPECT_THROW(psvs_point_covariance(last, broken, where[0]), std::invalid_argument);
+  // A model PsvsModel refuses (mirrors 6 deg out) is not computed, with the reason, and does not throw.
+  PsvsParams far_out = last;
+  far_out.left_rotation_deg = Vec3(6, 0, 0);
+  const TriangulationUncertainty refused = psvs_triangulation_uncertainty(far_out, last_cov, 600);
+  EXPECT_FALSE(refused.computed);
+  EXPECT_NE(refused.reason.find("left_rotation_deg"), std::string::npos) << refused.reason;
   EXPECT_THROW(psvs_point_covariance(rig(), std::vector<double>(9), where[0]), std::invalid_argument);
 }
 
