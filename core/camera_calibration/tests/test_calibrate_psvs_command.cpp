@@ -50,20 +50,34 @@ std::pair<std::string, std::string> write_pairs(const fs::path& dir, int n, doub
 
 const char* kBoard = "--board squares --cols 7 --rows 5 --square-mm 20 --pitch-mm 30";
 
-TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
-  const fs::path d = fs::path(::testing::TempDir()) / "calibrate_psvs_ok";
+// A fresh folder `name` under the test's temporary one, n rendered pairs in it (the left camera turned by
+// tilt_deg), and calibrate-psvs run on them into name/out.
+struct Calibrated {
+  fs::path out;
+  Result res;
+};
+Calibrated calibrate_pairs(const std::string& name, int n, double tilt_deg) {
+  const fs::path d = fs::path(::testing::TempDir()) / name;
   fs::remove_all(d);
   fs::create_directories(d);
-  const auto [r, l] = write_pairs(d, 12, 0.0);
-  const Result res = run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string());
+  const auto [r, l] = write_pairs(d, n, tilt_deg);
+  return {d / "out", run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string())};
+}
+
+std::string read_text(const fs::path& f) {
+  std::ifstream in(f);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
+  const auto [out, res] = calibrate_pairs("calibrate_psvs_ok", 12, 0.0);
   ASSERT_EQ(res.code, 0) << res.out;
   for (const char* f : {"psvs.yaml", "intrinsics.yml", "extrinsics.yml", "report.txt", "right_residuals.png", "left_residuals.png",
                         "right_uncertainty.png", "left_uncertainty.png"})
-    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+    EXPECT_TRUE(fs::exists(out / f)) << f;
   {
     // The report names the plots it refers to, each virtual camera its own.
-    std::ifstream in(d / "out" / "report.txt");
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string text = read_text(out / "report.txt");
     EXPECT_NE(text.find("right_uncertainty.png maps it"), std::string::npos);
     EXPECT_NE(text.find("left_uncertainty.png maps it"), std::string::npos);
     // What the fit's uncertainty costs a TOB point at the working distance, against this calibration's actual
@@ -74,7 +88,7 @@ TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
     ASSERT_NE(from, std::string::npos);
     const double predicted = std::stod(text.substr(from + 2, at - from - 2));
     const PsvsModel truth{PsvsParams{}};
-    const PsvsModel rec(PsvsParams::from_config(Config::load((d / "out" / "psvs.yaml").string()).section("psvs")));
+    const PsvsModel rec(PsvsParams::from_config(Config::load((out / "psvs.yaml").string()).section("psvs")));
     const Vec3 X = truth.right_centre() + Vec3(0, 0, 600 - truth.right_centre().z());
     const auto sp = truth.project(X);
     ASSERT_TRUE(sp);
@@ -86,24 +100,20 @@ TEST(CalibratePsvsCommand, WritesPsvsYamlAndStereoFilesAndTheMirrorsPass) {
     EXPECT_LT(predicted, 20 * (*Y - X).norm());
     EXPECT_NE(res.out.find("TOB point at 600 mm:"), std::string::npos) << res.out;
   }
-  const PsvsParams p = PsvsParams::from_config(Config::load((d / "out" / "psvs.yaml").string()).section("psvs"));
+  const PsvsParams p = PsvsParams::from_config(Config::load((out / "psvs.yaml").string()).section("psvs"));
   const PsvsParams truth;
   EXPECT_NEAR(p.au, truth.au, 2.0);
   EXPECT_NEAR(p.u0L, truth.u0L, 1.0);
   EXPECT_NEAR(p.b_mm, truth.b_mm, 0.2);
-  const Result chk = run("check-mirrors --from " + (d / "out").string());
+  const Result chk = run("check-mirrors --from " + out.string());
   EXPECT_EQ(chk.code, 0) << chk.out;
   EXPECT_NE(chk.out.find("holds"), std::string::npos) << chk.out;
 }
 
 TEST(CalibratePsvsCommand, AMisalignedMirrorFailsTheCheck) {
-  const fs::path d = fs::path(::testing::TempDir()) / "calibrate_psvs_tilted";
-  fs::remove_all(d);
-  fs::create_directories(d);
-  const auto [r, l] = write_pairs(d, 12, 0.3);
-  const Result res = run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string());
+  const auto [out, res] = calibrate_pairs("calibrate_psvs_tilted", 12, 0.3);
   ASSERT_EQ(res.code, 0) << res.out;
-  const Result chk = run("check-mirrors --from " + (d / "out").string());
+  const Result chk = run("check-mirrors --from " + out.string());
   EXPECT_EQ(chk.code, 1) << chk.out;
   EXPECT_NE(chk.out.find("does NOT hold"), std::string::npos) << chk.out;
 }
@@ -111,18 +121,13 @@ TEST(CalibratePsvsCommand, AMisalignedMirrorFailsTheCheck) {
 // Mirrors far out (6 deg about x: more than psvs.left_rotation_deg's 5 deg) still give the whole report and the
 // mirror check's advice; only the TOB figure, whose model refuses such a rig, says why it is missing.
 TEST(CalibratePsvsCommand, MirrorsFarOutStillGiveTheWholeReport) {
-  const fs::path d = fs::path(::testing::TempDir()) / "calibrate_psvs_far_out";
-  fs::remove_all(d);
-  fs::create_directories(d);
-  const auto [r, l] = write_pairs(d, 10, 6.0);
-  const Result res = run(std::string("calibrate-psvs ") + kBoard + " --right" + r + " --left" + l + " --out " + (d / "out").string());
+  const auto [out, res] = calibrate_pairs("calibrate_psvs_far_out", 10, 6.0);
   ASSERT_EQ(res.code, 0) << res.out;
   EXPECT_NE(res.out.find("does NOT hold"), std::string::npos) << res.out;
   EXPECT_NE(res.out.find("run and detect refuse such a psvs.yaml"), std::string::npos) << res.out;
   for (const char* f : {"psvs.yaml", "report.txt", "right_residuals.png", "left_uncertainty.png"})
-    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
-  std::ifstream in(d / "out" / "report.txt");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const std::string text = read_text(out / "report.txt");
   const size_t at = text.find("TOB triangulation: not computed (");
   ASSERT_NE(at, std::string::npos) << text;
   EXPECT_NE(text.find("left_rotation_deg", at), std::string::npos) << text.substr(at, 300);
