@@ -268,6 +268,14 @@ void BM_BoardSquareGridPaper(benchmark::State& st) {
   for (auto _ : st)
     if (!calib::detect_square_grid(boards().squares, so).found) st.SkipWithError("square grid not found");
 }
+// The same without step 5's fit of each edge line on the pixels (the detector before session 10): the
+// baseline of that fit's cost, in the same run.
+void BM_BoardSquareGridPaperProfileLines(benchmark::State& st) {
+  calib::SquareGridOptions so;
+  so.cols = 7, so.rows = 5, so.pitch_over_side = 1.5, so.pixel_edge_fit = false;
+  for (auto _ : st)
+    if (!calib::detect_square_grid(boards().squares, so).found) st.SkipWithError("square grid not found");
+}
 void BM_BoardFindChessboardCornersSB(benchmark::State& st) {
   std::vector<cv::Point2f> pts;
   for (auto _ : st)
@@ -286,6 +294,7 @@ void BM_BoardFindChessboardCornersSubPix(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_BoardSquareGridPaper)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoardSquareGridPaperProfileLines)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoardFindChessboardCornersSB)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoardFindChessboardCornersSubPix)->Unit(benchmark::kMillisecond);
 

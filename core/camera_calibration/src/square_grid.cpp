@@ -327,7 +327,7 @@ void Detector::refine(Square& sq) const {
   // off; the second pass samples the edges between the first pass's corners.
   // The pixel-level edge fit (fit_edge_model) only in the second, where the corners are already close.
   for (int pass = 0; pass < 2; ++pass)
-    if (!refine_once(sq, pass == 1)) return;
+    if (!refine_once(sq, pass == 1 && opt_.pixel_edge_fit)) return;
 }
 
 bool Detector::refine_once(Square& sq, bool fit_model) const {

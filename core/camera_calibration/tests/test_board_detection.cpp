@@ -77,6 +77,38 @@ TEST(SquareGrid, FindsAndOrdersEveryCornerToSixtyDegrees) {
   EXPECT_LE(med, 0.05);
 }
 
+// Step 5's line fit on the pixels (square_grid.hpp): on a board square to the image, every edge within a
+// degree of a pixel axis, where the profiles' lines were furthest off (docs/calibration.md section 1), the
+// corners are closer to the truth with it than without, at each of five sub-pixel placements of the board.
+TEST(SquareGrid, EdgesAlongThePixelAxesAreFittedOnThePixels) {
+  BoardSpec s;
+  s.kind = BoardKind::squares, s.cols = 7, s.rows = 5, s.square_mm = 20, s.pitch_mm = 30;
+  BoardCamera cam = test_camera();
+  cam.distortion.clear();  // straight edges: the lines are the model, the phase error the only difference
+  const BoardPattern pat = pattern_of(s);
+  SquareGridOptions with, without;
+  with.cols = without.cols = 7, with.rows = without.rows = 5, with.pitch_over_side = without.pitch_over_side = 1.5;
+  without.pixel_edge_fit = false;
+  double sum_with = 0, sum_without = 0;
+  for (int k = 0; k < 5; ++k) {
+    const Pose cTb = board_pose(pat, Vec3(0.13 * k, 0.11 * k, 600), 0, 0, 0.5);
+    const BoardView v = render_board(pat, cam, cTb, nuisances(0.8, 2.0, unsigned(7 + k)));
+    const SquareGridResult a = detect_square_grid(v.image, with), b = detect_square_grid(v.image, without);
+    ASSERT_TRUE(a.found && b.found) << k << ": " << a.reason << " / " << b.reason;
+    auto rms = [&](const std::vector<cv::Point2f>& found) {
+      double e2 = 0;
+      const auto e = corner_errors(s, found, v.feature_px);
+      for (double x : e) e2 += x * x / double(e.size());
+      return std::sqrt(e2);
+    };
+    const double ra = rms(a.corners_px), rb = rms(b.corners_px);
+    std::printf("  placement %d: RMS corner error %.4f px with the pixel fit, %.4f px with the profiles' lines\n", k, ra, rb);
+    EXPECT_LT(ra, rb) << k;
+    sum_with += ra, sum_without += rb;
+  }
+  EXPECT_LT(sum_with, 0.8 * sum_without);
+}
+
 TEST(SquareGrid, ReportsAWrongSquareCount) {
   BoardSpec s;
   s.kind = BoardKind::squares, s.cols = 7, s.rows = 5, s.square_mm = 20, s.pitch_mm = 30;

@@ -25,6 +25,7 @@ struct SquareGridOptions {
   double pitch_over_side = 1.5; ///< centre pitch / square side (board geometry)
   cv::Point2f start_px{-1, -1}; ///< start point of the segmentation; default (negative): image centre
   bool refine = true;           ///< step 5 (off: the template cluster centres)
+  bool pixel_edge_fit = true;   ///< step 5's line refined on the pixels (off: the profiles' lines; for comparisons)
 };
 
 struct SquareGridResult {
