@@ -19,6 +19,7 @@
 #include <humanpt/camera_calibration/through_lens.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/errors.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -46,9 +47,10 @@ void print_check(const calib::MirrorCheck& m) {
   std::printf("  vertical disparity at %.0f mm: %.3f px (tolerance %.2f px): parallel-camera model (eq. 2-6) %s\n",
               m.working_distance_mm, m.vertical_disparity_px, m.tolerance_px,
               m.parallel_model_holds ? "holds" : "does NOT hold: align the mirrors");
-  if (!m.parallel_model_holds && std::sqrt(m.rx_deg * m.rx_deg + m.ry_deg * m.ry_deg + m.rz_deg * m.rz_deg) > 5.0)
-    std::printf("  the turn is more than psvs.left_rotation_deg's 5 deg: run and detect refuse such a psvs.yaml; align the\n"
-                "  mirrors and calibrate again\n");
+  if (!m.parallel_model_holds &&
+      std::sqrt(m.rx_deg * m.rx_deg + m.ry_deg * m.ry_deg + m.rz_deg * m.rz_deg) > PsvsParams::kMaxLeftRotationDeg)
+    std::printf("  the turn is more than psvs.left_rotation_deg's %g deg: run and detect refuse such a psvs.yaml; align the\n"
+                "  mirrors and calibrate again\n", PsvsParams::kMaxLeftRotationDeg);
   else if (!m.parallel_model_holds)
     std::printf("  until then: psvs.left_rotation_deg: [%.4f, %.4f, %.4f] (calibrate-psvs writes it into psvs.yaml) makes\n"
                 "  the detector and the pose use the measured rotation (a general two-view model)\n", -m.rx_deg, -m.ry_deg,

@@ -70,7 +70,7 @@ void PsvsParams::validate() const {
        "distortion must list 4 or 5 coefficients (k1 k2 p1 p2 [k3])");
   // Beyond a few degrees the mirrors are not misaligned but broken, and the eq. 4 start of the ML
   // triangulation (on rectified pixels) would no longer be the parallel model's.
-  need(!left_rotation_deg || (left_rotation_deg->allFinite() && left_rotation_deg->norm() <= 5.0),
+  need(!left_rotation_deg || (left_rotation_deg->allFinite() && left_rotation_deg->norm() <= kMaxLeftRotationDeg),
        "left_rotation_deg must be 3 finite angles (deg, a rotation vector) of at most 5 deg in all");
 }
 

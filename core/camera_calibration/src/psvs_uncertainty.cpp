@@ -1,6 +1,8 @@
 // What the PSVS calibration's covariance means for a triangulated point (psvs_uncertainty.hpp).
 #include <humanpt/camera_calibration/psvs_uncertainty.hpp>
 
+#include "median.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -52,12 +54,6 @@ std::optional<Vec3> triangulate_exact(const PsvsModel& truth, const PsvsModel& m
   return model.triangulate_ml({model.undistort(measured.right), model.undistort(measured.left)});
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 using Jacobian = Eigen::Matrix<double, 3, kN>;
 using Covariance = Eigen::Matrix<double, kN, kN>;
 
@@ -90,33 +86,6 @@ std::optional<Jacobian> point_jacobian(const PsvsParams& base, const PsvsModel& 
   }
   return A;
 }
-
-TriangulationUncertainty triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& C,
-                                                   double depth_mm, const std::vector<double>& sigmas);
-
-}  // namespace
-
-std::optional<Mat3> psvs_point_covariance(const PsvsParams& params, const std::vector<double>& C, const Vec3& p_c) {
-  const Covariance Cm = matrix_of(C, "psvs_point_covariance");
-  const PsvsParams base = explicit_params(params);
-  const auto A = point_jacobian(base, PsvsModel(base), Cm, p_c);
-  if (!A) return std::nullopt;
-  return Mat3(*A * Cm * A->transpose());
-}
-
-TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& C,
-                                                        double depth_mm, const std::vector<double>& sigmas) {
-  try {
-    return triangulation_uncertainty(params, C, depth_mm, sigmas);
-  } catch (const std::exception& e) {  // PsvsModel refusing the (moved) parameters, a bad covariance
-    TriangulationUncertainty u;
-    u.depth_mm = depth_mm;
-    u.reason = e.what();
-    return u;
-  }
-}
-
-namespace {
 
 TriangulationUncertainty triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& C,
                                                    double depth_mm, const std::vector<double>& sigmas) {
@@ -199,4 +168,25 @@ TriangulationUncertainty triangulation_uncertainty(const PsvsParams& params, con
 }
 
 }  // namespace
+
+std::optional<Mat3> psvs_point_covariance(const PsvsParams& params, const std::vector<double>& C, const Vec3& p_c) {
+  const Covariance Cm = matrix_of(C, "psvs_point_covariance");
+  const PsvsParams base = explicit_params(params);
+  const auto A = point_jacobian(base, PsvsModel(base), Cm, p_c);
+  if (!A) return std::nullopt;
+  return Mat3(*A * Cm * A->transpose());
+}
+
+TriangulationUncertainty psvs_triangulation_uncertainty(const PsvsParams& params, const std::vector<double>& C,
+                                                        double depth_mm, const std::vector<double>& sigmas) {
+  try {
+    return triangulation_uncertainty(params, C, depth_mm, sigmas);
+  } catch (const std::exception& e) {  // PsvsModel refusing the (moved) parameters, a bad covariance
+    TriangulationUncertainty u;
+    u.depth_mm = depth_mm;
+    u.reason = e.what();
+    return u;
+  }
+}
+
 }  // namespace humanpt::calib

@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include <Eigen/Geometry>
+#include <opencv2/core/eigen.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -280,8 +281,7 @@ StereoResult calibrate_stereo(const std::vector<ViewObservation>& right, const s
 
 cv::Vec3d rotation_vector(const cv::Matx33d& R) {
   Eigen::Matrix3d E;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) E(i, j) = R(i, j);
+  cv::cv2eigen(R, E);
   const Eigen::AngleAxisd aa(E);  // through the quaternion: no small-angle cut-off
   const Eigen::Vector3d v = aa.angle() * aa.axis();
   return {v.x(), v.y(), v.z()};

@@ -2,6 +2,8 @@
 // intrinsics, outlier views rejected, and the two-halves cross-validation.
 #include <humanpt/camera_calibration/zhang.hpp>
 
+#include "median.hpp"
+
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 #include <opencv2/calib3d.hpp>
@@ -141,11 +143,6 @@ bool pose_of(const CameraModel& c, const ViewObservation& v, std::array<double, 
   if (!cv::solvePnP(v.object_mm, v.image_px, K, std::vector<double>(c.dist.begin(), c.dist.end()), r, t)) return false;
   for (int k = 0; k < 3; ++k) pose[size_t(k)] = r[k], pose[size_t(3 + k)] = t[k];
   return true;
-}
-
-double median_of(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace

@@ -30,6 +30,8 @@ struct PsvsParams {
   // optical centre stays where eq. 5-6 put it). calibrate-psvs writes it: -(rotation of X_left = R X_right + T).
   // Absent: the paper's parallel cameras.
   std::optional<Vec3> left_rotation_deg;
+  /// The largest turn left_rotation_deg may give (deg, its norm): beyond it the mirrors are broken, not misaligned.
+  static constexpr double kMaxLeftRotationDeg = 5.0;
 
   /// Reads and validates the `psvs` section. @throws ConfigError naming the key.
   static PsvsParams from_config(const ConfigNode& section);
