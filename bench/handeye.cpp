@@ -356,16 +356,18 @@ void noise_sweep(int seeds, int n) {
   std::printf("\n");
 }
 
-void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg, bool estimate = false) {
+// One run on the real set; returns the square size the robot's motion fits (0: skipped).
+double real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg, bool estimate = false, double square_mm = 23.6) {
   namespace fs = std::filesystem;
-  std::printf("2. Real data: %s (ViSP's Franka eye-in-hand set, 8 stations, chessboard 9 x 6 x 23.6 mm, GPL-2.0+)\n", dir.c_str());
+  std::printf("2. Real data: %s (ViSP's Franka eye-in-hand set, 8 stations, chessboard 9 x 6, stated 23.6 mm, GPL-2.0+), square %.3f mm\n",
+              dir.c_str(), square_mm);
   if (!fs::exists(fs::path(dir) / "franka_camera.xml")) {
     std::printf("   SKIPPED: %s/franka_camera.xml not found\n", dir.c_str());
-    return;
+    return 0;
   }
   const calib::CameraModel cam = read_camera(dir + "/franka_camera.xml");
   calib::BoardSpec board;
-  board.cols = 9, board.rows = 6, board.square_mm = 23.6;
+  board.cols = 9, board.rows = 6, board.square_mm = square_mm;
   std::vector<std::string> images;
   std::vector<Pose> bTf;
   for (int i = 1; i <= 8; ++i) {
@@ -387,7 +389,7 @@ void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg, 
     st.push_back(s);
   }
   SolverOptions o;
-  o.stated_size_mm = 23.6;
+  o.stated_size_mm = square_mm;
   o.robot_sd_mm = robot_sd_mm, o.robot_sd_deg = robot_sd_deg, o.estimate_variances = estimate;
   const HandEyeResult r = calibrate_hand_eye(st, &cam, o);
   if (estimate)
@@ -419,9 +421,24 @@ void real_data(const std::string& dir, double robot_sd_mm, double robot_sd_deg, 
               r.leave_one_out.max_deg, r.shuffled.max_mm);
   std::printf("   board scale fitted from the robot's motion: %.4f +- %.4f\n", r.fitted_scale, r.fitted_scale_sd);
   for (const auto& w : r.warnings) std::printf("   warning: %s\n", w.reason.c_str());
-  std::printf("   target: refined spread %.3f mm <= best OpenCV spread %.3f mm: %s; %.4f deg <= best OpenCV %.4f deg: %s\n\n",
+  std::printf("   target: refined spread %.3f mm <= best OpenCV spread %.3f mm: %s; %.4f deg <= best OpenCV %.4f deg: %s\n",
               r.refined_spread_mm, best_cv, r.refined_spread_mm <= best_cv ? "met" : "NOT met", r.refined_spread_deg, best_cv_deg,
               r.refined_spread_deg <= best_cv_deg ? "met" : "NOT met");
+  // The spread is measured on the stations each method was solved from; a left-out station is not.
+  std::printf("   held out (each station predicted from the other %zu):\n   %-18s %10s %10s %10s\n", st.size() - 1, "method", "rms_mm", "rms_deg", "rms_px");
+  double ho_mm = INFINITY, ho_deg = INFINITY, ho_px = INFINITY;
+  for (const auto& m : r.methods) {
+    if (!m.solution.ok || !m.held_out.done) continue;
+    std::printf("   %-18s %10.3f %10.4f %10.3f\n", m.solution.method.c_str(), m.held_out.rms_mm, m.held_out.rms_deg, m.held_out.rms_residual);
+    if (m.solution.method.rfind("opencv", 0) == 0)
+      ho_mm = std::min(ho_mm, m.held_out.rms_mm), ho_deg = std::min(ho_deg, m.held_out.rms_deg), ho_px = std::min(ho_px, m.held_out.rms_residual);
+  }
+  const HeldOut& h = r.refined_held_out;
+  std::printf("   %-18s %10.3f %10.4f %10.3f\n", "refined (ours)", h.rms_mm, h.rms_deg, h.rms_residual);
+  std::printf("   held out against the best OpenCV: %.3f / %.3f mm %s, %.4f / %.4f deg %s, %.3f / %.3f px %s\n\n", h.rms_mm, ho_mm,
+              h.rms_mm <= ho_mm ? "better" : "worse", h.rms_deg, ho_deg, h.rms_deg <= ho_deg ? "better" : "worse", h.rms_residual, ho_px,
+              h.rms_residual <= ho_px ? "better" : "worse");
+  return square_mm * r.fitted_scale;
 }
 
 }  // namespace
@@ -473,8 +490,9 @@ int run_handeye_bench(int argc, char** argv) {
     real_data(real, 0, 0);
     real_data(real, 5.0, 0.2);
     real_data(real, 1.0, 0.05);
-    real_data(real, 1.0, 0.1, true);
+    const double fits_mm = real_data(real, 1.0, 0.1, true);
     real_data(real, 5.0, 0.5, true);  // another start: the estimate must not depend on it
+    if (fits_mm > 0) real_data(real, 1.0, 0.1, true, fits_mm);  // the board's size the scale warning gives
   }
   return 0;
 }

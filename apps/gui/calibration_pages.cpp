@@ -23,6 +23,9 @@
 
 #include <opencv2/core/persistence.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace humanpt::gui {
 namespace {
 
@@ -273,6 +276,8 @@ HandEyeCalibrationPage::HandEyeCalibrationPage(std::function<QString()> cell_own
   images = new FileList("Board images, one per station", "Images (*.png *.jpg *.jpeg *.bmp *.tif);;All files (*)");
   poses = new FileList("Flange poses: pose_fPe_N.yaml (one per image) or one CSV", "Poses (*.yaml *.yml *.csv);;All files (*)");
   free_scale = new QCheckBox("also estimate the board's scale (--free-scale)");
+  // The report's held-out table and its warning say when the arm's pose errors need modelling.
+  estimate_sd = new QCheckBox("model the arm's pose errors, their SDs estimated (--estimate-sd)");
   config = new PathField(PathField::Kind::OpenFile, "Config with a cell_calibration section", "YAML (*.yaml *.yml);;All files (*)");
   config->set_path(session_config);
   stations = new QSpinBox;
@@ -284,6 +289,7 @@ HandEyeCalibrationPage::HandEyeCalibrationPage(std::function<QString()> cell_own
   form()->addRow("board images", images);
   form()->addRow("flange poses", poses);
   form()->addRow(free_scale);
+  form()->addRow(estimate_sd);
   form()->addRow("live: config", config);
   form()->addRow("live: stations", stations);
   auto sync = [this] {
@@ -302,6 +308,7 @@ QString HandEyeCalibrationPage::build_arguments(QStringList& args) const {
     if (config->path().isEmpty()) return "choose the config (its cell_calibration section)";
     args << "--config" << config->path();
     if (stations->value() > 0) args << "--stations" << QString::number(stations->value());
+    if (estimate_sd->isChecked()) args << "--estimate-sd";
     return {};
   }
   if (camera->path().isEmpty()) return "choose the camera file (calibrate-camera's camera.yaml, or a ViSP camera.xml)";
@@ -310,6 +317,7 @@ QString HandEyeCalibrationPage::build_arguments(QStringList& args) const {
   board->append_args(args);
   args << "--images" << images->files() << "--poses" << poses->files();
   if (free_scale->isChecked()) args << "--free-scale";
+  if (estimate_sd->isChecked()) args << "--estimate-sd";
   return {};
 }
 
@@ -337,6 +345,18 @@ void HandEyeCalibrationPage::read_results(int code, const QString& out, const QS
   f.push_back({"SD x y z (mm)", six(j["fTc_sd"], 0, 3, 4)});
   f.push_back({"SD yaw pitch roll (deg)", six(j["fTc_sd"], 3, 6, 4)});
   f.push_back({QString("RMS (%1)").arg(j["unit"].toString()), num(j["rms"].toDouble(), 4)});
+  // A station predicted from the others: what a recorded point's error is, this fit beside the best closed form.
+  const QJsonObject ho = j["refined_held_out"].toObject();
+  if (ho["done"].toBool()) {
+    double best_mm = INFINITY, best_deg = INFINITY;
+    for (const QJsonValue& m : j["methods"].toArray()) {
+      const QJsonObject h = m.toObject()["held_out"].toObject();
+      if (!h["done"].toBool()) continue;
+      best_mm = std::min(best_mm, h["rms_mm"].toDouble()), best_deg = std::min(best_deg, h["rms_deg"].toDouble());
+    }
+    f.push_back({"held out (mm, deg)", num(ho["rms_mm"].toDouble(), 3) + " " + num(ho["rms_deg"].toDouble(), 4)});
+    if (std::isfinite(best_mm)) f.push_back({"best closed form held out (mm, deg)", num(best_mm, 3) + " " + num(best_deg, 4)});
+  }
   int used = 0, all = 0;
   for (const QJsonValue& s : j["stations"].toArray()) ++all, used += s.toObject()["used"].toBool() ? 1 : 0;
   f.push_back({"stations used", QString("%1 of %2").arg(used).arg(all)});

@@ -14,6 +14,7 @@
 #include <humanpt/test/config_variant.hpp>
 #include <humanpt/test/process.hpp>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
 #include <QFileInfo>
@@ -219,6 +220,12 @@ void TestCalibration::handeye_page_on_the_franka_set() {
     QVERIFY(std::abs(fig(page, "SD x y z (mm)", k) - j["fTc_sd"][k].get<double>()) < 1e-4);
   }
   QVERIFY(std::abs(fig(page, "RMS (px)") - j["rms"].get<double>()) < 1e-4);
+  QVERIFY(std::abs(fig(page, "held out (mm, deg)", 0) - j["refined_held_out"]["rms_mm"].get<double>()) < 1e-3);
+  QVERIFY(std::abs(fig(page, "held out (mm, deg)", 1) - j["refined_held_out"]["rms_deg"].get<double>()) < 1e-4);
+  double best_mm = 1e9;
+  for (const auto& m : j["methods"])
+    if (m["held_out"]["done"].get<bool>()) best_mm = std::min(best_mm, m["held_out"]["rms_mm"].get<double>());
+  QVERIFY(std::abs(fig(page, "best closed form held out (mm, deg)", 0) - best_mm) < 1e-3);
   int used = 0;
   for (const auto& s : j["stations"]) used += s["used"].get<bool>();
   QCOMPARE(page.figure("stations used"), QString("%1 of %2").arg(used).arg(j["stations"].size()));
@@ -230,6 +237,23 @@ void TestCalibration::handeye_page_on_the_franka_set() {
   QTest::qWait(200);  // the layout follows the new texts in the event loop
   QVERIFY(w.grab().save(QString::fromStdString((d / "handeye_window.png").string())));
   std::printf("screenshot: %s\n", (d / "handeye_window.png").c_str());
+
+  // What the held-out warning asks for: the arm's pose errors modelled. On this set it predicts a left-out
+  // station's orientation better (docs/calibration.md, hand-eye section 5).
+  const double without_deg = fig(page, "held out (mm, deg)", 1);
+  page.estimate_sd->setChecked(true);
+  QVERIFY(QDir::setCurrent(kFranka));
+  const bool again = run_and_wait(page);
+  QDir::setCurrent(cwd);
+  QVERIFY(again);
+  QCOMPARE(page.last_exit_code(), 0);
+  QVERIFY(page.last_arguments().contains("--estimate-sd"));
+  std::ifstream in2(d / "out" / "report.json");
+  const nlohmann::json j2 = nlohmann::json::parse(in2);
+  QVERIFY(j2["variance_components"].is_object());
+  QVERIFY(std::abs(fig(page, "held out (mm, deg)", 1) - j2["refined_held_out"]["rms_deg"].get<double>()) < 1e-4);
+  std::printf("held out orientation: %.4f deg with the arm modelled, %.4f deg without\n", fig(page, "held out (mm, deg)", 1), without_deg);
+  QVERIFY(fig(page, "held out (mm, deg)", 1) < without_deg);
 }
 
 void TestCalibration::psvs_page_then_mirror_check_from_its_folder() {

@@ -22,6 +22,13 @@ std::string state_row(const Pose& p) {
   return detail::format("%10.3f %10.3f %10.3f %10.4f %10.4f %10.4f", s[0], s[1], s[2], s[3], s[4], s[5]);
 }
 
+nlohmann::json held_out_json(const HeldOut& h) {
+  nlohmann::json x{{"done", h.done}};
+  if (h.done) x["stations"] = h.stations, x["rms_mm"] = h.rms_mm, x["rms_deg"] = h.rms_deg, x["rms_residual"] = h.rms_residual, x["worst_mm"] = h.worst_mm;
+  else x["reason"] = h.reason;
+  return x;
+}
+
 std::array<double, 9> intrinsics_of(const calib::CameraModel& c) {
   return {c.fx, c.fy, c.cx, c.cy, c.dist[0], c.dist[1], c.dist[2], c.dist[3], c.dist[4]};
 }
@@ -122,9 +129,27 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
          r.refined_spread_mm, r.refined_spread_deg, r.rms, r.shuffled.max_mm, r.shuffled.max_deg);
   t += "  d_mm, d_deg: distance to the refined fTc; shuf: largest change over the shuffled-order runs\n";
 
+  // The spread favours the method that minimised it on these stations (Horaud's rotation minimises the
+  // orientation spread to first order); a station the solution was not made from does not.
+  t += "\n== Held out (each station in turn left out, every method solved on the others, then asked where the target is at it)\n";
+  if (!r.refined_held_out.done) {
+    t += "  not done: " + r.refined_held_out.reason + "\n";
+  } else {
+    t += detail::format("  %-18s %9s %9s %9s %9s %9s\n", "method", "rms_mm", "rms_deg", (std::string("res_") + unit).c_str(), "worst_mm", "stations");
+    auto row = [&](const std::string& name, const HeldOut& h) {
+      if (!h.done) t += detail::format("  %-18s not done: %s\n", name.c_str(), h.reason.c_str());
+      else t += detail::format("  %-18s %9.3f %9.4f %9.3f %9.3f %9d\n", name.c_str(), h.rms_mm, h.rms_deg, h.rms_residual, h.worst_mm, h.stations);
+    };
+    for (const auto& m : r.methods)
+      if (m.solution.ok) row(m.solution.method, m.held_out);
+    row("refined (this)", r.refined_held_out);
+    t += "  rms_mm, rms_deg: the target's pose seen from the left-out station against the one the others predict, RMS over the\n"
+         "  stations (a recorded point's error); res_" + std::string(unit) + ": the left-out station's own residual RMS under that prediction\n";
+  }
+
   t += "\n== Stations (target offset: its position in the base seen from this station minus the refined one)\n";
-  t += detail::format("  %-28s %-5s %-3s %8s %9s %9s %9s %9s %9s %8s %8s\n", "station", "used", "cf", (std::string("rms_") + unit).c_str(), "dx_mm",
-         "dy_mm", "dz_mm", "|d|_mm", "angle_deg", "loo_mm", "loo_deg");
+  t += detail::format("  %-28s %-5s %-3s %8s %9s %9s %9s %9s %9s %8s %8s %8s %8s\n", "station", "used", "cf", (std::string("rms_") + unit).c_str(), "dx_mm",
+         "dy_mm", "dz_mm", "|d|_mm", "angle_deg", "loo_mm", "loo_deg", "ho_mm", "ho_deg");
   for (std::size_t i = 0; i < r.stations.size(); ++i) {
     const auto& st = r.stations[i];
     const std::string shown = std::filesystem::path(st.name).filename().string();  // the column; JSON has the whole name
@@ -134,13 +159,16 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
     }
     const double lmm = r.leave_one_out.done ? r.leave_one_out.per_run_mm[i] : NAN;
     const double ldeg = r.leave_one_out.done ? r.leave_one_out.per_run_deg[i] : NAN;
-    t += detail::format("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f%s\n", shown.c_str(), "yes",
+    const HeldOut& h = r.refined_held_out;
+    const double hmm = h.done ? h.per_station_mm[i] : NAN, hdeg = h.done ? h.per_station_deg[i] : NAN;
+    t += detail::format("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f %8.3f %8.4f%s\n", shown.c_str(), "yes",
            st.used_by_closed_form ? "yes" : "no", st.rms, st.target_offset_mm.x(), st.target_offset_mm.y(), st.target_offset_mm.z(),
-           st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, st.outlier ? "  OUTLIER" : "");
+           st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, hmm, hdeg, st.outlier ? "  OUTLIER" : "");
     if (r.arm_model) t.insert(t.size() - 1, detail::format("   arm_mm %.3f arm_deg %.4f", st.arm_correction_mm, st.arm_correction_deg));
     if (st.turned_deg) t.insert(t.size() - 1, detail::format("  (found turned %d deg, put back)", st.turned_deg));
   }
-  t += "  cf: used by the closed forms (stations too close in rotation to an earlier one are left to the refinement)\n";
+  t += "  cf: used by the closed forms (stations too close in rotation to an earlier one are left to the refinement)\n"
+       "  loo: how far fTc moves without this station; ho: the target seen from this station against where the others put it\n";
   for (const auto& x : refused) t += detail::format("  %-28s REFUSED: %s\n", x.name.c_str(), x.reason.c_str());
 
   t += "\n== Stability\n";
@@ -183,12 +211,14 @@ std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>&
   j["scale"] = r.scale, j["fitted_scale"] = r.fitted_scale, j["fitted_scale_sd"] = r.fitted_scale_sd;
   j["largest_rotation_deg"] = r.largest_rotation_deg, j["axis_spread_deg"] = r.axis_spread_deg;
   j["refined_spread_mm"] = r.refined_spread_mm, j["refined_spread_deg"] = r.refined_spread_deg;
+  j["refined_held_out"] = held_out_json(r.refined_held_out);
   for (const auto& m : r.methods) {
     json x{{"method", m.solution.method}, {"ok", m.solution.ok}};
     if (m.solution.ok) {
       x["fTc"] = state(m.solution.fTc);
       x["spread_mm"] = m.spread_mm, x["spread_deg"] = m.spread_deg, x["rms"] = m.rms;
       x["shuffled_max_mm"] = m.shuffled_max_mm, x["shuffled_max_deg"] = m.shuffled_max_deg;
+      x["held_out"] = held_out_json(m.held_out);
     } else {
       x["failure"] = m.solution.failure;
     }
@@ -204,6 +234,8 @@ std::string report_json(const HandEyeResult& r, const std::vector<RefusedInput>&
       if (r.arm_model) x["arm_correction_mm"] = s.arm_correction_mm, x["arm_correction_deg"] = s.arm_correction_deg;
       x["turned_deg"] = s.turned_deg;
       if (r.leave_one_out.done) x["leave_one_out_mm"] = r.leave_one_out.per_run_mm[i], x["leave_one_out_deg"] = r.leave_one_out.per_run_deg[i];
+      if (r.refined_held_out.done && std::isfinite(r.refined_held_out.per_station_mm[i]))
+        x["held_out_mm"] = r.refined_held_out.per_station_mm[i], x["held_out_deg"] = r.refined_held_out.per_station_deg[i];
     }
     j["stations"].push_back(x);
   }

@@ -153,9 +153,11 @@ struct CoreResult {
   detail::RefineResult refined;
 };
 
-CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vector<int>& order, bool covariance,
-                      bool components = false) {
-  CoreResult c;
+// Every closed form on `order`, with the spread and residual each implies; `best` the index of the one with
+// the smallest position spread (-1: none worked), `cf_stations` the stations they used.
+std::vector<MethodResult> closed_forms_on(const Prepared& P, const SolverOptions& o, const std::vector<int>& order, int& best,
+                                          std::vector<int>* cf_stations = nullptr) {
+  std::vector<MethodResult> methods;
   std::vector<Pose> bTf, cTo;
   for (int i : order) bTf.push_back(P.bTf[i]), cTo.push_back(P.cTo[i]);
   std::vector<int> kept = stations_with_rotation(bTf, o.min_pair_rotation_deg);
@@ -164,9 +166,12 @@ CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vect
     std::iota(kept.begin(), kept.end(), 0);
   }
   std::vector<Pose> kb, kc;
-  for (int k : kept) kb.push_back(bTf[k]), kc.push_back(cTo[k]), c.closed_form_stations.push_back(order[k]);
+  for (int k : kept) {
+    kb.push_back(bTf[k]), kc.push_back(cTo[k]);
+    if (cf_stations) cf_stations->push_back(order[k]);
+  }
   const std::vector<ClosedFormResult> cf = closed_form_solutions(kb, kc);
-  int best = -1;
+  best = -1;
   for (const auto& s : cf) {
     MethodResult m;
     m.solution = s;
@@ -176,12 +181,20 @@ CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vect
       m.rms = rms_of(P, order, s.fTc, mean, 1.0);
       if (!std::isfinite(m.rms)) {
         m.solution.ok = false, m.solution.failure = "puts the target behind the camera";
-      } else if (best < 0 || m.spread_mm < c.methods[best].spread_mm) {
-        best = static_cast<int>(c.methods.size());
+      } else if (best < 0 || m.spread_mm < methods[best].spread_mm) {
+        best = static_cast<int>(methods.size());
       }
     }
-    c.methods.push_back(m);
+    methods.push_back(m);
   }
+  return methods;
+}
+
+CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vector<int>& order, bool covariance,
+                      bool components = false) {
+  CoreResult c;
+  int best = -1;
+  c.methods = closed_forms_on(P, o, order, best, &c.closed_form_stations);
   if (best < 0) {
     std::string why = "no closed-form method gave a solution:";
     for (const auto& m : c.methods) why += " " + m.solution.method + " " + m.solution.failure + ";";
@@ -195,6 +208,31 @@ CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vect
   if (!c.refined.ok) throw DegenerateInput("the refinement failed: " + c.refined.message);
   return c;
 }
+
+// Station k predicted from fTc and bTo solved without it (HeldOut): the target's pose seen from k against
+// the predicted one, in B, and k's own residual under the prediction. False when k's target pose is not found.
+struct HeldOutSums {
+  int n = 0;
+  double mm2 = 0, deg2 = 0, res2 = 0, worst_mm = 0;
+  std::vector<double> per_mm, per_deg;
+  explicit HeldOutSums(std::size_t stations = 0) : per_mm(stations, NAN), per_deg(stations, NAN) {}
+  void add(const Prepared& P, int k, const Pose& fTc, const Pose& bTo, double scale) {
+    Pose cTo;
+    if (!target_pose((*P.stations)[k], P.camera, scale, cTo)) return;
+    const double res = rms_of(P, {k}, fTc, bTo, scale);
+    if (!std::isfinite(res)) return;
+    const auto [mm, deg] = pose_difference(P.bTf[k] * fTc * cTo, bTo);
+    ++n, mm2 += mm * mm, deg2 += deg * deg, res2 += res * res, worst_mm = std::max(worst_mm, mm);
+    per_mm[std::size_t(k)] = mm, per_deg[std::size_t(k)] = deg;
+  }
+  HeldOut result() const {
+    HeldOut h;
+    h.done = n > 0, h.stations = n, h.per_station_mm = per_mm, h.per_station_deg = per_deg;
+    if (n == 0) h.reason = "no station could be predicted";
+    else h.rms_mm = std::sqrt(mm2 / n), h.rms_deg = std::sqrt(deg2 / n), h.rms_residual = std::sqrt(res2 / n), h.worst_mm = worst_mm;
+    return h;
+  }
+};
 
 // The motions' conditioning: largest rotation between stations and the spread of the motion axes (in F).
 void motion_geometry(const std::vector<Pose>& bTf, const std::vector<int>& used, double min_rot_deg,
@@ -533,16 +571,52 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
   if (o.leave_one_out && P.used.size() >= 4) {
     R.leave_one_out.done = true;
     R.leave_one_out.per_run_mm.assign(stations.size(), 0), R.leave_one_out.per_run_deg.assign(stations.size(), 0);
+    HeldOutSums refined_sums(stations.size());
+    std::vector<HeldOutSums> method_sums(R.methods.size(), HeldOutSums(stations.size()));
     for (int k : P.used) {
       std::vector<int> use;
       for (int i : P.used)
         if (i != k) use.push_back(i);
+      int best = -1;
+      const std::vector<MethodResult> others = closed_forms_on(P, o, use, best);
+      for (std::size_t m = 0; m < others.size() && m < method_sums.size(); ++m) {
+        if (!others[m].solution.ok) continue;
+        Pose bTo;
+        double mm, deg;
+        target_spread(P.bTf, P.cTo, use, others[m].solution.fTc, bTo, mm, deg);
+        method_sums[m].add(P, k, others[m].solution.fTc, bTo, 1.0);
+      }
       const detail::RefineResult L = run_refine(P, o, use, R.fTc, R.bTo, R.scale, o.free_scale, false);
       if (!L.ok) continue;
+      refined_sums.add(P, k, L.fTc, L.bTo, L.scale);
       const auto [mm, deg] = pose_difference(L.fTc, R.fTc);
       R.leave_one_out.per_run_mm[k] = mm, R.leave_one_out.per_run_deg[k] = deg;
       R.leave_one_out.max_mm = std::max(R.leave_one_out.max_mm, mm);
       R.leave_one_out.max_deg = std::max(R.leave_one_out.max_deg, deg);
+    }
+    R.refined_held_out = refined_sums.result();
+    for (std::size_t m = 0; m < R.methods.size(); ++m) R.methods[m].held_out = method_sums[m].result();
+    // A refinement that predicts left-out stations clearly worse than a closed form fits an error the model
+    // does not have (per-station errors taken as per-corner ones, a misstated board).
+    const MethodResult* by_mm = nullptr;
+    const MethodResult* by_deg = nullptr;
+    for (const MethodResult& m : R.methods) {
+      if (!m.solution.ok || !m.held_out.done) continue;
+      if (!by_mm || m.held_out.rms_mm < by_mm->held_out.rms_mm) by_mm = &m;
+      if (!by_deg || m.held_out.rms_deg < by_deg->held_out.rms_deg) by_deg = &m;
+    }
+    const HeldOut& h = R.refined_held_out;
+    const bool worse_mm = by_mm && h.done && h.rms_mm > 1.05 * by_mm->held_out.rms_mm + 0.1;
+    const bool worse_deg = by_deg && h.done && h.rms_deg > 1.05 * by_deg->held_out.rms_deg + 0.01;
+    if (worse_mm || worse_deg) {
+      std::string what;
+      if (worse_mm) what += detail::format("%.2f mm against %s's %.2f mm", h.rms_mm, by_mm->solution.method.c_str(), by_mm->held_out.rms_mm);
+      if (worse_deg)
+        what += detail::format("%s%.3f deg against %s's %.3f deg", worse_mm ? ", " : "", h.rms_deg, by_deg->solution.method.c_str(), by_deg->held_out.rms_deg);
+      R.warnings.push_back({"the refined fTc predicts a station left out of the fit worse than a closed form (" + what +
+                                "): the fit takes an error for something it is not",
+                            R.arm_model ? "check the board's size (the scale warning) and the stations the held-out columns flag; compare the held-out table's rows"
+                                        : "run with --estimate-sd (the arm's pose errors, per station, are then modelled), and check the board's size"});
     }
     // The SDs assume independent errors per point; errors shared by a station's points (the arm's pose error,
     // a bent board) make them optimistic, and leaving a station out shows it.
@@ -556,6 +630,8 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
                             "add stations, and check the camera's intrinsics and the board's size"});
   } else {
     R.leave_one_out.reason = o.leave_one_out ? "needs 4 or more stations" : "not asked for";
+    R.refined_held_out.reason = R.leave_one_out.reason;
+    for (MethodResult& m : R.methods) m.held_out.reason = R.leave_one_out.reason;
   }
 
   // Shuffled order: the whole pipeline, closed forms included, on permutations of the stations.

@@ -9,6 +9,8 @@
 #include <humanpt/test/process.hpp>
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
@@ -121,11 +123,18 @@ TEST_F(CalibrateHandEyeCommand, WritesHandEyeYamlEmcAndTheReportCloseToTheTruth)
   EXPECT_LT(pose_difference(eMc, fTc).first, 1e-3);
   const std::string report = humanpt::test::read_text(out / "report.txt");
   for (const char* m : {"opencv-tsai", "opencv-park", "opencv-horaud", "opencv-andreff", "opencv-daniilidis", "visp", "refined (this)",
-                        "leave-one-out", "shuffled order", "image-12.png"})
+                        "leave-one-out", "shuffled order", "image-12.png", "== Held out", "ho_mm"})
     EXPECT_NE(report.find(m), std::string::npos) << m;
   const auto j = nlohmann::json::parse(humanpt::test::read_text(out / "report.json"));
   EXPECT_EQ(j["stations"].size(), 12u);
   EXPECT_EQ(j["methods"].size(), 6u);
+  // Every station predicted from the other 11; the refined's figure is the RMS of the stations' own.
+  ASSERT_TRUE(j["refined_held_out"]["done"].get<bool>());
+  EXPECT_EQ(j["refined_held_out"]["stations"].get<int>(), 12);
+  double ss = 0;
+  for (const auto& st : j["stations"]) ss += std::pow(st["held_out_mm"].get<double>(), 2);
+  EXPECT_NEAR(std::sqrt(ss / 12), j["refined_held_out"]["rms_mm"].get<double>(), 1e-9);
+  for (const auto& m : j["methods"]) EXPECT_TRUE(m["held_out"]["done"].get<bool>()) << m["method"];
   EXPECT_TRUE(fs::exists(out / "stations.png"));
 }
 

@@ -253,6 +253,42 @@ TEST(HandEyeSolver, AStationWithAWrongRobotPoseIsNamedAsOutlierAndBarelyMovesThe
   EXPECT_GT(r.leave_one_out.per_run_mm[6], r.leave_one_out.per_run_mm[5]);
 }
 
+// One station's recorded arm pose is off by a known motion d at the flange; every other station is exact. Solved
+// without it, every method finds the truth, so the target seen from it through the recorded pose is off by
+// exactly what d does to the target: the angle of d, and |d p - p| with p the target's position in F.
+TEST(HandEyeSolver, AHeldOutStationIsPredictedFromTheOthersAndItsKnownErrorFound) {
+  const Cell c = default_cell();
+  std::vector<Pose> cTo;
+  auto st = pixel_stations(c, 15, 0.0, 7, &cTo);
+  ASSERT_EQ(st.size(), 15u);
+  const int bad = 6;
+  Pose d = Pose::Identity();
+  d.linear() = rotation_from_vector(deg2rad(0.5) * Vec3(0.3, -0.8, 0.5).normalized());
+  d.translation() = Vec3(4, -3, 2);
+  st[bad].bTf = st[bad].bTf * d;
+  const Vec3 p = (c.fTc * cTo[bad]).translation();
+  const double want_mm = (d * p - p).norm();
+  SolverOptions o;
+  o.shuffles = 0;
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+  ASSERT_TRUE(r.refined_held_out.done) << r.refined_held_out.reason;
+  EXPECT_EQ(r.refined_held_out.stations, 15);
+  EXPECT_NEAR(r.refined_held_out.per_station_mm[bad], want_mm, 1e-3);
+  EXPECT_NEAR(r.refined_held_out.per_station_deg[bad], 0.5, 1e-5);
+  EXPECT_NEAR(r.refined_held_out.worst_mm, want_mm, 1e-3);
+  // The RMS is over the stations predicted: the bad one dominates, the others (solved with it) are near 0.
+  EXPECT_GE(r.refined_held_out.rms_mm, want_mm / std::sqrt(15.0));
+  EXPECT_LT(r.refined_held_out.rms_mm, 1.2 * want_mm / std::sqrt(15.0));
+  EXPECT_GT(r.refined_held_out.rms_residual, 0.5);  // the bad station's corners are pixels off under the prediction
+  for (const auto& m : r.methods) {
+    ASSERT_TRUE(m.held_out.done) << m.solution.method << ": " << m.held_out.reason;
+    EXPECT_NEAR(m.held_out.per_station_mm[bad], want_mm, 0.02) << m.solution.method;
+    EXPECT_NEAR(m.held_out.per_station_deg[bad], 0.5, 2e-3) << m.solution.method;
+  }
+  std::printf("held-out station %d: %.4f mm %.5f deg (expected %.4f mm, 0.5 deg); RMS over 15: %.4f mm\n", bad + 1,
+              r.refined_held_out.per_station_mm[bad], r.refined_held_out.per_station_deg[bad], want_mm, r.refined_held_out.rms_mm);
+}
+
 TEST(HandEyeSolver, NearDuplicateStationsAreWarnedAndLeftOutOfTheClosedForms) {
   const Cell c = default_cell();
   auto st = pixel_stations(c, 10, 0.3, 2);

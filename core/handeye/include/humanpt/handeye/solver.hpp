@@ -96,6 +96,22 @@ struct Warning {
   std::string remedy;  ///< what to do
 };
 
+/// How well a solution predicts a station it was not solved with: each used station k in turn is left out,
+/// the method is solved on the others, and the target's pose in the base those give (their mean; the
+/// refinement's bTo) is seen from station k's flange pose through that fTc. This is what a recorded path
+/// point's accuracy is, and unlike the spread it does not favour the method that minimised it on the same data
+/// (Horaud's rotation is, to first order, the one that minimises the orientation spread).
+struct HeldOut {
+  bool done = false;
+  std::string reason;       ///< why not done
+  int stations = 0;         ///< how many stations were predicted (a method that failed on some has fewer)
+  double rms_mm = 0;        ///< RMS over the held-out stations: target position predicted - seen, mm
+  double rms_deg = 0;       ///< ... the angle between the predicted and the seen orientation, deg
+  double rms_residual = 0;  ///< ... RMS residual of the station's own points under the prediction (px, or mm for 3D)
+  double worst_mm = 0;      ///< the largest position error
+  std::vector<double> per_station_mm, per_station_deg;  ///< index = input station; NaN where not predicted
+};
+
 /// A closed-form result with the spread of the target's pose in the base it implies.
 struct MethodResult {
   ClosedFormResult solution;
@@ -103,6 +119,7 @@ struct MethodResult {
   double rms = 0;             ///< residual RMS with this fTc and its mean bTo (px, or mm for 3D)
   double spread_mm = 0;       ///< RMS over stations of |position of O from station i - mean|, mm
   double spread_deg = 0;      ///< RMS over stations of the angle to the mean orientation, deg
+  HeldOut held_out;           ///< SolverOptions::leave_one_out
 };
 
 struct StationResult {
@@ -165,6 +182,7 @@ struct HandEyeResult {
   std::string start_method;    ///< the closed form the refinement started from
   std::vector<MethodResult> methods;  ///< every closed-form method, in closed_form_solutions' order
   double refined_spread_mm = 0, refined_spread_deg = 0;  ///< the same spread with the refined fTc
+  HeldOut refined_held_out;    ///< the refinement's prediction of each station left out (SolverOptions::leave_one_out)
   std::vector<StationResult> stations;  ///< in input order
   /// The scale the robot's motion implies for the target (always fitted, whatever free_scale): 1 = as stated.
   double fitted_scale = 1.0, fitted_scale_sd = 0;
