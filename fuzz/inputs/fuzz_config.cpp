@@ -49,6 +49,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     each([&] { humanpt::ReplayParams::from_config(c); });
     each([&] { humanpt::calibration::TipCalibrationParams::from_config(c); });
     each([&] { humanpt::cellcal::CellCalibrationConfig::from_config(c); });
+    each([&] { humanpt::cellcal::truth_config(c); });
+    each([&] { humanpt::cellcal::board_psvs_sd(c); });
     each([&] { humanpt::cellcal::BoardTarget::from_config(c); });
     each([&] { humanpt::cellcal::reference_from_config(c); });
     each([&] { humanpt::RenderOptions::from_config(c.section("render")); });

@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -68,6 +69,34 @@ std::string psvs_yaml(const StereoResult& s, const SplitterSpec& sp, const Mirro
      // The measured rotation, always: with it the model is the general two-view one (psvs_model.hpp), so a rig
      // whose mirrors are out of tolerance still pairs and triangulates right; aligned mirrors give ~0.
      << "  left_rotation_deg: [" << -rvec[0] * kDeg << ", " << -rvec[1] * kDeg << ", " << -rvec[2] * kDeg << "]\n";
+  // The numbers' SDs, so that a later calibration of the same rig (calibrate-cell's cross-check) can say
+  // whether the two agree within both uncertainties. Beside the psvs section, which alone is read as the model.
+  std::array<double, 12> sd{};  // au av au_left av_left u0R v0R u0L v0L b, then the rotation about x y z (deg)
+  bool have = false;
+  const auto& C = s.psvs.covariance;
+  constexpr int n = PsvsLensFit::kParams;
+  if (one_lens && C.size() == size_t(n * n)) {
+    const int index[9] = {0, 1, 2, 3, 4, 5, 6, 7, 16};  // stereo.hpp's order; b = T.x - m with m fixed
+    const int order[9] = {0, 1, 4, 5, 2, 3, 6, 7, 8};   // au av au_left av_left u0R v0R u0L v0L b
+    for (int k = 0; k < 9; ++k) sd[size_t(order[k])] = std::sqrt(std::max(0.0, C[size_t(index[k] * n + index[k])]));
+    for (int k = 0; k < 3; ++k) sd[size_t(9 + k)] = kDeg * std::sqrt(std::max(0.0, C[size_t((13 + k) * n + 13 + k)]));
+    have = true;
+  } else if (!one_lens) {
+    const auto& R = s.right.sd;
+    const auto& L = s.left.sd;
+    sd = {R[0], R[1], L[0], L[1], R[2], R[3], L[2], L[3], s.sd[3], s.sd[0], s.sd[1], s.sd[2]};
+    have = true;
+  }
+  bool finite = have;
+  for (double v : sd) finite = finite && std::isfinite(v);
+  if (finite) {
+    const char* names[8] = {"au", "av", "au_left", "av_left", "u0R", "v0R", "u0L", "v0L"};
+    os << std::setprecision(6) << "# standard deviations of the numbers above (px, mm, deg), from the fit's covariance\n"
+       << "psvs_sd:\n";
+    for (int k = 0; k < 8; ++k) os << "  " << names[k] << ": " << sd[size_t(k)] << "\n";
+    os << "  b: " << sd[8] << "\n"
+       << "  left_rotation_deg: [" << sd[9] << ", " << sd[10] << ", " << sd[11] << "]\n";
+  }
   return os.str();
 }
 

@@ -88,6 +88,19 @@ TEST(PsvsCalibration, RecoversTheVirtualCamerasAndTheirOffset) {
   q.validate();
   EXPECT_NEAR(q.b_mm, 100.0, std::max(4 * s.sd[3], 0.05));
   EXPECT_NEAR(q.u0R, rig().u0R, 0.5);
+  // Its SDs beside it (psvs_sd, what calibrate-cell's cross-check weighs by): the one-lens fit's covariance.
+  ASSERT_EQ(s.psvs.covariance.size(), size_t(PsvsLensFit::kParams * PsvsLensFit::kParams));
+  const ConfigNode sd = cfg.section("psvs_sd");
+  ASSERT_TRUE(sd.defined()) << text;
+  const auto cov = [&](int k) { return std::sqrt(s.psvs.covariance[size_t(k * PsvsLensFit::kParams + k)]); };
+  EXPECT_NEAR(sd.require<double>("au"), cov(0), 1e-6 * cov(0));
+  EXPECT_NEAR(sd.require<double>("v0R"), cov(3), 1e-6 * cov(3));
+  EXPECT_NEAR(sd.require<double>("au_left"), cov(4), 1e-6 * cov(4));
+  EXPECT_NEAR(sd.require<double>("u0L"), cov(6), 1e-6 * cov(6));
+  EXPECT_NEAR(sd.require<double>("b"), cov(16), 1e-6 * cov(16));
+  std::printf("psvs_sd: au %.4f px, u0L %.4f px, b %.5f mm; b - truth %+.5f mm\n", sd.require<double>("au"), sd.require<double>("u0L"),
+              sd.require<double>("b"), q.b_mm - 100.0);
+  EXPECT_LT(std::abs(q.b_mm - 100.0), 4 * sd.require<double>("b"));
   // And through a run config's `psvs: {from: psvs.yaml}` (relative to the config's folder).
   const auto dir = std::filesystem::temp_directory_path() / ("humanpt_psvs_from_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir / "cal");

@@ -50,6 +50,7 @@ CalibrationRun run_calibration(const Config& config, const RunOptions& o) {
   run.spec.count = static_cast<int>(p.goals.size());
   run.stations = p.stations;
   const PsvsParams nominal_psvs = PsvsParams::from_config(config.section("psvs"));
+  run.board_psvs_sd = board_psvs_sd(config);  // read before anything moves: a bad psvs_sd is refused here
   const TobLayout nominal_layout = TobLayout::from_config(config.section("tob"));
   run.nominal_layout = nominal_layout;
   if (SimulatedScene* scene = p.parts.source->simulated_scene()) {

@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
+
 namespace humanpt::cellcal {
 
 CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
@@ -36,14 +38,49 @@ CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
   return c;
 }
 
+namespace {
+
+// The file a `psvs: {from: FILE}` names, relative to the config's folder ("" when the section holds numbers).
+std::filesystem::path psvs_from_file(const Config& config) {
+  const ConfigNode s = config.section("psvs");
+  if (!s.defined() || !s.has("from")) return {};
+  std::filesystem::path file = s.require<std::string>("from");
+  if (file.is_relative()) file = std::filesystem::path(config.file()).parent_path() / file;
+  return file;
+}
+
+}  // namespace
+
+std::optional<BoardPsvsSd> board_psvs_sd(const Config& config) {
+  const std::filesystem::path file = psvs_from_file(config);
+  if (file.empty()) return std::nullopt;
+  const Config c = Config::load(file.string());
+  const ConfigNode s = c.section("psvs_sd");
+  if (!s.defined()) return std::nullopt;
+  s.check_keys({"au", "av", "au_left", "av_left", "u0R", "v0R", "u0L", "v0L", "b", "left_rotation_deg"});
+  const NumberRange sd = NumberRange::positive(1e6);
+  BoardPsvsSd b;
+  b.file = file.string();
+  b.au = s.require_number("au", sd), b.av = s.require_number("av", sd);
+  b.u0R = s.require_number("u0R", sd), b.v0R = s.require_number("v0R", sd);
+  b.u0L = s.require_number("u0L", sd), b.v0L = s.require_number("v0L", sd);
+  b.b_mm = s.require_number("b", sd);
+  return b;
+}
+
 Config truth_config(const Config& config) {
   const ConfigNode t = config.section("cell_calibration").child("truth");
   if (!t.defined() || !(t.has("psvs") || t.has("tob"))) return config;
   YAML::Node root = YAML::Clone(config.root().yaml());
+  if (t.has("psvs") && root["psvs"]["from"]) {
+    // The as-built rig differs from the calibrated one by the truth's keys: take the file's numbers first.
+    const Config c = Config::load(psvs_from_file(config).string());
+    root["psvs"] = YAML::Clone(c.section("psvs").yaml());
+  }
   for (const char* sec : {"psvs", "tob"}) {
     if (!t.has(sec)) continue;
     YAML::Node target = root[sec];
-    if (target["from"]) t.child(sec).fail("a psvs section given by `from` cannot be replaced key by key");
+    if (target["from"]) t.child(sec).fail("a section given by `from` cannot be replaced key by key");
     // The child named, not a temporary: yaml() is a reference into it, and a range-for over a temporary's
     // member reads freed stack (ASan: stack-use-after-scope).
     const ConfigNode replacement = t.child(sec);

@@ -109,16 +109,17 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
   const CellEstimate& e = r.estimate;
   const PsvsParams& n = run.nominal.psvs;
   os << "PSVS            nominal     calibrated         SD" << (sim ? "      truth      error  error/SD" : "") << "\n";
+  const BoardPsvsSd bsd = run.board_psvs_sd.value_or(BoardPsvsSd{});  // 0: the config's numbers have no SD
   const struct {
     const char* name;
-    double nom, est, sd, truth;
-  } rows[] = {{"au (px)", n.au, e.psvs.au, sd.au, sim ? run.truth->psvs.au : 0},
-              {"av (px)", n.av, e.psvs.av, sd.av, sim ? run.truth->psvs.av : 0},
-              {"u0R (px)", n.u0R, e.psvs.u0R, sd.u0R, sim ? run.truth->psvs.u0R : 0},
-              {"v0R (px)", n.v0R, e.psvs.v0R, sd.v0R, sim ? run.truth->psvs.v0R : 0},
-              {"u0L (px)", n.u0L, e.psvs.u0L, sd.u0L, sim ? run.truth->psvs.u0L : 0},
-              {"v0L (px)", n.v0L, e.psvs.v0L, sd.v0L, sim ? run.truth->psvs.v0L : 0},
-              {"b (mm)", n.b_mm, e.psvs.b_mm, sd.b_mm, sim ? run.truth->psvs.b_mm : 0}};
+    double nom, est, sd, truth, board_sd;
+  } rows[] = {{"au (px)", n.au, e.psvs.au, sd.au, sim ? run.truth->psvs.au : 0, bsd.au},
+              {"av (px)", n.av, e.psvs.av, sd.av, sim ? run.truth->psvs.av : 0, bsd.av},
+              {"u0R (px)", n.u0R, e.psvs.u0R, sd.u0R, sim ? run.truth->psvs.u0R : 0, bsd.u0R},
+              {"v0R (px)", n.v0R, e.psvs.v0R, sd.v0R, sim ? run.truth->psvs.v0R : 0, bsd.v0R},
+              {"u0L (px)", n.u0L, e.psvs.u0L, sd.u0L, sim ? run.truth->psvs.u0L : 0, bsd.u0L},
+              {"v0L (px)", n.v0L, e.psvs.v0L, sd.v0L, sim ? run.truth->psvs.v0L : 0, bsd.v0L},
+              {"b (mm)", n.b_mm, e.psvs.b_mm, sd.b_mm, sim ? run.truth->psvs.b_mm : 0, bsd.b_mm}};
   char line[256];
   for (const auto& q : rows) {
     std::snprintf(line, sizeof line, "%-10s %12.4f %14.4f %10.4f", q.name, q.nom, q.est, q.sd);
@@ -172,25 +173,35 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
        << " " << f(sn[1]) << " " << f(sn[2]) << ")\n";
   }
   // Cross-check against the config's own values: when its psvs came from calibrate-psvs and its cell.fTc
-  // from calibrate-handeye (the board-based calibrations), this says whether the two methods agree.
+  // from calibrate-handeye (the board-based calibrations), this says whether the two methods agree. With the
+  // board calibration's SDs (psvs.from a psvs.yaml with psvs_sd) the difference is weighed by both: two
+  // unbiased calibrations of one rig differ by sqrt(sd_cell^2 + sd_board^2) per parameter.
   {
     os << "\nCross-check against the config's values (board-based when psvs and cell.fTc came from calibrate-psvs\n"
-          "and calibrate-handeye): calibrated - config, in SDs of the calibration\n";
+          "and calibrate-handeye): calibrated - config, in SDs of "
+       << (run.board_psvs_sd ? "both (the PSVS rows: this calibration's and " + run.board_psvs_sd->file + "'s psvs_sd)"
+                             : std::string("the calibration (the config's numbers have no SD)"))
+       << "\n";
     int disagree = 0;
-    auto item = [&](const std::string& name, double diff, double sdv, const char* unit) {
-      const double z = sdv > 0 ? diff / sdv : NAN;
-      std::snprintf(line, sizeof line, "  %-16s %+10.4f %-3s %8.1f SD%s\n", name.c_str(), diff, unit, z,
-                    std::abs(z) > 3 ? "  DISAGREE" : "");
+    auto item = [&](const std::string& name, double diff, double sdv, double board_sd, const char* unit) {
+      const double both = std::sqrt(sdv * sdv + board_sd * board_sd);
+      const double z = both > 0 ? diff / both : NAN;
+      std::snprintf(line, sizeof line, "  %-16s %+10.4f %-3s %8.1f SD%s", name.c_str(), diff, unit, z, std::abs(z) > 3 ? "  DISAGREE" : "");
       os << line;
+      if (board_sd > 0) {
+        std::snprintf(line, sizeof line, "   (SD %.4f here, %.4f board)", sdv, board_sd);
+        os << line;
+      }
+      os << "\n";
       disagree += std::abs(z) > 3;
     };
-    for (const auto& q : rows) item(q.name, q.est - q.nom, q.sd, "");
+    for (const auto& q : rows) item(q.name, q.est - q.nom, q.sd, q.board_sd, "");
     const Vec3 dt = e.fTc.translation() - run.nominal.fTc.translation();
     const Eigen::AngleAxisd dr(Mat3(e.fTc.linear() * run.nominal.fTc.linear().transpose()));
     const Vec3 dv = rad2deg(dr.angle()) * dr.axis();
     const char* axes[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) item(std::string("fTc t") + axes[k], dt[k], sd.fTc_t_mm[k], "mm");
-    for (int k = 0; k < 3; ++k) item(std::string("fTc rot ") + axes[k], dv[k], sd.fTc_r_deg[k], "deg");
+    for (int k = 0; k < 3; ++k) item(std::string("fTc t") + axes[k], dt[k], sd.fTc_t_mm[k], 0, "mm");
+    for (int k = 0; k < 3; ++k) item(std::string("fTc rot ") + axes[k], dv[k], sd.fTc_r_deg[k], 0, "deg");
     os << "  " << disagree << " of 13 differ by more than 3 SD"
        << (disagree ? ": the config's values (or the board-based calibration they came from) do not describe this cell"
                     : ": the config agrees with this calibration")

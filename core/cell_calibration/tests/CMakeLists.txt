@@ -26,5 +26,5 @@ add_executable(test_cell_commands test_cell_commands.cpp)
 target_link_libraries(test_cell_commands PRIVATE humanpt_session humanpt_psvs_model humanpt_test_support GTest::gtest_main)
 target_compile_definitions(test_cell_commands PRIVATE HUMANPT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   HUMANPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_cell_commands humanpt)
+add_dependencies(test_cell_commands humanpt psvs_render)
 humanpt_discover_tests(test_cell_commands TIMEOUT 300)

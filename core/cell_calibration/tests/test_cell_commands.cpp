@@ -11,7 +11,9 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -104,6 +106,127 @@ TEST(CalibrateCellCommand, CrossCheckAgreesWithAConfigThatIsRight) {
   const std::string report = read_text(dir / "cal" / "report.txt");
   EXPECT_NE(report.find("0 of 13 differ by more than 3 SD: the config agrees"), std::string::npos) << report;
   EXPECT_NE(read_text(calibrated() / "report.txt").find("13 of 13 differ by more than 3 SD"), std::string::npos);
+}
+
+// The board-based PSVS of the same simulated rig (cell_calibration.truth.psvs): board pairs rendered through
+// it, calibrate-psvs on them, its psvs.yaml (with psvs_sd) in DIR. Shared: it takes a few seconds.
+const fs::path& board_psvs() {
+  static const fs::path out = [] {
+    const fs::path dir = fresh_dir("board_psvs");
+    std::ofstream(dir / "rig.yaml") << "psvs: {image_width: 1280, image_height: 1024, au: 1403.5, av: 1398.0, u0R: 634.9, v0R: 510.3,\n"
+                                       "       u0L: 647.2, v0L: 512.6, b: 100.3, mirror_thickness: 1.0, refraction_index: 1.5, omega1_deg: 45.0}\n"
+                                       "tob: {sources: {A: [10, 0, 0], B: [0, 30, 0], C: [20, 30, 0]}, source_diameter: 3.5}\n";
+    const std::string board[] = {"--board", "squares", "--cols", "7", "--rows", "5", "--square-mm", "20", "--pitch-mm", "30"};
+    std::vector<std::string> render = {std::string(HUMANPT_BIN_DIR) + "/psvs_render", "--config", (dir / "rig.yaml").string(),
+                                       "--out", (dir / "boards").string(), "--count", "16"};
+    render.insert(render.end(), std::begin(board), std::end(board));
+    const auto r = run_process(render, dir, 240);
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    std::vector<std::string> cal = {kBin, "calibrate-psvs", "--out", (dir / "psvs").string(), "--right"};
+    for (int i = 0; i < 16; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "right_%03d.png", i);
+      cal.push_back((dir / "boards" / name).string());
+    }
+    cal.push_back("--left");
+    for (int i = 0; i < 16; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "left_%03d.png", i);
+      cal.push_back((dir / "boards" / name).string());
+    }
+    cal.insert(cal.end(), std::begin(board), std::end(board));
+    const auto c = run_process(cal, dir, 240);
+    EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
+    return dir / "psvs";
+  }();
+  return out;
+}
+
+// configs/sim_calibrate_cell.yaml with its psvs section replaced by `psvs: {from: FILE}`.
+fs::path config_with_psvs_from(const fs::path& dir, const fs::path& psvs_yaml) {
+  std::string text = read_text(std::string(HUMANPT_SOURCE_DIR) + "/configs/sim_calibrate_cell.yaml");
+  const auto a = text.find("\npsvs:\n"), b = text.find("\ntob:\n");
+  EXPECT_TRUE(a != std::string::npos && b != std::string::npos && a < b);
+  text.replace(a + 1, b - a, "psvs: {from: " + psvs_yaml.string() + "}\n");
+  const fs::path file = dir / "config.yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+// A number in the report's cross-check row for `name` ("b (mm)"): the difference's size in SDs.
+double cross_check_sd(const std::string& report, const std::string& name) {
+  const auto at = report.find("Cross-check against");
+  const auto row = report.find("\n  " + name + " ", at);
+  if (at == std::string::npos || row == std::string::npos) return NAN;
+  double diff = 0, z = 0;
+  char unit[8] = {0};
+  const std::string rest = report.substr(row + 3 + name.size());
+  if (std::sscanf(rest.c_str(), "%lf %7s %lf", &diff, unit, &z) == 3) return z;
+  if (std::sscanf(rest.c_str(), "%lf %lf", &diff, &z) == 2) return z;
+  return NAN;
+}
+
+// calibrate-cell against the board-based PSVS of the same rig: the two calibrations agree within both their
+// SDs on every PSVS parameter; a psvs.yaml whose baseline is 0.5 mm off is flagged on that row alone.
+TEST(CalibrateCellCommand, CrossCheckAgainstABoardCalibrationWeighsBothUncertainties) {
+  const fs::path& psvs = board_psvs();
+  ASSERT_TRUE(fs::exists(psvs / "psvs.yaml"));
+  const humanpt::Config board = humanpt::Config::load((psvs / "psvs.yaml").string());
+  ASSERT_TRUE(board.section("psvs_sd").defined()) << read_text(psvs / "psvs.yaml");
+  const double b_board = board.section("psvs").require<double>("b"), b_sd = board.section("psvs_sd").require<double>("b");
+  std::printf("board-based: b %.4f mm (SD %.4f; the rig's 100.3)\n", b_board, b_sd);
+  std::fflush(stdout);  // not again from the forked commands' copies of the buffer
+  {
+    const fs::path dir = fresh_dir("cross_board");
+    const auto e = run_process({kBin, "calibrate-cell", "--config", config_with_psvs_from(dir, psvs / "psvs.yaml").string(), "--out",
+                                (dir / "cal").string(), "--quiet"},
+                               dir, 240);
+    ASSERT_EQ(e.exit_code, 0) << e.out << e.err;
+    const std::string report = read_text(dir / "cal" / "report.txt");
+    EXPECT_NE(report.find("psvs_sd"), std::string::npos) << report;
+    for (const char* row : {"au (px)", "av (px)", "u0R (px)", "v0R (px)", "u0L (px)", "v0L (px)", "b (mm)"}) {
+      const double z = cross_check_sd(report, row);
+      std::printf("  %-8s %+6.2f SD of both\n", row, z), std::fflush(stdout);
+      EXPECT_LT(std::abs(z), 3.0) << row << "\n" << report;
+    }
+  }
+  {
+    // The same file with b moved by 0.5 mm (far more than either calibration's SD) and its SDs kept.
+    const fs::path dir = fresh_dir("cross_board_off");
+    std::string text = read_text(psvs / "psvs.yaml");
+    const auto at = text.find("\n  b: ");
+    ASSERT_NE(at, std::string::npos);
+    const auto end = text.find('\n', at + 1);
+    char line[64];
+    std::snprintf(line, sizeof line, "\n  b: %.10g", b_board + 0.5);
+    text.replace(at, end - at, line);
+    std::ofstream(dir / "psvs.yaml") << text;
+    const auto e = run_process({kBin, "calibrate-cell", "--config", config_with_psvs_from(dir, dir / "psvs.yaml").string(), "--out",
+                                (dir / "cal").string(), "--quiet"},
+                               dir, 240);
+    ASSERT_EQ(e.exit_code, 0) << e.out << e.err;
+    const std::string report = read_text(dir / "cal" / "report.txt");
+    EXPECT_GT(std::abs(cross_check_sd(report, "b (mm)")), 3.0) << report;
+    EXPECT_LT(std::abs(cross_check_sd(report, "au (px)")), 3.0) << report;
+  }
+  {
+    // A psvs_sd that is not a positive number is refused before anything moves, naming the file and the key.
+    const fs::path dir = fresh_dir("cross_board_bad");
+    std::string text = read_text(psvs / "psvs.yaml");
+    const auto at = text.find("psvs_sd:");
+    ASSERT_NE(at, std::string::npos);
+    const auto u = text.find("  u0L: ", at);
+    const auto end = text.find('\n', u);
+    text.replace(u, end - u, "  u0L: -0.2");
+    std::ofstream(dir / "psvs.yaml") << text;
+    const auto e = run_process({kBin, "calibrate-cell", "--config", config_with_psvs_from(dir, dir / "psvs.yaml").string(), "--out",
+                                (dir / "cal").string(), "--quiet"},
+                               dir, 240);
+    EXPECT_EQ(e.exit_code, 2) << e.out << e.err;
+    EXPECT_NE(e.err.find((dir / "psvs.yaml").string()), std::string::npos) << e.err;
+    EXPECT_NE(e.err.find("psvs_sd.u0L"), std::string::npos) << e.err;
+    EXPECT_FALSE(fs::exists(dir / "cal" / "report.txt"));
+  }
 }
 
 TEST(CheckCellCommand, PassesTheSameCellAndFlagsAMovedMount) {

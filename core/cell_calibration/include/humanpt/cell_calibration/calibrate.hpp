@@ -7,6 +7,7 @@
 #include <humanpt/cell_calibration/acquisition.hpp>
 #include <humanpt/cell_calibration/bundle.hpp>
 #include <humanpt/cell_calibration/campaign.hpp>
+#include <humanpt/cell_calibration/cell_config.hpp>
 #include <humanpt/cell_calibration/check.hpp>
 #include <humanpt/cell_calibration/stations.hpp>
 #include <humanpt/config.hpp>
@@ -47,6 +48,8 @@ struct CalibrationRun {
   BundleResult fit;
   bool fitted = false;
   std::optional<SimTruth> truth;
+  /// The config's psvs came from calibrate-psvs with its SDs (cell_config.hpp): the cross-check weighs by both.
+  std::optional<BoardPsvsSd> board_psvs_sd;
   /// 0 calibrated; the acquisition's exit code when it failed (3 fault, 4 refused, 128 + signal); 3 when
   /// the stations do not determine the cell.
   int exit_code = 0;

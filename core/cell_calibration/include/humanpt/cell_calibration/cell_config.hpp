@@ -41,8 +41,20 @@ struct CellCalibrationConfig {
 };
 
 /// The config the simulated scene renders from: `psvs` and `tob` with `cell_calibration.truth`'s keys
-/// replacing theirs (the same config when there is no truth section). @throws ConfigError.
+/// replacing theirs (the same config when there is no truth section). A `psvs: {from: FILE}` is replaced by
+/// FILE's numbers first. @throws ConfigError.
 Config truth_config(const Config& config);
+
+/// The SDs of a board-based PSVS calibration: when the config's `psvs` is `{from: FILE}` and FILE is
+/// calibrate-psvs's psvs.yaml with its `psvs_sd` section, the SDs of the numbers the config then holds
+/// (px, mm). calibrate-cell's cross-check weighs the difference by both calibrations' SDs with them.
+struct BoardPsvsSd {
+  std::string file;
+  double au = 0, av = 0, u0R = 0, v0R = 0, u0L = 0, v0L = 0, b_mm = 0;
+};
+/// nullopt when the psvs section holds the numbers itself or FILE has no `psvs_sd`.
+/// @throws ConfigError naming FILE, line and key for a `psvs_sd` whose values are not positive numbers.
+std::optional<BoardPsvsSd> board_psvs_sd(const Config& config);
 
 /// The four components: robot, detector and estimator from the config, the image source from
 /// truth_config(config) (the scene as built). @throws ConfigError / PluginError / InputError.
