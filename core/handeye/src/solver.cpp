@@ -606,8 +606,23 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
       if (!by_deg || m.held_out.rms_deg < by_deg->held_out.rms_deg) by_deg = &m;
     }
     const HeldOut& h = R.refined_held_out;
-    const bool worse_mm = by_mm && h.done && h.rms_mm > 1.05 * by_mm->held_out.rms_mm + 0.1;
-    const bool worse_deg = by_deg && h.done && h.rms_deg > 1.05 * by_deg->held_out.rms_deg + 0.01;
+    // Clearly: 5 % and a floor worse, and beyond chance. Each left-out station's own measurement noise is in
+    // both methods' errors, so the squared errors are compared station by station (a paired test, 2 SE):
+    // a target whose per-station orientation is noisy (the TOB's three sources) ranks no method on chance.
+    auto beyond_chance = [&](const std::vector<double>& ours, const std::vector<double>& theirs) {
+      std::vector<double> d;
+      for (std::size_t k = 0; k < ours.size() && k < theirs.size(); ++k)
+        if (std::isfinite(ours[k]) && std::isfinite(theirs[k])) d.push_back(ours[k] * ours[k] - theirs[k] * theirs[k]);
+      if (d.size() < 3) return false;
+      const double mean = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size());
+      double ss = 0;
+      for (double x : d) ss += (x - mean) * (x - mean);
+      return mean > 2 * std::sqrt(ss / double(d.size() - 1) / double(d.size()));
+    };
+    const bool worse_mm = by_mm && h.done && h.rms_mm > 1.05 * by_mm->held_out.rms_mm + 0.1 &&
+                          beyond_chance(h.per_station_mm, by_mm->held_out.per_station_mm);
+    const bool worse_deg = by_deg && h.done && h.rms_deg > 1.05 * by_deg->held_out.rms_deg + 0.01 &&
+                           beyond_chance(h.per_station_deg, by_deg->held_out.per_station_deg);
     if (worse_mm || worse_deg) {
       std::string what;
       if (worse_mm) what += detail::format("%.2f mm against %s's %.2f mm", h.rms_mm, by_mm->solution.method.c_str(), by_mm->held_out.rms_mm);

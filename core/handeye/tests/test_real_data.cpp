@@ -63,6 +63,12 @@ TEST(RealData, FrankaEyeInHandBoardSpreadsNoMoreThanWithAnyClosedForm) {
     std::printf("%-18s %s spread %.3f mm %.4f deg\n", m.solution.method.c_str(), m.solution.ok ? "ok" : "FAILED", m.spread_mm, m.spread_deg);
   std::printf("%-18s    spread %.3f mm %.4f deg, rms %.3f px\n", "refined", r.refined_spread_mm, r.refined_spread_deg, r.rms);
   print_held_out(r);
+  // The poses taken as exact, the fit trades 3 deg of rotation for the arm's position errors, and a left-out
+  // station's board is seen 1.8 deg from where it predicts (0.7 with the closed forms): the report says so.
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || (w.reason.find("predicts a station left out") != std::string::npos &&
+                                                       w.remedy.find("--estimate-sd") != std::string::npos);
+  EXPECT_TRUE(warned);
   EXPECT_LE(r.refined_spread_mm, best_mm);
   // The residual is dominated by the arm's own pose error (millimetres at the flange), not by the corners.
   EXPECT_LT(r.rms, 10.0);
@@ -186,6 +192,7 @@ TEST(RealData, WithTheBoardSizeThatFitsTheRefinedPredictsLeftOutStationsBest) {
   std::printf("board %.3f mm: fitted scale %.4f\n", fits_mm, r.fitted_scale);
   print_held_out(r);
   EXPECT_NEAR(r.fitted_scale, 1.0, 0.02);
+  for (const auto& w : r.warnings) EXPECT_EQ(w.reason.find("predicts a station left out"), std::string::npos) << w.reason;
   ASSERT_TRUE(r.refined_held_out.done);
   EXPECT_EQ(r.refined_held_out.stations, 8);
   for (const auto& m : r.methods) {
