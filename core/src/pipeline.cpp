@@ -39,7 +39,10 @@ PluginsConfig PluginsConfig::from_config(const Config& config) {
 const std::vector<std::string>& known_sections() {
   static const std::vector<std::string> k{"plugins", "psvs", "tob", "detector", "pose",
                                           "image_source", "render", "robot", "servo", "cell", "world", "run",
-                                          "server", "remote", "calibration", "replay", "cell_calibration"};
+                                          "server", "remote", "calibration", "replay", "cell_calibration",
+                                          // The SDs calibrate-psvs and calibrate-handeye write beside their
+                                          // numbers: a whole psvs.yaml or hand_eye.yaml pasted in stays valid.
+                                          "psvs_sd", "cell_sd"};
   return k;
 }
 

@@ -51,6 +51,7 @@ CalibrationRun run_calibration(const Config& config, const RunOptions& o) {
   run.stations = p.stations;
   const PsvsParams nominal_psvs = PsvsParams::from_config(config.section("psvs"));
   run.board_psvs_sd = board_psvs_sd(config);  // read before anything moves: a bad psvs_sd is refused here
+  run.hand_eye_sd = hand_eye_sd(config);
   const TobLayout nominal_layout = TobLayout::from_config(config.section("tob"));
   run.nominal_layout = nominal_layout;
   if (SimulatedScene* scene = p.parts.source->simulated_scene()) {

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 
 namespace humanpt::cellcal {
@@ -40,9 +41,10 @@ CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
 
 namespace {
 
-// The file a `psvs: {from: FILE}` names, relative to the config's folder ("" when the section holds numbers).
-std::filesystem::path psvs_from_file(const Config& config) {
-  const ConfigNode s = config.section("psvs");
+// The file a `psvs: {from: FILE}` (or `cell:`) names, relative to the config's folder ("" when the section
+// holds numbers).
+std::filesystem::path from_file(const Config& config, const char* section = "psvs") {
+  const ConfigNode s = config.section(section);
   if (!s.defined() || !s.has("from")) return {};
   std::filesystem::path file = s.require<std::string>("from");
   if (file.is_relative()) file = std::filesystem::path(config.file()).parent_path() / file;
@@ -52,7 +54,7 @@ std::filesystem::path psvs_from_file(const Config& config) {
 }  // namespace
 
 std::optional<BoardPsvsSd> board_psvs_sd(const Config& config) {
-  const std::filesystem::path file = psvs_from_file(config);
+  const std::filesystem::path file = from_file(config);
   if (file.empty()) return std::nullopt;
   const Config c = Config::load(file.string());
   const ConfigNode s = c.section("psvs_sd");
@@ -68,13 +70,31 @@ std::optional<BoardPsvsSd> board_psvs_sd(const Config& config) {
   return b;
 }
 
+std::optional<HandEyeSd> hand_eye_sd(const Config& config) {
+  const std::filesystem::path file = from_file(config, "cell");
+  if (file.empty()) return std::nullopt;
+  const Config c = Config::load(file.string());
+  const ConfigNode s = c.section("cell_sd");
+  if (!s.defined()) return std::nullopt;
+  s.check_keys({"fTc_flange"});
+  const ConfigNode v = s.require_child("fTc_flange", "6 SDs: along F's x y z (mm), about them (deg)");
+  const auto sd = s.require<std::vector<double>>("fTc_flange");
+  if (sd.size() != 6) v.fail("expected 6 SDs (x y z mm, about x y z deg), got " + std::to_string(sd.size()));
+  for (double x : sd)
+    if (!(std::isfinite(x) && x > 0)) v.fail("expected positive numbers");
+  HandEyeSd h;
+  h.file = file.string();
+  h.t_mm = Vec3(sd[0], sd[1], sd[2]), h.r_deg = Vec3(sd[3], sd[4], sd[5]);
+  return h;
+}
+
 Config truth_config(const Config& config) {
   const ConfigNode t = config.section("cell_calibration").child("truth");
   if (!t.defined() || !(t.has("psvs") || t.has("tob"))) return config;
   YAML::Node root = YAML::Clone(config.root().yaml());
   if (t.has("psvs") && root["psvs"]["from"]) {
     // The as-built rig differs from the calibrated one by the truth's keys: take the file's numbers first.
-    const Config c = Config::load(psvs_from_file(config).string());
+    const Config c = Config::load(from_file(config).string());
     root["psvs"] = YAML::Clone(c.section("psvs").yaml());
   }
   for (const char* sec : {"psvs", "tob"}) {

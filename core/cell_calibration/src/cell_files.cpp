@@ -56,7 +56,7 @@ std::string cell_yaml(const CalibrationRun& run, const std::string& config_file)
   std::ostringstream os;
   os << "# humanpt calibrate-cell: the cell from the TOB and the robot alone (" << config_file << ", "
      << run.campaign.observations.size() << " views, RMS " << f(run.fit.rms_px) << " px; SDs in report.txt)\n"
-     << "# In a run config: psvs: {from: <this file>}, and copy the cell and tob lines.\n"
+     << "# In a run config: psvs: {from: <this file>}, cell: {from: <this file>}, and copy the tob lines.\n"
      << psvs_section(e.psvs) << "cell:\n  fTc: " << state_list(e.fTc) << "   # ^F T_C, mm / deg\n"
      << "tob:   # as built, in the TOB frame G (eq. 7-8)\n  sources:\n";
   const auto l = e.layout_g();
@@ -178,9 +178,10 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
   // unbiased calibrations of one rig differ by sqrt(sd_cell^2 + sd_board^2) per parameter.
   {
     os << "\nCross-check against the config's values (board-based when psvs and cell.fTc came from calibrate-psvs\n"
-          "and calibrate-handeye): calibrated - config, in SDs of "
-       << (run.board_psvs_sd ? "both (the PSVS rows: this calibration's and " + run.board_psvs_sd->file + "'s psvs_sd)"
-                             : std::string("the calibration (the config's numbers have no SD)"))
+          "and calibrate-handeye): calibrated - config, in SDs of this calibration and, where the config's numbers\n"
+          "came with theirs, of both: the PSVS rows "
+       << (run.board_psvs_sd ? "with " + run.board_psvs_sd->file + "'s psvs_sd" : std::string("this calibration's alone"))
+       << "; the fTc rows " << (run.hand_eye_sd ? "with " + run.hand_eye_sd->file + "'s cell_sd" : std::string("this calibration's alone"))
        << "\n";
     int disagree = 0;
     auto item = [&](const std::string& name, double diff, double sdv, double board_sd, const char* unit) {
@@ -189,7 +190,7 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
       std::snprintf(line, sizeof line, "  %-16s %+10.4f %-3s %8.1f SD%s", name.c_str(), diff, unit, z, std::abs(z) > 3 ? "  DISAGREE" : "");
       os << line;
       if (board_sd > 0) {
-        std::snprintf(line, sizeof line, "   (SD %.4f here, %.4f board)", sdv, board_sd);
+        std::snprintf(line, sizeof line, "   (SD %.4f here, %.4f the config's)", sdv, board_sd);
         os << line;
       }
       os << "\n";
@@ -200,8 +201,9 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
     const Eigen::AngleAxisd dr(Mat3(e.fTc.linear() * run.nominal.fTc.linear().transpose()));
     const Vec3 dv = rad2deg(dr.angle()) * dr.axis();
     const char* axes[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) item(std::string("fTc t") + axes[k], dt[k], sd.fTc_t_mm[k], 0, "mm");
-    for (int k = 0; k < 3; ++k) item(std::string("fTc rot ") + axes[k], dv[k], sd.fTc_r_deg[k], 0, "deg");
+    const HandEyeSd hsd = run.hand_eye_sd.value_or(HandEyeSd{});
+    for (int k = 0; k < 3; ++k) item(std::string("fTc t") + axes[k], dt[k], sd.fTc_t_mm[k], hsd.t_mm[k], "mm");
+    for (int k = 0; k < 3; ++k) item(std::string("fTc rot ") + axes[k], dv[k], sd.fTc_r_deg[k], hsd.r_deg[k], "deg");
     os << "  " << disagree << " of 13 differ by more than 3 SD"
        << (disagree ? ": the config's values (or the board-based calibration they came from) do not describe this cell"
                     : ": the config agrees with this calibration")

@@ -142,12 +142,18 @@ const fs::path& board_psvs() {
   return out;
 }
 
-// configs/sim_calibrate_cell.yaml with its psvs section replaced by `psvs: {from: FILE}`.
-fs::path config_with_psvs_from(const fs::path& dir, const fs::path& psvs_yaml) {
+// configs/sim_calibrate_cell.yaml with its psvs section replaced by `psvs: {from: FILE}` (and its cell
+// section by `cell: {from: CELL}` when CELL is given).
+fs::path config_with_psvs_from(const fs::path& dir, const fs::path& psvs_yaml, const fs::path& cell_yaml = {}) {
   std::string text = read_text(std::string(HUMANPT_SOURCE_DIR) + "/configs/sim_calibrate_cell.yaml");
   const auto a = text.find("\npsvs:\n"), b = text.find("\ntob:\n");
   EXPECT_TRUE(a != std::string::npos && b != std::string::npos && a < b);
   text.replace(a + 1, b - a, "psvs: {from: " + psvs_yaml.string() + "}\n");
+  if (!cell_yaml.empty()) {
+    const auto c = text.find("\ncell:\n"), e = text.find("\nservo:\n");
+    EXPECT_TRUE(c != std::string::npos && e != std::string::npos && c < e);
+    text.replace(c + 1, e - c, "cell: {from: " + cell_yaml.string() + "}\n");
+  }
   const fs::path file = dir / "config.yaml";
   std::ofstream(file) << text;
   return file;
@@ -227,6 +233,72 @@ TEST(CalibrateCellCommand, CrossCheckAgainstABoardCalibrationWeighsBothUncertain
     EXPECT_NE(e.err.find("psvs_sd.u0L"), std::string::npos) << e.err;
     EXPECT_FALSE(fs::exists(dir / "cal" / "report.txt"));
   }
+}
+
+// The whole chain a field user runs: the PSVS from boards (calibrate-psvs), then the mount live from the TOB
+// (calibrate-handeye --config, with that PSVS), then the cell from the TOB and the robot (calibrate-cell) with
+// both taken by `from`: every one of the 13 rows agrees within both calibrations' SDs.
+TEST(CalibrateCellCommand, CrossCheckAgainstTheHandEyeAndTheBoardsWeighsEveryRowByBoth) {
+  const fs::path& psvs = board_psvs();
+  const fs::path dir = fresh_dir("cross_chain");
+  const auto h = run_process({kBin, "calibrate-handeye", "--config", config_with_psvs_from(dir, psvs / "psvs.yaml").string(), "--out",
+                              (dir / "handeye").string()},
+                             dir, 240);
+  ASSERT_EQ(h.exit_code, 0) << h.out << h.err;
+  const humanpt::Config he = humanpt::Config::load((dir / "handeye" / "hand_eye.yaml").string());
+  ASSERT_TRUE(he.section("cell_sd").defined());
+  // The run config takes the mount by `from` as it takes the PSVS.
+  const fs::path cfg = config_with_psvs_from(dir, psvs / "psvs.yaml", dir / "handeye" / "hand_eye.yaml");
+  const humanpt::Pose fTc = humanpt::CellParams::from_config(humanpt::Config::load(cfg.string())).fTc;
+  const humanpt::Pose fTc_file = humanpt::CellParams::from_config(he).fTc;
+  EXPECT_LT((fTc.translation() - fTc_file.translation()).norm(), 1e-9);
+  const auto e = run_process({kBin, "calibrate-cell", "--config", cfg.string(), "--out", (dir / "cal").string(), "--quiet"}, dir, 240);
+  ASSERT_EQ(e.exit_code, 0) << e.out << e.err;
+  const std::string report = read_text(dir / "cal" / "report.txt");
+  EXPECT_NE(report.find("cell_sd"), std::string::npos) << report;
+  for (const char* row : {"fTc tx", "fTc ty", "fTc tz", "fTc rot x", "fTc rot y", "fTc rot z"}) {
+    const double z = cross_check_sd(report, row);
+    std::printf("  %-9s %+6.2f SD of both\n", row, z), std::fflush(stdout);
+    EXPECT_LT(std::abs(z), 3.0) << row << "\n" << report;
+  }
+  EXPECT_NE(report.find("0 of 13 differ by more than 3 SD"), std::string::npos) << report;
+}
+
+TEST(CellCommands, ACellFromAFileIsReadAndItsMistakesNamed) {
+  const fs::path dir = fresh_dir("cell_from");
+  std::ofstream(dir / "hand_eye.yaml") << "cell:\n  fTc: [1, 2, 3, 0, 0, 90]\ncell_sd:\n  fTc_flange: [0.1, 0.1, 0.1, 0.01, 0.01, 0.01]\n";
+  std::ofstream(dir / "run.yaml") << "cell: {from: hand_eye.yaml}\n";  // relative to the run config's folder
+  const humanpt::Pose p = humanpt::CellParams::from_config(humanpt::Config::load((dir / "run.yaml").string())).fTc;
+  EXPECT_NEAR(p.translation().z(), 3.0, 1e-12);
+  auto refused = [&](const std::string& run, const std::string& file_text, const std::string& says) {
+    std::ofstream(dir / "other.yaml") << file_text;
+    std::ofstream(dir / "bad.yaml") << run;
+    try {
+      humanpt::CellParams::from_config(humanpt::Config::load((dir / "bad.yaml").string()));
+      ADD_FAILURE() << "accepted: " << run << " / " << file_text;
+    } catch (const humanpt::ConfigError& x) {
+      EXPECT_NE(std::string(x.what()).find(says), std::string::npos) << x.what();
+    }
+  };
+  refused("cell: {from: hand_eye.yaml, fTc: [0, 0, 0, 0, 0, 0]}\n", "", "fTc");
+  refused("cell: {from: missing.yaml}\n", "", "missing.yaml");
+  refused("cell: {from: other.yaml}\n", "psvs: {b: 1}\n", "no cell section");
+  refused("cell: {from: other.yaml}\n", "cell: {from: hand_eye.yaml}\n", "another from");
+  // cell_sd is read by calibrate-cell before anything moves: not 6 positive numbers is named with file and key.
+  const fs::path cfg = dir / "sim.yaml";
+  {
+    std::string text = read_text(std::string(HUMANPT_SOURCE_DIR) + "/configs/sim_calibrate_cell.yaml");
+    const auto c = text.find("\ncell:\n"), e = text.find("\nservo:\n");
+    text.replace(c + 1, e - c, "cell: {from: bad_sd.yaml}\n");
+    std::ofstream(cfg) << text;
+  }
+  std::ofstream(dir / "bad_sd.yaml") << "cell:\n  fTc: [0, 0, 120, 0, 0, 0]\ncell_sd:\n  fTc_flange: [0.1, 0.1, 0.1, 0.01, 0.01]\n";
+  const auto r = run_process({kBin, "calibrate-cell", "--config", cfg.string(), "--out", (dir / "cal").string(), "--quiet"}, dir, 60);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("bad_sd.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cell_sd.fTc_flange"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected 6 SDs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "cal" / "report.txt"));
 }
 
 TEST(CheckCellCommand, PassesTheSameCellAndFlagsAMovedMount) {

@@ -70,6 +70,11 @@ std::string hand_eye_yaml(const HandEyeResult& r) {
   y += detail::format("# standard deviations: x %.3f y %.3f z %.3f mm, yaw %.4f pitch %.4f roll %.4f deg; residual RMS %.3f %s\n",
          sd[0], sd[1], sd[2], sd[3], sd[4], sd[5], r.rms, r.pixels ? "px" : "mm");
   y += detail::format("cell:\n  fTc: [%.4f, %.4f, %.4f, %.5f, %.5f, %.5f]\n", s[0], s[1], s[2], s[3], s[4], s[5]);
+  // Machine-readable, for a run config's `cell: {from: hand_eye.yaml}` and calibrate-cell's cross-check:
+  // translation along and rotation about the flange's axes (the rotation as a small turn applied in F).
+  const auto& l = r.sd.sd_local;
+  y += "# the SDs along and about the flange's axes x y z (mm, deg), which calibrate-cell's cross-check reads\n";
+  y += detail::format("cell_sd:\n  fTc_flange: [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]\n", l[0], l[1], l[2], l[3], l[4], l[5]);
   return y;
 }
 

@@ -50,6 +50,7 @@ struct CalibrationRun {
   std::optional<SimTruth> truth;
   /// The config's psvs came from calibrate-psvs with its SDs (cell_config.hpp): the cross-check weighs by both.
   std::optional<BoardPsvsSd> board_psvs_sd;
+  std::optional<HandEyeSd> hand_eye_sd;  ///< the config's cell came from calibrate-handeye with its SDs
   /// 0 calibrated; the acquisition's exit code when it failed (3 fault, 4 refused, 128 + signal); 3 when
   /// the stations do not determine the cell.
   int exit_code = 0;

@@ -56,6 +56,15 @@ struct BoardPsvsSd {
 /// @throws ConfigError naming FILE, line and key for a `psvs_sd` whose values are not positive numbers.
 std::optional<BoardPsvsSd> board_psvs_sd(const Config& config);
 
+/// The same for ^F T_C: when the config's `cell` is `{from: FILE}` and FILE is calibrate-handeye's
+/// hand_eye.yaml with `cell_sd.fTc_flange`, the SDs along and about F's axes (mm, deg).
+struct HandEyeSd {
+  std::string file;
+  Vec3 t_mm = Vec3::Zero(), r_deg = Vec3::Zero();
+};
+/// @throws ConfigError naming FILE, line and key for a `cell_sd` that is not 6 positive numbers.
+std::optional<HandEyeSd> hand_eye_sd(const Config& config);
+
 /// The four components: robot, detector and estimator from the config, the image source from
 /// truth_config(config) (the scene as built). @throws ConfigError / PluginError / InputError.
 SessionParts make_parts(const Config& config);
