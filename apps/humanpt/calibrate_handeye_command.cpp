@@ -252,6 +252,8 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
   cellcal::BoardTarget::from_config(cfg);
   SessionParts parts = cellcal::make_board_parts(cfg);
   cellcal::board_target_pose(cfg, parts);
+  if (cellcal::BoardTarget::from_config(cfg)->psvs)
+    std::printf("calibrate-handeye: the board through the PSVS's right view: cover the left light path (a cap over its mirror) now\n");
   std::printf("calibrate-handeye: moving the arm through the stations around the board (the robot is stopped at the end or on any fault)\n");
   std::fflush(stdout);
   const cellcal::BoardRun run = cellcal::run_board_acquisition(cfg, std::move(parts), ro);
@@ -267,6 +269,7 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
   o.free_scale = a.free_scale, o.min_pair_rotation_deg = a.min_rotation_deg, o.shuffles = a.shuffles;
   o.stated_size_mm = board.square_mm;
   o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;
+  o.view_centre_mm = run.target.view_centre_mm;  // a PSVS view: solved for C, not for the view's own centre
   handeye::HandEyeResult r;
   try {
     r = handeye::calibrate_hand_eye(run.observed.stations, &run.target.camera, o);

@@ -54,7 +54,7 @@ BoardStations board_stations(const AcquisitionResult& a, const BoardTarget& t, c
       out.refused.push_back({name, c.problem.empty() ? "not captured" : c.problem});
       continue;
     }
-    const std::vector<cv::Point2d> predicted = predicted_px(t, (c.wTf * fTc).inverse() * wTb);
+    const std::vector<cv::Point2d> predicted = predicted_px(t, (c.wTf * fTc * t.cTv()).inverse() * wTb);
     std::vector<Vec2> sum(object.size(), Vec2::Zero());
     int found = 0, turned_here = 0;
     std::string problem;
@@ -67,7 +67,11 @@ BoardStations board_stations(const AcquisitionResult& a, const BoardTarget& t, c
                     t.camera_file + " " + std::to_string(t.camera.width) + " x " + std::to_string(t.camera.height);
         continue;
       }
-      const calib::BoardDetection d = handeye::detect_board_through_lens(img, t.board, t.camera);
+      calib::BoardDetection d = handeye::detect_board_through_lens(img, t.board, t.lens);
+      for (cv::Point2f& q : d.image_px) {  // into the camera model's pixels (the PSVS's lens removed)
+        const Vec2 v = t.view_px(Vec2(q.x, q.y));
+        q = cv::Point2f(float(v.x()), float(v.y()));
+      }
       if (!d.found || d.image_px.size() != object.size()) {
         if (problem.empty()) problem = which + "board not found: " + (d.found ? "wrong point count" : d.reason);
         continue;
@@ -153,7 +157,9 @@ BoardRun run_board_acquisition(const Config& config, SessionParts parts, const R
     throw InputError(parts.robot_name + " offers no arm kinematics: the stations' reach cannot be checked before moving, so "
                                         "calibrate-handeye refuses to move it");
   // Seeded from zero joints, as calibrate-cell: acquire() checks the reach again from the joints the started robot reports.
-  run.stations = generate_stations(spec, run.wTt_nominal, run.fTc_nominal, *arm, ArmKinematics::JointVector::Zero(arm->joint_count()));
+  // Aimed with the view's own centre (a PSVS's right view sits half the baseline beside C).
+  run.stations = generate_stations(spec, run.wTt_nominal, run.fTc_nominal * run.target.cTv(), *arm,
+                                   ArmKinematics::JointVector::Zero(arm->joint_count()));
   std::vector<Pose> goals;
   for (const Station& s : run.stations.stations) goals.push_back(s.wTf);
 

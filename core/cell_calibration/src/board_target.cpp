@@ -48,7 +48,22 @@ std::optional<BoardTarget> BoardTarget::from_config(const Config& config) {
   } catch (const std::invalid_argument& e) {
     s.fail(e.what());
   }
-  const ConfigNode cam = s.require_child("camera", "the flange camera's file: camera.yaml (OpenCV) or camera.xml (ViSP)");
+  const ConfigNode cam = s.require_child("camera", "the flange camera's file: camera.yaml (OpenCV) or camera.xml (ViSP), or psvs_right");
+  if (cam.as<std::string>() == "psvs_right") {
+    // The PSVS through one light path: its model from the psvs section, the view a pinhole on ideal pixels.
+    if (!config.section("psvs").defined()) cam.fail("psvs_right is the right virtual camera of the psvs section, and there is none");
+    const PsvsParams p = PsvsParams::from_config(config.section("psvs"));
+    const PsvsModel model(p);
+    t.psvs = p;
+    t.camera_file = "psvs_right";
+    t.camera.width = t.lens.width = p.image_width, t.camera.height = t.lens.height = p.image_height;
+    t.camera.fx = t.lens.fx = p.au, t.camera.fy = t.lens.fy = p.av;
+    t.camera.cx = p.u0R, t.camera.cy = p.v0R;
+    t.lens.cx = p.u0.value_or(0.5 * (p.u0R + p.u0L)), t.lens.cy = p.v0.value_or(0.5 * (p.v0R + p.v0L));
+    for (std::size_t k = 0; k < p.distortion.size() && k < 5; ++k) t.lens.dist[k] = p.distortion[k];
+    t.view_centre_mm = model.right_centre();
+    return t;
+  }
   t.camera_file = config.resolve_path(cam.as<std::string>());
   try {
     t.camera = handeye::read_camera(t.camera_file);
@@ -57,7 +72,21 @@ std::optional<BoardTarget> BoardTarget::from_config(const Config& config) {
   }
   if (!(t.camera.width > 0 && t.camera.height > 0))
     cam.fail(t.camera_file + ": the camera file gives no image size (image_width, image_height)");
+  t.lens = t.camera;
   return t;
+}
+
+Vec2 BoardTarget::view_px(const Vec2& measured_px) const {
+  if (!psvs) return measured_px;
+  // The lens as calib::CameraModel applies it about (u0, v0) with au, av: the same as PsvsModel::undistort.
+  const cv::Point2d n = lens.unproject(cv::Point2d(measured_px.x(), measured_px.y()));
+  return Vec2(lens.cx + lens.fx * n.x, lens.cy + lens.fy * n.y);
+}
+
+Pose BoardTarget::cTv() const {
+  Pose p = Pose::Identity();
+  p.translation() = view_centre_mm;
+  return p;
 }
 
 std::vector<Vec3> BoardTarget::points_b_mm() const {

@@ -21,6 +21,7 @@ struct Chain {
   Mat3 Rf0_T;   // start rotation of fTc, transposed
   Mat3 Ro0;     // start rotation of bTo
   Vec3 P;
+  Vec3 view = Vec3::Zero();  // the camera model's optical centre in C (a PSVS view), 0 for a plain camera
 
   template <typename T>
   void to_camera(const T* wf, const T* tf, const T* wo, const T* to, const T* s, T* pc) const {
@@ -54,7 +55,7 @@ struct Chain {
     const T minus_wf[3] = {-wf[0], -wf[1], -wf[2]};
     T e[3];
     ceres::AngleAxisRotatePoint(minus_wf, d, e);
-    for (int r = 0; r < 3; ++r) pc[r] = Rf0_T(r, 0) * e[0] + Rf0_T(r, 1) * e[1] + Rf0_T(r, 2) * e[2];
+    for (int r = 0; r < 3; ++r) pc[r] = Rf0_T(r, 0) * e[0] + Rf0_T(r, 1) * e[1] + Rf0_T(r, 2) * e[2] - view(r);
   }
 };
 
@@ -239,10 +240,11 @@ Vec3 camera_point(const Station& s, std::size_t i, const Pose& fTc, const Pose& 
 
 }  // namespace
 
-std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, const Pose& fTc, const Pose& bTo, double scale) {
+std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, const Pose& fTc, const Pose& bTo, double scale,
+                               const Vec3& view_mm) {
   std::vector<Vec2> out;
   for (std::size_t i = 0; i < s.target_mm.size(); ++i) {
-    const Vec3 pc = camera_point(s, i, fTc, bTo, scale);
+    const Vec3 pc = camera_point(s, i, fTc, bTo, scale) - view_mm;
     const cv::Point2d px = c.project_normalised(pc.x() / pc.z(), pc.y() / pc.z());
     out.emplace_back(px.x - s.image_px[i].x(), px.y - s.image_px[i].y());
   }
@@ -325,7 +327,7 @@ RefineResult refine(const RefineProblem& p) {
           new ceres::AutoDiffCostFunction<RobotPrior, 6, 6>(new RobotPrior{1.0 / p.robot_sd_mm, 1.0 / deg2rad(p.robot_sd_deg)}), nullptr,
           delta[k].data()));
     for (std::size_t i = 0; i < st.target_mm.size(); ++i) {
-      Chain ch{fTb.linear(), fTb.translation(), Rf0.transpose(), Ro0, st.target_mm[i]};
+      Chain ch{fTb.linear(), fTb.translation(), Rf0.transpose(), Ro0, st.target_mm[i], p.pixels ? p.view_mm : Vec3::Zero()};
       ceres::CostFunction* cost;
       if (with_k) {
         const double inv_sigma = robot || joint ? 1.0 / p.pixel_sigma : 1.0;
@@ -406,7 +408,7 @@ RefineResult refine(const RefineProblem& p) {
   for (int idx : p.use) {
     const Station& st = (*p.stations)[idx];
     if (p.pixels) {
-      for (const Vec2& r : residuals_px(st, out.camera, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm();
+      for (const Vec2& r : residuals_px(st, out.camera, out.fTc, out.bTo, out.scale, p.view_mm)) ss += r.squaredNorm();
     } else {
       for (const Vec3& r : shaped_residuals_3d(st, out.fTc, out.bTo, out.scale)) ss += r.squaredNorm() / (p.sigma_3d_mm * p.sigma_3d_mm);
       for (const Vec3& r : residuals_3d(st, out.fTc, out.bTo, out.scale)) ss_measured += r.squaredNorm();

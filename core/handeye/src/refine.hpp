@@ -13,6 +13,7 @@ struct RefineProblem {
   const std::vector<Station>* stations = nullptr;
   std::vector<int> use;                       ///< indices into stations
   const calib::CameraModel* camera = nullptr; ///< pixel stations
+  Vec3 view_mm = Vec3::Zero();                ///< pixels: the camera model's optical centre in C (SolverOptions)
   bool pixels = true;
   double sigma_3d_mm = 0.5;
   bool free_scale = false;
@@ -73,7 +74,8 @@ struct RefineResult {
 RefineResult refine(const RefineProblem& p);
 
 /// Residual vectors of one station's points under (fTc, bTo, scale): px, or mm (3D, as measured).
-std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, const Pose& fTc, const Pose& bTo, double scale);
+std::vector<Vec2> residuals_px(const Station& s, const calib::CameraModel& c, const Pose& fTc, const Pose& bTo, double scale,
+                               const Vec3& view_mm = Vec3::Zero());
 std::vector<Vec3> residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale);
 /// The 3D residuals weighted by each point's shape (Station::camera_sqrt_info; as residuals_3d without one), mm.
 std::vector<Vec3> shaped_residuals_3d(const Station& s, const Pose& fTc, const Pose& bTo, double scale);

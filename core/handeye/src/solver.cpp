@@ -31,8 +31,9 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// cTo from one station's observations; false when it cannot be found.
-bool target_pose(const Station& s, const calib::CameraModel* cam, double scale, Pose& cTo) {
+// cTo from one station's observations (pixels: through the camera model whose optical centre is at view_mm
+// in C); false when it cannot be found.
+bool target_pose(const Station& s, const calib::CameraModel* cam, double scale, Pose& cTo, const Vec3& view_mm) {
   cTo = Pose::Identity();
   if (!s.image_px.empty()) {
     std::vector<cv::Point3d> obj;
@@ -52,7 +53,7 @@ bool target_pose(const Station& s, const calib::CameraModel* cam, double scale, 
     if (!ok) return false;
     const Vec3 w(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2));
     cTo.linear() = rotation_from_vector(w);
-    cTo.translation() = Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    cTo.translation() = Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)) + view_mm;
   } else {
     Eigen::Matrix3Xd src(3, s.target_mm.size()), dst(3, s.target_mm.size());
     for (std::size_t i = 0; i < s.target_mm.size(); ++i) src.col(i) = scale * s.target_mm[i], dst.col(i) = s.camera_mm[i];
@@ -84,6 +85,7 @@ struct Prepared {
   std::vector<int> used;
   double pixel_sigma = 1.0;    // pooled PnP residual SD (pixels), the corners' own noise
   const calib::CameraModel* file_camera = nullptr;  // the given intrinsics: the prior's mean (camera: the current ones)
+  Vec3 view_mm = Vec3::Zero();  // pixels: the camera model's optical centre in C (SolverOptions::view_centre_mm)
 };
 
 double rms_of(const Prepared& P, const std::vector<int>& use, const Pose& fTc, const Pose& bTo, double scale,
@@ -94,7 +96,7 @@ double rms_of(const Prepared& P, const std::vector<int>& use, const Pose& fTc, c
     double si = 0;
     int ni = 0;
     if (P.pixels) {
-      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale)) si += r.squaredNorm(), ++ni;
+      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale, P.view_mm)) si += r.squaredNorm(), ++ni;
     } else {
       for (const Vec3& r : detail::residuals_3d((*P.stations)[i], fTc, bTo, scale)) si += r.squaredNorm(), ++ni;
     }
@@ -110,7 +112,7 @@ double huber_scale(const Prepared& P, const SolverOptions& o, const std::vector<
   std::vector<double> a;
   for (int i : use) {
     if (P.pixels) {
-      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale)) a.push_back(std::abs(r.x())), a.push_back(std::abs(r.y()));
+      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale, P.view_mm)) a.push_back(std::abs(r.x())), a.push_back(std::abs(r.y()));
     } else {
       for (const Vec3& r : detail::shaped_residuals_3d((*P.stations)[i], fTc, bTo, scale))
         for (int k = 0; k < 3; ++k) a.push_back(std::abs(r(k)) / o.sigma_3d_mm);
@@ -122,7 +124,7 @@ double huber_scale(const Prepared& P, const SolverOptions& o, const std::vector<
 detail::RefineResult run_refine(const Prepared& P, const SolverOptions& o, const std::vector<int>& use, const Pose& fTc,
                                 const Pose& bTo, double scale, bool free_scale, bool covariance, bool components = false) {
   detail::RefineProblem rp;
-  rp.stations = P.stations, rp.use = use, rp.camera = P.camera, rp.pixels = P.pixels, rp.sigma_3d_mm = o.sigma_3d_mm;
+  rp.stations = P.stations, rp.use = use, rp.camera = P.camera, rp.pixels = P.pixels, rp.sigma_3d_mm = o.sigma_3d_mm, rp.view_mm = P.view_mm;
   rp.free_scale = free_scale, rp.scale = scale, rp.fTc = fTc, rp.bTo = bTo;
   const bool arm = o.robot_sd_mm > 0 && o.robot_sd_deg > 0;
   if (arm) rp.robot_sd_mm = o.robot_sd_mm, rp.robot_sd_deg = o.robot_sd_deg, rp.pixel_sigma = P.pixels ? P.pixel_sigma : 1.0;
@@ -218,7 +220,7 @@ struct HeldOutSums {
   explicit HeldOutSums(std::size_t stations = 0) : per_mm(stations, NAN), per_deg(stations, NAN) {}
   void add(const Prepared& P, int k, const Pose& fTc, const Pose& bTo, double scale) {
     Pose cTo;
-    if (!target_pose((*P.stations)[k], P.camera, scale, cTo)) return;
+    if (!target_pose((*P.stations)[k], P.camera, scale, cTo, P.view_mm)) return;
     const double res = rms_of(P, {k}, fTc, bTo, scale);
     if (!std::isfinite(res)) return;
     const auto [mm, deg] = pose_difference(P.bTf[k] * fTc * cTo, bTo);
@@ -393,12 +395,14 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
   }
   Prepared P{&stations, camera, pixels, {}, {}, {}};
   P.file_camera = camera;
+  if (pixels) P.view_mm = o.view_centre_mm;
+  if (!P.view_mm.allFinite()) throw std::invalid_argument("view_centre_mm must be finite");
   R.stations.resize(stations.size());
   for (std::size_t i = 0; i < stations.size(); ++i) {
     P.bTf.push_back(stations[i].bTf);
     Pose cTo;
     R.stations[i].name = stations[i].name;
-    if (target_pose(stations[i], camera, 1.0, cTo)) {
+    if (target_pose(stations[i], camera, 1.0, cTo, P.view_mm)) {
       P.used.push_back(static_cast<int>(i));
     } else {
       R.stations[i].used = false;
@@ -413,7 +417,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
     for (int i : P.used) usable[std::size_t(i)] = true;
     for (const detail::TurnedStation& t : detail::align_target_orders(stations, P.cTo, usable)) {
       Pose cTo;
-      if (target_pose(stations[t.index], camera, 1.0, cTo)) P.cTo[t.index] = cTo;
+      if (target_pose(stations[t.index], camera, 1.0, cTo, P.view_mm)) P.cTo[t.index] = cTo;
       R.stations[t.index].turned_deg = t.turn_deg;
       R.warnings.push_back({stations[t.index].name + detail::format(": the target's points were found turned by %d deg against the "
                                                                     "other stations' (the detector cannot tell the board from itself turned); "
@@ -537,7 +541,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
     rms_of(P, {i}, R.fTc, R.bTo, R.scale, &one);
     s.rms = one[0];
     Pose cTo;
-    if (!target_pose(stations[i], P.camera, R.scale, cTo)) cTo = P.cTo[i];
+    if (!target_pose(stations[i], P.camera, R.scale, cTo, P.view_mm)) cTo = P.cTo[i];
     const Pose b = P.bTf[i] * R.fTc * cTo;
     s.target_offset_mm = b.translation() - R.bTo.translation();
     s.target_angle_deg = rotation_angle_deg(b.linear(), R.bTo.linear());
@@ -548,7 +552,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
     std::vector<Pose> cTo_scaled = P.cTo;
     for (int i : P.used) {
       Pose cTo;
-      if (target_pose(stations[i], P.camera, R.scale, cTo)) cTo_scaled[i] = cTo;
+      if (target_pose(stations[i], P.camera, R.scale, cTo, P.view_mm)) cTo_scaled[i] = cTo;
     }
     Pose mean;
     target_spread(P.bTf, cTo_scaled, P.used, R.fTc, mean, R.refined_spread_mm, R.refined_spread_deg);

@@ -4,19 +4,20 @@
 
 #include <humanpt/build_speed.hpp>
 #include <humanpt/camera_calibration/camera_files.hpp>
+#include <humanpt/config.hpp>
 #include <humanpt/handeye/pose_files.hpp>
 #include <humanpt/psvs/board_render.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
 #include <humanpt/test/process.hpp>
 
 #include <gtest/gtest.h>
-
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -384,6 +385,43 @@ TEST(CalibrateHandEyeLive, TheBoardOnTheSimulatedArmFindsTheMountAsBuilt) {
   const auto [off_mm, off_deg] = pose_difference(fTc_of(d / "offline" / "hand_eye.yaml"), fTc_of(d / "out" / "hand_eye.yaml"));
   EXPECT_LT(off_mm, 1e-4) << off.out;
   EXPECT_LT(off_deg, 1e-5) << off.out;
+}
+
+// configs/sim_calibrate_handeye_psvs_board.yaml: the PSVS on the flange with its left light path covered, the
+// board rendered through the right virtual camera (its optical centre 50 mm beside C's, the lens about the real
+// camera's centre). The mount comes out for C within what the plain camera's run gives; taken as the view's own
+// centre it would be off by that 50 mm.
+TEST(CalibrateHandEyeLive, ThePsvsThroughOneCoveredLightPathFindsTheMountOfC) {
+  const fs::path d = temp("live_psvs_board");
+  const auto r = run("calibrate-handeye --config " HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_psvs_board.yaml --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("cover the left light path"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("15 stations visited, 15 with the board"), std::string::npos) << r.out;
+  const Pose fTc = fTc_of(d / "out" / "hand_eye.yaml");
+  const auto [mm, deg] = pose_difference(fTc, kMountAsBuilt);
+  std::printf("[ figures ] live board through the PSVS's right view: fTc %.4f mm, %.5f deg from the truth\n", mm, deg);
+  EXPECT_LT(mm, 0.02) << r.out;
+  EXPECT_LT(deg, 0.005) << r.out;
+  // The view's centre, from the model (eq. 5-6): what the result would be off by without it.
+  const humanpt::PsvsModel model(humanpt::PsvsParams::from_config(
+      humanpt::Config::load(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_psvs_board.yaml").section("psvs")));
+  EXPECT_GT(model.right_centre().norm(), 45.0);
+  // A board given through the PSVS needs the psvs section it names.
+  std::string text;
+  {
+    std::ifstream in(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_psvs_board.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const auto a = text.find("\npsvs:"), b = text.find("\nimage_source:");
+  text.erase(a + 1, b - a);
+  const fs::path cfg = d / "no_psvs.yaml";
+  std::ofstream(cfg) << text;
+  const auto bad = run("calibrate-handeye --config " + cfg.string() + " --out " + (d / "bad").string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("cell_calibration.board.camera: psvs_right is the right virtual camera of the psvs section"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(d / "bad" / "hand_eye.yaml"));
 }
 
 // The operator's own stations (cell_calibration.stations.flange_poses) through the command: eight of the

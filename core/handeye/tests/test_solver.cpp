@@ -289,6 +289,39 @@ TEST(HandEyeSolver, AHeldOutStationIsPredictedFromTheOthersAndItsKnownErrorFound
               r.refined_held_out.per_station_mm[bad], r.refined_held_out.per_station_deg[bad], want_mm, r.refined_held_out.rms_mm);
 }
 
+// A camera model whose optical centre is not C's origin (a PSVS virtual camera through one light path): the
+// corners are that view's, and fTc comes out for C, not for the view.
+TEST(HandEyeSolver, AViewWhoseCentreIsOffsetFromCGivesTheMountOfC) {
+  Cell c = default_cell();
+  const Pose fTc = c.fTc;
+  const Vec3 centre(50.17, 0.0, -0.19);  // the right virtual camera's centre in C (about b/2 + m/2, -l/2)
+  Pose cTv = Pose::Identity();
+  cTv.translation() = centre;
+  c.fTc = fTc * cTv;  // the stations are rendered through the view
+  const auto st = pixel_stations(c, 12, 0.0, 3);
+  SolverOptions o;
+  o.shuffles = 0;
+  o.view_centre_mm = centre;
+  const HandEyeResult r = calibrate_hand_eye(st, &c.camera, o);
+  EXPECT_LT(pose_difference(r.fTc, fTc).first, 1e-5);
+  EXPECT_LT(pose_difference(r.fTc, fTc).second, 1e-6);
+  EXPECT_LT(r.rms, 1e-5);
+  for (const auto& m : r.methods) {
+    ASSERT_TRUE(m.solution.ok) << m.solution.method;
+    EXPECT_LT(pose_difference(m.solution.fTc, fTc).first, 0.01) << m.solution.method;
+  }
+  // Without the offset the same data give the view's own mount, 50 mm away.
+  o.view_centre_mm = Vec3::Zero();
+  const HandEyeResult v = calibrate_hand_eye(st, &c.camera, o);
+  EXPECT_LT(pose_difference(v.fTc, c.fTc).first, 1e-5);
+  // With noise, the SDs hold for C's mount as they do for a plain camera's (one seed: within 4 SD).
+  const auto noisy = pixel_stations(c, 15, 0.5, 9);
+  o.view_centre_mm = centre;
+  const HandEyeResult n = calibrate_hand_eye(noisy, &c.camera, o);
+  const auto e = to_state(n.fTc).as_array(), t = to_state(fTc).as_array();
+  for (int k = 0; k < 6; ++k) EXPECT_LT(std::abs(e[k] - t[k]), 4 * n.sd.sd_state[k]) << k;
+}
+
 TEST(HandEyeSolver, NearDuplicateStationsAreWarnedAndLeftOutOfTheClosedForms) {
   const Cell c = default_cell();
   auto st = pixel_stations(c, 10, 0.3, 2);

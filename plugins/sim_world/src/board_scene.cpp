@@ -25,10 +25,14 @@ BoardSceneSource::BoardSceneSource(const ComponentContext& ctx) {
   const calib::BoardSpec& b = target->board;
   pattern_.kind = pattern_kind(b.kind);
   pattern_.cols = b.cols, pattern_.rows = b.rows, pattern_.square_mm = b.square_mm, pattern_.pitch_mm = b.pitch_mm;
-  const calib::CameraModel& c = target->camera;
-  camera_.width = c.width, camera_.height = c.height;
-  camera_.fx = c.fx, camera_.fy = c.fy, camera_.cx = c.cx, camera_.cy = c.cy;
-  camera_.distortion.assign(c.dist.begin(), c.dist.end());
+  if (target->psvs) {
+    camera_ = BoardCamera::psvs_view(PsvsModel(*target->psvs), false);  // the left light path covered
+  } else {
+    const calib::CameraModel& c = target->camera;
+    camera_.width = c.width, camera_.height = c.height;
+    camera_.fx = c.fx, camera_.fy = c.fy, camera_.cx = c.cx, camera_.cy = c.cy;
+    camera_.distortion.assign(c.dist.begin(), c.dist.end());
+  }
   tTb_ = target->tTb();
 
   const ConfigNode s = config.section("image_source");

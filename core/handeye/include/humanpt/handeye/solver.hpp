@@ -80,6 +80,10 @@ struct SolverOptions {
   /// The given model's uncertainty (the camera file's). Fixed intrinsics: propagated into fTc's SDs (through
   /// the solution's sensitivity to them); unknown (zero): the SDs exclude it, and the result says so.
   IntrinsicsCovariance intrinsics_covariance;
+  /// Pixels: where the camera model's optical centre is in C, the frame fTc is solved for (0: a plain camera,
+  /// C its own frame). A PSVS board view through one light path: that virtual camera's centre
+  /// (PsvsModel::right_centre), its axes C's; the model is then that view's pinhole on undistorted pixels.
+  Vec3 view_centre_mm = Vec3::Zero();
   int shuffles = 5;                    ///< shuffled-order runs (0: none)
   bool leave_one_out = true;
   std::uint64_t seed = 1;
