@@ -265,6 +265,21 @@ std::string Config::directory() const {
   return std::filesystem::path(file_).parent_path().string();
 }
 
+std::optional<Config> load_section_from(const ConfigNode& s) {
+  if (!s.defined() || !s.has("from")) return std::nullopt;
+  s.check_keys({"from"});
+  std::filesystem::path file = s.require<std::string>("from");
+  if (file.is_relative()) file = std::filesystem::path(s.file()).parent_path() / file;
+  Config c = Config::load(file.string());
+  // The section's own name is the last part of its path ("psvs", "cell").
+  const std::string& path = s.path();
+  const std::string name = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+  const ConfigNode inner = c.section(name);
+  if (!inner.defined()) c.root().fail("no " + name + " section (expected the numbers a calibration wrote)");
+  if (inner.has("from")) inner.child("from").fail("a " + name + ".from file must hold the numbers, not another from");
+  return c;
+}
+
 std::string Config::resolve_path(const std::string& path) const {
   const std::filesystem::path p(path);
   if (p.is_absolute() || directory().empty()) return path;

@@ -5,7 +5,6 @@
 #include <opencv2/calib3d.hpp>
 
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -14,17 +13,8 @@ namespace humanpt {
 PsvsParams PsvsParams::from_config(const ConfigNode& s) {
   PsvsParams p;
   if (!s.defined()) s.fail("missing required section (expected the PSVS camera model: au, av, u0R, ...)");
-  if (s.has("from")) {
-    // psvs.from: FILE, the psvs section of a calibrate-psvs output (relative to this config's folder); alone,
-    // so that the calibration stays the one source of the numbers.
-    s.check_keys({"from"});
-    std::filesystem::path file = s.require<std::string>("from");
-    if (file.is_relative()) file = std::filesystem::path(s.file()).parent_path() / file;
-    const Config c = Config::load(file.string());
-    const ConfigNode inner = c.section("psvs");
-    if (inner.defined() && inner.has("from")) inner.child("from").fail("a psvs.from file must hold the numbers, not another from");
-    return from_config(inner);
-  }
+  // psvs.from: FILE, the psvs section of a calibrate-psvs (or calibrate-cell) output.
+  if (const std::optional<Config> file = load_section_from(s)) return from_config(file->section("psvs"));
   s.check_keys({"image_width", "image_height", "au", "av", "u0R", "v0R", "u0L", "v0L", "b", "mirror_thickness",
                 "refraction_index", "omega1_deg", "au_left", "av_left", "distortion", "u0", "v0", "left_rotation_deg"});
   p.image_width = s.require<int>("image_width");

@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <filesystem>
 
 namespace humanpt::cellcal {
 
@@ -39,30 +38,16 @@ CellCalibrationConfig CellCalibrationConfig::from_config(const Config& config) {
   return c;
 }
 
-namespace {
-
-// The file a `psvs: {from: FILE}` (or `cell:`) names, relative to the config's folder ("" when the section
-// holds numbers).
-std::filesystem::path from_file(const Config& config, const char* section = "psvs") {
-  const ConfigNode s = config.section(section);
-  if (!s.defined() || !s.has("from")) return {};
-  std::filesystem::path file = s.require<std::string>("from");
-  if (file.is_relative()) file = std::filesystem::path(config.file()).parent_path() / file;
-  return file;
-}
-
-}  // namespace
-
 std::optional<BoardPsvsSd> board_psvs_sd(const Config& config) {
-  const std::filesystem::path file = from_file(config);
-  if (file.empty()) return std::nullopt;
-  const Config c = Config::load(file.string());
+  const std::optional<Config> file = load_section_from(config.section("psvs"));
+  if (!file) return std::nullopt;
+  const Config& c = *file;
   const ConfigNode s = c.section("psvs_sd");
   if (!s.defined()) return std::nullopt;
   s.check_keys({"au", "av", "au_left", "av_left", "u0R", "v0R", "u0L", "v0L", "b", "left_rotation_deg"});
   const NumberRange sd = NumberRange::positive(1e6);
   BoardPsvsSd b;
-  b.file = file.string();
+  b.file = c.file();
   b.au = s.require_number("au", sd), b.av = s.require_number("av", sd);
   b.u0R = s.require_number("u0R", sd), b.v0R = s.require_number("v0R", sd);
   b.u0L = s.require_number("u0L", sd), b.v0L = s.require_number("v0L", sd);
@@ -71,9 +56,9 @@ std::optional<BoardPsvsSd> board_psvs_sd(const Config& config) {
 }
 
 std::optional<HandEyeSd> hand_eye_sd(const Config& config) {
-  const std::filesystem::path file = from_file(config, "cell");
-  if (file.empty()) return std::nullopt;
-  const Config c = Config::load(file.string());
+  const std::optional<Config> file = load_section_from(config.section("cell"));
+  if (!file) return std::nullopt;
+  const Config& c = *file;
   const ConfigNode s = c.section("cell_sd");
   if (!s.defined()) return std::nullopt;
   s.check_keys({"fTc_flange"});
@@ -83,7 +68,7 @@ std::optional<HandEyeSd> hand_eye_sd(const Config& config) {
   for (double x : sd)
     if (!(std::isfinite(x) && x > 0)) v.fail("expected positive numbers");
   HandEyeSd h;
-  h.file = file.string();
+  h.file = c.file();
   h.t_mm = Vec3(sd[0], sd[1], sd[2]), h.r_deg = Vec3(sd[3], sd[4], sd[5]);
   return h;
 }
@@ -92,10 +77,9 @@ Config truth_config(const Config& config) {
   const ConfigNode t = config.section("cell_calibration").child("truth");
   if (!t.defined() || !(t.has("psvs") || t.has("tob"))) return config;
   YAML::Node root = YAML::Clone(config.root().yaml());
-  if (t.has("psvs") && root["psvs"]["from"]) {
+  if (t.has("psvs")) {
     // The as-built rig differs from the calibrated one by the truth's keys: take the file's numbers first.
-    const Config c = Config::load(from_file(config).string());
-    root["psvs"] = YAML::Clone(c.section("psvs").yaml());
+    if (const std::optional<Config> c = load_section_from(config.section("psvs"))) root["psvs"] = YAML::Clone(c->section("psvs").yaml());
   }
   for (const char* sec : {"psvs", "tob"}) {
     if (!t.has(sec)) continue;

@@ -76,6 +76,12 @@ class Config {
   std::string file_;
 };
 
+/// A section given by reference, `section: {from: FILE}` (FILE relative to the folder of the config that holds
+/// the section): FILE loaded, so that the calibration that wrote it stays the one source of the numbers; nullopt
+/// when the section holds its keys itself. `from` stands alone, and FILE's same-named section must hold the
+/// numbers (no `from` of its own). @throws ConfigError naming the key or FILE.
+std::optional<Config> load_section_from(const ConfigNode& section);
+
 // Supported T: bool, int, double, std::string, std::vector<double>, std::vector<std::string>, Vec2, Vec3,
 // StateVector.
 template <> bool ConfigNode::as<bool>() const;

@@ -2,8 +2,6 @@
 
 #include <humanpt/config.hpp>
 
-#include <filesystem>
-
 namespace humanpt {
 
 RunParams RunParams::from_config(const Config& c) {
@@ -37,18 +35,8 @@ CellParams CellParams::from_config(const Config& c) {
   CellParams p;
   const ConfigNode s = c.section("cell");
   if (!s.defined()) return p;
-  if (s.has("from")) {
-    // cell.from: FILE, the cell section of calibrate-handeye's hand_eye.yaml or calibrate-cell's cell.yaml
-    // (relative to this config's folder); alone, as psvs.from, so the calibration stays the one source.
-    s.check_keys({"from"});
-    std::filesystem::path file = s.require<std::string>("from");
-    if (file.is_relative()) file = std::filesystem::path(s.file()).parent_path() / file;
-    const Config inner_file = Config::load(file.string());
-    const ConfigNode inner = inner_file.section("cell");
-    if (!inner.defined()) inner_file.root().fail("no cell section (expected calibrate-handeye's hand_eye.yaml or calibrate-cell's cell.yaml)");
-    if (inner.has("from")) inner.child("from").fail("a cell.from file must hold the numbers, not another from");
-    return from_config(inner_file);
-  }
+  // cell.from: FILE, the cell section of calibrate-handeye's hand_eye.yaml or calibrate-cell's cell.yaml.
+  if (const std::optional<Config> file = load_section_from(s)) return from_config(*file);
   s.check_keys({"fTc"});
   if (s.has("fTc")) p.fTc = from_state(s.require<StateVector>("fTc"));
   return p;
