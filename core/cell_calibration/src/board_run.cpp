@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -37,6 +38,23 @@ std::vector<cv::Point2d> predicted_px(const BoardTarget& t, const Pose& cTb) {
     out.push_back(t.camera.project_normalised(q.x() / q.z(), q.y() / q.z()));
   }
   return out;
+}
+
+// PSVS through one light path: the mean distance (px) of the found corners, in the board's order that fits
+// best, from where the nominal values put them in the right view and in the left view (ideal px). The left
+// nearer: the wrong path was covered.
+std::pair<double, double> view_distances_px(const BoardTarget& t, const Pose& cTb, const std::vector<cv::Point2f>& found,
+                                            const std::vector<std::vector<int>>& orders) {
+  const PsvsModel model(*t.psvs);
+  std::vector<cv::Point2d> right, left;
+  for (const Vec3& p : t.points_b_mm()) {
+    const auto s = model.project(cTb * p);
+    if (!s) return {NAN, NAN};
+    right.emplace_back(s->right.x(), s->right.y()), left.emplace_back(s->left.x(), s->left.y());
+  }
+  double r = INFINITY, l = INFINITY;
+  for (const auto& o : orders) r = std::min(r, order_distance_px(found, right, o)), l = std::min(l, order_distance_px(found, left, o));
+  return {r, l};
 }
 
 }  // namespace
@@ -73,8 +91,20 @@ BoardStations board_stations(const AcquisitionResult& a, const BoardTarget& t, c
         q = cv::Point2f(float(v.x()), float(v.y()));
       }
       if (!d.found || d.image_px.size() != object.size()) {
-        if (problem.empty()) problem = which + "board not found: " + (d.found ? "wrong point count" : d.reason);
+        if (problem.empty())
+          problem = which + "board not found: " + (d.found ? "wrong point count" : d.reason) +
+                    (t.psvs ? " (psvs_right: with both light paths open the image holds two boards; is the left one covered?)" : "");
         continue;
+      }
+      if (t.psvs) {
+        const auto [right_px, left_px] = view_distances_px(t, (c.wTf * fTc).inverse() * wTb, d.image_px, orders);
+        if (left_px < right_px) {
+          if (problem.empty())
+            problem = which + "the board was seen through the left light path (its corners " + std::to_string(int(std::lround(left_px))) +
+                      " px from where the left view puts them, " + std::to_string(int(std::lround(right_px))) +
+                      " px from the right view's): cover the left light path, not the right";
+          continue;
+        }
       }
       std::size_t best = 0;
       if (!predicted.empty()) {

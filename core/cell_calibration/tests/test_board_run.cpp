@@ -6,12 +6,15 @@
 
 #include <humanpt/errors.hpp>
 #include <humanpt/handeye/board_views.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
 #include <humanpt/session/params.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -98,6 +101,84 @@ TEST(BoardRun, AStationWithoutTheBoardIsRefusedAndTheOthersGoOn) {
   }
   EXPECT_LT(worst_px, 0.3);  // the detector's error on the rendered board (median about 0.02 px)
   std::printf("[ figures ] 4 stations x 140 corners: worst %.3f px from the truth\n", worst_px);
+}
+
+// The PSVS through one light path (configs/sim_calibrate_handeye_psvs_board.yaml) with the wrong path covered:
+// every frame moved right by what the left view adds (the disparity at the working distance and u0L - u0R),
+// as the left virtual camera would see the board. Each station is refused, naming the path to cover; and with
+// no cap at all (both views superimposed) too.
+// With `both`, the two views superimposed, as with no cap at all (the complex image: each view at half light).
+class ShiftedRight final : public ImageSource {
+ public:
+  ShiftedRight(Owned<ImageSource> inner, int px, bool both = false) : inner_(std::move(inner)), px_(px), both_(both) {}
+  GrabStatus grab(Frame& frame) override {
+    const GrabStatus s = inner_->grab(frame);
+    if (s != GrabStatus::Ok) return s;
+    cv::Mat moved(frame.image.size(), frame.image.type(), cv::Scalar(110));
+    frame.image(cv::Rect(0, 0, frame.image.cols - px_, frame.image.rows)).copyTo(moved(cv::Rect(px_, 0, frame.image.cols - px_, frame.image.rows)));
+    if (both_) cv::addWeighted(frame.image, 0.5, moved, 0.5, 0, moved);
+    frame.image = moved;
+    return s;
+  }
+  std::string last_error() const override { return inner_->last_error(); }
+  SimulatedScene* simulated_scene() override { return inner_->simulated_scene(); }
+
+ private:
+  Owned<ImageSource> inner_;
+  int px_;
+  bool both_;
+};
+
+TEST(BoardRun, ThePsvsBoardSeenThroughTheWrongLightPathIsRefusedNamingIt) {
+  const std::string file = std::string(HUMANPT_SOURCE_DIR) + "/configs/sim_calibrate_handeye_psvs_board.yaml";
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  text.replace(text.find("plugins:\n"), 9, "plugins:\n  search_path: [" + std::string(HUMANPT_PLUGIN_DIR) + "]\n");
+  const Config c = Config::from_string(text, file);
+  const PsvsModel model(PsvsParams::from_config(c.section("psvs")));
+  const double z = c.section("cell_calibration").child("stations").require<double>("dz_mm");
+  const int shift = int(std::lround(model.disparity_at_depth_px(z) + model.params().u0L - model.params().u0R));
+  EXPECT_GT(shift, 200);
+  RunOptions o;
+  o.stations = 4;
+  o.handle_signals = false;
+  {
+    // The right path open, as it should be: every station kept.
+    const BoardRun run = run_board_acquisition(c, make_board_parts(c), o);
+    ASSERT_EQ(run.exit_code, 0) << run.refusal;
+    EXPECT_EQ(run.observed.stations.size(), 4u);
+    for (const auto& r : run.observed.refused) ADD_FAILURE() << r.name << ": " << r.reason;
+  }
+  SessionParts parts = make_board_parts(c);
+  parts.source = Owned<ImageSource>(new ShiftedRight(std::move(parts.source), shift), [](ImageSource* p) { delete p; });
+  const BoardRun run = run_board_acquisition(c, std::move(parts), o);
+  ASSERT_EQ(run.exit_code, 0) << run.refusal;
+  EXPECT_TRUE(run.acquisition.robot_stopped);
+  EXPECT_TRUE(run.observed.stations.empty());
+  ASSERT_EQ(run.observed.refused.size(), 4u);
+  int named = 0;
+  for (const auto& r : run.observed.refused) {
+    std::printf("  %s: %s\n", r.name.c_str(), r.reason.c_str());
+    named += r.reason.find("cover the left light path, not the right") != std::string::npos ||
+             r.reason.find("is the left one covered?") != std::string::npos;
+  }
+  EXPECT_EQ(named, 4);
+  int seen_left = 0;
+  for (const auto& r : run.observed.refused) seen_left += r.reason.find("seen through the left light path") != std::string::npos;
+  EXPECT_GE(seen_left, 1);  // a board found whole, where the left view puts it
+  // No cap: two boards in every frame. Nothing is taken for the right view's board.
+  SessionParts open = make_board_parts(c);
+  open.source = Owned<ImageSource>(new ShiftedRight(std::move(open.source), shift, true), [](ImageSource* p) { delete p; });
+  const BoardRun both = run_board_acquisition(c, std::move(open), o);
+  ASSERT_EQ(both.exit_code, 0) << both.refusal;
+  for (const auto& r : both.observed.refused) {
+    std::printf("  no cap, %s: %s\n", r.name.c_str(), r.reason.c_str());
+    EXPECT_NE(r.reason.find("is the left one covered?"), std::string::npos) << r.reason;
+  }
+  EXPECT_TRUE(both.observed.stations.empty());
+  EXPECT_EQ(both.observed.refused.size(), 4u);
 }
 
 TEST(BoardRun, TwoFramesAStationAreAveragedAndOneWithoutTheBoardIsLeftOut) {
