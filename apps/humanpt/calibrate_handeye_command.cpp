@@ -16,6 +16,7 @@
 #include <humanpt/log.hpp>
 #include <humanpt/atomic_file.hpp>
 #include <humanpt/cell_calibration/board_run.hpp>
+#include <humanpt/cell_calibration/cell_config.hpp>
 #include <humanpt/cell_calibration/calibrate.hpp>
 #include <humanpt/config.hpp>
 #include <humanpt/psvs/psvs_model.hpp>
@@ -270,6 +271,17 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
   o.stated_size_mm = board.square_mm;
   o.robot_sd_mm = a.robot_sd_mm, o.robot_sd_deg = a.robot_sd_deg, o.estimate_variances = a.estimate_sd;
   o.view_centre_mm = run.target.view_centre_mm;  // a PSVS view: solved for C, not for the view's own centre
+  // The intrinsics held at their values, their uncertainty propagated into fTc's SDs where it is known: the
+  // camera file's covariance, or for the PSVS's view psvs.yaml's psvs_sd (au av u0R v0R; the lens, removed
+  // before the view's pinhole, is not in it).
+  if (run.target.psvs) {
+    if (const auto sd = cellcal::board_psvs_sd(cfg)) {
+      o.intrinsics_covariance.cov(0, 0) = sd->au * sd->au, o.intrinsics_covariance.cov(1, 1) = sd->av * sd->av;
+      o.intrinsics_covariance.cov(2, 2) = sd->u0R * sd->u0R, o.intrinsics_covariance.cov(3, 3) = sd->v0R * sd->v0R;
+    }
+  } else {
+    o.intrinsics_covariance = handeye::read_camera_covariance(run.target.camera_file);
+  }
   handeye::HandEyeResult r;
   try {
     r = handeye::calibrate_hand_eye(run.observed.stations, &run.target.camera, o);
@@ -291,8 +303,8 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
     header += figures("simulated cell: fTc is %.4f mm and %.5f deg from the truth (cell_calibration.truth.fTc)\n", mm, deg);
   }
   const auto files = cellcal::write_station_files(a.out_dir + "/stations", run.acquisition);
-  std::printf("wrote %s/stations/: %zu frames and flange poses (station-K.png, pose_fPe_K.yaml: offline input)\n", a.out_dir.c_str(),
-              files.size() / 2);
+  std::printf("wrote %s/stations/: %zu frames and flange poses (station-K.png, pose_fPe_K.yaml%s)\n", a.out_dir.c_str(), files.size() / 2,
+              run.target.psvs ? "; the offline mode has no PSVS view to re-run them with" : ": offline input");
   write_outputs(a.out_dir, r, run.observed.refused, header);
   return 0;
 }

@@ -82,13 +82,15 @@ std::string psvs_yaml(const StereoResult& s, const SplitterSpec& sp, const Mirro
     for (int k = 0; k < 3; ++k) sd[size_t(9 + k)] = kDeg * std::sqrt(std::max(0.0, C[size_t((13 + k) * n + 13 + k)]));
     have = true;
   } else if (!one_lens) {
+    // Each view's own calibration's SDs (the numbers above are its values), and the pair's for T and R.
     const auto& R = s.right.sd;
     const auto& L = s.left.sd;
     sd = {R[0], R[1], L[0], L[1], R[2], R[3], L[2], L[3], s.sd[3], s.sd[0], s.sd[1], s.sd[2]};
     have = true;
   }
+  // Only SDs that were computed: a covariance that failed leaves zeros, which a reader would take as exact.
   bool finite = have;
-  for (double v : sd) finite = finite && std::isfinite(v);
+  for (double v : sd) finite = finite && std::isfinite(v) && v > 0;
   if (finite) {
     const char* names[8] = {"au", "av", "au_left", "av_left", "u0R", "v0R", "u0L", "v0L"};
     os << std::setprecision(6) << "# standard deviations of the numbers above (px, mm, deg), from the fit's covariance\n"

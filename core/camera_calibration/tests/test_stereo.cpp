@@ -433,7 +433,9 @@ TEST(PsvsCalibration, ATinyRotationBetweenTheViewsIsKept) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k], rvec[k], 1e-12) << k;
   const MirrorCheck m = check_mirrors(s.right.camera, s.left.camera, s.R, s.T_mm, 600, 2.5);
   EXPECT_NEAR(m.ry_deg, rad2deg(rvec[1]), 1e-9);
-  const PsvsParams q = PsvsParams::from_config(Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml").section("psvs"));
+  const Config written = Config::from_string(psvs_yaml(s, SplitterSpec{}, m), "psvs.yaml");
+  const PsvsParams q = PsvsParams::from_config(written.section("psvs"));
+  EXPECT_FALSE(written.section("psvs_sd").defined());  // no SDs computed here: none written, rather than zeros
   ASSERT_TRUE(q.left_rotation_deg);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR((*q.left_rotation_deg)[k], -rad2deg(rvec[k]), 1e-9) << k;
   // And a half turn (the other end of the conversion) comes back too.

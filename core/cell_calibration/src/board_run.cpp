@@ -187,7 +187,7 @@ BoardRun run_board_acquisition(const Config& config, SessionParts parts, const R
     throw InputError(parts.robot_name + " offers no arm kinematics: the stations' reach cannot be checked before moving, so "
                                         "calibrate-handeye refuses to move it");
   // Seeded from zero joints, as calibrate-cell: acquire() checks the reach again from the joints the started robot reports.
-  // Aimed with the view's own centre (a PSVS's right view sits half the baseline beside C).
+  // Aimed with the view's own centre (a PSVS's right view sits at (b/2, 0, -b/2) in C).
   run.stations = generate_stations(spec, run.wTt_nominal, run.fTc_nominal * run.target.cTv(), *arm,
                                    ArmKinematics::JointVector::Zero(arm->joint_count()));
   std::vector<Pose> goals;

@@ -73,6 +73,9 @@ std::string hand_eye_yaml(const HandEyeResult& r) {
   // Machine-readable, for a run config's `cell: {from: hand_eye.yaml}` and calibrate-cell's cross-check:
   // translation along and rotation about the flange's axes (the rotation as a small turn applied in F).
   const auto& l = r.sd.sd_local;
+  bool known = true;  // not when the covariance could not be computed (zeros): then no SDs rather than wrong ones
+  for (double v : l) known = known && std::isfinite(v) && v > 0;
+  if (!known) return y;
   y += "# the SDs along and about the flange's axes x y z (mm, deg), which calibrate-cell's cross-check reads\n";
   y += detail::format("cell_sd:\n  fTc_flange: [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]\n", l[0], l[1], l[2], l[3], l[4], l[5]);
   return y;
@@ -166,9 +169,10 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
     const double ldeg = r.leave_one_out.done ? r.leave_one_out.per_run_deg[i] : NAN;
     const HeldOut& h = r.refined_held_out;
     const double hmm = h.done ? h.per_station_mm[i] : NAN, hdeg = h.done ? h.per_station_deg[i] : NAN;
-    t += detail::format("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f %8.3f %8.4f%s\n", shown.c_str(), "yes",
+    const std::string ho = std::isfinite(hmm) ? detail::format("%8.3f %8.4f", hmm, hdeg) : detail::format("%8s %8s", "-", "-");
+    t += detail::format("  %-28s %-5s %-3s %8.3f %9.3f %9.3f %9.3f %9.3f %9.4f %8.3f %8.4f %s%s\n", shown.c_str(), "yes",
            st.used_by_closed_form ? "yes" : "no", st.rms, st.target_offset_mm.x(), st.target_offset_mm.y(), st.target_offset_mm.z(),
-           st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, hmm, hdeg, st.outlier ? "  OUTLIER" : "");
+           st.target_offset_mm.norm(), st.target_angle_deg, lmm, ldeg, ho.c_str(), st.outlier ? "  OUTLIER" : "");
     if (r.arm_model) t.insert(t.size() - 1, detail::format("   arm_mm %.3f arm_deg %.4f", st.arm_correction_mm, st.arm_correction_deg));
     if (st.turned_deg) t.insert(t.size() - 1, detail::format("  (found turned %d deg, put back)", st.turned_deg));
   }

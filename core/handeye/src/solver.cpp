@@ -89,14 +89,15 @@ struct Prepared {
 };
 
 double rms_of(const Prepared& P, const std::vector<int>& use, const Pose& fTc, const Pose& bTo, double scale,
-              std::vector<double>* per_station = nullptr) {
+              std::vector<double>* per_station = nullptr, const calib::CameraModel* camera = nullptr) {
+  const calib::CameraModel& cam = camera ? *camera : *P.camera;
   double ss = 0;
   int n = 0;
   for (int i : use) {
     double si = 0;
     int ni = 0;
     if (P.pixels) {
-      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *P.camera, fTc, bTo, scale, P.view_mm)) si += r.squaredNorm(), ++ni;
+      for (const Vec2& r : detail::residuals_px((*P.stations)[i], cam, fTc, bTo, scale, P.view_mm)) si += r.squaredNorm(), ++ni;
     } else {
       for (const Vec3& r : detail::residuals_3d((*P.stations)[i], fTc, bTo, scale)) si += r.squaredNorm(), ++ni;
     }
@@ -218,10 +219,11 @@ struct HeldOutSums {
   double mm2 = 0, deg2 = 0, res2 = 0, worst_mm = 0;
   std::vector<double> per_mm, per_deg;
   explicit HeldOutSums(std::size_t stations = 0) : per_mm(stations, NAN), per_deg(stations, NAN) {}
-  void add(const Prepared& P, int k, const Pose& fTc, const Pose& bTo, double scale) {
+  // `camera`: the intrinsics the solution was made with (a closed form's: the file's; a refinement's: its own).
+  void add(const Prepared& P, int k, const Pose& fTc, const Pose& bTo, double scale, const calib::CameraModel* camera) {
     Pose cTo;
-    if (!target_pose((*P.stations)[k], P.camera, scale, cTo, P.view_mm)) return;
-    const double res = rms_of(P, {k}, fTc, bTo, scale);
+    if (!target_pose((*P.stations)[k], camera, scale, cTo, P.view_mm)) return;
+    const double res = rms_of(P, {k}, fTc, bTo, scale, nullptr, camera);
     if (!std::isfinite(res)) return;
     const auto [mm, deg] = pose_difference(P.bTf[k] * fTc * cTo, bTo);
     ++n, mm2 += mm * mm, deg2 += deg * deg, res2 += res * res, worst_mm = std::max(worst_mm, mm);
@@ -434,7 +436,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
     for (int i : P.used) {
       const Station& s = stations[i];
       for (std::size_t k = 0; k < s.target_mm.size(); ++k) {
-        const Vec3 q = P.cTo[i] * s.target_mm[k];
+        const Vec3 q = P.cTo[i] * s.target_mm[k] - P.view_mm;  // in the camera model's own frame
         const cv::Point2d px = camera->project_normalised(q.x() / q.z(), q.y() / q.z());
         ss += std::pow(px.x - s.image_px[k].x(), 2) + std::pow(px.y - s.image_px[k].y(), 2);
       }
@@ -588,11 +590,11 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
         Pose bTo;
         double mm, deg;
         target_spread(P.bTf, P.cTo, use, others[m].solution.fTc, bTo, mm, deg);
-        method_sums[m].add(P, k, others[m].solution.fTc, bTo, 1.0);
+        method_sums[m].add(P, k, others[m].solution.fTc, bTo, 1.0, P.file_camera);
       }
       const detail::RefineResult L = run_refine(P, o, use, R.fTc, R.bTo, R.scale, o.free_scale, false);
       if (!L.ok) continue;
-      refined_sums.add(P, k, L.fTc, L.bTo, L.scale);
+      refined_sums.add(P, k, L.fTc, L.bTo, L.scale, P.pixels ? &L.camera : nullptr);
       const auto [mm, deg] = pose_difference(L.fTc, R.fTc);
       R.leave_one_out.per_run_mm[k] = mm, R.leave_one_out.per_run_deg[k] = deg;
       R.leave_one_out.max_mm = std::max(R.leave_one_out.max_mm, mm);

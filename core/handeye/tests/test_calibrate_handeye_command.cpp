@@ -402,10 +402,14 @@ TEST(CalibrateHandEyeLive, ThePsvsThroughOneCoveredLightPathFindsTheMountOfC) {
   std::printf("[ figures ] live board through the PSVS's right view: fTc %.4f mm, %.5f deg from the truth\n", mm, deg);
   EXPECT_LT(mm, 0.02) << r.out;
   EXPECT_LT(deg, 0.005) << r.out;
-  // The view's centre, from the model (eq. 5-6): what the result would be off by without it.
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  EXPECT_LT(j["corner_sigma_px"].get<double>(), 0.1);  // the stations' PnP residual, in the view's frame
+  // Not the right view's own mount, which is the view's centre (b/2, 0, -b/2) away from C's.
   const humanpt::PsvsModel model(humanpt::PsvsParams::from_config(
       humanpt::Config::load(HUMANPT_SOURCE_DIR "/configs/sim_calibrate_handeye_psvs_board.yaml").section("psvs")));
-  EXPECT_GT(model.right_centre().norm(), 45.0);
+  Pose cTv = Pose::Identity();
+  cTv.translation() = model.right_centre();
+  EXPECT_GT(pose_difference(fTc, kMountAsBuilt * cTv).first, 60.0);
   // A board given through the PSVS needs the psvs section it names.
   std::string text;
   {
@@ -415,6 +419,21 @@ TEST(CalibrateHandEyeLive, ThePsvsThroughOneCoveredLightPathFindsTheMountOfC) {
     text = ss.str();
   }
   const auto a = text.find("\npsvs:"), b = text.find("\nimage_source:");
+  // The same PSVS from a psvs.yaml with its SDs (calibrate-psvs's psvs_sd): they are propagated into fTc's SDs.
+  {
+    std::ofstream(d / "psvs.yaml") << text.substr(a + 1, b - a) << "psvs_sd: {au: 0.04, av: 0.04, au_left: 0.04, av_left: 0.04, u0R: 0.06, "
+                                                                 "v0R: 0.04, u0L: 0.06, v0L: 0.04, b: 0.003, left_rotation_deg: [0.001, 0.001, 0.001]}\n";
+    std::string from = text;
+    from.replace(a + 1, b - a, "psvs: {from: psvs.yaml}\n");
+    std::ofstream(d / "from.yaml") << from;
+    const auto f = run("calibrate-handeye --config " + (d / "from.yaml").string() + " --out " + (d / "from").string());
+    ASSERT_EQ(f.code, 0) << f.out;
+    const nlohmann::json jf = nlohmann::json::parse(std::ifstream(d / "from" / "report.json"));
+    const double z_sd = jf["fTc_sd_flange"][2].get<double>(), z_alone = jf["intrinsics"]["fTc_sd_flange_hand_eye_only"][2].get<double>();
+    std::printf("[ figures ] with psvs_sd: z SD %.4f mm (the hand-eye alone %.4f mm)\n", z_sd, z_alone);
+    EXPECT_GT(z_sd, 3 * z_alone);  // au's 0.003 % is 0.017 mm at 560 mm: more than the corners give
+    EXPECT_LT(pose_difference(fTc_of(d / "from" / "hand_eye.yaml"), kMountAsBuilt).first, 0.02);
+  }
   text.erase(a + 1, b - a);
   const fs::path cfg = d / "no_psvs.yaml";
   std::ofstream(cfg) << text;

@@ -2,8 +2,12 @@
 // observations, the refusals and the warnings.
 #include "handeye_scenes.hpp"
 
+#include <humanpt/config.hpp>
 #include <humanpt/handeye/closed_form.hpp>
+#include <humanpt/handeye/report.hpp>
 #include <humanpt/handeye/solver.hpp>
+#include <humanpt/psvs/psvs_model.hpp>
+#include <humanpt/session/params.hpp>
 
 #include <gtest/gtest.h>
 
@@ -294,7 +298,7 @@ TEST(HandEyeSolver, AHeldOutStationIsPredictedFromTheOthersAndItsKnownErrorFound
 TEST(HandEyeSolver, AViewWhoseCentreIsOffsetFromCGivesTheMountOfC) {
   Cell c = default_cell();
   const Pose fTc = c.fTc;
-  const Vec3 centre(50.17, 0.0, -0.19);  // the right virtual camera's centre in C (about b/2 + m/2, -l/2)
+  const Vec3 centre = PsvsModel(PsvsParams{}).right_centre();  // the right virtual camera's centre in C: (b/2, 0, -b/2)
   Pose cTv = Pose::Identity();
   cTv.translation() = centre;
   c.fTc = fTc * cTv;  // the stations are rendered through the view
@@ -318,8 +322,23 @@ TEST(HandEyeSolver, AViewWhoseCentreIsOffsetFromCGivesTheMountOfC) {
   const auto noisy = pixel_stations(c, 15, 0.5, 9);
   o.view_centre_mm = centre;
   const HandEyeResult n = calibrate_hand_eye(noisy, &c.camera, o);
+  EXPECT_NEAR(n.corner_sigma_px, 0.5, 0.05);  // each station's PnP residual, in the view's own frame
+  EXPECT_LT(r.corner_sigma_px, 0.02);
   const auto e = to_state(n.fTc).as_array(), t = to_state(fTc).as_array();
   for (int k = 0; k < 6; ++k) EXPECT_LT(std::abs(e[k] - t[k]), 4 * n.sd.sd_state[k]) << k;
+}
+
+// hand_eye.yaml's machine-readable SDs (what calibrate-cell's cross-check reads) only when they were computed.
+TEST(HandEyeReport, TheSdsBesideTheMountAreWrittenOnlyWhenKnown) {
+  HandEyeResult r;
+  r.fTc = from_state({1, 2, 3, 10, 20, 30});
+  EXPECT_EQ(hand_eye_yaml(r).find("cell_sd"), std::string::npos) << hand_eye_yaml(r);  // a failed covariance: zeros
+  r.sd.sd_local = {0.1, 0.2, 0.3, 0.01, 0.02, 0.03};
+  const Config c = Config::from_string(hand_eye_yaml(r), "hand_eye.yaml");
+  const auto sd = c.section("cell_sd").require<std::vector<double>>("fTc_flange");
+  ASSERT_EQ(sd.size(), 6u);
+  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(sd[std::size_t(k)], r.sd.sd_local[std::size_t(k)]);
+  EXPECT_LT(pose_difference(CellParams::from_config(c).fTc, r.fTc).first, 1e-3);  // a run config takes it as it is
 }
 
 TEST(HandEyeSolver, NearDuplicateStationsAreWarnedAndLeftOutOfTheClosedForms) {
