@@ -276,8 +276,8 @@ HandEyeCalibrationPage::HandEyeCalibrationPage(std::function<QString()> cell_own
   images = new FileList("Board images, one per station", "Images (*.png *.jpg *.jpeg *.bmp *.tif);;All files (*)");
   poses = new FileList("Flange poses: pose_fPe_N.yaml (one per image) or one CSV", "Poses (*.yaml *.yml *.csv);;All files (*)");
   free_scale = new QCheckBox("also estimate the board's scale (--free-scale)");
-  // The report's held-out table and its warning say when the arm's pose errors need modelling.
-  estimate_sd = new QCheckBox("model the arm's pose errors, their SDs estimated (--estimate-sd)");
+  // The arm's pose errors are modelled by default; the report's held-out table compares with exact poses.
+  exact_poses = new QCheckBox("take the robot's poses as exact (--exact-poses)");
   config = new PathField(PathField::Kind::OpenFile, "Config with a cell_calibration section", "YAML (*.yaml *.yml);;All files (*)");
   config->set_path(session_config);
   stations = new QSpinBox;
@@ -289,7 +289,7 @@ HandEyeCalibrationPage::HandEyeCalibrationPage(std::function<QString()> cell_own
   form()->addRow("board images", images);
   form()->addRow("flange poses", poses);
   form()->addRow(free_scale);
-  form()->addRow(estimate_sd);
+  form()->addRow(exact_poses);
   form()->addRow("live: config", config);
   form()->addRow("live: stations", stations);
   auto sync = [this] {
@@ -308,7 +308,7 @@ QString HandEyeCalibrationPage::build_arguments(QStringList& args) const {
     if (config->path().isEmpty()) return "choose the config (its cell_calibration section)";
     args << "--config" << config->path();
     if (stations->value() > 0) args << "--stations" << QString::number(stations->value());
-    if (estimate_sd->isChecked()) args << "--estimate-sd";
+    if (exact_poses->isChecked()) args << "--exact-poses";
     return {};
   }
   if (camera->path().isEmpty()) return "choose the camera file (calibrate-camera's camera.yaml, or a ViSP camera.xml)";
@@ -317,7 +317,7 @@ QString HandEyeCalibrationPage::build_arguments(QStringList& args) const {
   board->append_args(args);
   args << "--images" << images->files() << "--poses" << poses->files();
   if (free_scale->isChecked()) args << "--free-scale";
-  if (estimate_sd->isChecked()) args << "--estimate-sd";
+  if (exact_poses->isChecked()) args << "--exact-poses";
   return {};
 }
 

@@ -82,7 +82,7 @@ class HandEyeCalibrationPage : public CommandPage {
   BoardBox* board = nullptr;
   FileList *images = nullptr, *poses = nullptr;
   QCheckBox* free_scale = nullptr;
-  QCheckBox* estimate_sd = nullptr;
+  QCheckBox* exact_poses = nullptr;
   PathField* config = nullptr;
   QSpinBox* stations = nullptr;  ///< live: 0 = the config's count
 

@@ -47,7 +47,9 @@ struct HandEyeArgs {
   double min_rotation_deg = 3.0;
   int shuffles = 5;
   double robot_sd_mm = 0, robot_sd_deg = 0;
-  bool estimate_sd = false;
+  // The arm's pose errors: estimated (the default: every real arm has them; an exact one's fall to the floor),
+  // given (--robot-sd-mm/--robot-sd-deg, estimated only with --estimate-sd), or none (--exact-poses).
+  bool estimate_sd = false, exact_poses = false;
   std::string refine_intrinsics = "auto";  // auto | off | pinhole | all (intrinsics.hpp; auto: handeye::auto_intrinsics_mode)
   std::string config;  // live mode
   int stations = 0;    // live: 0 = the config's cell_calibration.stations.count
@@ -400,7 +402,10 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
       ->check(NumberIn(NumberRange::non_negative(100)));
   sub->add_option("--robot-sd-deg", args->robot_sd_deg, "the arm's pose accuracy, rotation")->check(NumberIn(NumberRange::non_negative(10)));
   sub->add_flag("--estimate-sd", args->estimate_sd,
-                "estimate the corners' and the arm's SDs from the residuals (variance components; --robot-sd-mm and --robot-sd-deg only start it)");
+                "estimate the corners' and the arm's SDs from the residuals (variance components), also when --robot-sd-mm and "
+                "--robot-sd-deg are given (they then only start it); the default without them");
+  sub->add_flag("--exact-poses", args->exact_poses, "take the robot's flange poses as exact: no arm pose errors modelled")
+      ->excludes("--estimate-sd")->excludes("--robot-sd-mm")->excludes("--robot-sd-deg");
   sub->add_option("--refine-intrinsics", args->refine_intrinsics,
                   "refine the camera's intrinsics with fTc, the camera file's values and covariance as the prior: auto (all when the"
                   " file gives their full covariance, as calibrate-camera's camera.yaml does, else off), off, pinhole (fx fy cx cy),"
@@ -413,6 +418,8 @@ void add_calibrate_handeye_command(CLI::App& app, int& exit_code) {
   sub->callback([args, sub, &exit_code] {
     const auto extra = sub->remaining();
     if (!extra.empty()) throw InputError("calibrate-handeye: unknown argument '" + extra.front() + "'");
+    // Default: the arm modelled with its SDs estimated, unless the user gave them or asked for exact poses.
+    if (!args->exact_poses && sub->count("--robot-sd-mm") == 0 && sub->count("--robot-sd-deg") == 0) args->estimate_sd = true;
     exit_code = args->config.empty() ? run_calibrate_handeye(*args) : run_live(*args);
   });
 }

@@ -238,22 +238,25 @@ void TestCalibration::handeye_page_on_the_franka_set() {
   QVERIFY(w.grab().save(QString::fromStdString((d / "handeye_window.png").string())));
   std::printf("screenshot: %s\n", (d / "handeye_window.png").c_str());
 
-  // What the held-out warning asks for: the arm's pose errors modelled. On this set it predicts a left-out
-  // station's orientation better (docs/calibration.md, hand-eye section 5).
-  const double without_deg = fig(page, "held out (mm, deg)", 1);
-  page.estimate_sd->setChecked(true);
+  // The default models the arm's pose errors; with the poses taken as exact the fit trades rotation for the
+  // arm's position errors and predicts a left-out station's orientation worse (docs/calibration.md, hand-eye 5).
+  QVERIFY(!page.last_arguments().contains("--exact-poses"));
+  QVERIFY(j["variance_components"].is_object());
+  const double modelled_deg = fig(page, "held out (mm, deg)", 1);
+  page.exact_poses->setChecked(true);
   QVERIFY(QDir::setCurrent(kFranka));
   const bool again = run_and_wait(page);
   QDir::setCurrent(cwd);
   QVERIFY(again);
   QCOMPARE(page.last_exit_code(), 0);
-  QVERIFY(page.last_arguments().contains("--estimate-sd"));
+  QVERIFY(page.last_arguments().contains("--exact-poses"));
   std::ifstream in2(d / "out" / "report.json");
   const nlohmann::json j2 = nlohmann::json::parse(in2);
-  QVERIFY(j2["variance_components"].is_object());
+  QVERIFY(!j2["arm_model"].get<bool>());
   QVERIFY(std::abs(fig(page, "held out (mm, deg)", 1) - j2["refined_held_out"]["rms_deg"].get<double>()) < 1e-4);
-  std::printf("held out orientation: %.4f deg with the arm modelled, %.4f deg without\n", fig(page, "held out (mm, deg)", 1), without_deg);
-  QVERIFY(fig(page, "held out (mm, deg)", 1) < without_deg);
+  std::printf("held out orientation: %.4f deg with the arm modelled, %.4f deg with the poses exact\n", modelled_deg,
+              fig(page, "held out (mm, deg)", 1));
+  QVERIFY(fig(page, "held out (mm, deg)", 1) > modelled_deg);
 }
 
 void TestCalibration::psvs_page_then_mirror_check_from_its_folder() {

@@ -637,7 +637,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
       R.warnings.push_back({"the refined fTc predicts a station left out of the fit worse than a closed form (" + what +
                                 "): the fit takes an error for something it is not",
                             R.arm_model ? "check the board's size (the scale warning) and the stations the held-out columns flag; compare the held-out table's rows"
-                                        : "run with --estimate-sd (the arm's pose errors, per station, are then modelled), and check the board's size"});
+                                        : "model the arm's pose errors per station (calibrate-handeye does unless --exact-poses), and check the board's size"});
     }
     // The SDs assume independent errors per point; errors shared by a station's points (the arm's pose error,
     // a bent board) make them optimistic, and leaving a station out shows it.

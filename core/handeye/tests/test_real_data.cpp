@@ -67,7 +67,7 @@ TEST(RealData, FrankaEyeInHandBoardSpreadsNoMoreThanWithAnyClosedForm) {
   // station's board is seen 1.8 deg from where it predicts (0.7 with the closed forms): the report says so.
   bool warned = false;
   for (const auto& w : r.warnings) warned = warned || (w.reason.find("predicts a station left out") != std::string::npos &&
-                                                       w.remedy.find("--estimate-sd") != std::string::npos);
+                                                       w.remedy.find("--exact-poses") != std::string::npos);
   EXPECT_TRUE(warned);
   EXPECT_LE(r.refined_spread_mm, best_mm);
   // The residual is dominated by the arm's own pose error (millimetres at the flange), not by the corners.
