@@ -292,10 +292,12 @@ VarianceEstimate estimate_variances(Prepared& P, SolverOptions& o) {
   if (!(o.robot_sd_mm > 0 && o.robot_sd_deg > 0)) o.robot_sd_mm = 1.0, o.robot_sd_deg = 0.1;
   const double floor_mm = 1e-4, floor_deg = 1e-5;  // a component at its floor: the data show no such error
   double& obs_sd = P.pixels ? P.pixel_sigma : o.sigma_3d_mm;
+  const double start_mm = o.robot_sd_mm, start_deg = o.robot_sd_deg;
   constexpr int kMaxIterations = 50;
   for (v.iterations = 1; v.iterations <= kMaxIterations; ++v.iterations) {
     const CoreResult c = solve_core(P, o, P.used, false, true);
     const detail::VarianceGroups& g = c.refined.components;
+    v.note.clear();  // what the last fit says
     if (!g.done) {
       v.note = "the variance components could not be computed (singular normal equations); the start values were kept";
       break;
@@ -303,6 +305,13 @@ VarianceEstimate estimate_variances(Prepared& P, SolverOptions& o) {
     std::array<double, 3> f{};
     for (int k = 0; k < 3; ++k) {
       v.redundancy[k] = g.redundancy[k];
+      // An arm SD that has shrunk to a tenth of its start loses its redundancy as its prior tightens: the data
+      // show no such error (an exact arm), so it goes to the floor rather than being reported as unestimable.
+      const double sd_now = k == 1 ? o.robot_sd_mm : o.robot_sd_deg, sd_start = k == 1 ? start_mm : start_deg;
+      if (k > 0 && g.redundancy[k] < 1.0 && sd_now < 0.1 * sd_start) {
+        f[k] = 0;
+        continue;
+      }
       if (g.redundancy[k] < 1.0) {  // a group the other parameters absorb: nothing to estimate it from
         f[k] = 1.0;
         static const char* const kGroup[3] = {"the observations' SD", "the arm's translation SD", "the arm's rotation SD"};

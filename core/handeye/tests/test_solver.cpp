@@ -536,6 +536,10 @@ TEST(HandEyeSolver, VarianceComponentsOfAnExactArmFallToTheFloor) {
   // The arm's SDs against what this data could show: 0.5 px at 420 mm is ~0.26 mm across and 0.03 deg.
   EXPECT_LT(r.variances.robot_sd_mm, 0.1);
   EXPECT_LT(r.variances.robot_sd_deg, 0.005);
+  // At the floor, not "unestimable": an exact arm is no reason for a warning (calibrate-handeye's default).
+  EXPECT_TRUE(r.variances.converged);
+  EXPECT_TRUE(r.variances.note.empty()) << r.variances.note;
+  EXPECT_FALSE(has_warning(r, "variance estimation"));
   const auto [mm, deg] = pose_difference(r.fTc, exact.fTc);
   EXPECT_LT(mm, 0.1);
   EXPECT_LT(deg, 0.01);
