@@ -90,14 +90,14 @@ struct Prepared {
 
 double rms_of(const Prepared& P, const std::vector<int>& use, const Pose& fTc, const Pose& bTo, double scale,
               std::vector<double>* per_station = nullptr, const calib::CameraModel* camera = nullptr) {
-  const calib::CameraModel& cam = camera ? *camera : *P.camera;
+  const calib::CameraModel* cam = camera ? camera : P.camera;  // null for 3D stations
   double ss = 0;
   int n = 0;
   for (int i : use) {
     double si = 0;
     int ni = 0;
     if (P.pixels) {
-      for (const Vec2& r : detail::residuals_px((*P.stations)[i], cam, fTc, bTo, scale, P.view_mm)) si += r.squaredNorm(), ++ni;
+      for (const Vec2& r : detail::residuals_px((*P.stations)[i], *cam, fTc, bTo, scale, P.view_mm)) si += r.squaredNorm(), ++ni;
     } else {
       for (const Vec3& r : detail::residuals_3d((*P.stations)[i], fTc, bTo, scale)) si += r.squaredNorm(), ++ni;
     }
