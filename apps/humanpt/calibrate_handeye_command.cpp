@@ -252,10 +252,10 @@ int run_live_board(const HandEyeArgs& a, const Config& cfg) {
     std::fflush(stdout);
   };
   // The board, its camera file and the plugins checked before the arm is said to move.
-  cellcal::BoardTarget::from_config(cfg);
+  const std::optional<cellcal::BoardTarget> target = cellcal::BoardTarget::from_config(cfg);
   SessionParts parts = cellcal::make_board_parts(cfg);
   cellcal::board_target_pose(cfg, parts);
-  if (cellcal::BoardTarget::from_config(cfg)->psvs)
+  if (target && target->psvs)
     std::printf("calibrate-handeye: the board through the PSVS's right view: cover the left light path (a cap over its mirror) now\n");
   std::printf("calibrate-handeye: moving the arm through the stations around the board (the robot is stopped at the end or on any fault)\n");
   std::fflush(stdout);

@@ -41,20 +41,20 @@ std::vector<cv::Point2d> predicted_px(const BoardTarget& t, const Pose& cTb) {
 }
 
 // PSVS through one light path: the mean distance (px) of the found corners, in the board's order that fits
-// best, from where the nominal values put them in the right view and in the left view (ideal px). The left
-// nearer: the wrong path was covered.
-std::pair<double, double> view_distances_px(const BoardTarget& t, const Pose& cTb, const std::vector<cv::Point2f>& found,
-                                            const std::vector<std::vector<int>>& orders) {
+// best, from where the nominal values put them in the left view (ideal px; NaN when not in front of both
+// views). Nearer than to the right view's: the wrong path was covered.
+double left_view_distance_px(const BoardTarget& t, const Pose& cTb, const std::vector<cv::Point2f>& found,
+                             const std::vector<std::vector<int>>& orders) {
   const PsvsModel model(*t.psvs);
-  std::vector<cv::Point2d> right, left;
+  std::vector<cv::Point2d> left;
   for (const Vec3& p : t.points_b_mm()) {
     const auto s = model.project(cTb * p);
-    if (!s) return {NAN, NAN};
-    right.emplace_back(s->right.x(), s->right.y()), left.emplace_back(s->left.x(), s->left.y());
+    if (!s) return NAN;
+    left.emplace_back(s->left.x(), s->left.y());
   }
-  double r = INFINITY, l = INFINITY;
-  for (const auto& o : orders) r = std::min(r, order_distance_px(found, right, o)), l = std::min(l, order_distance_px(found, left, o));
-  return {r, l};
+  double l = INFINITY;
+  for (const auto& o : orders) l = std::min(l, order_distance_px(found, left, o));
+  return l;
 }
 
 }  // namespace
@@ -96,22 +96,23 @@ BoardStations board_stations(const AcquisitionResult& a, const BoardTarget& t, c
                     (t.psvs ? " (psvs_right: with both light paths open the image holds two boards; is the left one covered?)" : "");
         continue;
       }
-      if (t.psvs) {
-        const auto [right_px, left_px] = view_distances_px(t, (c.wTf * fTc).inverse() * wTb, d.image_px, orders);
-        if (left_px < right_px) {
-          if (problem.empty())
-            problem = which + "the board was seen through the left light path (its corners " + std::to_string(int(std::lround(left_px))) +
-                      " px from where the left view puts them, " + std::to_string(int(std::lround(right_px))) +
-                      " px from the right view's): cover the left light path, not the right";
-          continue;
-        }
-      }
       std::size_t best = 0;
+      double best_px = NAN;  // the right view's (the camera model's) distance in the order that fits
       if (!predicted.empty()) {
-        double best_px = order_distance_px(d.image_px, predicted, orders[0]);
+        best_px = order_distance_px(d.image_px, predicted, orders[0]);
         for (std::size_t o = 1; o < orders.size(); ++o) {
           const double px = order_distance_px(d.image_px, predicted, orders[o]);
           if (px < best_px) best = o, best_px = px;
+        }
+      }
+      if (t.psvs) {
+        const double left_px = left_view_distance_px(t, (c.wTf * fTc).inverse() * wTb, d.image_px, orders);
+        if (left_px < best_px) {
+          if (problem.empty())
+            problem = which + "the board was seen through the left light path (its corners " + std::to_string(int(std::lround(left_px))) +
+                      " px from where the left view puts them, " + std::to_string(int(std::lround(best_px))) +
+                      " px from the right view's): cover the left light path, not the right";
+          continue;
         }
       }
       turned_here += best != 0;

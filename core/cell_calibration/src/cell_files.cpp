@@ -184,13 +184,13 @@ std::string calibration_report(const CalibrationRun& run, const std::string& con
        << "; the fTc rows " << (run.hand_eye_sd ? "with " + run.hand_eye_sd->file + "'s cell_sd" : std::string("this calibration's alone"))
        << "\n";
     int disagree = 0;
-    auto item = [&](const std::string& name, double diff, double sdv, double board_sd, const char* unit) {
-      const double both = std::sqrt(sdv * sdv + board_sd * board_sd);
+    auto item = [&](const std::string& name, double diff, double sdv, double other_sd, const char* unit) {
+      const double both = std::sqrt(sdv * sdv + other_sd * other_sd);
       const double z = both > 0 ? diff / both : NAN;
       std::snprintf(line, sizeof line, "  %-16s %+10.4f %-3s %8.1f SD%s", name.c_str(), diff, unit, z, std::abs(z) > 3 ? "  DISAGREE" : "");
       os << line;
-      if (board_sd > 0) {
-        std::snprintf(line, sizeof line, "   (SD %.4f here, %.4f the config's)", sdv, board_sd);
+      if (other_sd > 0) {
+        std::snprintf(line, sizeof line, "   (SD %.4f here, %.4f the config's)", sdv, other_sd);
         os << line;
       }
       os << "\n";

@@ -138,7 +138,7 @@ std::string report_text(const HandEyeResult& r, const std::vector<RefusedInput>&
   t += "  d_mm, d_deg: distance to the refined fTc; shuf: largest change over the shuffled-order runs\n";
 
   // The spread favours the method that minimised it on these stations (Horaud's rotation minimises the
-  // orientation spread to first order); a station the solution was not made from does not.
+  // orientation spread, to second order in the angles); a station the solution was not made from does not.
   t += "\n== Held out (each station in turn left out, every method solved on the others, then asked where the target is at it)\n";
   if (!r.refined_held_out.done) {
     t += "  not done: " + r.refined_held_out.reason + "\n";

@@ -20,6 +20,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 #include <random>
 
 namespace humanpt::handeye {
@@ -179,9 +180,8 @@ std::vector<MethodResult> closed_forms_on(const Prepared& P, const SolverOptions
     MethodResult m;
     m.solution = s;
     if (s.ok) {
-      Pose mean;
-      target_spread(P.bTf, P.cTo, order, s.fTc, mean, m.spread_mm, m.spread_deg);
-      m.rms = rms_of(P, order, s.fTc, mean, 1.0);
+      target_spread(P.bTf, P.cTo, order, s.fTc, m.bTo, m.spread_mm, m.spread_deg);
+      m.rms = rms_of(P, order, s.fTc, m.bTo, 1.0);
       if (!std::isfinite(m.rms)) {
         m.solution.ok = false, m.solution.failure = "puts the target behind the camera";
       } else if (best < 0 || m.spread_mm < methods[best].spread_mm) {
@@ -204,10 +204,7 @@ CoreResult solve_core(const Prepared& P, const SolverOptions& o, const std::vect
     throw DegenerateInput(why + " check that the poses are the flange in the base (not the inverse) and in metres (ViSP) or mm (CSV)");
   }
   c.start = c.methods[best].solution.method;
-  Pose bTo;
-  double mm, deg;
-  target_spread(P.bTf, P.cTo, order, c.methods[best].solution.fTc, bTo, mm, deg);
-  c.refined = run_refine(P, o, order, c.methods[best].solution.fTc, bTo, 1.0, o.free_scale, covariance, components);
+  c.refined = run_refine(P, o, order, c.methods[best].solution.fTc, c.methods[best].bTo, 1.0, o.free_scale, covariance, components);
   if (!c.refined.ok) throw DegenerateInput("the refinement failed: " + c.refined.message);
   return c;
 }
@@ -334,6 +331,45 @@ VarianceEstimate estimate_variances(Prepared& P, SolverOptions& o) {
   if (!v.converged && v.note.empty()) v.note = detail::format("not settled after %d iterations", kMaxIterations);
   v.observation_sd = obs_sd, v.robot_sd_mm = o.robot_sd_mm, v.robot_sd_deg = o.robot_sd_deg;
   return v;
+}
+
+// A refinement that predicts left-out stations clearly worse than a closed form fits an error the model
+// does not have (per-station errors taken as per-corner ones, a misstated board).
+std::optional<Warning> held_out_warning(const HandEyeResult& R) {
+  const MethodResult* by_mm = nullptr;
+  const MethodResult* by_deg = nullptr;
+  for (const MethodResult& m : R.methods) {
+    if (!m.solution.ok || !m.held_out.done) continue;
+    if (!by_mm || m.held_out.rms_mm < by_mm->held_out.rms_mm) by_mm = &m;
+    if (!by_deg || m.held_out.rms_deg < by_deg->held_out.rms_deg) by_deg = &m;
+  }
+  const HeldOut& h = R.refined_held_out;
+  // Clearly: 5 % and a floor worse, and beyond chance. Each left-out station's own measurement noise is in
+  // both methods' errors, so the squared errors are compared station by station (a paired test, 2 SE):
+  // a target whose per-station orientation is noisy (the TOB's three sources) ranks no method on chance.
+  auto beyond_chance = [&](const std::vector<double>& ours, const std::vector<double>& theirs) {
+    std::vector<double> d;
+    for (std::size_t k = 0; k < ours.size() && k < theirs.size(); ++k)
+      if (std::isfinite(ours[k]) && std::isfinite(theirs[k])) d.push_back(ours[k] * ours[k] - theirs[k] * theirs[k]);
+    if (d.size() < 3) return false;
+    const double mean = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size());
+    double ss = 0;
+    for (double x : d) ss += (x - mean) * (x - mean);
+    return mean > 2 * std::sqrt(ss / double(d.size() - 1) / double(d.size()));
+  };
+  const bool worse_mm = by_mm && h.done && h.rms_mm > 1.05 * by_mm->held_out.rms_mm + 0.1 &&
+                        beyond_chance(h.per_station_mm, by_mm->held_out.per_station_mm);
+  const bool worse_deg = by_deg && h.done && h.rms_deg > 1.05 * by_deg->held_out.rms_deg + 0.01 &&
+                         beyond_chance(h.per_station_deg, by_deg->held_out.per_station_deg);
+  if (!worse_mm && !worse_deg) return std::nullopt;
+  std::string what;
+  if (worse_mm) what += detail::format("%.2f mm against %s's %.2f mm", h.rms_mm, by_mm->solution.method.c_str(), by_mm->held_out.rms_mm);
+  if (worse_deg)
+    what += detail::format("%s%.3f deg against %s's %.3f deg", worse_mm ? ", " : "", h.rms_deg, by_deg->solution.method.c_str(), by_deg->held_out.rms_deg);
+  return Warning{"the refined fTc predicts a station left out of the fit worse than a closed form (" + what +
+                     "): the fit takes an error for something it is not",
+                 R.arm_model ? "check the board's size (the scale warning) and the stations the held-out columns flag; compare the held-out table's rows"
+                             : "model the arm's pose errors per station (calibrate-handeye does unless --exact-poses), and check the board's size"};
 }
 
 }  // namespace
@@ -594,13 +630,8 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
         if (i != k) use.push_back(i);
       int best = -1;
       const std::vector<MethodResult> others = closed_forms_on(P, o, use, best);
-      for (std::size_t m = 0; m < others.size() && m < method_sums.size(); ++m) {
-        if (!others[m].solution.ok) continue;
-        Pose bTo;
-        double mm, deg;
-        target_spread(P.bTf, P.cTo, use, others[m].solution.fTc, bTo, mm, deg);
-        method_sums[m].add(P, k, others[m].solution.fTc, bTo, 1.0, P.file_camera);
-      }
+      for (std::size_t m = 0; m < others.size() && m < method_sums.size(); ++m)
+        if (others[m].solution.ok) method_sums[m].add(P, k, others[m].solution.fTc, others[m].bTo, 1.0, P.file_camera);
       const detail::RefineResult L = run_refine(P, o, use, R.fTc, R.bTo, R.scale, o.free_scale, false);
       if (!L.ok) continue;
       refined_sums.add(P, k, L.fTc, L.bTo, L.scale, P.pixels ? &L.camera : nullptr);
@@ -611,43 +642,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<Station>& input_stations, con
     }
     R.refined_held_out = refined_sums.result();
     for (std::size_t m = 0; m < R.methods.size(); ++m) R.methods[m].held_out = method_sums[m].result();
-    // A refinement that predicts left-out stations clearly worse than a closed form fits an error the model
-    // does not have (per-station errors taken as per-corner ones, a misstated board).
-    const MethodResult* by_mm = nullptr;
-    const MethodResult* by_deg = nullptr;
-    for (const MethodResult& m : R.methods) {
-      if (!m.solution.ok || !m.held_out.done) continue;
-      if (!by_mm || m.held_out.rms_mm < by_mm->held_out.rms_mm) by_mm = &m;
-      if (!by_deg || m.held_out.rms_deg < by_deg->held_out.rms_deg) by_deg = &m;
-    }
-    const HeldOut& h = R.refined_held_out;
-    // Clearly: 5 % and a floor worse, and beyond chance. Each left-out station's own measurement noise is in
-    // both methods' errors, so the squared errors are compared station by station (a paired test, 2 SE):
-    // a target whose per-station orientation is noisy (the TOB's three sources) ranks no method on chance.
-    auto beyond_chance = [&](const std::vector<double>& ours, const std::vector<double>& theirs) {
-      std::vector<double> d;
-      for (std::size_t k = 0; k < ours.size() && k < theirs.size(); ++k)
-        if (std::isfinite(ours[k]) && std::isfinite(theirs[k])) d.push_back(ours[k] * ours[k] - theirs[k] * theirs[k]);
-      if (d.size() < 3) return false;
-      const double mean = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size());
-      double ss = 0;
-      for (double x : d) ss += (x - mean) * (x - mean);
-      return mean > 2 * std::sqrt(ss / double(d.size() - 1) / double(d.size()));
-    };
-    const bool worse_mm = by_mm && h.done && h.rms_mm > 1.05 * by_mm->held_out.rms_mm + 0.1 &&
-                          beyond_chance(h.per_station_mm, by_mm->held_out.per_station_mm);
-    const bool worse_deg = by_deg && h.done && h.rms_deg > 1.05 * by_deg->held_out.rms_deg + 0.01 &&
-                           beyond_chance(h.per_station_deg, by_deg->held_out.per_station_deg);
-    if (worse_mm || worse_deg) {
-      std::string what;
-      if (worse_mm) what += detail::format("%.2f mm against %s's %.2f mm", h.rms_mm, by_mm->solution.method.c_str(), by_mm->held_out.rms_mm);
-      if (worse_deg)
-        what += detail::format("%s%.3f deg against %s's %.3f deg", worse_mm ? ", " : "", h.rms_deg, by_deg->solution.method.c_str(), by_deg->held_out.rms_deg);
-      R.warnings.push_back({"the refined fTc predicts a station left out of the fit worse than a closed form (" + what +
-                                "): the fit takes an error for something it is not",
-                            R.arm_model ? "check the board's size (the scale warning) and the stations the held-out columns flag; compare the held-out table's rows"
-                                        : "model the arm's pose errors per station (calibrate-handeye does unless --exact-poses), and check the board's size"});
-    }
+    if (auto w = held_out_warning(R)) R.warnings.push_back(*w);
     // The SDs assume independent errors per point; errors shared by a station's points (the arm's pose error,
     // a bent board) make them optimistic, and leaving a station out shows it.
     const double sd_mm = std::sqrt(R.sd.sd_local[0] * R.sd.sd_local[0] + R.sd.sd_local[1] * R.sd.sd_local[1] + R.sd.sd_local[2] * R.sd.sd_local[2]);

@@ -123,6 +123,7 @@ struct MethodResult {
   double rms = 0;             ///< residual RMS with this fTc and its mean bTo (px, or mm for 3D)
   double spread_mm = 0;       ///< RMS over stations of |position of O from station i - mean|, mm
   double spread_deg = 0;      ///< RMS over stations of the angle to the mean orientation, deg
+  Pose bTo = Pose::Identity();  ///< that mean: the target's pose in the base this fTc gives
   HeldOut held_out;           ///< SolverOptions::leave_one_out
 };
 
